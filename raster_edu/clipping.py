@@ -1,0 +1,129 @@
+"""Homogeneous clipping: which triangles can be drawn as they are, and cutting up the rest.
+
+Clipping happens in clip space, before the divide by w. A vertex behind the eye has w < 0, and
+dividing by it would fold the triangle through infinity onto the wrong side of the screen;
+cutting the triangle at the near plane ``z = −w`` first keeps every drawn vertex at w ≥ near.
+The same routine also cuts triangles at a *guard band* ``|x|, |y| ≤ GUARD · w`` (far outside the
+viewport) so that screen coordinates stay small enough for exact fixed-point edge functions.
+
+Every vertex the clipper makes remembers its barycentric weights with respect to the corners
+of the original face, so attributes are interpolated from the original mesh, not from copies.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+GUARD = 8.0  # guard band, in multiples of the viewport half-size
+
+DRAW, REJECT, CLIP = 0, 1, 2
+
+# Planes as dot((x, y, z, w), plane) >= 0 keeps a point.
+NEAR_AND_GUARD = np.array(
+    [
+        [0.0, 0.0, 1.0, 1.0],  # near: z >= -w
+        [-1.0, 0.0, 0.0, GUARD],  # x <= G w
+        [1.0, 0.0, 0.0, GUARD],  # x >= -G w
+        [0.0, -1.0, 0.0, GUARD],  # y <= G w
+        [0.0, 1.0, 0.0, GUARD],  # y >= -G w
+    ]
+)
+# The view volume itself: a face with all corners outside one of these is invisible.
+VIEW_VOLUME = np.array(
+    [
+        [0.0, 0.0, 1.0, 1.0],
+        [0.0, 0.0, -1.0, 1.0],
+        [-1.0, 0.0, 0.0, 1.0],
+        [1.0, 0.0, 0.0, 1.0],
+        [0.0, -1.0, 0.0, 1.0],
+        [0.0, 1.0, 0.0, 1.0],
+    ]
+)
+
+
+@njit(cache=True, parallel=True)
+def classify_faces(vertices_clip, faces, view_volume, near_and_guard, out_class):
+    """Mark each face DRAW (all corners inside near plane and guard band), REJECT (all corners
+    outside one view-volume plane) or CLIP (crosses the near plane or the guard band)."""
+    for f in prange(faces.shape[0]):
+        verdict = DRAW
+        for p in range(view_volume.shape[0]):
+            outside = 0
+            for k in range(3):
+                v = vertices_clip[faces[f, k]]
+                d = v[0] * view_volume[p, 0] + v[1] * view_volume[p, 1] + v[2] * view_volume[p, 2]
+                if d + v[3] * view_volume[p, 3] < 0.0:
+                    outside += 1
+            if outside == 3:
+                verdict = REJECT
+        if verdict == DRAW:
+            for p in range(near_and_guard.shape[0]):
+                for k in range(3):
+                    v = vertices_clip[faces[f, k]]
+                    d = v[0] * near_and_guard[p, 0] + v[1] * near_and_guard[p, 1] + v[2] * near_and_guard[p, 2]
+                    if d + v[3] * near_and_guard[p, 3] < 0.0:
+                        verdict = CLIP
+        out_class[f] = verdict
+
+
+@njit(cache=True)
+def _clip_polygon(poly, count, plane, out):
+    """One Sutherland–Hodgman pass of a polygon of ``count`` rows ``(x, y, z, w, b0, b1, b2)``
+    against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.
+
+    The crossing point is always interpolated from the inside vertex towards the outside one,
+    so two triangles sharing an edge compute bit-identical crossings and stay watertight."""
+    kept = 0
+    for i in range(count):
+        a = poly[i]
+        b = poly[(i + 1) % count]
+        da = a[0] * plane[0] + a[1] * plane[1] + a[2] * plane[2] + a[3] * plane[3]
+        db = b[0] * plane[0] + b[1] * plane[1] + b[2] * plane[2] + b[3] * plane[3]
+        if da >= 0.0:
+            out[kept] = a
+            kept += 1
+        if (da >= 0.0) != (db >= 0.0):
+            if da >= 0.0:
+                t = da / (da - db)
+                out[kept] = a + t * (b - a)
+            else:
+                t = db / (db - da)
+                out[kept] = b + t * (a - b)
+            kept += 1
+    return kept
+
+
+@njit(cache=True)
+def clip_faces(vertices_clip, faces, face_ids, planes):
+    """Clip each listed face against every plane and fan-triangulate what is left.
+
+    Returns ``(vertices, weights, source)``: ``(k, 4)`` clip-space corners, ``(k, 3)`` their
+    barycentric weights in the source face, and the ``(k // 3,)`` source face of each triangle."""
+    max_corners = 3 + planes.shape[0]
+    capacity = face_ids.shape[0] * (max_corners - 2) * 3
+    out_vertices = np.empty((capacity, 4))
+    out_weights = np.empty((capacity, 3))
+    out_source = np.empty(capacity // 3, dtype=np.int32)
+    poly = np.zeros((max_corners + 1, 7))
+    scratch = np.zeros((max_corners + 1, 7))
+    written = 0
+    for f in face_ids:
+        for k in range(3):
+            poly[k, :4] = vertices_clip[faces[f, k]]
+            poly[k, 4:] = 0.0
+            poly[k, 4 + k] = 1.0
+        count = 3
+        for p in range(planes.shape[0]):
+            count = _clip_polygon(poly, count, planes[p], scratch)
+            poly, scratch = scratch, poly
+            if count == 0:
+                break
+        for k in range(1, count - 1):
+            for corner in range(3):
+                row = 0 if corner == 0 else k + corner - 1
+                out_vertices[written + corner] = poly[row, :4]
+                out_weights[written + corner] = poly[row, 4:]
+            out_source[written // 3] = f
+            written += 3
+    return out_vertices[:written], out_weights[:written], out_source[: written // 3]

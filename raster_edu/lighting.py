@@ -1,0 +1,112 @@
+"""Lights and the lighting equation.
+
+    c = ka·I_a·C + Σ_l att_l · spot_l · I_l · (kd·C·diffuse_l + ks·S·specular_l),  clamped to [0, 1]
+
+``diffuse_l`` and ``specular_l`` come from the reflection model (:mod:`raster_edu.reflection`).
+Kernels receive lights and material as flat float64 arrays; the ``L_*`` and ``M_*`` constants
+name their columns. :func:`pack_lights` and :func:`pack_material` build them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from raster_edu.reflection import dot, normalize, reflection_factors
+
+# Light types (ambient lights are summed into one I_a before kernels run).
+DIRECTIONAL, POINT = 0, 1
+LIGHT_TYPES = {"directional": DIRECTIONAL, "point": POINT}
+
+# Columns of a packed light row.
+L_TYPE = 0
+L_COLOR = 1  # 3 values: color · intensity
+L_POSITION = 4  # 3 values
+L_DIRECTION = 7  # 3 values: unit direction the light travels
+L_ATTENUATION = 10  # 3 values: constant, linear, quadratic
+L_WIDTH = 16
+
+# Layout of a packed material.
+M_COLOR = 0  # 3 values: C
+M_SPECULAR = 3  # 3 values: S
+M_KA, M_KD, M_KS = 6, 7, 8
+M_PARAMS = 9  # the reflection model's parameter vector starts here
+
+
+def pack_lights(lights: list[dict]) -> tuple[np.ndarray, np.ndarray]:
+    """``(I_a (3,), rows (k, L_WIDTH))`` from validated light dicts (see :mod:`raster_edu.scene`)."""
+    ambient = np.zeros(3)
+    rows = []
+    for light in lights:
+        radiance = np.asarray(light["color"], dtype=float) * float(light["intensity"])
+        if light["type"] == "ambient":
+            ambient += radiance
+            continue
+        row = np.zeros(L_WIDTH)
+        row[L_TYPE] = LIGHT_TYPES[light["type"]]
+        row[L_COLOR : L_COLOR + 3] = radiance
+        if light["type"] == "directional":
+            row[L_DIRECTION : L_DIRECTION + 3] = normalize(np.asarray(light["direction"], dtype=float))
+        else:
+            row[L_POSITION : L_POSITION + 3] = light["position"]
+            row[L_ATTENUATION : L_ATTENUATION + 3] = light["attenuation"]
+        rows.append(row)
+    return ambient, np.array(rows).reshape(len(rows), L_WIDTH)
+
+
+def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
+    """The flat material vector ``[C, S, ka, kd, ks, params...]`` from a validated material dict."""
+    head = np.concatenate([material["color"], material["specular_color"],
+                           [material["ka"], material["kd"], material["ks"]]])
+    return np.concatenate([head, params]).astype(np.float64)
+
+
+@njit(cache=True)
+def light_direction(light, p):
+    """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
+    (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
+    if light[L_TYPE] == DIRECTIONAL:
+        return -light[L_DIRECTION : L_DIRECTION + 3], np.inf
+    to_light = light[L_POSITION : L_POSITION + 3] - p
+    distance = np.sqrt(dot(to_light, to_light))
+    return normalize(to_light), distance
+
+
+@njit(cache=True)
+def attenuation(light, distance):
+    """Distance falloff ``1 / (c + l·d + q·d²)`` of a point light; 1 for a directional light."""
+    if light[L_TYPE] == DIRECTIONAL:
+        return 1.0
+    c = light[L_ATTENUATION]
+    lin = light[L_ATTENUATION + 1]
+    quad = light[L_ATTENUATION + 2]
+    return 1.0 / (c + lin * distance + quad * distance * distance)
+
+
+@njit(cache=True)
+def light_terms(p, n, v, material, model, ambient, lights, out):
+    """The three terms of the lighting equation at one point, unclamped.
+
+    ``out`` is a ``(3, 3)`` array that receives the ambient, diffuse and specular RGB sums.
+    """
+    color = material[M_COLOR : M_COLOR + 3]
+    specular_color = material[M_SPECULAR : M_SPECULAR + 3]
+    params = material[M_PARAMS:]
+    out[0] = material[M_KA] * ambient * color
+    out[1] = 0.0
+    out[2] = 0.0
+    for i in range(lights.shape[0]):
+        light = lights[i]
+        l, distance = light_direction(light, p)
+        diffuse, specular = reflection_factors(model, n, l, v, params)
+        scale = attenuation(light, distance) * light[L_COLOR : L_COLOR + 3]
+        out[1] += scale * material[M_KD] * color * diffuse
+        out[2] += scale * material[M_KS] * specular_color * specular
+
+
+@njit(cache=True)
+def shade(p, n, v, material, model, ambient, lights):
+    """The lit colour at one point: ambient + diffuse + specular, clamped to [0, 1]."""
+    terms = np.empty((3, 3))
+    light_terms(p, n, v, material, model, ambient, lights, terms)
+    return np.minimum(np.maximum(terms[0] + terms[1] + terms[2], 0.0), 1.0)

@@ -1,0 +1,340 @@
+"""Rasterization: which pixels each triangle covers, and which triangle is nearest at each pixel.
+
+Window coordinates are snapped to a fixed-point grid of 1/256 pixel (as GPUs do), so every
+edge function is an exact 64-bit integer: a pixel centre that lies exactly on an edge shared
+by two triangles is decided by the *top-left rule* and drawn by exactly one of them.
+
+Two rasterizers give identical coverage:
+
+- ``barycentric`` walks each triangle's bounding box and tests the three edge functions;
+- ``scanline`` works out, row by row, the exact span between the left and right edges and
+  fills it. Both use the same integer edge values, so they agree pixel for pixel.
+
+The output is a small per-pixel record (:class:`Fragments`): the source face, window depth and
+barycentric weights with respect to the face's corners. Shading reads only that record.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from raster_edu import clipping
+from raster_edu.clipping import classify_faces
+
+SUBPIXEL = 256  # fixed-point steps per pixel
+HALF = SUBPIXEL // 2  # a pixel centre's offset
+BAND = 8  # rows per band; bands are the unit of parallel work
+RASTERIZERS = ("barycentric", "scanline")
+
+
+@dataclass(frozen=True)
+class Fragments:
+    """What the rasterizer hands to shading, one entry per pixel (row 0 = top).
+
+    face_id : (H, W) int32, the covering source face or −1
+    depth : (H, W) float64, window depth in [0, 1] (1 where uncovered: the far plane)
+    bary : (H, W, 3) float64, weights of the face's three corners (sum 1; 0 where uncovered)
+    """
+
+    face_id: np.ndarray
+    depth: np.ndarray
+    bary: np.ndarray
+
+
+@njit(cache=True, parallel=True)
+def project_to_window(vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
+    """Perspective divide and viewport transform, to fixed-point x, y and float depth.
+
+    ``x_window = (x/w + 1)·W/2``, ``y_window = (y/w + 1)·H/2`` (y up) and ``z = (z/w + 1)/2``.
+    Vertices with ``w ≤ 0`` are only ever used after clipping has replaced them, so they get zeros.
+    """
+    for i in prange(vertices_clip.shape[0]):
+        w = vertices_clip[i, 3]
+        if w <= 0.0:
+            out_x[i] = 0
+            out_y[i] = 0
+            out_z[i] = 0.0
+            out_inv_w[i] = 0.0
+            continue
+        inv_w = 1.0 / w
+        x_window = (vertices_clip[i, 0] * inv_w + 1.0) * (0.5 * width)
+        y_window = (vertices_clip[i, 1] * inv_w + 1.0) * (0.5 * height)
+        out_x[i] = np.int64(np.round(x_window * SUBPIXEL))
+        out_y[i] = np.int64(np.round(y_window * SUBPIXEL))
+        out_z[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
+        out_inv_w[i] = inv_w
+
+
+@njit(cache=True)
+def _floor_div(a, b):
+    """``floor(a / b)`` for integers with ``b > 0`` (exact, unlike float division)."""
+    return a // b
+
+
+@njit(cache=True)
+def _ceil_div(a, b):
+    """``ceil(a / b)`` for integers with ``b > 0``."""
+    return -((-a) // b)
+
+
+@njit(cache=True)
+def triangle_setup(x, y, corners, cull_backfaces):
+    """Fixed-point corners of one triangle, in counter-clockwise order, or None if not drawn.
+
+    Returns ``(x0, y0, x1, y1, x2, y2, area2, swapped)`` where ``area2`` is twice the area in
+    fixed-point units (0 when the triangle is not drawn: zero area, or a culled back face) and
+    ``swapped`` says corners 1 and 2 were exchanged to make the order counter-clockwise.
+    """
+    a, b, c = corners[0], corners[1], corners[2]
+    area2 = (x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a])
+    if area2 < 0:
+        # Clockwise on screen: a back face (OpenGL's front faces are counter-clockwise).
+        if cull_backfaces:
+            area2 = 0
+        return x[a], y[a], x[c], y[c], x[b], y[b], -area2, True
+    return x[a], y[a], x[b], y[b], x[c], y[c], area2, False
+
+
+@njit(cache=True)
+def edge_bias(xa, ya, xb, yb):
+    """0 for a top or left edge, −1 otherwise: ``E + bias ≥ 0`` is the top-left inclusion test.
+
+    With y up and counter-clockwise corners the interior lies left of each edge a → b. A *left*
+    edge runs downwards (dy < 0); a *top* edge is horizontal and runs towards −x. A pixel centre
+    exactly on an edge belongs to the triangle only if that edge is top or left, so a centre on
+    an edge shared by two triangles is drawn once: by the triangle for which the edge is top-left.
+    """
+    dx = xb - xa
+    dy = yb - ya
+    if dy < 0 or (dy == 0 and dx < 0):
+        return 0
+    return -1
+
+
+@njit(cache=True)
+def edge_value(xa, ya, xb, yb, px, py):
+    """The edge function ``E_ab(p) = (b − a) × (p − a)``: > 0 left of a → b, 0 on the line."""
+    return (xb - xa) * (py - ya) - (yb - ya) * (px - xa)
+
+
+@njit(cache=True)
+def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
+    """Pixel columns and window rows whose centres can lie inside the triangle, clamped."""
+    i0 = max(_ceil_div(min(x0, x1, x2) - HALF, SUBPIXEL), 0)
+    i1 = min(_floor_div(max(x0, x1, x2) - HALF, SUBPIXEL), width - 1)
+    j0 = max(_ceil_div(min(y0, y1, y2) - HALF, SUBPIXEL), row_lo)
+    j1 = min(_floor_div(max(y0, y1, y2) - HALF, SUBPIXEL), row_hi)
+    return i0, i1, j0, j1
+
+
+@njit(cache=True)
+def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
+    """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
+    beyond the far plane."""
+    z = (w0 * z0 + w1 * z1 + w2 * z2) / area2
+    row = height - 1 - j
+    if z < depth[row, i] and z <= 1.0:
+        depth[row, i] = z
+        tri_buf[row, i] = t
+
+
+@njit(cache=True)
+def _span(e_at_0, step, lo, hi):
+    """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
+    if step > 0:
+        lo = max(lo, _ceil_div(-e_at_0, step))
+    elif step < 0:
+        hi = min(hi, _floor_div(e_at_0, -step))
+    elif e_at_0 < 0:
+        return lo, lo - 1
+    return lo, hi
+
+
+@njit(cache=True)
+def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline,
+                   depth, tri_buf):
+    """Rasterize the listed triangles into the rows of one band, in list order."""
+    row_lo = band * BAND
+    row_hi = min(row_lo + BAND, height) - 1
+    for t in tris:
+        c = tri_corners[t]
+        x0, y0, x1, y1, x2, y2, area2, swapped = triangle_setup(x, y, c, cull_backfaces)
+        if area2 == 0:
+            continue
+        z0, z1, z2 = z[c[0]], z[c[1]], z[c[2]]
+        if swapped:
+            z1, z2 = z2, z1
+        i0, i1, j0, j1 = _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi)
+        if i0 > i1 or j0 > j1:
+            continue
+        # w_k is the edge opposite corner k; stepping one pixel right adds step_k.
+        bias0 = edge_bias(x1, y1, x2, y2)
+        bias1 = edge_bias(x2, y2, x0, y0)
+        bias2 = edge_bias(x0, y0, x1, y1)
+        step0 = -(y2 - y1) * SUBPIXEL
+        step1 = -(y0 - y2) * SUBPIXEL
+        step2 = -(y1 - y0) * SUBPIXEL
+        for j in range(j0, j1 + 1):
+            py = j * SUBPIXEL + HALF
+            px = HALF  # the centre of column 0
+            e0 = edge_value(x1, y1, x2, y2, px, py)
+            e1 = edge_value(x2, y2, x0, y0, px, py)
+            e2 = edge_value(x0, y0, x1, y1, px, py)
+            lo, hi = i0, i1
+            if scanline:
+                # The span is where all three edge tests pass along this row.
+                lo, hi = _span(e0 + bias0, step0, lo, hi)
+                lo, hi = _span(e1 + bias1, step1, lo, hi)
+                lo, hi = _span(e2 + bias2, step2, lo, hi)
+                for i in range(lo, hi + 1):
+                    _depth_test(t, e0 + step0 * i, e1 + step1 * i, e2 + step2 * i, area2,
+                                z0, z1, z2, j, i, height, depth, tri_buf)
+            else:
+                for i in range(lo, hi + 1):
+                    w0 = e0 + step0 * i
+                    w1 = e1 + step1 * i
+                    w2 = e2 + step2 * i
+                    if w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0:
+                        _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
+
+
+@njit(cache=True)
+def bin_triangles(tri_corners, y, height):
+    """Sort triangles into bands of BAND rows by their vertical extent, keeping their order.
+
+    Returns ``(offsets, members)``: band b's triangles are ``members[offsets[b]:offsets[b+1]]``.
+    """
+    bands = (height + BAND - 1) // BAND
+    first = np.empty(tri_corners.shape[0], dtype=np.int64)
+    last = np.empty(tri_corners.shape[0], dtype=np.int64)
+    counts = np.zeros(bands + 1, dtype=np.int64)
+    for t in range(tri_corners.shape[0]):
+        c = tri_corners[t]
+        j0 = max(_ceil_div(min(y[c[0]], y[c[1]], y[c[2]]) - HALF, SUBPIXEL), 0)
+        j1 = min(_floor_div(max(y[c[0]], y[c[1]], y[c[2]]) - HALF, SUBPIXEL), height - 1)
+        if j0 > j1:
+            first[t], last[t] = 0, -1
+            continue
+        first[t], last[t] = j0 // BAND, j1 // BAND
+        for b in range(first[t], last[t] + 1):
+            counts[b + 1] += 1
+    offsets = np.cumsum(counts)
+    members = np.empty(offsets[-1], dtype=np.int64)
+    fill = offsets[:-1].copy()
+    for t in range(tri_corners.shape[0]):
+        for b in range(first[t], last[t] + 1):
+            members[fill[b]] = t
+            fill[b] += 1
+    return offsets, members
+
+
+@njit(cache=True, parallel=True)
+def rasterize_all(offsets, members, tri_corners, x, y, z, width, height, cull_backfaces, scanline,
+                  depth, tri_buf):
+    """Each band is drawn by one thread, in triangle order: no two threads touch one pixel, and
+    the result is the same for any number of threads."""
+    for band in prange(offsets.shape[0] - 1):
+        rasterize_band(band, members[offsets[band] : offsets[band + 1]], tri_corners, x, y, z, width,
+                       height, cull_backfaces, scanline, depth, tri_buf)
+
+
+@njit(cache=True, parallel=True)
+def resolve(tri_buf, tri_corners, tri_source, weights, n_original, x, y, inv_w, perspective,
+            out_face, out_bary):
+    """Barycentric weights of the source face at every covered pixel centre.
+
+    Screen-space weights ``λ_k = w_k / area`` are affine in the window. Attributes are affine in
+    *world* space, which the divide by w has bent; ``λ_k / w_k`` renormalised undoes that (the
+    ``affine`` switch skips it, to show what goes wrong)."""
+    height, width = tri_buf.shape
+    for row in prange(height):
+        j = height - 1 - row
+        py = j * SUBPIXEL + HALF
+        for i in range(width):
+            t = tri_buf[row, i]
+            if t < 0:
+                out_face[row, i] = -1
+                continue
+            c = tri_corners[t]
+            px = i * SUBPIXEL + HALF
+            w0 = edge_value(x[c[1]], y[c[1]], x[c[2]], y[c[2]], px, py)
+            w1 = edge_value(x[c[2]], y[c[2]], x[c[0]], y[c[0]], px, py)
+            w2 = edge_value(x[c[0]], y[c[0]], x[c[1]], y[c[1]], px, py)
+            area2 = w0 + w1 + w2
+            b0, b1, b2 = w0 / area2, w1 / area2, w2 / area2
+            if perspective:
+                b0, b1, b2 = b0 * inv_w[c[0]], b1 * inv_w[c[1]], b2 * inv_w[c[2]]
+                total = b0 + b1 + b2
+                b0, b1, b2 = b0 / total, b1 / total, b2 / total
+            out_face[row, i] = tri_source[t]
+            if c[0] < n_original:
+                out_bary[row, i, 0], out_bary[row, i, 1], out_bary[row, i, 2] = b0, b1, b2
+            else:
+                # A clipped triangle: its corners are mixtures of the source face's corners.
+                out_bary[row, i] = (b0 * weights[c[0] - n_original] + b1 * weights[c[1] - n_original]
+                                    + b2 * weights[c[2] - n_original])
+
+
+def rasterize(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: int,
+              rasterizer: str = "barycentric", interpolation: str = "perspective",
+              cull_backfaces: bool = False) -> Fragments:
+    """Clip, project and rasterize a mesh given in clip space; returns the per-pixel record.
+
+    Parameters
+    ----------
+    vertices_clip : (n, 4) float64, ``P · V · M · v`` for each vertex
+    faces : (m, 3) int32, counter-clockwise corner indices
+    width, height : image size in pixels
+    rasterizer : ``"barycentric"`` or ``"scanline"`` (identical coverage)
+    interpolation : ``"perspective"`` or ``"affine"``
+    cull_backfaces : skip triangles that are clockwise on screen
+    """
+    vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
+    faces = np.ascontiguousarray(faces, dtype=np.int32)
+    if vertices_clip.ndim != 2 or vertices_clip.shape[1] != 4:
+        raise ValueError(f"vertices_clip: shape {vertices_clip.shape} must be (n, 4)")
+    if not np.all(np.isfinite(vertices_clip)):
+        raise ValueError("vertices_clip: contains NaN or infinite values")
+    if faces.ndim != 2 or faces.shape[1] != 3:
+        raise ValueError(f"faces: shape {faces.shape} must be (m, 3)")
+    if faces.size and (faces.min() < 0 or faces.max() >= len(vertices_clip)):
+        raise ValueError("faces: index out of range of vertices_clip")
+    if rasterizer not in RASTERIZERS:
+        raise ValueError(f"render.rasterizer: {rasterizer!r} is not one of {', '.join(RASTERIZERS)}")
+    if interpolation not in ("perspective", "affine"):
+        raise ValueError(f"render.interpolation: {interpolation!r} is not perspective or affine")
+
+    # Clip: keep faces that need nothing, drop invisible ones, cut the rest into new triangles.
+    verdict = np.empty(len(faces), dtype=np.int8)
+    classify_faces(vertices_clip, faces, clipping.VIEW_VOLUME, clipping.NEAR_AND_GUARD, verdict)
+    drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
+    cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
+    new_clip, new_weights, new_source = clipping.clip_faces(vertices_clip, faces, cut,
+                                                            clipping.NEAR_AND_GUARD)
+    n_original = len(vertices_clip)
+    all_clip = np.concatenate([vertices_clip, new_clip]) if len(new_clip) else vertices_clip
+    new_corners = (n_original + np.arange(len(new_clip), dtype=np.int32)).reshape(-1, 3)
+    tri_corners = np.concatenate([faces[drawn], new_corners])
+    tri_source = np.concatenate([drawn, new_source])
+
+    # Project every vertex to the window, in 1/256-pixel fixed point.
+    count = len(all_clip)
+    x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
+    z, inv_w = np.empty(count), np.empty(count)
+    project_to_window(all_clip, width, height, x, y, z, inv_w)
+
+    # Depth test LESS against a buffer cleared to the far plane.
+    depth = np.ones((height, width))
+    tri_buf = np.full((height, width), -1, dtype=np.int64)
+    offsets, members = bin_triangles(tri_corners, y, height)
+    rasterize_all(offsets, members, tri_corners, x, y, z, width, height, cull_backfaces,
+                  rasterizer == "scanline", depth, tri_buf)
+
+    face_id = np.empty((height, width), dtype=np.int32)
+    bary = np.zeros((height, width, 3))
+    resolve(tri_buf, tri_corners, tri_source, new_weights, n_original, x, y, inv_w,
+            interpolation == "perspective", face_id, bary)
+    return Fragments(face_id, depth, bary)

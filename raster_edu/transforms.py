@@ -1,0 +1,123 @@
+"""Model, view and projection matrices (OpenGL conventions).
+
+Every matrix is a ``(4, 4) float64`` array that multiplies column vectors:
+``vertex_clip = projection @ view @ model @ vertex_object``. The world is right-handed,
+the camera looks down its own −z axis, and NDC spans [−1, 1] on every axis.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from raster_edu.validation import as_vector
+
+
+def _unit(v: np.ndarray, field: str) -> np.ndarray:
+    length = float(np.linalg.norm(v))
+    if length == 0.0:
+        raise ValueError(f"{field}: a zero-length vector has no direction")
+    return v / length
+
+
+def look_at(eye, target, up) -> np.ndarray:
+    """World → view matrix of a camera at ``eye`` looking at ``target``.
+
+    The camera's basis is ``f = normalize(target − eye)``, ``s = normalize(f × up)``,
+    ``u = s × f``; the rows of the rotation are ``s, u, −f`` so that ``f`` maps to −z.
+    """
+    eye = as_vector(eye, 3, "camera.eye")
+    target = as_vector(target, 3, "camera.target")
+    up = as_vector(up, 3, "camera.up")
+    forward = _unit(target - eye, "camera.target (must differ from camera.eye)")
+    side = np.cross(forward, up)
+    if np.linalg.norm(side) < 1e-12 * max(1.0, float(np.linalg.norm(up))):
+        raise ValueError("camera.up: must not be parallel to the viewing direction")
+    side = _unit(side, "camera.up")
+    true_up = np.cross(side, forward)
+    view = np.eye(4)
+    view[0, :3], view[1, :3], view[2, :3] = side, true_up, -forward
+    view[:3, 3] = -view[:3, :3] @ eye
+    return view
+
+
+def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """View → clip matrix of a symmetric perspective frustum (``gluPerspective``).
+
+    ``f = 1 / tan(fov_y / 2)``; a view-space point at ``z = −near`` lands on ``z_ndc = −1``
+    and one at ``z = −far`` on ``z_ndc = +1``. ``w_clip = −z_view``: the distance in front
+    of the eye, which is what the perspective divide divides by.
+    """
+    if not 0.0 < fov_y_deg < 180.0:
+        raise ValueError(f"camera.fov_y: {fov_y_deg} is not an angle in (0, 180) degrees")
+    _check_depth_range(near, far, require_positive_near=True)
+    f = 1.0 / np.tan(np.radians(fov_y_deg) / 2.0)
+    proj = np.zeros((4, 4))
+    proj[0, 0] = f / aspect
+    proj[1, 1] = f
+    proj[2, 2] = (far + near) / (near - far)
+    proj[2, 3] = 2.0 * far * near / (near - far)
+    proj[3, 2] = -1.0
+    return proj
+
+
+def orthographic(view_height: float, aspect: float, near: float, far: float) -> np.ndarray:
+    """View → clip matrix of an orthographic box ``view_height`` world units tall (``glOrtho``)."""
+    if not view_height > 0.0:
+        raise ValueError(f"camera.height: {view_height} must be > 0 (view height in world units)")
+    _check_depth_range(near, far, require_positive_near=False)
+    half_h = view_height / 2.0
+    half_w = half_h * aspect
+    proj = np.eye(4)
+    proj[0, 0] = 1.0 / half_w
+    proj[1, 1] = 1.0 / half_h
+    proj[2, 2] = -2.0 / (far - near)
+    proj[2, 3] = -(far + near) / (far - near)
+    return proj
+
+
+def _check_depth_range(near: float, far: float, require_positive_near: bool) -> None:
+    if require_positive_near and not near > 0.0:
+        raise ValueError(f"camera.near: {near} must be > 0 for a perspective camera")
+    if not far > near:
+        raise ValueError(f"camera.far: {far} must be greater than camera.near ({near})")
+
+
+def rotation(rotate_deg) -> np.ndarray:
+    """Rotation about x, then y, then z, by the given angles in degrees: ``Rz @ Ry @ Rx``."""
+    ax, ay, az = np.radians(as_vector(rotate_deg, 3, "mesh.rotate_deg"))
+    cx, sx, cy, sy, cz, sz = np.cos(ax), np.sin(ax), np.cos(ay), np.sin(ay), np.cos(az), np.sin(az)
+    rx = np.array([[1, 0, 0], [0, cx, -sx], [0, sx, cx]])
+    ry = np.array([[cy, 0, sy], [0, 1, 0], [-sy, 0, cy]])
+    rz = np.array([[cz, -sz, 0], [sz, cz, 0], [0, 0, 1]])
+    return rz @ ry @ rx
+
+
+def model_matrix(translate=(0.0, 0.0, 0.0), rotate_deg=(0.0, 0.0, 0.0), scale=1.0) -> np.ndarray:
+    """Object → world matrix ``T @ R @ S``: scale first, then rotate, then translate.
+
+    ``scale`` is one number or three (per axis); every factor must be non-zero.
+    """
+    scale_xyz = np.broadcast_to(np.asarray(scale, dtype=float), (3,)) if np.ndim(scale) == 0 else None
+    if scale_xyz is None:
+        scale_xyz = as_vector(scale, 3, "mesh.scale")
+    if not np.all(np.isfinite(scale_xyz)) or np.any(scale_xyz == 0.0):
+        raise ValueError(f"mesh.scale: {list(scale_xyz)} must be finite and non-zero")
+    model = np.eye(4)
+    model[:3, :3] = rotation(rotate_deg) @ np.diag(scale_xyz)
+    model[:3, 3] = as_vector(translate, 3, "mesh.translate")
+    return model
+
+
+def normal_matrix(model: np.ndarray) -> np.ndarray:
+    """The ``(3, 3)`` matrix that carries normals: the inverse transpose of the model's linear part.
+
+    A non-uniform scale stretches a surface but must squash its normal; the inverse transpose
+    keeps normals perpendicular to transformed tangents. Renormalise after applying it.
+    """
+    return np.linalg.inv(model[:3, :3]).T
+
+
+def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Apply a ``(4, 4)`` matrix to ``(n, 3)`` points; returns ``(n, 4)`` homogeneous coordinates."""
+    homogeneous = np.concatenate([points, np.ones((len(points), 1))], axis=1)
+    return homogeneous @ matrix.T
