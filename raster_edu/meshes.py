@@ -219,7 +219,7 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
     ring = np.cos(angles)[None, :, None] * frames[:, None, 0] + np.sin(angles)[None, :, None] * frames[:, None, 1]
     vertices = (centre_line[:, None, :] + radius * ring).reshape(-1, 3)
     faces = _grid_faces(k, sides, wrap_columns=True) % (k * sides)
-    return make_mesh(vertices, faces[:, ::-1], ring.reshape(-1, 3))
+    return make_mesh(vertices, faces, ring.reshape(-1, 3))
 
 
 def torus_knot(p: int = 2, q: int = 3, segments: int = 256, sides: int = 24, radius: float = 0.15) -> Mesh:

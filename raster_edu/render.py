@@ -1,0 +1,123 @@
+"""``render()``: the whole pipeline, top to bottom.
+
+mesh → model/view/projection → clip → rasterize (z-buffer) → shade → framebuffer
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from raster_edu.lighting import pack_lights, pack_material
+from raster_edu.rasterize import Fragments, rasterize
+from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
+from raster_edu.scene import Scene, load_scene
+from raster_edu.shading import Lighting, shade_fragments
+from raster_edu.transforms import normal_matrix, transform_points
+
+RENDER_OVERRIDES = ("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma")
+IMAGE_OVERRIDES = ("width", "height", "background")
+
+
+@dataclass(frozen=True)
+class Frame:
+    """A rendered image and what the rasterizer found at each pixel (row 0 = top).
+
+    color : (H, W, 3) float32 in [0, 1] (gamma-encoded if the scene asks for it)
+    depth : (H, W) float32 window depth in [0, 1]; 1 (the far plane) where nothing was drawn
+    face_id : (H, W) int32 index of the visible face, −1 for background
+    """
+
+    color: np.ndarray
+    depth: np.ndarray
+    face_id: np.ndarray
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """The mesh carried through the transforms: world-space vertices and unit normals, clip-space
+    vertices and the faces (shared by all three)."""
+
+    vertices_world: np.ndarray
+    normals_world: np.ndarray
+    vertices_clip: np.ndarray
+    faces: np.ndarray
+
+
+def render(scene, **overrides) -> Frame:
+    """Render a scene (a :class:`Scene`, a dict, or a TOML path) to a :class:`Frame`.
+
+    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``) or ``[image]`` keys
+    (``width=256``) for this render only.
+    """
+    scene = apply_overrides(load_scene(scene), overrides)
+    geometry = transform_mesh(scene)
+    fragments = rasterize(geometry.vertices_clip, geometry.faces, *scene.size,
+                          rasterizer=scene.render["rasterizer"],
+                          interpolation=scene.render["interpolation"],
+                          cull_backfaces=scene.render["cull_backfaces"])
+    color = shade_fragments(scene.render["shading"], fragments, geometry.vertices_world,
+                            geometry.normals_world, geometry.faces, scene_lighting(scene))
+    return framebuffer(color, fragments, scene)
+
+
+def apply_overrides(scene: Scene, overrides: dict) -> Scene:
+    """The scene with keyword overrides applied (each validated like the scene file's key)."""
+    changes = {}
+    for key, value in overrides.items():
+        if key in RENDER_OVERRIDES:
+            changes[f"render.{key}"] = value
+        elif key in IMAGE_OVERRIDES:
+            changes[f"image.{key}"] = value
+        else:
+            allowed = ", ".join(RENDER_OVERRIDES + IMAGE_OVERRIDES)
+            raise ValueError(f"render: unknown override {key!r}; allowed: {allowed}")
+    return scene.with_values(changes) if changes else scene
+
+
+def transform_mesh(scene: Scene) -> Geometry:
+    """Object → world (positions and normals) → clip space.
+
+    Clip coordinates are rounded to float32, the precision of a GPU's vertex stage, so that the
+    OpenGL cross-check sees exactly the vertices this rasterizer sees.
+    """
+    mesh = scene.build_mesh()
+    model = scene.model_matrix()
+    vertices_world = transform_points(model, mesh.vertices)[:, :3]
+    normals_world = mesh.normals @ normal_matrix(model).T
+    length = np.linalg.norm(normals_world, axis=1, keepdims=True)
+    normals_world = np.divide(normals_world, length, out=np.zeros_like(normals_world), where=length > 0)
+    clip_from_world = scene.projection_matrix() @ scene.view_matrix()
+    vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
+    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
+
+
+def scene_lighting(scene: Scene) -> Lighting:
+    """The camera, material and lights packed for the shading kernels."""
+    cam = scene.camera
+    eye = np.asarray(cam["eye"], dtype=float)
+    view_dir = np.asarray(cam["target"], dtype=float) - eye
+    view_dir /= np.linalg.norm(view_dir)
+    params = np.zeros(N_PARAMS)
+    params[P_SHININESS] = scene.material["shininess"]
+    ambient, lights = pack_lights(scene.lights)
+    return Lighting(eye, view_dir, cam["projection"] == "orthographic", pack_material(scene.material, params),
+                    MODELS[scene.render["model"]], ambient, lights)
+
+
+def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
+    """Linear [0, 1] values to display values: ``c^(1/γ)``, or the sRGB transfer curve."""
+    if gamma == "srgb":
+        return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(linear, 1 / 2.4) - 0.055)
+    if gamma == 1.0:
+        return linear
+    return np.power(linear, 1.0 / gamma)
+
+
+def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene) -> Frame:
+    """Background where nothing was drawn, then gamma (the background is linear too)."""
+    covered = fragments.face_id >= 0
+    color = np.where(covered[..., None], color, np.asarray(scene.image["background"]))
+    color = encode_gamma(np.clip(color, 0.0, 1.0), scene.render["gamma"])
+    return Frame(color.astype(np.float32), fragments.depth.astype(np.float32), fragments.face_id)

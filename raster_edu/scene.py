@@ -1,0 +1,280 @@
+"""Scenes: a TOML file (or a dict of the same shape), validated into a :class:`Scene`.
+
+Every key has a default, so ``load_scene({})`` is a lit icosphere. Unknown keys and bad values
+are a ``ValueError`` naming the key (``material.shininess: -1.0 must be >= 0``).
+"""
+
+from __future__ import annotations
+
+import copy
+import inspect
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from raster_edu import meshes, teapot, transforms
+from raster_edu.rasterize import RASTERIZERS
+from raster_edu.reflection import MODELS
+from raster_edu.shading import SHADING_MODES
+from raster_edu.validation import (
+    MAX_IMAGE_SIDE,
+    as_bool,
+    as_choice,
+    as_color,
+    as_int,
+    as_number,
+    as_vector,
+    check_keys,
+)
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+PRIMITIVES = {
+    "icosphere": meshes.icosphere,
+    "uv_sphere": meshes.uv_sphere,
+    "cube": meshes.cube,
+    "plane": meshes.plane,
+    "torus_knot": meshes.torus_knot,
+    "teapot": teapot.teapot,
+    "hose": meshes.hose,
+}
+MESH_PLACEMENT = ("translate", "rotate_deg", "scale")
+
+DEFAULTS: dict = {
+    "image": {"width": 512, "height": 512, "background": [0.0, 0.0, 0.0]},
+    "camera": {"eye": [0.0, 0.0, 3.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0],
+               "projection": "perspective", "fov_y": 45.0, "near": 0.1, "far": 100.0, "height": 2.0},
+    "mesh": {"primitive": "icosphere", "translate": [0.0, 0.0, 0.0], "rotate_deg": [0.0, 0.0, 0.0],
+             "scale": 1.0},
+    "material": {"color": [0.8, 0.3, 0.2], "specular_color": [1.0, 1.0, 1.0], "ka": 0.1, "kd": 0.7,
+                 "ks": 0.5, "shininess": 32.0},
+    "lights": [
+        {"type": "ambient", "color": [1.0, 1.0, 1.0], "intensity": 1.0},
+        {"type": "point", "position": [2.0, 2.0, 3.0], "color": [1.0, 1.0, 1.0], "intensity": 1.0,
+         "attenuation": [1.0, 0.0, 0.0]},
+    ],
+    "render": {"shading": "phong", "model": "blinn-phong", "rasterizer": "barycentric",
+               "interpolation": "perspective", "cull_backfaces": False, "gamma": 1.0},
+}
+LIGHT_KEYS = {
+    "ambient": {"type", "color", "intensity"},
+    "directional": {"type", "color", "intensity", "direction"},
+    "point": {"type", "color", "intensity", "position", "attenuation"},
+}
+LIGHT_DEFAULTS = {"color": [1.0, 1.0, 1.0], "intensity": 1.0, "attenuation": [1.0, 0.0, 0.0]}
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene: plain dicts per section, every key present, plus the scene's folder
+    (mesh files are found relative to it)."""
+
+    image: dict
+    camera: dict
+    mesh: dict
+    material: dict
+    lights: list
+    render: dict
+    base_dir: str = "."
+
+    def as_dict(self) -> dict:
+        """The scene as a plain dict that :func:`load_scene` accepts."""
+        return copy.deepcopy({"image": self.image, "camera": self.camera, "mesh": self.mesh,
+                              "material": self.material, "lights": self.lights, "render": self.render})
+
+    def with_values(self, changes: Mapping[str, object]) -> Scene:
+        """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``."""
+        data = self.as_dict()
+        for dotted, value in changes.items():
+            section, _, key = dotted.partition(".")
+            if section not in data:
+                check_keys({section: None}, data, "scene")
+            if not key:
+                data[section] = value
+            elif section == "lights":
+                index, _, light_key = key.partition(".")
+                if not index.isdigit() or int(index) >= len(data["lights"]) or not light_key:
+                    raise ValueError(f"{dotted}: name a light as lights.N.key with N < {len(data['lights'])}")
+                data["lights"][int(index)][light_key] = value
+            else:
+                data[section][key] = value
+        return load_scene(data, base_dir=self.base_dir)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.image["width"], self.image["height"]
+
+    def view_matrix(self) -> np.ndarray:
+        cam = self.camera
+        return transforms.look_at(cam["eye"], cam["target"], cam["up"])
+
+    def projection_matrix(self) -> np.ndarray:
+        cam = self.camera
+        aspect = self.image["width"] / self.image["height"]
+        if cam["projection"] == "orthographic":
+            return transforms.orthographic(cam["height"], aspect, cam["near"], cam["far"])
+        return transforms.perspective(cam["fov_y"], aspect, cam["near"], cam["far"])
+
+    def model_matrix(self) -> np.ndarray:
+        return transforms.model_matrix(self.mesh["translate"], self.mesh["rotate_deg"], self.mesh["scale"])
+
+    def build_mesh(self) -> meshes.Mesh:
+        """The object-space mesh (primitives and files are built once and cached)."""
+        spec = {k: v for k, v in self.mesh.items() if k not in MESH_PLACEMENT}
+        if "file" in spec:
+            path = os.path.join(self.base_dir, spec["file"])
+            return _cached_file(os.path.abspath(path), os.path.getmtime(path) if os.path.exists(path) else 0)
+        if "vertices" in spec:
+            return meshes.triangle(spec["vertices"], spec.get("faces"), spec.get("normals"))
+        params = tuple(sorted((k, _freeze(v)) for k, v in spec.items() if k != "primitive"))
+        return _cached_primitive(spec["primitive"], params)
+
+
+def _freeze(value):
+    return tuple(value) if isinstance(value, list) else value
+
+
+@lru_cache(maxsize=16)
+def _cached_primitive(name: str, params: tuple) -> meshes.Mesh:
+    return PRIMITIVES[name](**dict(params))
+
+
+@lru_cache(maxsize=8)
+def _cached_file(path: str, mtime: float) -> meshes.Mesh:
+    return meshes.load_mesh(path)
+
+
+def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
+    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is)."""
+    if isinstance(source, Scene):
+        return source
+    if isinstance(source, (str, os.PathLike)):
+        path = Path(source)
+        if not path.is_file():
+            raise ValueError(f"scene: file {str(path)!r} does not exist")
+        try:
+            data = tomllib.loads(path.read_text(encoding="utf-8"))
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+            raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
+        return load_scene(data, base_dir=path.parent if base_dir is None else base_dir)
+    if not isinstance(source, Mapping):
+        raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
+    check_keys(source, DEFAULTS, "scene")
+    scene = Scene(
+        image=_image(source.get("image", {})),
+        camera=_camera(source.get("camera", {})),
+        mesh=_mesh(source.get("mesh", {})),
+        material=_material(source.get("material", {})),
+        lights=_lights(source.get("lights", DEFAULTS["lights"])),
+        render=_render(source.get("render", {})),
+        base_dir=os.fspath(base_dir) if base_dir is not None else ".",
+    )
+    scene.view_matrix()  # camera errors surface now, not at render time
+    scene.projection_matrix()
+    return scene
+
+
+def _section(table, name: str) -> dict:
+    check_keys(table, DEFAULTS[name], name)
+    return {**copy.deepcopy(DEFAULTS[name]), **table}
+
+
+def _image(table) -> dict:
+    t = _section(table, "image")
+    return {"width": as_int(t["width"], "image.width", 1, MAX_IMAGE_SIDE),
+            "height": as_int(t["height"], "image.height", 1, MAX_IMAGE_SIDE),
+            "background": as_color(t["background"], "image.background").tolist()}
+
+
+def _camera(table) -> dict:
+    t = _section(table, "camera")
+    cam = {key: as_vector(t[key], 3, f"camera.{key}").tolist() for key in ("eye", "target", "up")}
+    cam["projection"] = as_choice(t["projection"], ("perspective", "orthographic"), "camera.projection")
+    for key in ("fov_y", "near", "far", "height"):
+        cam[key] = as_number(t[key], f"camera.{key}")
+    return cam
+
+
+def _mesh(table) -> dict:
+    if not isinstance(table, Mapping):
+        raise ValueError("mesh: expected a table of keys")
+    sources = [key for key in ("primitive", "file", "vertices") if key in table]
+    if len(sources) > 1:
+        raise ValueError(f"mesh: give only one of primitive, file or vertices (got {', '.join(sources)})")
+    t = {**copy.deepcopy(DEFAULTS["mesh"]), **table}
+    if sources and sources[0] != "primitive":
+        del t["primitive"]
+    if "file" in t:
+        allowed = {"file", *MESH_PLACEMENT}
+        if not isinstance(t["file"], str):
+            raise ValueError(f"mesh.file: {t['file']!r} must be a path string")
+    elif "vertices" in t:
+        allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
+    else:
+        name = as_choice(t["primitive"], PRIMITIVES, "mesh.primitive")
+        allowed = {"primitive", *MESH_PLACEMENT, *inspect.signature(PRIMITIVES[name]).parameters}
+    check_keys(t, sorted(allowed), "mesh")
+    t["translate"] = as_vector(t["translate"], 3, "mesh.translate").tolist()
+    t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()
+    transforms.model_matrix(t["translate"], t["rotate_deg"], t["scale"])  # validates scale
+    return t
+
+
+def _material(table) -> dict:
+    t = _section(table, "material")
+    material = {"color": as_color(t["color"], "material.color").tolist(),
+                "specular_color": as_color(t["specular_color"], "material.specular_color").tolist()}
+    for key in ("ka", "kd", "ks", "shininess"):
+        material[key] = as_number(t[key], f"material.{key}", minimum=0.0)
+    return material
+
+
+def _lights(value) -> list:
+    if not isinstance(value, list):
+        raise ValueError("lights: expected a list of [[lights]] tables")
+    lights = []
+    for index, table in enumerate(value):
+        field = f"lights[{index}]"
+        if not isinstance(table, Mapping) or "type" not in table:
+            raise ValueError(f"{field}.type: every light needs a type ({', '.join(LIGHT_KEYS)})")
+        kind = as_choice(table["type"], LIGHT_KEYS, f"{field}.type")
+        check_keys(table, sorted(LIGHT_KEYS[kind]), field)
+        light = {"type": kind, "color": as_color(table.get("color", LIGHT_DEFAULTS["color"]), f"{field}.color").tolist(),
+                 "intensity": as_number(table.get("intensity", 1.0), f"{field}.intensity", minimum=0.0)}
+        if kind == "directional":
+            if "direction" not in table:
+                raise ValueError(f"{field}.direction: a directional light needs the direction it travels")
+            direction = as_vector(table["direction"], 3, f"{field}.direction")
+            if not np.any(direction):
+                raise ValueError(f"{field}.direction: must not be the zero vector")
+            light["direction"] = direction.tolist()
+        elif kind == "point":
+            if "position" not in table:
+                raise ValueError(f"{field}.position: a point light needs a position")
+            light["position"] = as_vector(table["position"], 3, f"{field}.position").tolist()
+            att = as_vector(table.get("attenuation", LIGHT_DEFAULTS["attenuation"]), 3, f"{field}.attenuation")
+            if np.any(att < 0) or not np.any(att > 0):
+                raise ValueError(f"{field}.attenuation: {att.tolist()} must be >= 0 and not all zero")
+            light["attenuation"] = att.tolist()
+        lights.append(light)
+    return lights
+
+
+def _render(table) -> dict:
+    t = _section(table, "render")
+    gamma = t["gamma"]
+    if gamma != "srgb":
+        gamma = as_number(gamma, "render.gamma", minimum=0.0, exclusive_minimum=True)
+    return {"shading": SHADING_MODES[as_choice(t["shading"], SHADING_MODES, "render.shading")],
+            "model": as_choice(t["model"], MODELS, "render.model"),
+            "rasterizer": as_choice(t["rasterizer"], RASTERIZERS, "render.rasterizer"),
+            "interpolation": as_choice(t["interpolation"], ("perspective", "affine"), "render.interpolation"),
+            "cull_backfaces": as_bool(t["cull_backfaces"], "render.cull_backfaces"),
+            "gamma": gamma}
