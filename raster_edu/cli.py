@@ -74,8 +74,9 @@ def cmd_compare(args) -> None:
     scene = load_scene(args.scene)
     overrides = render_overrides(args)
     if overrides:
-        scene = scene.with_values({(f"image.{k}" if k in ("width", "height") else f"render.{k}"): v
-                                   for k, v in overrides.items()})
+        scene = scene.with_values(
+            {(f"image.{k}" if k in ("width", "height") else f"render.{k}"): v for k, v in overrides.items()}
+        )
     values = [parse_value(v.strip()) for v in args.values.split(";")] if args.values else None
     figure = compare(scene, vary=args.vary, values=values, differences=args.differences)
     save_figure(figure, args.output)

@@ -61,7 +61,11 @@ def classify_faces(vertices_clip, faces, view_volume, near_and_guard, out_class)
             for p in range(near_and_guard.shape[0]):
                 for k in range(3):
                     v = vertices_clip[faces[f, k]]
-                    d = v[0] * near_and_guard[p, 0] + v[1] * near_and_guard[p, 1] + v[2] * near_and_guard[p, 2]
+                    d = (
+                        v[0] * near_and_guard[p, 0]
+                        + v[1] * near_and_guard[p, 1]
+                        + v[2] * near_and_guard[p, 2]
+                    )
                     if d + v[3] * near_and_guard[p, 3] < 0.0:
                         verdict = CLIP
         out_class[f] = verdict

@@ -45,9 +45,11 @@ def save_png(path: str | os.PathLike, image: np.ndarray) -> None:
 
 def save_npy(path: str | os.PathLike, array: np.ndarray) -> None:
     """Save an array in numpy's ``.npy`` format."""
+
     def write(temporary: str) -> None:
         with open(temporary, "wb") as handle:
             np.save(handle, array)
+
     _write(path, write)
 
 

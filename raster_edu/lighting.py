@@ -56,8 +56,9 @@ def pack_lights(lights: list[dict]) -> tuple[np.ndarray, np.ndarray]:
 
 def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
     """The flat material vector ``[C, S, ka, kd, ks, params...]`` from a validated material dict."""
-    head = np.concatenate([material["color"], material["specular_color"],
-                           [material["ka"], material["kd"], material["ks"]]])
+    head = np.concatenate(
+        [material["color"], material["specular_color"], [material["ka"], material["kd"], material["ks"]]]
+    )
     return np.concatenate([head, params]).astype(np.float64)
 
 
@@ -84,6 +85,20 @@ def attenuation(light, distance):
 
 
 @njit(cache=True)
+def light_sample(light, p, n, v, material, model):
+    """One light's share at one point, with every intermediate value a lesson may show.
+
+    Returns ``(l, distance, att, spot, diffuse, specular)``: the unit vector to the light, its
+    distance, the distance attenuation, the spot factor (1 for lights without a cone) and the
+    reflection model's two factors. The light adds
+    ``att · spot · I_l · (kd·C·diffuse + ks·S·specular)``.
+    """
+    l, distance = light_direction(light, p)
+    diffuse, specular = reflection_factors(model, n, l, v, material[M_PARAMS:])
+    return l, distance, attenuation(light, distance), 1.0, diffuse, specular
+
+
+@njit(cache=True)
 def light_terms(p, n, v, material, model, ambient, lights, out):
     """The three terms of the lighting equation at one point, unclamped.
 
@@ -91,15 +106,13 @@ def light_terms(p, n, v, material, model, ambient, lights, out):
     """
     color = material[M_COLOR : M_COLOR + 3]
     specular_color = material[M_SPECULAR : M_SPECULAR + 3]
-    params = material[M_PARAMS:]
     out[0] = material[M_KA] * ambient * color
     out[1] = 0.0
     out[2] = 0.0
     for i in range(lights.shape[0]):
         light = lights[i]
-        l, distance = light_direction(light, p)
-        diffuse, specular = reflection_factors(model, n, l, v, params)
-        scale = attenuation(light, distance) * light[L_COLOR : L_COLOR + 3]
+        _, _, att, spot, diffuse, specular = light_sample(light, p, n, v, material, model)
+        scale = att * spot * light[L_COLOR : L_COLOR + 3]
         out[1] += scale * material[M_KD] * color * diffuse
         out[2] += scale * material[M_KS] * specular_color * specular
 

@@ -120,8 +120,9 @@ def load_mesh(path: str | os.PathLike) -> Mesh:
         raise ValueError(f"mesh.file: {path!r} could not be read as {ext.upper()}: {error}") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
         raise ValueError(f"mesh.file: {path!r} holds no triangles")
-    return make_mesh(loaded.vertices, loaded.faces, _file_normals(path, ext, len(loaded.vertices)),
-                     field="mesh.file")
+    return make_mesh(
+        loaded.vertices, loaded.faces, _file_normals(path, ext, len(loaded.vertices)), field="mesh.file"
+    )
 
 
 def _file_normals(path: str, ext: str, vertex_count: int) -> np.ndarray | None:
@@ -185,7 +186,9 @@ def plane(size: float = 2.0, subdivisions: int = 1) -> Mesh:
     ticks = np.linspace(-size / 2, size / 2, n + 1)
     x, y = np.meshgrid(ticks, ticks)
     vertices = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
-    return make_mesh(vertices, _grid_faces(n, n, wrap_columns=False), np.tile([0.0, 0.0, 1.0], (len(vertices), 1)))
+    return make_mesh(
+        vertices, _grid_faces(n, n, wrap_columns=False), np.tile([0.0, 0.0, 1.0], (len(vertices), 1))
+    )
 
 
 def _grid_faces(rows: int, columns: int, wrap_columns: bool) -> np.ndarray:
@@ -216,7 +219,10 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
         normal /= np.linalg.norm(normal)
         frames[i] = normal, np.cross(tangents[i], normal)
     angles = np.linspace(0.0, 2.0 * np.pi, sides, endpoint=False)
-    ring = np.cos(angles)[None, :, None] * frames[:, None, 0] + np.sin(angles)[None, :, None] * frames[:, None, 1]
+    ring = (
+        np.cos(angles)[None, :, None] * frames[:, None, 0]
+        + np.sin(angles)[None, :, None] * frames[:, None, 1]
+    )
     vertices = (centre_line[:, None, :] + radius * ring).reshape(-1, 3)
     faces = _grid_faces(k, sides, wrap_columns=True) % (k * sides)
     return make_mesh(vertices, faces, ring.reshape(-1, 3))
@@ -241,7 +247,9 @@ def hose(segments: int = 128, sides: int = 24, radius: float = 0.25) -> Mesh:
     sides = as_int(sides, "mesh.sides", 3, 1024)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
     t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
-    curve = np.stack([np.cos(t) * (0.8 + 0.15 * np.cos(3 * t)), 0.35 * np.sin(2 * t), np.sin(t) * 0.8], axis=1)
+    curve = np.stack(
+        [np.cos(t) * (0.8 + 0.15 * np.cos(3 * t)), 0.35 * np.sin(2 * t), np.sin(t) * 0.8], axis=1
+    )
     return tube(curve, radius, sides)
 
 

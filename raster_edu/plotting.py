@@ -53,8 +53,9 @@ def _difference_row(figure: Figure, axes, images, values) -> None:
     diffs = [lum - luminance[0] for lum in luminance]
     limit = max(float(np.abs(d).max()) for d in diffs) or 1.0
     axes[0].set_axis_off()
-    axes[0].text(0.5, 0.5, f"differences\nagainst\n{values[0]}", ha="center", va="center",
-                 transform=axes[0].transAxes)
+    axes[0].text(
+        0.5, 0.5, f"differences\nagainst\n{values[0]}", ha="center", va="center", transform=axes[0].transAxes
+    )
     for ax, value, diff in zip(axes[1:], values[1:], diffs[1:]):
         shown = ax.imshow(diff, cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest")
         ax.set_title(f"{value} − {values[0]}\nmax {np.abs(diff).max():.3f}, mean {np.abs(diff).mean():.4f}")

@@ -154,8 +154,7 @@ def _span(e_at_0, step, lo, hi):
 
 
 @njit(cache=True)
-def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline,
-                   depth, tri_buf):
+def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf):
     """Rasterize the listed triangles into the rows of one band, in list order."""
     row_lo = band * BAND
     row_hi = min(row_lo + BAND, height) - 1
@@ -190,8 +189,21 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                 lo, hi = _span(e1 + bias1, step1, lo, hi)
                 lo, hi = _span(e2 + bias2, step2, lo, hi)
                 for i in range(lo, hi + 1):
-                    _depth_test(t, e0 + step0 * i, e1 + step1 * i, e2 + step2 * i, area2,
-                                z0, z1, z2, j, i, height, depth, tri_buf)
+                    _depth_test(
+                        t,
+                        e0 + step0 * i,
+                        e1 + step1 * i,
+                        e2 + step2 * i,
+                        area2,
+                        z0,
+                        z1,
+                        z2,
+                        j,
+                        i,
+                        height,
+                        depth,
+                        tri_buf,
+                    )
             else:
                 for i in range(lo, hi + 1):
                     w0 = e0 + step0 * i
@@ -232,18 +244,32 @@ def bin_triangles(tri_corners, y, height):
 
 
 @njit(cache=True, parallel=True)
-def rasterize_all(offsets, members, tri_corners, x, y, z, width, height, cull_backfaces, scanline,
-                  depth, tri_buf):
+def rasterize_all(
+    offsets, members, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf
+):
     """Each band is drawn by one thread, in triangle order: no two threads touch one pixel, and
     the result is the same for any number of threads."""
     for band in prange(offsets.shape[0] - 1):
-        rasterize_band(band, members[offsets[band] : offsets[band + 1]], tri_corners, x, y, z, width,
-                       height, cull_backfaces, scanline, depth, tri_buf)
+        rasterize_band(
+            band,
+            members[offsets[band] : offsets[band + 1]],
+            tri_corners,
+            x,
+            y,
+            z,
+            width,
+            height,
+            cull_backfaces,
+            scanline,
+            depth,
+            tri_buf,
+        )
 
 
 @njit(cache=True, parallel=True)
-def resolve(tri_buf, tri_corners, tri_source, weights, n_original, x, y, inv_w, perspective,
-            out_face, out_bary):
+def resolve(
+    tri_buf, tri_corners, tri_source, weights, n_original, x, y, inv_w, perspective, out_face, out_bary
+):
     """Barycentric weights of the source face at every covered pixel centre.
 
     Screen-space weights ``λ_k = w_k / area`` are affine in the window. Attributes are affine in
@@ -274,13 +300,22 @@ def resolve(tri_buf, tri_corners, tri_source, weights, n_original, x, y, inv_w, 
                 out_bary[row, i, 0], out_bary[row, i, 1], out_bary[row, i, 2] = b0, b1, b2
             else:
                 # A clipped triangle: its corners are mixtures of the source face's corners.
-                out_bary[row, i] = (b0 * weights[c[0] - n_original] + b1 * weights[c[1] - n_original]
-                                    + b2 * weights[c[2] - n_original])
+                out_bary[row, i] = (
+                    b0 * weights[c[0] - n_original]
+                    + b1 * weights[c[1] - n_original]
+                    + b2 * weights[c[2] - n_original]
+                )
 
 
-def rasterize(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: int,
-              rasterizer: str = "barycentric", interpolation: str = "perspective",
-              cull_backfaces: bool = False) -> Fragments:
+def rasterize(
+    vertices_clip: np.ndarray,
+    faces: np.ndarray,
+    width: int,
+    height: int,
+    rasterizer: str = "barycentric",
+    interpolation: str = "perspective",
+    cull_backfaces: bool = False,
+) -> Fragments:
     """Clip, project and rasterize a mesh given in clip space; returns the per-pixel record.
 
     Parameters
@@ -312,8 +347,9 @@ def rasterize(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: 
     classify_faces(vertices_clip, faces, clipping.VIEW_VOLUME, clipping.NEAR_AND_GUARD, verdict)
     drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
     cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
-    new_clip, new_weights, new_source = clipping.clip_faces(vertices_clip, faces, cut,
-                                                            clipping.NEAR_AND_GUARD)
+    new_clip, new_weights, new_source = clipping.clip_faces(
+        vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
+    )
     n_original = len(vertices_clip)
     all_clip = np.concatenate([vertices_clip, new_clip]) if len(new_clip) else vertices_clip
     new_corners = (n_original + np.arange(len(new_clip), dtype=np.int32)).reshape(-1, 3)
@@ -330,11 +366,34 @@ def rasterize(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: 
     depth = np.ones((height, width))
     tri_buf = np.full((height, width), -1, dtype=np.int64)
     offsets, members = bin_triangles(tri_corners, y, height)
-    rasterize_all(offsets, members, tri_corners, x, y, z, width, height, cull_backfaces,
-                  rasterizer == "scanline", depth, tri_buf)
+    rasterize_all(
+        offsets,
+        members,
+        tri_corners,
+        x,
+        y,
+        z,
+        width,
+        height,
+        cull_backfaces,
+        rasterizer == "scanline",
+        depth,
+        tri_buf,
+    )
 
     face_id = np.empty((height, width), dtype=np.int32)
     bary = np.zeros((height, width, 3))
-    resolve(tri_buf, tri_corners, tri_source, new_weights, n_original, x, y, inv_w,
-            interpolation == "perspective", face_id, bary)
+    resolve(
+        tri_buf,
+        tri_corners,
+        tri_source,
+        new_weights,
+        n_original,
+        x,
+        y,
+        inv_w,
+        interpolation == "perspective",
+        face_id,
+        bary,
+    )
     return Fragments(face_id, depth, bary)

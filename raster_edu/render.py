@@ -53,12 +53,22 @@ def render(scene, **overrides) -> Frame:
     """
     scene = apply_overrides(load_scene(scene), overrides)
     geometry = transform_mesh(scene)
-    fragments = rasterize(geometry.vertices_clip, geometry.faces, *scene.size,
-                          rasterizer=scene.render["rasterizer"],
-                          interpolation=scene.render["interpolation"],
-                          cull_backfaces=scene.render["cull_backfaces"])
-    color = shade_fragments(scene.render["shading"], fragments, geometry.vertices_world,
-                            geometry.normals_world, geometry.faces, scene_lighting(scene))
+    fragments = rasterize(
+        geometry.vertices_clip,
+        geometry.faces,
+        *scene.size,
+        rasterizer=scene.render["rasterizer"],
+        interpolation=scene.render["interpolation"],
+        cull_backfaces=scene.render["cull_backfaces"],
+    )
+    color = shade_fragments(
+        scene.render["shading"],
+        fragments,
+        geometry.vertices_world,
+        geometry.normals_world,
+        geometry.faces,
+        scene_lighting(scene),
+    )
     return framebuffer(color, fragments, scene)
 
 
@@ -102,8 +112,15 @@ def scene_lighting(scene: Scene) -> Lighting:
     params = np.zeros(N_PARAMS)
     params[P_SHININESS] = scene.material["shininess"]
     ambient, lights = pack_lights(scene.lights)
-    return Lighting(eye, view_dir, cam["projection"] == "orthographic", pack_material(scene.material, params),
-                    MODELS[scene.render["model"]], ambient, lights)
+    return Lighting(
+        eye,
+        view_dir,
+        cam["projection"] == "orthographic",
+        pack_material(scene.material, params),
+        MODELS[scene.render["model"]],
+        ambient,
+        lights,
+    )
 
 
 def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:

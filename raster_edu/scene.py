@@ -49,19 +49,48 @@ MESH_PLACEMENT = ("translate", "rotate_deg", "scale")
 
 DEFAULTS: dict = {
     "image": {"width": 512, "height": 512, "background": [0.0, 0.0, 0.0]},
-    "camera": {"eye": [0.0, 0.0, 3.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0],
-               "projection": "perspective", "fov_y": 45.0, "near": 0.1, "far": 100.0, "height": 2.0},
-    "mesh": {"primitive": "icosphere", "translate": [0.0, 0.0, 0.0], "rotate_deg": [0.0, 0.0, 0.0],
-             "scale": 1.0},
-    "material": {"color": [0.8, 0.3, 0.2], "specular_color": [1.0, 1.0, 1.0], "ka": 0.1, "kd": 0.7,
-                 "ks": 0.5, "shininess": 32.0},
+    "camera": {
+        "eye": [0.0, 0.0, 3.0],
+        "target": [0.0, 0.0, 0.0],
+        "up": [0.0, 1.0, 0.0],
+        "projection": "perspective",
+        "fov_y": 45.0,
+        "near": 0.1,
+        "far": 100.0,
+        "height": 2.0,
+    },
+    "mesh": {
+        "primitive": "icosphere",
+        "translate": [0.0, 0.0, 0.0],
+        "rotate_deg": [0.0, 0.0, 0.0],
+        "scale": 1.0,
+    },
+    "material": {
+        "color": [0.8, 0.3, 0.2],
+        "specular_color": [1.0, 1.0, 1.0],
+        "ka": 0.1,
+        "kd": 0.7,
+        "ks": 0.5,
+        "shininess": 32.0,
+    },
     "lights": [
         {"type": "ambient", "color": [1.0, 1.0, 1.0], "intensity": 1.0},
-        {"type": "point", "position": [2.0, 2.0, 3.0], "color": [1.0, 1.0, 1.0], "intensity": 1.0,
-         "attenuation": [1.0, 0.0, 0.0]},
+        {
+            "type": "point",
+            "position": [2.0, 2.0, 3.0],
+            "color": [1.0, 1.0, 1.0],
+            "intensity": 1.0,
+            "attenuation": [1.0, 0.0, 0.0],
+        },
     ],
-    "render": {"shading": "phong", "model": "blinn-phong", "rasterizer": "barycentric",
-               "interpolation": "perspective", "cull_backfaces": False, "gamma": 1.0},
+    "render": {
+        "shading": "phong",
+        "model": "blinn-phong",
+        "rasterizer": "barycentric",
+        "interpolation": "perspective",
+        "cull_backfaces": False,
+        "gamma": 1.0,
+    },
 }
 LIGHT_KEYS = {
     "ambient": {"type", "color", "intensity"},
@@ -86,8 +115,16 @@ class Scene:
 
     def as_dict(self) -> dict:
         """The scene as a plain dict that :func:`load_scene` accepts."""
-        return copy.deepcopy({"image": self.image, "camera": self.camera, "mesh": self.mesh,
-                              "material": self.material, "lights": self.lights, "render": self.render})
+        return copy.deepcopy(
+            {
+                "image": self.image,
+                "camera": self.camera,
+                "mesh": self.mesh,
+                "material": self.material,
+                "lights": self.lights,
+                "render": self.render,
+            }
+        )
 
     def with_values(self, changes: Mapping[str, object]) -> Scene:
         """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``."""
@@ -188,9 +225,11 @@ def _section(table, name: str) -> dict:
 
 def _image(table) -> dict:
     t = _section(table, "image")
-    return {"width": as_int(t["width"], "image.width", 1, MAX_IMAGE_SIDE),
-            "height": as_int(t["height"], "image.height", 1, MAX_IMAGE_SIDE),
-            "background": as_color(t["background"], "image.background").tolist()}
+    return {
+        "width": as_int(t["width"], "image.width", 1, MAX_IMAGE_SIDE),
+        "height": as_int(t["height"], "image.height", 1, MAX_IMAGE_SIDE),
+        "background": as_color(t["background"], "image.background").tolist(),
+    }
 
 
 def _camera(table) -> dict:
@@ -229,8 +268,10 @@ def _mesh(table) -> dict:
 
 def _material(table) -> dict:
     t = _section(table, "material")
-    material = {"color": as_color(t["color"], "material.color").tolist(),
-                "specular_color": as_color(t["specular_color"], "material.specular_color").tolist()}
+    material = {
+        "color": as_color(t["color"], "material.color").tolist(),
+        "specular_color": as_color(t["specular_color"], "material.specular_color").tolist(),
+    }
     for key in ("ka", "kd", "ks", "shininess"):
         material[key] = as_number(t[key], f"material.{key}", minimum=0.0)
     return material
@@ -246,8 +287,11 @@ def _lights(value) -> list:
             raise ValueError(f"{field}.type: every light needs a type ({', '.join(LIGHT_KEYS)})")
         kind = as_choice(table["type"], LIGHT_KEYS, f"{field}.type")
         check_keys(table, sorted(LIGHT_KEYS[kind]), field)
-        light = {"type": kind, "color": as_color(table.get("color", LIGHT_DEFAULTS["color"]), f"{field}.color").tolist(),
-                 "intensity": as_number(table.get("intensity", 1.0), f"{field}.intensity", minimum=0.0)}
+        light = {
+            "type": kind,
+            "color": as_color(table.get("color", LIGHT_DEFAULTS["color"]), f"{field}.color").tolist(),
+            "intensity": as_number(table.get("intensity", 1.0), f"{field}.intensity", minimum=0.0),
+        }
         if kind == "directional":
             if "direction" not in table:
                 raise ValueError(f"{field}.direction: a directional light needs the direction it travels")
@@ -259,7 +303,9 @@ def _lights(value) -> list:
             if "position" not in table:
                 raise ValueError(f"{field}.position: a point light needs a position")
             light["position"] = as_vector(table["position"], 3, f"{field}.position").tolist()
-            att = as_vector(table.get("attenuation", LIGHT_DEFAULTS["attenuation"]), 3, f"{field}.attenuation")
+            att = as_vector(
+                table.get("attenuation", LIGHT_DEFAULTS["attenuation"]), 3, f"{field}.attenuation"
+            )
             if np.any(att < 0) or not np.any(att > 0):
                 raise ValueError(f"{field}.attenuation: {att.tolist()} must be >= 0 and not all zero")
             light["attenuation"] = att.tolist()
@@ -272,9 +318,11 @@ def _render(table) -> dict:
     gamma = t["gamma"]
     if gamma != "srgb":
         gamma = as_number(gamma, "render.gamma", minimum=0.0, exclusive_minimum=True)
-    return {"shading": SHADING_MODES[as_choice(t["shading"], SHADING_MODES, "render.shading")],
-            "model": as_choice(t["model"], MODELS, "render.model"),
-            "rasterizer": as_choice(t["rasterizer"], RASTERIZERS, "render.rasterizer"),
-            "interpolation": as_choice(t["interpolation"], ("perspective", "affine"), "render.interpolation"),
-            "cull_backfaces": as_bool(t["cull_backfaces"], "render.cull_backfaces"),
-            "gamma": gamma}
+    return {
+        "shading": SHADING_MODES[as_choice(t["shading"], SHADING_MODES, "render.shading")],
+        "model": as_choice(t["model"], MODELS, "render.model"),
+        "rasterizer": as_choice(t["rasterizer"], RASTERIZERS, "render.rasterizer"),
+        "interpolation": as_choice(t["interpolation"], ("perspective", "affine"), "render.interpolation"),
+        "cull_backfaces": as_bool(t["cull_backfaces"], "render.cull_backfaces"),
+        "gamma": gamma,
+    }

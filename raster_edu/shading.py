@@ -42,8 +42,15 @@ class Lighting:
     lights: np.ndarray
 
     def kernel_args(self):
-        return (self.eye, self.view_dir, self.orthographic, self.material, self.model, self.ambient,
-                self.lights)
+        return (
+            self.eye,
+            self.view_dir,
+            self.orthographic,
+            self.material,
+            self.model,
+            self.ambient,
+            self.lights,
+        )
 
 
 @njit(cache=True)
@@ -76,8 +83,9 @@ def interpolated_point(vertices, normals, faces, f, bary):
 
 
 @njit(cache=True, parallel=True)
-def shade_faces(face_needed, vertices, faces, eye, view_dir, orthographic, material, model, ambient,
-                lights, out):
+def shade_faces(
+    face_needed, vertices, faces, eye, view_dir, orthographic, material, model, ambient, lights, out
+):
     """Flat shading: one colour per needed face, at the centroid with the face normal."""
     for f in prange(faces.shape[0]):
         if face_needed[f]:
@@ -87,8 +95,9 @@ def shade_faces(face_needed, vertices, faces, eye, view_dir, orthographic, mater
 
 
 @njit(cache=True, parallel=True)
-def shade_vertices(vertex_needed, vertices, normals, eye, view_dir, orthographic, material, model,
-                   ambient, lights, out):
+def shade_vertices(
+    vertex_needed, vertices, normals, eye, view_dir, orthographic, material, model, ambient, lights, out
+):
     """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
     for i in prange(vertices.shape[0]):
         if vertex_needed[i]:
@@ -105,13 +114,29 @@ def interpolate_vertex_colors(face_id, bary, faces, vertex_color, out):
             f = face_id[row, col]
             if f >= 0:
                 w = bary[row, col]
-                out[row, col] = (w[0] * vertex_color[faces[f, 0]] + w[1] * vertex_color[faces[f, 1]]
-                                 + w[2] * vertex_color[faces[f, 2]])
+                out[row, col] = (
+                    w[0] * vertex_color[faces[f, 0]]
+                    + w[1] * vertex_color[faces[f, 1]]
+                    + w[2] * vertex_color[faces[f, 2]]
+                )
 
 
 @njit(cache=True, parallel=True)
-def shade_pixels(face_id, bary, vertices, normals, faces, eye, view_dir, orthographic, material, model,
-                 ambient, lights, out):
+def shade_pixels(
+    face_id,
+    bary,
+    vertices,
+    normals,
+    faces,
+    eye,
+    view_dir,
+    orthographic,
+    material,
+    model,
+    ambient,
+    lights,
+    out,
+):
     """Phong shading: the lighting equation at every covered pixel."""
     for row in prange(face_id.shape[0]):
         for col in range(face_id.shape[1]):
@@ -122,8 +147,14 @@ def shade_pixels(face_id, bary, vertices, normals, faces, eye, view_dir, orthogr
                 out[row, col] = shade(p, n, v, material, model, ambient, lights)
 
 
-def shade_fragments(mode: str, fragments: Fragments, vertices_world: np.ndarray, normals_world: np.ndarray,
-                    faces: np.ndarray, lighting: Lighting) -> np.ndarray:
+def shade_fragments(
+    mode: str,
+    fragments: Fragments,
+    vertices_world: np.ndarray,
+    normals_world: np.ndarray,
+    faces: np.ndarray,
+    lighting: Lighting,
+) -> np.ndarray:
     """Colour every covered pixel in shading ``mode``; returns ``(H, W, 3) float64`` (0 elsewhere).
 
     Only faces and vertices that some pixel shows are lit (deferred shading): a million-triangle

@@ -27,8 +27,13 @@ def as_vector(value, size: int, field: str) -> np.ndarray:
     return array
 
 
-def as_number(value, field: str, minimum: float | None = None, maximum: float | None = None,
-              exclusive_minimum: bool = False) -> float:
+def as_number(
+    value,
+    field: str,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    exclusive_minimum: bool = False,
+) -> float:
     """``value`` as a finite float within the given bounds, or a ValueError naming ``field``."""
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"{field}: {value!r} is not a number")
