@@ -1,0 +1,5 @@
+"""Shared test set-up: a headless matplotlib backend and small scenes."""
+
+import os
+
+os.environ.setdefault("MPLBACKEND", "Agg")
