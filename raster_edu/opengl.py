@@ -1,0 +1,281 @@
+"""An OpenGL reference renderer (moderngl on Mesa's EGL), for cross-checks and benchmarks.
+
+It draws the same scene from the same float32 clip-space vertices that raster_edu rasterizes,
+with GLSL shaders written here that implement the lighting equation of
+:mod:`raster_edu.lighting` independently. moderngl is a test dependency (the ``dev`` extra),
+imported only when a reference is asked for.
+
+OpenGL's fill rule for pixel centres exactly on an edge is the mirror image of ours, because its
+window origin is the bottom-left. Flipping y in clip space turns its rule into our top-left rule,
+so the reference renders upside down (and with clockwise front faces) and is read row 0 first.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from raster_edu.render import RENDER_OVERRIDES, apply_overrides, encode_gamma, scene_lighting, transform_mesh
+from raster_edu.scene import load_scene
+
+MAX_LIGHTS = 8
+GLSL_VERSION = "#version 330\n"
+
+VERTEX_SHADER = """
+in vec4 in_clip;
+in vec3 in_position;   // world space
+in vec3 in_normal;     // world space, unit
+out vec3 v_position;
+out vec3 v_normal;
+out vec3 v_color;
+flat out vec3 v_flat_color;
+noperspective out vec3 v_color_affine;
+noperspective out vec3 v_position_affine;
+noperspective out vec3 v_normal_affine;
+uniform int shading;   // 0 flat (attributes are the face centroid and normal), 1 gouraud, 2 phong
+void main() {
+    gl_Position = vec4(in_clip.x, -in_clip.y, in_clip.z, in_clip.w);   // y flipped: see module doc
+    v_position = in_position;
+    v_normal = in_normal;
+    v_position_affine = in_position;
+    v_normal_affine = in_normal;
+    vec3 c = shading == 2 ? vec3(0.0) : shade(in_position, in_normal);
+    v_color = c;
+    v_color_affine = c;
+    v_flat_color = c;
+}
+"""
+
+FRAGMENT_SHADER = """
+in vec3 v_position;
+in vec3 v_normal;
+in vec3 v_color;
+flat in vec3 v_flat_color;
+noperspective in vec3 v_color_affine;
+noperspective in vec3 v_position_affine;
+noperspective in vec3 v_normal_affine;
+out vec4 frag;
+uniform int shading;
+uniform bool affine;
+void main() {
+    vec3 c;
+    if (shading == 0) {
+        c = v_flat_color;
+    } else if (shading == 1) {
+        c = affine ? v_color_affine : v_color;
+    } else {
+        vec3 p = affine ? v_position_affine : v_position;
+        vec3 n = affine ? v_normal_affine : v_normal;
+        float len = length(n);
+        c = shade(p, len > 0.0 ? n / len : n);
+    }
+    frag = vec4(c, 1.0);
+}
+"""
+
+LIGHTING_GLSL = """
+uniform vec3 eye;
+uniform vec3 view_dir;
+uniform bool orthographic;
+uniform vec3 mat_color;
+uniform vec3 mat_specular;
+uniform float ka;
+uniform float kd;
+uniform float ks;
+uniform float shininess;
+uniform int model;            // 0 lambert, 1 phong, 2 blinn-phong
+uniform vec3 ambient;
+uniform int n_lights;
+uniform int light_type[8];    // 0 directional, 1 point
+uniform vec3 light_color[8];
+uniform vec3 light_position[8];
+uniform vec3 light_direction[8];
+uniform vec3 light_attenuation[8];
+
+vec3 shade(vec3 p, vec3 n) {
+    vec3 v = orthographic ? -view_dir : normalize(eye - p);
+    vec3 c = ka * ambient * mat_color;
+    for (int i = 0; i < n_lights; ++i) {
+        vec3 l;
+        float att = 1.0;
+        if (light_type[i] == 0) {
+            l = -light_direction[i];
+        } else {
+            vec3 to_light = light_position[i] - p;
+            float d = length(to_light);
+            l = to_light / d;
+            vec3 k = light_attenuation[i];
+            att = 1.0 / (k.x + k.y * d + k.z * d * d);
+        }
+        float n_dot_l = dot(n, l);
+        float spec = 0.0;
+        if (n_dot_l > 0.0) {
+            if (model == 1) {
+                spec = pow(max(dot(2.0 * n_dot_l * n - l, v), 0.0), shininess);
+            } else if (model == 2) {
+                spec = pow(max(dot(n, normalize(l + v)), 0.0), shininess);
+            }
+        }
+        c += att * light_color[i] * (kd * mat_color * max(n_dot_l, 0.0) + ks * mat_specular * spec);
+    }
+    return clamp(c, 0.0, 1.0);
+}
+"""
+
+
+class OpenGLUnavailable(RuntimeError):
+    """No EGL/OpenGL 3.3 context could be created on this machine."""
+
+
+@lru_cache(maxsize=1)
+def context():
+    """One headless moderngl context on EGL (llvmpipe where there is no GPU)."""
+    try:
+        import moderngl
+    except ImportError as error:
+        raise OpenGLUnavailable(f"moderngl is not installed ({error})") from None
+    try:
+        return moderngl.create_standalone_context(backend="egl", require=330)
+    except Exception as error:  # moderngl/glcontext raise plain Exceptions
+        raise OpenGLUnavailable(f"no EGL OpenGL 3.3 context: {error}") from None
+
+
+def renderer_name() -> str:
+    return context().info["GL_RENDERER"]
+
+
+class ReferenceRenderer:
+    """A scene uploaded once to OpenGL; :meth:`draw` renders it (repeatable, for benchmarks).
+
+    Only the features the GLSL above implements are accepted: lambert / phong / blinn-phong,
+    ambient, directional and point lights.
+    """
+
+    def __init__(self, scene, **overrides):
+        import moderngl
+
+        self.scene = apply_overrides(load_scene(scene), overrides)
+        lighting = scene_lighting(self.scene)
+        if len(lighting.lights) > MAX_LIGHTS:
+            raise ValueError(f"lights: the OpenGL reference takes at most {MAX_LIGHTS} lights")
+        ctx = self.ctx = context()
+        self.program = ctx.program(
+            vertex_shader=GLSL_VERSION + LIGHTING_GLSL + VERTEX_SHADER,
+            fragment_shader=GLSL_VERSION + LIGHTING_GLSL + FRAGMENT_SHADER,
+        )
+        self._set_uniforms(lighting)
+        width, height = self.scene.size
+        self.fbo = ctx.framebuffer(
+            color_attachments=[ctx.renderbuffer((width, height), 4, dtype="f4")],
+            depth_attachment=ctx.depth_renderbuffer((width, height)),
+        )
+        self.vao = ctx.vertex_array(
+            self.program,
+            [(ctx.buffer(self._vertex_data()), "4f 3f 3f", "in_clip", "in_position", "in_normal")],
+            mode=moderngl.TRIANGLES,
+        )
+
+    def _vertex_data(self) -> bytes:
+        """Unindexed triangles: clip position, world position and normal per corner.
+
+        For flat shading every corner of a face carries the face's centroid and geometric normal,
+        so the one colour the vertex shader computes is the face's colour."""
+        geometry = transform_mesh(self.scene)
+        corners = geometry.faces.reshape(-1)
+        clip = geometry.vertices_clip[corners]
+        if self.scene.render["shading"] == "lambert":
+            tri = geometry.vertices_world[geometry.faces]
+            centroid = tri.mean(axis=1)
+            normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+            length = np.linalg.norm(normal, axis=1, keepdims=True)
+            normal = np.divide(normal, length, out=np.zeros_like(normal), where=length > 0)
+            position, normals = np.repeat(centroid, 3, axis=0), np.repeat(normal, 3, axis=0)
+        else:
+            position, normals = geometry.vertices_world[corners], geometry.normals_world[corners]
+        return np.concatenate([clip, position, normals], axis=1).astype("f4").tobytes()
+
+    def _set_uniforms(self, lighting) -> None:
+        from raster_edu.lighting import (
+            L_ATTENUATION,
+            L_COLOR,
+            L_DIRECTION,
+            L_POSITION,
+            L_TYPE,
+            M_KA,
+            M_KD,
+            M_KS,
+        )
+
+        render = self.scene.render
+        values = {
+            "shading": {"lambert": 0, "gouraud": 1, "phong": 2}[render["shading"]],
+            "affine": render["interpolation"] == "affine",
+            "eye": tuple(lighting.eye),
+            "view_dir": tuple(lighting.view_dir),
+            "orthographic": lighting.orthographic,
+            "mat_color": tuple(lighting.material[0:3]),
+            "mat_specular": tuple(lighting.material[3:6]),
+            "ka": lighting.material[M_KA],
+            "kd": lighting.material[M_KD],
+            "ks": lighting.material[M_KS],
+            "shininess": self.scene.material.get("shininess", 0.0),
+            "model": {"lambert": 0, "phong": 1, "blinn-phong": 2}[render["model"]],
+            "ambient": tuple(lighting.ambient),
+            "n_lights": len(lighting.lights),
+        }
+        lights = np.zeros((MAX_LIGHTS, lighting.lights.shape[1] if len(lighting.lights) else 16))
+        lights[: len(lighting.lights)] = lighting.lights
+        values["light_type"] = [int(t) for t in lights[:, L_TYPE]]
+        for name, column in (
+            ("light_color", L_COLOR),
+            ("light_position", L_POSITION),
+            ("light_direction", L_DIRECTION),
+            ("light_attenuation", L_ATTENUATION),
+        ):
+            values[name] = [tuple(row) for row in lights[:, column : column + 3]]
+        for name, value in values.items():
+            if name in self.program:
+                self.program[name].value = value
+
+    def draw(self) -> tuple[np.ndarray, np.ndarray]:
+        """Render; returns ``(color (H, W, 3) float32 after background and gamma, covered (H, W))``."""
+        import moderngl
+
+        width, height = self.scene.size
+        self.fbo.use()
+        self.ctx.enable(moderngl.DEPTH_TEST)
+        self.ctx.depth_func = "<"
+        if self.scene.render["cull_backfaces"]:
+            self.ctx.enable(moderngl.CULL_FACE)
+            self.ctx.front_face = "cw"  # counter-clockwise faces become clockwise when y is flipped
+        else:
+            self.ctx.disable(moderngl.CULL_FACE)
+        background = self.scene.image["background"]
+        self.fbo.clear(*background, 0.0, depth=1.0)
+        self.vao.render()
+        rgba = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(
+            height, width, 4
+        )
+        covered = rgba[..., 3] > 0.5
+        color = encode_gamma(np.clip(rgba[..., :3].astype(np.float64), 0.0, 1.0), self.scene.render["gamma"])
+        return color.astype(np.float32), covered
+
+    def release(self) -> None:
+        for resource in (self.vao, self.fbo, self.program):
+            resource.release()
+
+
+def render_reference(scene, **overrides) -> tuple[np.ndarray, np.ndarray]:
+    """One OpenGL render of a scene: ``(color (H, W, 3) float32, covered (H, W) bool)``.
+
+    Keyword overrides are those of :func:`raster_edu.render` (``shading``, ``model``, ...).
+    """
+    unknown = set(overrides) - set(RENDER_OVERRIDES) - {"width", "height", "background"}
+    if unknown:
+        raise ValueError(f"render_reference: unknown override(s) {sorted(unknown)}")
+    renderer = ReferenceRenderer(scene, **overrides)
+    try:
+        return renderer.draw()
+    finally:
+        renderer.release()
