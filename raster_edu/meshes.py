@@ -206,18 +206,27 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
     """A closed-loop tube of ``radius`` around the ``(k, 3)`` points of ``centre_line``.
 
     Each ring is built in the curve's rotation-minimising frame (parallel transport), so the
-    surface does not twist; the last ring closes back onto the first.
+    surface does not twist. Transport around a closed loop need not return to the starting frame;
+    that leftover angle is spread evenly over the rings, so the last ring meets the first.
     """
     k = len(centre_line)
     tangents = np.roll(centre_line, -1, axis=0) - np.roll(centre_line, 1, axis=0)
     tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
     seed = np.array([0.0, 0.0, 1.0]) if abs(tangents[0, 2]) < 0.9 else np.array([1.0, 0.0, 0.0])
     normal = np.cross(tangents[0], seed)
-    frames = np.empty((k, 2, 3))
-    for i in range(k):
-        normal = normal - tangents[i] * (normal @ tangents[i])
+    normals = np.empty((k + 1, 3))
+    for i in range(k + 1):
+        t = tangents[i % k]
+        normal = normal - t * (normal @ t)
         normal /= np.linalg.norm(normal)
-        frames[i] = normal, np.cross(tangents[i], normal)
+        normals[i] = normal
+    t0 = tangents[0]
+    leftover = np.arctan2(np.cross(normals[0], normals[k]) @ t0, normals[0] @ normals[k])
+    twist = -leftover * np.arange(k) / k
+    binormals = np.cross(tangents, normals[:k])
+    frames = np.empty((k, 2, 3))
+    frames[:, 0] = np.cos(twist)[:, None] * normals[:k] + np.sin(twist)[:, None] * binormals
+    frames[:, 1] = np.cross(tangents, frames[:, 0])
     angles = np.linspace(0.0, 2.0 * np.pi, sides, endpoint=False)
     ring = (
         np.cos(angles)[None, :, None] * frames[:, None, 0]
@@ -241,14 +250,18 @@ def torus_knot(p: int = 2, q: int = 3, segments: int = 256, sides: int = 24, rad
     return tube(curve, radius, sides)
 
 
-def hose(segments: int = 128, sides: int = 24, radius: float = 0.25) -> Mesh:
-    """A bent garden hose: a closed tube whose centre line swings up and down as it loops."""
+def hose(segments: int = 128, sides: int = 24, radius: float = 0.2) -> Mesh:
+    """A bent garden hose: a closed tube whose centre line swings up and down as it loops.
+
+    The tightest bend of the centre line has a radius of about 0.3, so any ``radius`` below that
+    gives a tube that does not fold through itself.
+    """
     segments = as_int(segments, "mesh.segments", 8, 100_000)
     sides = as_int(sides, "mesh.sides", 3, 1024)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
     t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
     curve = np.stack(
-        [np.cos(t) * (0.8 + 0.15 * np.cos(3 * t)), 0.35 * np.sin(2 * t), np.sin(t) * 0.8], axis=1
+        [np.cos(t) * (0.8 + 0.08 * np.cos(3 * t)), 0.3 * np.sin(2 * t), np.sin(t) * 0.8], axis=1
     )
     return tube(curve, radius, sides)
 
