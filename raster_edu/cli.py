@@ -8,6 +8,7 @@ and writes no file.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 try:
@@ -60,7 +61,15 @@ def render_overrides(args) -> dict:
     return overrides
 
 
+def check_output(path: str | None, flag: str) -> None:
+    """Fail before any work if an output could not be written (so no partial set of files)."""
+    if path is not None and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
+        raise UsageError(f"{flag}: folder of {path!r} does not exist")
+
+
 def cmd_render(args) -> None:
+    check_output(args.output, "--output")
+    check_output(args.npy, "--npy")
     frame = render(load_scene(args.scene), **render_overrides(args))
     save_png(args.output, frame.color)
     if args.npy:
@@ -71,6 +80,7 @@ def cmd_render(args) -> None:
 def cmd_compare(args) -> None:
     from raster_edu.plotting import compare, save_figure
 
+    check_output(args.output, "--output")
     scene = load_scene(args.scene)
     overrides = render_overrides(args)
     if overrides:

@@ -260,9 +260,7 @@ def hose(segments: int = 128, sides: int = 24, radius: float = 0.2) -> Mesh:
     sides = as_int(sides, "mesh.sides", 3, 1024)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
     t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
-    curve = np.stack(
-        [np.cos(t) * (0.8 + 0.08 * np.cos(3 * t)), 0.3 * np.sin(2 * t), np.sin(t) * 0.8], axis=1
-    )
+    curve = np.stack([np.cos(t) * (0.8 + 0.08 * np.cos(3 * t)), 0.3 * np.sin(2 * t), np.sin(t) * 0.8], axis=1)
     return tube(curve, radius, sides)
 
 

@@ -106,7 +106,8 @@ def test_kernel_matches_numpy_reference_on_random_meshes(seed):
     rng = np.random.default_rng(10 + seed)
     vertices, faces = random_mesh(rng)
     clip = transforms.transform_points(
-        transforms.perspective(60, 1.0, 0.5, 10) @ transforms.look_at([0, 0.3, 1.5], [0, 0, 0], [0, 1, 0]), vertices
+        transforms.perspective(60, 1.0, 0.5, 10) @ transforms.look_at([0, 0.3, 1.5], [0, 0, 0], [0, 1, 0]),
+        vertices,
     )  # eye close: many triangles cross the near plane
     fast = rasterize(clip, faces, 64, 64)
     face_id, depth, bary = reference.rasterize(clip, faces, 64, 64)
@@ -118,7 +119,8 @@ def test_kernel_matches_numpy_reference_on_random_meshes(seed):
 def test_barycentrics_sum_to_one_and_depth_in_range():
     sphere = meshes.icosphere(2)
     clip = transforms.transform_points(
-        transforms.perspective(45, 1, 0.1, 10) @ transforms.look_at([0, 0, 3], [0, 0, 0], [0, 1, 0]), sphere.vertices
+        transforms.perspective(45, 1, 0.1, 10) @ transforms.look_at([0, 0, 3], [0, 0, 0], [0, 1, 0]),
+        sphere.vertices,
     )
     fragments = rasterize(clip, sphere.faces, 64, 64)
     covered = fragments.face_id >= 0
@@ -152,9 +154,12 @@ def test_perspective_correct_interpolation_of_a_receding_quad():
     affine = rasterize(clip, faces, 64, 64, interpolation="affine")
     col = 32
     rows = np.flatnonzero(perspective.face_id[:, col] >= 0)
+
     # World z at each pixel from the perspective weights: corners' z mixed by bary.
     def z_world(fragments):
-        return np.array([fragments.bary[r, col] @ vertices[faces[fragments.face_id[r, col]], 2] for r in rows])
+        return np.array(
+            [fragments.bary[r, col] @ vertices[faces[fragments.face_id[r, col]], 2] for r in rows]
+        )
 
     # The ray through the centre of image row r hits the floor y = -1 at z = 1 / y_ndc (fov 90°).
     y_ndc = 1 - (rows + 0.5) / 32
