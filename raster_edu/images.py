@@ -27,10 +27,18 @@ def atomic_path(path: str | os.PathLike) -> Iterator[str]:
     os.close(handle)
     try:
         yield temporary
+        # mkstemp makes the file private (0600); give it the permissions a plain open() would.
+        os.chmod(temporary, 0o666 & ~_umask())
         os.replace(temporary, path)
     finally:
         if os.path.exists(temporary):
             os.remove(temporary)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
 
 
 def to_uint8(image: np.ndarray) -> np.ndarray:
@@ -40,6 +48,11 @@ def to_uint8(image: np.ndarray) -> np.ndarray:
 
 def save_png(path: str | os.PathLike, image: np.ndarray) -> None:
     """Save an ``(H, W, 3)`` float image (row 0 = top) as an 8-bit PNG."""
+    image = np.asarray(image)
+    if image.ndim != 3 or image.shape[2] != 3 or 0 in image.shape or image.dtype.kind != "f":
+        raise ValueError(f"image: shape {image.shape} of {image.dtype} must be (H, W, 3) floats")
+    if not np.all(np.isfinite(image)):
+        raise ValueError("image: contains NaN or infinite values")
     _write(path, lambda temporary: Image.fromarray(to_uint8(image)).save(temporary, format="PNG"))
 
 

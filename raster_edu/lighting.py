@@ -25,6 +25,7 @@ L_POSITION = 4  # 3 values
 L_DIRECTION = 7  # 3 values: unit direction the light travels
 L_ATTENUATION = 10  # 3 values: constant, linear, quadratic
 L_WIDTH = 16
+MIN_FALLOFF = 1e-100  # see attenuation(): far below any distance a scene can hold, yet finite
 
 # Layout of a packed material.
 M_COLOR = 0  # 3 values: C
@@ -75,13 +76,18 @@ def light_direction(light, p):
 
 @njit(cache=True)
 def attenuation(light, distance):
-    """Distance falloff ``1 / (c + l·d + q·d²)`` of a point light; 1 for a directional light."""
+    """Distance falloff ``1 / (c + l·d + q·d²)`` of a point light; 1 for a directional light.
+
+    With ``c = 0`` the falloff is infinite at the light itself (a vertex placed on the light);
+    the denominator is kept at least MIN_FALLOFF so it stays finite, and a light at distance 0,
+    which has no direction, then adds nothing instead of ∞ · 0.
+    """
     if light[L_TYPE] == DIRECTIONAL:
         return 1.0
     c = light[L_ATTENUATION]
     lin = light[L_ATTENUATION + 1]
     quad = light[L_ATTENUATION + 2]
-    return 1.0 / (c + lin * distance + quad * distance * distance)
+    return 1.0 / max(c + lin * distance + quad * distance * distance, MIN_FALLOFF)
 
 
 @njit(cache=True)

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 
-from raster_edu.validation import as_int, as_number
+from raster_edu.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size
 
 
 @dataclass(frozen=True)
@@ -37,19 +37,24 @@ class Mesh:
 
 
 def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
-    """Validate arrays and build a :class:`Mesh`; missing normals become area-weighted ones."""
-    try:
-        vertices = np.array(vertices, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"{field}.vertices: not an array of numbers") from None
+    """Validate arrays and build a :class:`Mesh`.
+
+    Missing normals become area-weighted ones; so do given normals of zero length, which have no
+    direction to shade with.
+    """
+    vertices = _number_array(vertices, f"{field}.vertices")
     if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) == 0:
         raise ValueError(f"{field}.vertices: shape {vertices.shape} must be (n, 3) with n >= 1")
     if not np.all(np.isfinite(vertices)):
         raise ValueError(f"{field}.vertices: contains NaN or infinite coordinates")
+    if np.any(np.abs(vertices) > MAX_MAGNITUDE):
+        raise ValueError(f"{field}.vertices: coordinates must be within ±{MAX_MAGNITUDE:g}")
     try:
         faces_raw = np.array(faces)
     except (TypeError, ValueError):
         raise ValueError(f"{field}.faces: not an array of indices") from None
+    if faces_raw.dtype.kind not in "iuf" and faces_raw.size:
+        raise ValueError(f"{field}.faces: indices must be whole numbers")
     if faces_raw.size == 0:
         faces_raw = faces_raw.reshape(0, 3)
     if faces_raw.ndim != 2 or faces_raw.shape[1] != 3:
@@ -63,17 +68,35 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
             f"{field}.faces: index out of range (found {faces.min()}..{faces.max()}, "
             f"{len(vertices)} vertices)"
         )
+    check_mesh_size(len(vertices), len(faces), field)
     faces = faces.astype(np.int32)
     if normals is None:
         normals = area_weighted_normals(vertices, faces)
     else:
-        normals = np.array(normals, dtype=np.float64)
+        normals = _number_array(normals, f"{field}.normals")
         if normals.shape != vertices.shape:
             raise ValueError(f"{field}.normals: shape {normals.shape} must match vertices {vertices.shape}")
         if not np.all(np.isfinite(normals)):
             raise ValueError(f"{field}.normals: contains NaN or infinite values")
-        normals = _normalize_rows(normals)
+        # Scale by the largest component first, so tiny or huge normals do not under/overflow.
+        largest = np.max(np.abs(normals), axis=1, keepdims=True)
+        normals = _normalize_rows(np.divide(normals, largest, out=np.zeros_like(normals), where=largest > 0))
+        missing = ~np.any(normals, axis=1)
+        if np.any(missing):
+            normals[missing] = area_weighted_normals(vertices, faces)[missing]
     return Mesh(vertices, faces, normals)
+
+
+def _number_array(values, field: str) -> np.ndarray:
+    """``values`` as a float64 array; booleans and strings are not numbers."""
+    try:
+        array = np.array(values, dtype=np.float64)
+        kind = np.asarray(values).dtype.kind
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}: not an array of numbers") from None
+    if kind not in "iuf":
+        raise ValueError(f"{field}: not an array of numbers")
+    return array
 
 
 def _face_cross(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -110,7 +133,8 @@ def load_mesh(path: str | os.PathLike) -> Mesh:
     """
     path = os.fspath(path)
     if not os.path.isfile(path):
-        raise ValueError(f"mesh.file: {path!r} does not exist")
+        what = "is a folder, not a file" if os.path.isdir(path) else "does not exist"
+        raise ValueError(f"mesh.file: {path!r} {what}")
     ext = os.path.splitext(path)[1].lstrip(".").lower()
     if ext not in trimesh.available_formats():
         raise ValueError(f"mesh.file: {path!r} has an extension trimesh cannot read ({ext or 'none'})")
@@ -164,6 +188,7 @@ def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
     """A latitude/longitude sphere with ``rows`` bands and ``columns`` segments."""
     rows = as_int(rows, "mesh.rows", 3, 4096)
     columns = as_int(columns, "mesh.columns", 3, 4096)
+    check_mesh_size(rows * columns, 2 * rows * columns)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
     sphere = trimesh.creation.uv_sphere(radius=radius, count=[rows, columns])
     return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius)
@@ -183,6 +208,7 @@ def plane(size: float = 2.0, subdivisions: int = 1) -> Mesh:
     """A square in the z = 0 plane facing +z, cut into ``subdivisions²`` quads (two triangles each)."""
     size = as_number(size, "mesh.size", 0.0, exclusive_minimum=True)
     n = as_int(subdivisions, "mesh.subdivisions", 1, 2048)
+    check_mesh_size((n + 1) ** 2, 2 * n * n)
     ticks = np.linspace(-size / 2, size / 2, n + 1)
     x, y = np.meshgrid(ticks, ticks)
     vertices = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
@@ -244,6 +270,7 @@ def torus_knot(p: int = 2, q: int = 3, segments: int = 256, sides: int = 24, rad
     segments = as_int(segments, "mesh.segments", 8, 100_000)
     sides = as_int(sides, "mesh.sides", 3, 1024)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    check_mesh_size(segments * sides, 2 * segments * sides)
     t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
     r = 0.6 + 0.3 * np.cos(q * t)
     curve = np.stack([r * np.cos(p * t), r * np.sin(p * t), 0.3 * np.sin(q * t)], axis=1)
@@ -259,6 +286,7 @@ def hose(segments: int = 128, sides: int = 24, radius: float = 0.2) -> Mesh:
     segments = as_int(segments, "mesh.segments", 8, 100_000)
     sides = as_int(sides, "mesh.sides", 3, 1024)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    check_mesh_size(segments * sides, 2 * segments * sides)
     t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
     curve = np.stack([np.cos(t) * (0.8 + 0.08 * np.cos(3 * t)), 0.3 * np.sin(2 * t), np.sin(t) * 0.8], axis=1)
     return tube(curve, radius, sides)

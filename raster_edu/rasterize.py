@@ -23,11 +23,17 @@ from numba import njit, prange
 
 from raster_edu import clipping
 from raster_edu.clipping import classify_faces
+from raster_edu.validation import check_image_size
 
 SUBPIXEL = 256  # fixed-point steps per pixel
 HALF = SUBPIXEL // 2  # a pixel centre's offset
 BAND = 8  # rows per band; bands are the unit of parallel work
 RASTERIZERS = ("barycentric", "scanline")
+# Fixed-point window coordinates are clamped to ±2^29 (2 million pixels, far beyond the guard
+# band): edge functions multiply two coordinate differences, and 2·(2^30)² stays inside int64.
+FIXED_LIMIT = 2**29
+# The largest clip coordinate accepted: float32's range, the precision of a GPU vertex stage.
+MAX_CLIP = float(np.finfo(np.float32).max)
 
 
 @dataclass(frozen=True)
@@ -50,6 +56,8 @@ def project_to_window(vertices_clip, width, height, out_x, out_y, out_z, out_inv
 
     ``x_window = (x/w + 1)·W/2``, ``y_window = (y/w + 1)·H/2`` (y up) and ``z = (z/w + 1)/2``.
     Vertices with ``w ≤ 0`` are only ever used after clipping has replaced them, so they get zeros.
+    Clipping keeps drawn vertices inside the guard band; the clamp to ±FIXED_LIMIT only makes
+    overflow impossible should rounding in the clipper ever leave one far outside it.
     """
     for i in prange(vertices_clip.shape[0]):
         w = vertices_clip[i, 3]
@@ -62,8 +70,8 @@ def project_to_window(vertices_clip, width, height, out_x, out_y, out_z, out_inv
         inv_w = 1.0 / w
         x_window = (vertices_clip[i, 0] * inv_w + 1.0) * (0.5 * width)
         y_window = (vertices_clip[i, 1] * inv_w + 1.0) * (0.5 * height)
-        out_x[i] = np.int64(np.round(x_window * SUBPIXEL))
-        out_y[i] = np.int64(np.round(y_window * SUBPIXEL))
+        out_x[i] = np.int64(np.round(min(max(x_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
+        out_y[i] = np.int64(np.round(min(max(y_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
         out_z[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
         out_inv_w[i] = inv_w
 
@@ -328,15 +336,19 @@ def rasterize(
     cull_backfaces : skip triangles that are clockwise on screen
     """
     vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
-    faces = np.ascontiguousarray(faces, dtype=np.int32)
+    faces = np.asarray(faces)
     if vertices_clip.ndim != 2 or vertices_clip.shape[1] != 4:
         raise ValueError(f"vertices_clip: shape {vertices_clip.shape} must be (n, 4)")
     if not np.all(np.isfinite(vertices_clip)):
         raise ValueError("vertices_clip: contains NaN or infinite values")
-    if faces.ndim != 2 or faces.shape[1] != 3:
-        raise ValueError(f"faces: shape {faces.shape} must be (m, 3)")
+    if np.any(np.abs(vertices_clip) > MAX_CLIP):
+        raise ValueError(f"vertices_clip: values must be within float32's range (±{MAX_CLIP:.3g})")
+    if faces.ndim != 2 or faces.shape[1] != 3 or (faces.size and faces.dtype.kind not in "iu"):
+        raise ValueError(f"faces: shape {faces.shape} of {faces.dtype} must be (m, 3) integers")
     if faces.size and (faces.min() < 0 or faces.max() >= len(vertices_clip)):
         raise ValueError("faces: index out of range of vertices_clip")
+    faces = np.ascontiguousarray(faces, dtype=np.int32)
+    width, height = check_image_size(width, height, "rasterize")
     if rasterizer not in RASTERIZERS:
         raise ValueError(f"render.rasterizer: {rasterizer!r} is not one of {', '.join(RASTERIZERS)}")
     if interpolation not in ("perspective", "affine"):
@@ -361,6 +373,11 @@ def rasterize(
     x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
     z, inv_w = np.empty(count), np.empty(count)
     project_to_window(all_clip, width, height, x, y, z, inv_w)
+    # A corner with w <= 0 left after clipping (possible only for hand-made clip coordinates such
+    # as w = 0 at the origin, which no plane cuts away) has no place on screen: skip its triangle.
+    on_screen = np.all(inv_w[tri_corners] > 0.0, axis=1)
+    if not np.all(on_screen):
+        tri_corners, tri_source = tri_corners[on_screen], tri_source[on_screen]
 
     # Depth test LESS against a buffer cleared to the far plane.
     depth = np.ones((height, width))

@@ -99,7 +99,16 @@ def transform_mesh(scene: Scene) -> Geometry:
     length = np.linalg.norm(normals_world, axis=1, keepdims=True)
     normals_world = np.divide(normals_world, length, out=np.zeros_like(normals_world), where=length > 0)
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
-    vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
+    with np.errstate(over="ignore"):
+        vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32)
+    if not np.all(np.isfinite(vertices_clip)):
+        # Scene values are bounded (raster_edu.validation.MAX_MAGNITUDE), so this takes an extreme
+        # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
+        raise ValueError(
+            "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
+            "coordinates and camera.fov_y/height nearer to ordinary values"
+        )
+    vertices_clip = vertices_clip.astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 

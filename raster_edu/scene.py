@@ -21,13 +21,13 @@ from raster_edu.rasterize import RASTERIZERS
 from raster_edu.reflection import MODELS
 from raster_edu.shading import SHADING_MODES
 from raster_edu.validation import (
-    MAX_IMAGE_SIDE,
     as_bool,
     as_choice,
     as_color,
-    as_int,
+    as_direction,
     as_number,
     as_vector,
+    check_image_size,
     check_keys,
 )
 
@@ -193,14 +193,9 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     if isinstance(source, Scene):
         return source
     if isinstance(source, (str, os.PathLike)):
-        path = Path(source)
-        if not path.is_file():
-            raise ValueError(f"scene: file {str(path)!r} does not exist")
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-            raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
-        return load_scene(data, base_dir=path.parent if base_dir is None else base_dir)
+        return load_scene(
+            _read_toml(Path(source)), base_dir=Path(source).parent if base_dir is None else base_dir
+        )
     if not isinstance(source, Mapping):
         raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
     check_keys(source, DEFAULTS, "scene")
@@ -218,6 +213,23 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     return scene
 
 
+def _read_toml(path: Path) -> dict:
+    """The tables of a scene file; a missing, mis-named, unreadable or empty file is a ValueError."""
+    if not path.is_file():
+        raise ValueError(f"scene: file {str(path)!r} does not exist")
+    if path.suffix.lower() != ".toml":
+        raise ValueError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
+    if not data:
+        # load_scene({}) is the default scene, but an empty *file* is almost always a mistake
+        # (a truncated save, the wrong file), so it is not silently rendered as a sphere.
+        raise ValueError(f"scene: {str(path)!r} is empty (expected tables such as [mesh] or [camera])")
+    return data
+
+
 def _section(table, name: str) -> dict:
     check_keys(table, DEFAULTS[name], name)
     return {**copy.deepcopy(DEFAULTS[name]), **table}
@@ -225,9 +237,10 @@ def _section(table, name: str) -> dict:
 
 def _image(table) -> dict:
     t = _section(table, "image")
+    width, height = check_image_size(t["width"], t["height"])
     return {
-        "width": as_int(t["width"], "image.width", 1, MAX_IMAGE_SIDE),
-        "height": as_int(t["height"], "image.height", 1, MAX_IMAGE_SIDE),
+        "width": width,
+        "height": height,
         "background": as_color(t["background"], "image.background").tolist(),
     }
 
@@ -236,8 +249,12 @@ def _camera(table) -> dict:
     t = _section(table, "camera")
     cam = {key: as_vector(t[key], 3, f"camera.{key}").tolist() for key in ("eye", "target", "up")}
     cam["projection"] = as_choice(t["projection"], ("perspective", "orthographic"), "camera.projection")
-    for key in ("fov_y", "near", "far", "height"):
-        cam[key] = as_number(t[key], f"camera.{key}")
+    # A field of view under a thousandth of a degree or a view narrower than 1e-6 would scale
+    # clip coordinates past float32's range.
+    cam["fov_y"] = as_number(t["fov_y"], "camera.fov_y", minimum=1e-3, maximum=180.0)
+    cam["near"] = as_number(t["near"], "camera.near")
+    cam["far"] = as_number(t["far"], "camera.far")
+    cam["height"] = as_number(t["height"], "camera.height", minimum=1e-6)
     return cam
 
 
@@ -295,10 +312,7 @@ def _lights(value) -> list:
         if kind == "directional":
             if "direction" not in table:
                 raise ValueError(f"{field}.direction: a directional light needs the direction it travels")
-            direction = as_vector(table["direction"], 3, f"{field}.direction")
-            if not np.any(direction):
-                raise ValueError(f"{field}.direction: must not be the zero vector")
-            light["direction"] = direction.tolist()
+            light["direction"] = as_direction(table["direction"], f"{field}.direction").tolist()
         elif kind == "point":
             if "position" not in table:
                 raise ValueError(f"{field}.position: a point light needs a position")

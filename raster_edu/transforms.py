@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.validation import as_vector
+from raster_edu.validation import as_number, as_vector
+
+MIN_SCALE = 1e-6
 
 
 def _unit(v: np.ndarray, field: str) -> np.ndarray:
@@ -95,13 +97,15 @@ def rotation(rotate_deg) -> np.ndarray:
 def model_matrix(translate=(0.0, 0.0, 0.0), rotate_deg=(0.0, 0.0, 0.0), scale=1.0) -> np.ndarray:
     """Object → world matrix ``T @ R @ S``: scale first, then rotate, then translate.
 
-    ``scale`` is one number or three (per axis); every factor must be non-zero.
+    ``scale`` is one number or three (per axis); every factor's size must be in
+    ``[1e-6, 1e6]`` (a negative factor mirrors), which keeps the normal matrix well conditioned.
     """
-    scale_xyz = np.broadcast_to(np.asarray(scale, dtype=float), (3,)) if np.ndim(scale) == 0 else None
-    if scale_xyz is None:
+    if np.ndim(scale) == 0:
+        scale_xyz = np.full(3, as_number(scale, "mesh.scale"))
+    else:
         scale_xyz = as_vector(scale, 3, "mesh.scale")
-    if not np.all(np.isfinite(scale_xyz)) or np.any(scale_xyz == 0.0):
-        raise ValueError(f"mesh.scale: {list(scale_xyz)} must be finite and non-zero")
+    if np.any(np.abs(scale_xyz) < MIN_SCALE) or np.any(np.abs(scale_xyz) > 1.0 / MIN_SCALE):
+        raise ValueError(f"mesh.scale: {scale!r} must have every factor's size within [1e-06, 1e+06]")
     model = np.eye(4)
     model[:3, :3] = rotation(rotate_deg) @ np.diag(scale_xyz)
     model[:3, 3] = as_vector(translate, 3, "mesh.translate")

@@ -12,10 +12,24 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 MAX_IMAGE_SIDE = 8192
+# A frame costs about 100 bytes per pixel while it is drawn (depth, face ids, barycentric weights,
+# colours); 4096² pixels is about 1.7 GB, a bound that fits an ordinary machine.
+MAX_PIXELS = 4096 * 4096
+# Every number and vector component in a scene, in ±MAX_MAGNITUDE. Products of a few of them
+# (colour · intensity · coefficient, scale · coordinate · projection) then stay far inside
+# float32's range (3.4e38), so no kernel ever meets an infinity.
+MAX_MAGNITUDE = 1e12
+MAX_VERTICES = 8_000_000
+MAX_FACES = 8_000_000
 
 
 def as_vector(value, size: int, field: str) -> np.ndarray:
-    """``value`` as a finite ``(size,) float64`` array, or a ValueError naming ``field``."""
+    """``value`` as a finite ``(size,) float64`` array with components in ±MAX_MAGNITUDE,
+    or a ValueError naming ``field``."""
+    if isinstance(value, (str, bytes, Mapping)) or any(
+        isinstance(item, (bool, np.bool_, str, bytes)) for item in np.ravel(np.asarray(value, dtype=object))
+    ):
+        raise ValueError(f"{field}: {value!r} is not a list of {size} numbers")
     try:
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
@@ -24,7 +38,18 @@ def as_vector(value, size: int, field: str) -> np.ndarray:
         raise ValueError(f"{field}: {value!r} must be a list of {size} numbers")
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{field}: {value!r} must be finite")
+    if np.any(np.abs(array) > MAX_MAGNITUDE):
+        raise ValueError(f"{field}: {value!r} must have every component within ±{MAX_MAGNITUDE:g}")
     return array
+
+
+def as_direction(value, field: str) -> np.ndarray:
+    """A 3-vector that has a direction: not zero, and not so small or large that squaring its
+    length underflows or overflows (normalising it would then give the zero vector)."""
+    vector = as_vector(value, 3, field)
+    if not 1e-100 <= np.max(np.abs(vector)):
+        raise ValueError(f"{field}: {value!r} must not be the zero vector (it has no direction)")
+    return vector
 
 
 def as_number(
@@ -34,12 +59,18 @@ def as_number(
     maximum: float | None = None,
     exclusive_minimum: bool = False,
 ) -> float:
-    """``value`` as a finite float within the given bounds, or a ValueError naming ``field``."""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+    """``value`` as a finite float within the given bounds, or a ValueError naming ``field``.
+
+    Without a ``maximum`` (or ``minimum``) the bound is ±MAX_MAGNITUDE.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise ValueError(f"{field}: {value!r} is not a number")
     number = float(value)
     if not np.isfinite(number):
         raise ValueError(f"{field}: {value!r} must be finite")
+    maximum = MAX_MAGNITUDE if maximum is None else maximum
+    if minimum is None and number < -MAX_MAGNITUDE:
+        raise ValueError(f"{field}: {value!r} must be >= {-MAX_MAGNITUDE:g}")
     if minimum is not None and (number <= minimum if exclusive_minimum else number < minimum):
         sign = ">" if exclusive_minimum else ">="
         raise ValueError(f"{field}: {value!r} must be {sign} {minimum}")
@@ -50,7 +81,7 @@ def as_number(
 
 def as_int(value, field: str, minimum: int, maximum: int) -> int:
     """``value`` as an int in ``[minimum, maximum]``, or a ValueError naming ``field``."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
         raise ValueError(f"{field}: {value!r} is not a whole number")
     if not minimum <= value <= maximum:
         raise ValueError(f"{field}: {value} must be between {minimum} and {maximum}")
@@ -58,6 +89,7 @@ def as_int(value, field: str, minimum: int, maximum: int) -> int:
 
 
 def as_bool(value, field: str) -> bool:
+    """``value`` if it is true or false (not 0/1, not "yes"), or a ValueError naming ``field``."""
     if not isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{field}: {value!r} must be true or false")
     return bool(value)
@@ -94,3 +126,23 @@ def as_color(value, field: str) -> np.ndarray:
     if np.any(color < 0.0):
         raise ValueError(f"{field}: {value!r} must have no negative channel")
     return color
+
+
+def check_image_size(width, height, field: str = "image") -> tuple[int, int]:
+    """Width and height in ``[1, MAX_IMAGE_SIDE]`` whose product is at most MAX_PIXELS."""
+    width = as_int(width, f"{field}.width", 1, MAX_IMAGE_SIDE)
+    height = as_int(height, f"{field}.height", 1, MAX_IMAGE_SIDE)
+    if width * height > MAX_PIXELS:
+        raise ValueError(
+            f"{field}: {width}x{height} is {width * height:,} pixels; at most {MAX_PIXELS:,} "
+            f"(e.g. 4096x4096) fit the memory a frame needs"
+        )
+    return width, height
+
+
+def check_mesh_size(vertex_count: int, face_count: int, field: str = "mesh") -> None:
+    """Reject meshes too big to draw in memory (before they are built, where possible)."""
+    if vertex_count > MAX_VERTICES:
+        raise ValueError(f"{field}: {vertex_count:,} vertices; at most {MAX_VERTICES:,} are supported")
+    if face_count > MAX_FACES:
+        raise ValueError(f"{field}: {face_count:,} triangles; at most {MAX_FACES:,} are supported")
