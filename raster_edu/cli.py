@@ -30,7 +30,8 @@ class OneLineParser(argparse.ArgumentParser):
     """argparse, but a usage mistake is one line on stderr and exit code 2 (no usage dump)."""
 
     def error(self, message: str):
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        # Sub-command parsers share the program's prefix, so every error line looks the same.
+        self.exit(2, f"raster-edu: error: {message}\n")
 
 
 def parse_value(text: str):

@@ -15,6 +15,7 @@ from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
 from raster_edu.scene import Scene, load_scene
 from raster_edu.shading import Lighting, shade_fragments
 from raster_edu.transforms import normal_matrix, transform_points
+from raster_edu.validation import did_you_mean
 
 RENDER_OVERRIDES = ("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma")
 IMAGE_OVERRIDES = ("width", "height", "background")
@@ -81,8 +82,9 @@ def apply_overrides(scene: Scene, overrides: dict) -> Scene:
         elif key in IMAGE_OVERRIDES:
             changes[f"image.{key}"] = value
         else:
-            allowed = ", ".join(RENDER_OVERRIDES + IMAGE_OVERRIDES)
-            raise ValueError(f"render: unknown override {key!r}; allowed: {allowed}")
+            allowed = RENDER_OVERRIDES + IMAGE_OVERRIDES
+            hint = did_you_mean(key, allowed)
+            raise ValueError(f"render: unknown override {key!r}{hint}; allowed: {', '.join(allowed)}")
     return scene.with_values(changes) if changes else scene
 
 

@@ -73,9 +73,9 @@ def as_number(
         raise ValueError(f"{field}: {value!r} must be >= {-MAX_MAGNITUDE:g}")
     if minimum is not None and (number <= minimum if exclusive_minimum else number < minimum):
         sign = ">" if exclusive_minimum else ">="
-        raise ValueError(f"{field}: {value!r} must be {sign} {minimum}")
+        raise ValueError(f"{field}: {value!r} must be {sign} {minimum:g}")
     if maximum is not None and number > maximum:
-        raise ValueError(f"{field}: {value!r} must be <= {maximum}")
+        raise ValueError(f"{field}: {value!r} must be <= {maximum:g}")
     return number
 
 
@@ -99,7 +99,7 @@ def as_choice(value, choices: Iterable[str], field: str) -> str:
     """``value`` if it is one of ``choices``, else a ValueError with a did-you-mean suggestion."""
     choices = list(choices)
     if not isinstance(value, str) or value not in choices:
-        hint = _suggestion(str(value), choices)
+        hint = did_you_mean(str(value), choices)
         raise ValueError(f"{field}: {value!r} is not one of {', '.join(choices)}{hint}")
     return value
 
@@ -111,12 +111,13 @@ def check_keys(table: Mapping, allowed: Iterable[str], section: str) -> None:
     allowed = list(allowed)
     for key in table:
         if key not in allowed:
-            hint = _suggestion(str(key), allowed)
+            hint = did_you_mean(str(key), allowed)
             raise ValueError(f"{section}.{key}: unknown key{hint}; allowed keys: {', '.join(allowed)}")
 
 
-def _suggestion(word: str, choices: list[str]) -> str:
-    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """`` (did you mean 'x'?)`` for the choice nearest ``word``, or ``""`` if none is near."""
+    close = difflib.get_close_matches(word, list(choices), n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
