@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.clipping import GUARD
+from raster_edu.lighting import MIN_FALLOFF
 from raster_edu.render import Frame, apply_overrides, encode_gamma, transform_mesh
 from raster_edu.scene import load_scene
 
@@ -143,9 +144,9 @@ def lighting(points, normals, scene) -> np.ndarray:
         else:
             to_light = np.array(light["position"]) - points
             d = np.linalg.norm(to_light, axis=1)
-            l = to_light / d[:, None]
+            l = _unit(to_light)  # zero at the light itself, which has no direction there
             c, lin, quad = light["attenuation"]
-            att = 1 / (c + lin * d + quad * d * d)
+            att = 1 / np.maximum(c + lin * d + quad * d * d, MIN_FALLOFF)
         n_dot_l = np.sum(normals * l, axis=1)
         model = scene.render["model"]
         if model == "phong":
