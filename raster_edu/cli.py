@@ -83,6 +83,13 @@ def cmd_compare(args) -> None:
     print(f"wrote {args.output}")
 
 
+def cmd_example(args) -> None:
+    # Imported here: the worked examples are built on the package, not part of its core.
+    from worked_examples.run import run
+
+    print(run(args.name, as_json=args.json, figure_path=args.figure))
+
+
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", help="override [render] model (reflection model)")
@@ -108,6 +115,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
     add_render_flags(p)
     p.set_defaults(run=cmd_compare)
+
+    p = commands.add_parser("example", help="list the worked examples, or solve one step by step")
+    p.add_argument("name", nargs="?", help="the example to solve (omit to list them)")
+    p.add_argument("--json", action="store_true", help="print the solution as JSON")
+    p.add_argument("--figure", metavar="PNG", help="also render the example's scene to this figure")
+    p.set_defaults(run=cmd_example)
     return parser
 
 

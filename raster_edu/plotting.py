@@ -68,3 +68,39 @@ def save_figure(figure: Figure, path: str | os.PathLike, dpi: int = 100) -> None
     fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower() or "png"
     with atomic_path(path) as temporary:
         figure.savefig(temporary, dpi=dpi, format=fmt)
+
+
+def annotated_render(panels, title: str | None = None) -> Figure:
+    """Rendered images side by side, with labelled markers on chosen pixels.
+
+    ``panels`` is a sequence of ``(image, points_xy, labels, panel_title)``: ``image`` is
+    ``(H, W, 3)`` (row 0 = top), ``points_xy`` is ``(k, 2)`` image coordinates (column, row, as
+    :meth:`matplotlib.axes.Axes.imshow` places pixel centres on integers) and ``labels`` the ``k``
+    texts written beside the markers (for example a vertex name and its worked value).
+    """
+    panels = list(panels)
+    if not panels:
+        raise ValueError("annotated_render.panels: needs at least one (image, points, labels, title)")
+    figure = Figure(figsize=(4.2 * len(panels), 4.6), layout="constrained")
+    axes = figure.subplots(1, len(panels), squeeze=False)[0]
+    for ax, (image, points_xy, labels, panel_title) in zip(axes, panels):
+        points_xy = np.asarray(points_xy, dtype=float).reshape(-1, 2)
+        if len(labels) != len(points_xy):
+            raise ValueError(f"annotated_render.labels: {len(labels)} labels for {len(points_xy)} points")
+        ax.imshow(np.clip(image, 0.0, 1.0), interpolation="nearest")
+        ax.scatter(points_xy[:, 0], points_xy[:, 1], s=28, c="magenta", edgecolors="white", linewidths=0.8)
+        for (x, y), label in zip(points_xy, labels):
+            ax.annotate(
+                label,
+                (x, y),
+                xytext=(6, 6),
+                textcoords="offset points",
+                fontsize=8,
+                color="white",
+                bbox={"boxstyle": "round,pad=0.2", "facecolor": "black", "alpha": 0.6, "linewidth": 0},
+            )
+        ax.set_title(panel_title, fontsize=9)
+        ax.set_axis_off()
+    if title:
+        figure.suptitle(title)
+    return figure

@@ -1,0 +1,162 @@
+"""The renderer's own functions, applied to the points of an exercise.
+
+Nothing here computes light: every number comes from :mod:`raster_edu.lighting`,
+:mod:`raster_edu.reflection` and :mod:`raster_edu.shading`, fed exactly the packed arrays that
+:func:`raster_edu.render.render` feeds them (:func:`raster_edu.render.scene_lighting`), so a
+worked value and the rendered pixel are the same computation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from raster_edu.lighting import light_sample, light_terms, shade
+from raster_edu.rasterize import SUBPIXEL, project_to_window
+from raster_edu.reflection import dot, halfway, reflect
+from raster_edu.render import Frame, Geometry, scene_lighting, transform_mesh
+from raster_edu.scene import Scene, load_scene
+from raster_edu.shading import (
+    Lighting,
+    centroid_and_normal,
+    interpolate_vertex_colors,
+    interpolated_point,
+    view_vector,
+)
+from raster_edu.transforms import transform_points
+
+
+@dataclass(frozen=True)
+class Setup:
+    """A scene with the inputs the renderer derives from it: packed lighting and the mesh in
+    world and clip space."""
+
+    scene: Scene
+    lighting: Lighting
+    geometry: Geometry
+
+    @classmethod
+    def of(cls, scene) -> Setup:
+        scene = load_scene(scene)
+        return cls(scene, scene_lighting(scene), transform_mesh(scene))
+
+
+@dataclass(frozen=True)
+class View:
+    """One render of an example: its scene, the world points to mark and their labels."""
+
+    title: str
+    scene: dict
+    points_world: np.ndarray
+    labels: list
+
+
+def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | None = None) -> dict:
+    """Every intermediate value of the lighting equation at point ``p`` with unit normal ``n``.
+
+    The scene must have exactly one non-ambient light (an exercise's "the light"). ``model``
+    overrides the scene's reflection model id (:data:`raster_edu.reflection.MODELS`).
+    Returns the vectors ``L, V, R, H``, their dot products, the light's distance and
+    attenuation, the reflection model's two factors, the unclamped ambient, diffuse and
+    specular RGB terms and the clamped colour.
+    """
+    if lighting.lights.shape[0] != 1:
+        raise ValueError(
+            f"lights: a worked example needs exactly one non-ambient light, got {len(lighting.lights)}"
+        )
+    model = lighting.model if model is None else model
+    p = np.asarray(p, dtype=np.float64)
+    n = np.asarray(n, dtype=np.float64)
+    v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
+    l, distance, att, _, diffuse_factor, specular_factor = light_sample(
+        lighting.lights[0], p, n, v, lighting.material, model
+    )
+    r = reflect(l, n)
+    h = halfway(l, v)
+    terms = np.empty((3, 3))
+    light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, terms)
+    return {
+        "point": p,
+        "N": n,
+        "L": l,
+        "V": v,
+        "R": r,
+        "H": h,
+        "N_dot_L": dot(n, l),
+        "R_dot_V": dot(r, v),
+        "N_dot_H": dot(n, h),
+        "distance": distance,
+        "attenuation": att,
+        "diffuse_factor": diffuse_factor,
+        "specular_factor": specular_factor,
+        "ambient": terms[0].copy(),
+        "diffuse": terms[1].copy(),
+        "specular": terms[2].copy(),
+        "color": shade(p, n, v, lighting.material, model, lighting.ambient, lighting.lights),
+    }
+
+
+def vertex_colors(setup: Setup, model: int | None = None) -> np.ndarray:
+    """``(n, 3)`` lit colour at every vertex with its vertex normal (Gouraud's first half)."""
+    g = setup.geometry
+    return np.array(
+        [point_terms(setup.lighting, p, n, model)["color"] for p, n in zip(g.vertices_world, g.normals_world)]
+    )
+
+
+def face_modes(setup: Setup, f: int, bary) -> dict:
+    """The colour at barycentric ``bary`` of face ``f`` in the three shading modes.
+
+    ``flat`` is the face's one colour (its centroid, its geometric normal; ``bary`` does not
+    matter), ``gouraud`` blends the clamped vertex colours with ``bary``, ``phong`` evaluates
+    at the interpolated position with the interpolated, renormalised normal.
+    """
+    g, lighting = setup.geometry, setup.lighting
+    bary = np.asarray(bary, dtype=np.float64)
+    centroid, face_normal = centroid_and_normal(g.vertices_world, g.faces, f)
+    blended = np.zeros((1, 1, 3))
+    interpolate_vertex_colors(
+        np.full((1, 1), f, dtype=np.int32), bary.reshape(1, 1, 3), g.faces, vertex_colors(setup), blended
+    )
+    p, n = interpolated_point(g.vertices_world, g.normals_world, g.faces, f, bary)
+    return {
+        "point": p,
+        "flat": point_terms(lighting, centroid, face_normal)["color"],
+        "gouraud": blended[0, 0],
+        "phong": point_terms(lighting, p, n)["color"],
+    }
+
+
+def window_positions(scene: Scene, points_world) -> np.ndarray:
+    """``(k, 3)`` window ``x, y`` (pixels, y up, as the rasterizer snaps them to 1/256) and depth.
+
+    The points go through the scene's view and projection and the rasterizer's own viewport
+    transform (:func:`raster_edu.rasterize.project_to_window`).
+    """
+    points_world = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
+    clip = transform_points(scene.projection_matrix() @ scene.view_matrix(), points_world)
+    k = len(clip)
+    x, y = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
+    z, inv_w = np.empty(k), np.empty(k)
+    project_to_window(clip, *scene.size, x, y, z, inv_w)
+    return np.stack([x / SUBPIXEL, y / SUBPIXEL, z], axis=1)
+
+
+def nearest_pixel(frame: Frame, xy_window) -> tuple[int, int]:
+    """``(row, col)`` of the covered pixel whose centre is nearest window point ``xy_window``."""
+    height, width = frame.face_id.shape
+    rows, cols = np.nonzero(frame.face_id >= 0)
+    if len(rows) == 0:
+        raise ValueError("nearest_pixel: the frame covers no pixel")
+    centre_x = cols + 0.5
+    centre_y = (height - 1 - rows) + 0.5  # image row 0 is the top window row
+    best = np.argmin((centre_x - xy_window[0]) ** 2 + (centre_y - xy_window[1]) ** 2)
+    return int(rows[best]), int(cols[best])
+
+
+def image_xy(xy_window: np.ndarray, height: int) -> np.ndarray:
+    """Window ``x, y`` (y up) to image coordinates for ``imshow`` (row 0 at the top, pixel
+    centres on integers)."""
+    xy_window = np.asarray(xy_window)[:, :2]
+    return np.stack([xy_window[:, 0] - 0.5, height - xy_window[:, 1] - 0.5], axis=1)
