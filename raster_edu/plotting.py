@@ -89,11 +89,11 @@ def annotated_render(panels, title: str | None = None) -> Figure:
             raise ValueError(f"annotated_render.labels: {len(labels)} labels for {len(points_xy)} points")
         ax.imshow(np.clip(image, 0.0, 1.0), interpolation="nearest")
         ax.scatter(points_xy[:, 0], points_xy[:, 1], s=28, c="magenta", edgecolors="white", linewidths=0.8)
-        for (x, y), label in zip(points_xy, labels):
+        for k, ((x, y), label) in enumerate(zip(points_xy, labels)):
             ax.annotate(
                 label,
                 (x, y),
-                xytext=(6, 6),
+                xytext=(6, 6 if k % 2 == 0 else -14),  # alternate above and below: neighbours stay legible
                 textcoords="offset points",
                 fontsize=8,
                 color="white",

@@ -25,7 +25,7 @@ VERTICES = [[-3.0, -2.0, 0.0], [3.0, -2.0, 0.0], [0.0, 4.0, 0.0]]
 EYE = [0.0, 0.0, 6.0]
 SCENE = {
     "image": {"width": 128, "height": 128},
-    "camera": {"eye": EYE, "target": [0.0, 0.0, 0.0], "fov_y": 70.0},
+    "camera": {"eye": EYE, "target": [0.0, 0.0, 0.0], "fov_y": 80.0},
     "mesh": {"vertices": VERTICES, "faces": [[0, 1, 2]]},
     "material": {
         "color": [0.2, 0.4, 0.7],

@@ -30,7 +30,7 @@ EYE = [0.0, 0.0, 4.0]
 # The sphere point facing the eye: with the light at the eye, N = L = V there, so both
 # reflection factors are exactly 1 and the terms are the bare coefficients.
 POLE = np.array([0.0, 0.0, 1.0])
-SIDE = np.array([0.6, 0.0, 0.8])
+SIDE = np.array([0.0, -0.6, 0.8])
 
 
 def scene(kind: str) -> dict:

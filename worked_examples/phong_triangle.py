@@ -41,7 +41,7 @@ def scene(shading: str = "phong", size: int = 128) -> dict:
     """The exercise as a scene: the camera sits at the viewer and looks at the centroid."""
     return {
         "image": {"width": size, "height": size},
-        "camera": {"eye": GIVEN["viewer"], "target": np.mean(VERTICES, axis=0).tolist(), "fov_y": 30.0},
+        "camera": {"eye": GIVEN["viewer"], "target": np.mean(VERTICES, axis=0).tolist(), "fov_y": 36.0},
         "mesh": {"vertices": VERTICES, "faces": [[0, 1, 2]]},
         "material": {
             "color": WHITE,

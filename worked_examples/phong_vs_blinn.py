@@ -89,7 +89,7 @@ def _part_b() -> dict:
     # On the x axis, R·(eye − p) changes sign where x = R·eye / R_x: the clamp's edge.
     edge_x = dot(r, EYE_B) / r[0]
     rows = []
-    for label, x in (("x = −1", -1.0), ("edge", edge_x), ("x = −0.4", -0.4), ("x = 0", 0.0)):
+    for label, x in (("x = −1.5", -1.5), ("edge", edge_x), ("x = −0.4", -0.4), ("x = 1", 1.0)):
         p = np.array([x, 0.0, 0.0])
         v = normalize(EYE_B - p)
         rows.append(
@@ -143,13 +143,26 @@ def solve() -> dict:
 
 
 def views() -> list[View]:
-    part_b = _part_b()
+    solution = solve()
+    a = solution["part_a"]
     origin = np.zeros((1, 3))
-    b_points = np.array([row["point"] for row in part_b["points"]])
-    b_labels = [row["label"] for row in part_b["points"]]
+    # The edge and the two points either side of it (x = −0.4 would crowd the labels).
+    b_rows = [row for row in solution["part_b"]["points"] if row["label"] != "x = −0.4"]
+    b_points = np.array([row["point"] for row in b_rows])
+
+    def b_labels(key: str) -> list[str]:
+        return [f"{row['label']}: {row[key]:.3f}" for row in b_rows]
+
+    n_a, n_b = N_PHONG_A, N_PHONG_B
     return [
-        View(f"A: Phong n={N_PHONG_A:g}", scene("A", "phong", N_PHONG_A), origin, ["origin"]),
-        View(f"A: Blinn n={4 * N_PHONG_A:g}", scene("A", "blinn-phong", 4 * N_PHONG_A), origin, ["origin"]),
-        View(f"B: Phong n={N_PHONG_B:g}", scene("B", "phong", N_PHONG_B), b_points, b_labels),
-        View(f"B: Blinn n={4 * N_PHONG_B:g}", scene("B", "blinn-phong", 4 * N_PHONG_B), b_points, b_labels),
+        # Labels: the specular factor at each point.
+        View(f"A: Phong n={n_a:g}", scene("A", "phong", n_a), origin, [f"origin: {a['phong']:.3f}"]),
+        View(
+            f"A: Blinn n={4 * n_a:g}",
+            scene("A", "blinn-phong", 4 * n_a),
+            origin,
+            [f"origin: {a['blinn_4n']:.3f}"],
+        ),
+        View(f"B: Phong n={n_b:g}", scene("B", "phong", n_b), b_points, b_labels("phong n")),
+        View(f"B: Blinn n={4 * n_b:g}", scene("B", "blinn-phong", 4 * n_b), b_points, b_labels("blinn 4n")),
     ]
