@@ -10,11 +10,12 @@ import sys
 import numpy as np
 import pytest
 
-from raster_edu import load_scene, render
+from raster_edu import load_scene, reflection, render
 from raster_edu.cli import main
 from worked_examples import (
     EXAMPLES,
     ambient_diffuse,
+    cook_torrance_point,
     gouraud_misses_highlight,
     material_parameters,
     phong_triangle,
@@ -369,6 +370,56 @@ def test_material_parameters_renders(kind):
     assert_pixel_matches(material_parameters.scene(kind), material_parameters.SIDE, m["color_at_side"])
 
 
+# --- 7. cook-torrance-point --------------------------------------------------------------------------
+
+
+def cosd(degrees):
+    return math.cos(math.radians(degrees))
+
+
+def test_cook_torrance_point_by_hand():
+    s = cook_torrance_point.solve()
+    # L at 40°, V at −20°: H at 10°, V·H = L·H = cos 30°.
+    close(s["L"], [math.sin(math.radians(40)), 0, cosd(40)])
+    close(s["H"], [math.sin(math.radians(10)), 0, cosd(10)])
+    close([s["N_dot_L"], s["N_dot_V"], s["N_dot_H"], s["V_dot_H"]], [cosd(40), cosd(20), cosd(10), cosd(30)])
+    tan2 = math.tan(math.radians(10)) ** 2
+    d = math.exp(-tan2 / 0.09) / (math.pi * 0.09 * cosd(10) ** 4)
+    f = 0.04 + 0.96 * (1 - cosd(30)) ** 5
+    close(s["D_beckmann"], d)
+    close(s["F_schlick"], f)
+    # G = min(1, 2 cos10 cos20 / cos30 ≈ 2.14, 2 cos10 cos40 / cos30 ≈ 1.74) = 1.
+    close(s["G_cook_torrance"], 1.0)
+    close(s["rho_s_pi"], f * d / (math.pi * cosd(20) * cosd(40)))
+    close(s["rho_s_four"], f * d / (4 * cosd(20) * cosd(40)))
+    close(s["ratio_pi_to_four"], 4 / math.pi)
+
+
+def test_cook_torrance_terms_at_their_limits():
+    # The peak of a normalised lobe is 1/(π r²) for both distributions.
+    close(reflection.beckmann(1.0, 0.3), 1 / (math.pi * 0.09))
+    close(reflection.ggx(1.0, 0.3), 1 / (math.pi * 0.09))
+    assert reflection.beckmann(-0.2, 0.3) == 0.0 and reflection.ggx(0.0, 0.3) == 0.0
+    close(reflection.schlick_fresnel(1.0, 0.04), 0.04)  # normal incidence: f0
+    close(reflection.schlick_fresnel(0.0, 0.04), 1.0)  # grazing: a mirror
+    # Grazing view: 2(N·H)(N·V)/(V·H) = 2·0.9·0.1/0.5 = 0.36 masks most of the facet.
+    close(reflection.cook_torrance_geometry(0.8, 0.1, 0.9, 0.5), 0.36)
+    # GGX with Smith's G at the example's point: G1(x) = 2x / (x + √(α² + (1 − α²)x²)).
+    n, l, v = np.array([0.0, 0, 1]), cook_torrance_point.solve()["L"], cook_torrance_point.solve()["V"]
+    a2 = 0.09
+
+    def g1(x):
+        return 2 * x / (x + math.sqrt(a2 + (1 - a2) * x * x))
+
+    d = a2 / (math.pi * (cosd(10) ** 2 * (a2 - 1) + 1) ** 2)
+    f = 0.04 + 0.96 * (1 - cosd(30)) ** 5
+    expected = f * d * g1(cosd(40)) * g1(cosd(20)) / (4 * cosd(20) * cosd(40))
+    rho = reflection.cook_torrance_brdf(n, np.asarray(l), np.asarray(v), 0.3, 0.04, 1, 1, 1)
+    close(rho, expected)
+    # Light below the surface: nothing reflected.
+    assert reflection.cook_torrance_brdf(n, np.array([0.0, 0, -1]), np.asarray(v), 0.3, 0.04, 0, 0, 0) == 0.0
+
+
 # --- the command line ------------------------------------------------------------------------------
 
 
@@ -382,6 +433,7 @@ REQUIRED_KEYS = {
         "color_corrected",
     },
     "view-triangle": {"view_matrix", "vertices_view", "normal", "front_facing", "vertices_screen"},
+    "cook-torrance-point": {"D_beckmann", "F_schlick", "G_cook_torrance", "rho_s_pi", "rho_s_four"},
 }
 VERTEX_KEYS = {"point", "L", "V", "R", "H", "N_dot_L", "R_dot_V", "N_dot_H", "ambient", "diffuse"}
 VERTEX_KEYS |= {"specular", "intensity", "intensity_blinn"}
@@ -393,7 +445,7 @@ def test_module_lists_every_example():
     )
     listed = [line.split()[0] for line in result.stdout.splitlines()]
     assert listed == list(EXAMPLES)
-    assert len(listed) >= 6
+    assert len(listed) >= 7
 
 
 @pytest.mark.parametrize("name", list(EXAMPLES))

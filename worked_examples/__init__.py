@@ -15,6 +15,7 @@ from types import ModuleType
 
 from worked_examples import (
     ambient_diffuse,
+    cook_torrance_point,
     gouraud_misses_highlight,
     material_parameters,
     phong_triangle,
@@ -31,6 +32,7 @@ EXAMPLES: dict[str, ModuleType] = {
         gouraud_misses_highlight,
         phong_vs_blinn,
         material_parameters,
+        cook_torrance_point,
     )
 }
 
