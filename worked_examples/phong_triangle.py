@@ -37,10 +37,10 @@ VERTICES = GIVEN["P1, P2, P3"]
 WHITE = [1.0, 1.0, 1.0]
 
 
-def scene(shading: str = "phong", size: int = 128) -> dict:
+def scene(shading: str = "phong") -> dict:
     """The exercise as a scene: the camera sits at the viewer and looks at the centroid."""
     return {
-        "image": {"width": size, "height": size},
+        "image": {"width": 128, "height": 128},
         "camera": {"eye": GIVEN["viewer"], "target": np.mean(VERTICES, axis=0).tolist(), "fov_y": 36.0},
         "mesh": {"vertices": VERTICES, "faces": [[0, 1, 2]]},
         "material": {
