@@ -13,7 +13,7 @@ of the original face, so attributes are interpolated from the original mesh, not
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 GUARD = 8.0  # guard band, in multiples of the viewport half-size
 
@@ -42,33 +42,42 @@ VIEW_VOLUME = np.array(
 )
 
 
-@njit(cache=True, parallel=True)
-def classify_faces(vertices_clip, faces, view_volume, near_and_guard, out_class):
-    """Mark each face DRAW (all corners inside near plane and guard band), REJECT (all corners
-    outside one view-volume plane) or CLIP (crosses the near plane or the guard band)."""
-    for f in prange(faces.shape[0]):
-        verdict = DRAW
-        for p in range(view_volume.shape[0]):
-            outside = 0
-            for k in range(3):
-                v = vertices_clip[faces[f, k]]
-                d = v[0] * view_volume[p, 0] + v[1] * view_volume[p, 1] + v[2] * view_volume[p, 2]
-                if d + v[3] * view_volume[p, 3] < 0.0:
-                    outside += 1
-            if outside == 3:
-                verdict = REJECT
-        if verdict == DRAW:
-            for p in range(near_and_guard.shape[0]):
-                for k in range(3):
-                    v = vertices_clip[faces[f, k]]
-                    d = (
-                        v[0] * near_and_guard[p, 0]
-                        + v[1] * near_and_guard[p, 1]
-                        + v[2] * near_and_guard[p, 2]
-                    )
-                    if d + v[3] * near_and_guard[p, 3] < 0.0:
-                        verdict = CLIP
-        out_class[f] = verdict
+@njit(cache=True)
+def _outside_bits(x, y, z, w, planes):
+    """Bit ``p`` set where the point ``(x, y, z, w)`` is outside plane ``p``."""
+    bits = 0
+    for p in range(planes.shape[0]):
+        d = x * planes[p, 0] + y * planes[p, 1] + z * planes[p, 2]
+        if d + w * planes[p, 3] < 0.0:
+            bits |= 1 << p
+    return bits
+
+
+@njit(cache=True, nogil=True)
+def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out_view, out_clip):
+    """Cohen–Sutherland style outcodes of vertices ``[start, stop)``: one bit per plane that the
+    vertex is outside of, for the view volume and for the near plane plus guard band.
+
+    Each vertex is tested once, however many faces share it; faces then only combine bits."""
+    for i in range(start, stop):
+        x, y, z, w = vertices_clip[i, 0], vertices_clip[i, 1], vertices_clip[i, 2], vertices_clip[i, 3]
+        out_view[i] = _outside_bits(x, y, z, w, view_volume)
+        out_clip[i] = _outside_bits(x, y, z, w, near_and_guard)
+
+
+@njit(cache=True, nogil=True)
+def classify_faces(start, stop, faces, code_view, code_clip, out_class):
+    """Mark faces ``[start, stop)`` REJECT (all corners outside one view-volume plane: the AND of
+    their outcodes is not 0), CLIP (some corner outside the near plane or the guard band: the OR
+    is not 0) or DRAW (neither)."""
+    for f in range(start, stop):
+        a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+        if code_view[a] & code_view[b] & code_view[c]:
+            out_class[f] = REJECT
+        elif code_clip[a] | code_clip[b] | code_clip[c]:
+            out_class[f] = CLIP
+        else:
+            out_class[f] = DRAW
 
 
 @njit(cache=True)

@@ -67,8 +67,8 @@ def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
     if light[L_TYPE] == DIRECTIONAL:
-        return -light[L_DIRECTION : L_DIRECTION + 3], np.inf
-    to_light = light[L_POSITION : L_POSITION + 3] - p
+        return (-light[L_DIRECTION], -light[L_DIRECTION + 1], -light[L_DIRECTION + 2]), np.inf
+    to_light = (light[L_POSITION] - p[0], light[L_POSITION + 1] - p[1], light[L_POSITION + 2] - p[2])
     distance = np.sqrt(dot(to_light, to_light))
     return normalize(to_light), distance
 
@@ -103,23 +103,33 @@ def light_terms(p, n, v, material, model, ambient, lights, out):
     """The three terms of the lighting equation at one point, unclamped.
 
     ``out`` is a ``(3, 3)`` array that receives the ambient, diffuse and specular RGB sums.
+    The sums run channel by channel on scalars: no temporary arrays in a per-pixel kernel.
     """
-    color = material[M_COLOR : M_COLOR + 3]
-    specular_color = material[M_SPECULAR : M_SPECULAR + 3]
-    out[0] = material[M_KA] * ambient * color
-    out[1] = 0.0
-    out[2] = 0.0
+    for c in range(3):
+        out[0, c] = material[M_KA] * ambient[c] * material[M_COLOR + c]
+        out[1, c] = 0.0
+        out[2, c] = 0.0
     for i in range(lights.shape[0]):
         light = lights[i]
         _, _, att, spot, diffuse, specular = light_sample(light, p, n, v, material, model)
-        scale = att * spot * light[L_COLOR : L_COLOR + 3]
-        out[1] += scale * material[M_KD] * color * diffuse
-        out[2] += scale * material[M_KS] * specular_color * specular
+        for c in range(3):
+            scale = att * spot * light[L_COLOR + c]
+            out[1, c] += scale * material[M_KD] * material[M_COLOR + c] * diffuse
+            out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
 @njit(cache=True)
-def shade(p, n, v, material, model, ambient, lights):
-    """The lit colour at one point: ambient + diffuse + specular, clamped to [0, 1]."""
-    terms = np.empty((3, 3))
+def shade(p, n, v, material, model, ambient, lights, terms=None):
+    """The lit colour ``(r, g, b)`` at one point: ambient + diffuse + specular, clamped to [0, 1].
+
+    ``terms`` is an optional ``(3, 3)`` scratch array for :func:`light_terms`; kernels pass one
+    per chunk of pixels so that no pixel allocates.
+    """
+    if terms is None:
+        terms = np.empty((3, 3))
     light_terms(p, n, v, material, model, ambient, lights, terms)
-    return np.minimum(np.maximum(terms[0] + terms[1] + terms[2], 0.0), 1.0)
+    return (
+        min(max(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0), 1.0),
+        min(max(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), 1.0),
+        min(max(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), 1.0),
+    )

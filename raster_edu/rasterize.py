@@ -19,15 +19,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from raster_edu import clipping
-from raster_edu.clipping import classify_faces
+from raster_edu.clipping import classify_faces, vertex_outcodes
+from raster_edu.workers import run_chunks
 
 SUBPIXEL = 256  # fixed-point steps per pixel
 HALF = SUBPIXEL // 2  # a pixel centre's offset
 BAND = 8  # rows per band; bands are the unit of parallel work
 RASTERIZERS = ("barycentric", "scanline")
+VERTEX_CHUNK = 32768  # vertices per unit of parallel work
+TRIANGLE_CHUNK = 32768  # triangles per unit of parallel work in binning
+BAND_CHUNK = 2  # bands per unit of parallel work in drawing
 
 
 @dataclass(frozen=True)
@@ -44,14 +48,15 @@ class Fragments:
     bary: np.ndarray
 
 
-@njit(cache=True, parallel=True)
-def project_to_window(vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
-    """Perspective divide and viewport transform, to fixed-point x, y and float depth.
+@njit(cache=True, nogil=True)
+def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
+    """Perspective divide and viewport transform of vertices ``[start, stop)``, to fixed-point
+    x, y and float depth.
 
     ``x_window = (x/w + 1)·W/2``, ``y_window = (y/w + 1)·H/2`` (y up) and ``z = (z/w + 1)/2``.
     Vertices with ``w ≤ 0`` are only ever used after clipping has replaced them, so they get zeros.
     """
-    for i in prange(vertices_clip.shape[0]):
+    for i in range(start, stop):
         w = vertices_clip[i, 3]
         if w <= 0.0:
             out_x[i] = 0
@@ -213,76 +218,109 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                         _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
 
 
-@njit(cache=True)
-def bin_triangles(tri_corners, y, height):
-    """Sort triangles into bands of BAND rows by their vertical extent, keeping their order.
+@njit(cache=True, nogil=True)
+def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backfaces, first, last, counts):
+    """Binning, first pass over triangles ``[start, stop)``: the bands each one touches.
 
-    Returns ``(offsets, members)``: band b's triangles are ``members[offsets[b]:offsets[b+1]]``.
+    A triangle that draws nothing (zero area, culled, or no pixel centre in its bounding box)
+    gets an empty range. ``counts[k, b]`` is how many triangles of chunk ``k`` touch band ``b``.
     """
-    bands = (height + BAND - 1) // BAND
-    first = np.empty(tri_corners.shape[0], dtype=np.int64)
-    last = np.empty(tri_corners.shape[0], dtype=np.int64)
-    counts = np.zeros(bands + 1, dtype=np.int64)
-    for t in range(tri_corners.shape[0]):
-        c = tri_corners[t]
-        j0 = max(_ceil_div(min(y[c[0]], y[c[1]], y[c[2]]) - HALF, SUBPIXEL), 0)
-        j1 = min(_floor_div(max(y[c[0]], y[c[1]], y[c[2]]) - HALF, SUBPIXEL), height - 1)
-        if j0 > j1:
-            first[t], last[t] = 0, -1
+    k = start // chunk
+    for t in range(start, stop):
+        first[t], last[t] = 0, -1
+        x0, y0, x1, y1, x2, y2, area2, _ = triangle_setup(x, y, tri_corners[t], cull_backfaces)
+        if area2 == 0:
+            continue
+        i0, i1, j0, j1 = _bounding_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
+        if i0 > i1 or j0 > j1:
             continue
         first[t], last[t] = j0 // BAND, j1 // BAND
         for b in range(first[t], last[t] + 1):
-            counts[b + 1] += 1
-    offsets = np.cumsum(counts)
-    members = np.empty(offsets[-1], dtype=np.int64)
-    fill = offsets[:-1].copy()
-    for t in range(tri_corners.shape[0]):
+            counts[k, b] += 1
+
+
+@njit(cache=True, nogil=True)
+def fill_bands(start, stop, chunk, first, last, cursor, members):
+    """Binning, second pass: write triangles ``[start, stop)`` into their bands' lists.
+
+    ``cursor[k, b]`` is where chunk ``k``'s part of band ``b``'s list begins; chunks follow each
+    other in triangle order, so every band lists its triangles in the mesh's order."""
+    k = start // chunk
+    for t in range(start, stop):
         for b in range(first[t], last[t] + 1):
-            members[fill[b]] = t
-            fill[b] += 1
+            members[cursor[k, b]] = t
+            cursor[k, b] += 1
+
+
+def bin_triangles(tri_corners, x, y, width, height, cull_backfaces):
+    """Sort triangles into bands of BAND rows, keeping their order within each band.
+
+    Returns ``(offsets, members)``: band b's triangles are ``members[offsets[b]:offsets[b+1]]``.
+    Both passes run in parallel over chunks of triangles; the merge is a prefix sum in
+    (band, chunk) order, so the lists do not depend on the thread count.
+    """
+    count = len(tri_corners)
+    bands = (height + BAND - 1) // BAND
+    chunks = max(1, -(-count // TRIANGLE_CHUNK))
+    first = np.empty(count, dtype=np.int32)
+    last = np.empty(count, dtype=np.int32)
+    counts = np.zeros((chunks, bands), dtype=np.int64)
+    run_chunks(
+        count_bands,
+        count,
+        TRIANGLE_CHUNK,
+        TRIANGLE_CHUNK,
+        tri_corners,
+        x,
+        y,
+        width,
+        height,
+        cull_backfaces,
+        first,
+        last,
+        counts,
+    )
+    per_band = counts.sum(axis=0)
+    offsets = np.zeros(bands + 1, dtype=np.int64)
+    np.cumsum(per_band, out=offsets[1:])
+    # Chunk k's part of band b starts after the earlier bands and after chunks 0..k-1 of band b.
+    cursor = offsets[:-1][None, :] + np.cumsum(counts, axis=0) - counts
+    members = np.empty(offsets[-1], dtype=np.int32)
+    run_chunks(fill_bands, count, TRIANGLE_CHUNK, TRIANGLE_CHUNK, first, last, cursor, members)
     return offsets, members
 
 
-@njit(cache=True, parallel=True)
-def rasterize_all(
-    offsets, members, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf
+@njit(cache=True)
+def resolve_rows(
+    row_lo,
+    row_hi,
+    tri_buf,
+    tri_corners,
+    tri_source,
+    weights,
+    n_original,
+    x,
+    y,
+    inv_w,
+    perspective,
+    out_face,
+    out_bary,
 ):
-    """Each band is drawn by one thread, in triangle order: no two threads touch one pixel, and
-    the result is the same for any number of threads."""
-    for band in prange(offsets.shape[0] - 1):
-        rasterize_band(
-            band,
-            members[offsets[band] : offsets[band + 1]],
-            tri_corners,
-            x,
-            y,
-            z,
-            width,
-            height,
-            cull_backfaces,
-            scanline,
-            depth,
-            tri_buf,
-        )
-
-
-@njit(cache=True, parallel=True)
-def resolve(
-    tri_buf, tri_corners, tri_source, weights, n_original, x, y, inv_w, perspective, out_face, out_bary
-):
-    """Barycentric weights of the source face at every covered pixel centre.
+    """Barycentric weights of the source face at every pixel centre of image rows
+    ``[row_lo, row_hi)`` (0 and face −1 where nothing was drawn).
 
     Screen-space weights ``λ_k = w_k / area`` are affine in the window. Attributes are affine in
     *world* space, which the divide by w has bent; ``λ_k / w_k`` renormalised undoes that (the
     ``affine`` switch skips it, to show what goes wrong)."""
     height, width = tri_buf.shape
-    for row in prange(height):
+    for row in range(row_lo, row_hi):
         j = height - 1 - row
         py = j * SUBPIXEL + HALF
         for i in range(width):
             t = tri_buf[row, i]
             if t < 0:
                 out_face[row, i] = -1
+                out_bary[row, i, 0], out_bary[row, i, 1], out_bary[row, i, 2] = 0.0, 0.0, 0.0
                 continue
             c = tri_corners[t]
             px = i * SUBPIXEL + HALF
@@ -300,11 +338,73 @@ def resolve(
                 out_bary[row, i, 0], out_bary[row, i, 1], out_bary[row, i, 2] = b0, b1, b2
             else:
                 # A clipped triangle: its corners are mixtures of the source face's corners.
-                out_bary[row, i] = (
-                    b0 * weights[c[0] - n_original]
-                    + b1 * weights[c[1] - n_original]
-                    + b2 * weights[c[2] - n_original]
-                )
+                for k in range(3):
+                    out_bary[row, i, k] = (
+                        b0 * weights[c[0] - n_original, k]
+                        + b1 * weights[c[1] - n_original, k]
+                        + b2 * weights[c[2] - n_original, k]
+                    )
+
+
+@njit(cache=True, nogil=True)
+def draw_bands(
+    start,
+    stop,
+    offsets,
+    members,
+    tri_corners,
+    tri_source,
+    weights,
+    n_original,
+    x,
+    y,
+    z,
+    inv_w,
+    width,
+    height,
+    cull_backfaces,
+    scanline,
+    perspective,
+    depth,
+    tri_buf,
+    out_face,
+    out_bary,
+):
+    """Bands ``[start, stop)``: rasterize each band's triangles in list order, then resolve its
+    rows. No two bands share a pixel, so the image is the same for any number of threads."""
+    for band in range(start, stop):
+        rasterize_band(
+            band,
+            members[offsets[band] : offsets[band + 1]],
+            tri_corners,
+            x,
+            y,
+            z,
+            width,
+            height,
+            cull_backfaces,
+            scanline,
+            depth,
+            tri_buf,
+        )
+        # Window rows [row_lo, row_hi] of the band are image rows [H-1-row_hi, H-1-row_lo].
+        row_lo = band * BAND
+        row_hi = min(row_lo + BAND, height)
+        resolve_rows(
+            height - row_hi,
+            height - row_lo,
+            tri_buf,
+            tri_corners,
+            tri_source,
+            weights,
+            n_original,
+            x,
+            y,
+            inv_w,
+            perspective,
+            out_face,
+            out_bary,
+        )
 
 
 def rasterize(
@@ -343,56 +443,67 @@ def rasterize(
         raise ValueError(f"render.interpolation: {interpolation!r} is not perspective or affine")
 
     # Clip: keep faces that need nothing, drop invisible ones, cut the rest into new triangles.
+    n_original = len(vertices_clip)
+    code_view = np.empty(n_original, dtype=np.int32)
+    code_clip = np.empty(n_original, dtype=np.int32)
+    run_chunks(
+        vertex_outcodes,
+        n_original,
+        VERTEX_CHUNK,
+        vertices_clip,
+        clipping.VIEW_VOLUME,
+        clipping.NEAR_AND_GUARD,
+        code_view,
+        code_clip,
+    )
     verdict = np.empty(len(faces), dtype=np.int8)
-    classify_faces(vertices_clip, faces, clipping.VIEW_VOLUME, clipping.NEAR_AND_GUARD, verdict)
+    run_chunks(classify_faces, len(faces), TRIANGLE_CHUNK, faces, code_view, code_clip, verdict)
     drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
     cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
     new_clip, new_weights, new_source = clipping.clip_faces(
         vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
     )
-    n_original = len(vertices_clip)
     all_clip = np.concatenate([vertices_clip, new_clip]) if len(new_clip) else vertices_clip
     new_corners = (n_original + np.arange(len(new_clip), dtype=np.int32)).reshape(-1, 3)
-    tri_corners = np.concatenate([faces[drawn], new_corners])
-    tri_source = np.concatenate([drawn, new_source])
+    if len(drawn) == len(faces):  # the common case: nothing to cut or drop, so no copy either
+        tri_corners, tri_source = faces, drawn
+    else:
+        tri_corners = np.concatenate([faces[drawn], new_corners])
+        tri_source = np.concatenate([drawn, new_source])
 
     # Project every vertex to the window, in 1/256-pixel fixed point.
     count = len(all_clip)
     x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
     z, inv_w = np.empty(count), np.empty(count)
-    project_to_window(all_clip, width, height, x, y, z, inv_w)
+    run_chunks(project_to_window, count, VERTEX_CHUNK, all_clip, width, height, x, y, z, inv_w)
 
-    # Depth test LESS against a buffer cleared to the far plane.
+    # Depth test LESS against a buffer cleared to the far plane; then the per-pixel record.
+    offsets, members = bin_triangles(tri_corners, x, y, width, height, cull_backfaces)
     depth = np.ones((height, width))
-    tri_buf = np.full((height, width), -1, dtype=np.int64)
-    offsets, members = bin_triangles(tri_corners, y, height)
-    rasterize_all(
+    tri_buf = np.full((height, width), -1, dtype=np.int32)
+    face_id = np.empty((height, width), dtype=np.int32)
+    bary = np.empty((height, width, 3))
+    run_chunks(
+        draw_bands,
+        len(offsets) - 1,
+        BAND_CHUNK,
         offsets,
         members,
-        tri_corners,
-        x,
-        y,
-        z,
-        width,
-        height,
-        cull_backfaces,
-        rasterizer == "scanline",
-        depth,
-        tri_buf,
-    )
-
-    face_id = np.empty((height, width), dtype=np.int32)
-    bary = np.zeros((height, width, 3))
-    resolve(
-        tri_buf,
         tri_corners,
         tri_source,
         new_weights,
         n_original,
         x,
         y,
+        z,
         inv_w,
+        width,
+        height,
+        cull_backfaces,
+        rasterizer == "scanline",
         interpolation == "perspective",
+        depth,
+        tri_buf,
         face_id,
         bary,
     )

@@ -3,8 +3,10 @@
 This is the one place where reflection equations live. The renderer's kernels, the worked
 examples, the explain-a-pixel trace and the lessons all call these functions.
 
-Every vector argument is a unit ``(3,) float64`` array in world space:
-``n`` the surface normal, ``l`` towards the light, ``v`` towards the viewer.
+Every vector argument is a unit vector in world space, a ``(3,) float64`` array or a 3-tuple:
+``n`` the surface normal, ``l`` towards the light, ``v`` towards the viewer. The vector helpers
+return 3-tuples, not arrays: inside a compiled kernel a tuple lives in registers, while every new
+array is a heap allocation — at a million pixels that is the difference between 60 ms and 700 ms.
 Each model returns two dimensionless factors that the lighting equation
 (:func:`raster_edu.lighting.light_terms`) multiplies by ``kd · C`` and ``ks · S``::
 
@@ -35,23 +37,24 @@ def dot(a, b):
 
 @njit(cache=True)
 def normalize(a):
-    """``a / |a|``; the zero vector stays zero (a degenerate input has no direction)."""
+    """``a / |a|`` as a 3-tuple; the zero vector stays zero (a degenerate input has no direction)."""
     length = np.sqrt(dot(a, a))
     if length == 0.0:
-        return np.zeros(3)
-    return a / length
+        return (0.0, 0.0, 0.0)
+    return (a[0] / length, a[1] / length, a[2] / length)
 
 
 @njit(cache=True)
 def reflect(l, n):
-    """Mirror direction of ``l`` about ``n``: ``R = 2 (N·L) N − L``."""
-    return 2.0 * dot(n, l) * n - l
+    """Mirror direction of ``l`` about ``n``, as a 3-tuple: ``R = 2 (N·L) N − L``."""
+    twice = 2.0 * dot(n, l)
+    return (twice * n[0] - l[0], twice * n[1] - l[1], twice * n[2] - l[2])
 
 
 @njit(cache=True)
 def halfway(l, v):
-    """Blinn's half vector ``H = normalize(L + V)``, midway between light and viewer."""
-    return normalize(l + v)
+    """Blinn's half vector ``H = normalize(L + V)`` (a 3-tuple), midway between light and viewer."""
+    return normalize((l[0] + v[0], l[1] + v[1], l[2] + v[2]))
 
 
 @njit(cache=True)

@@ -8,13 +8,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from raster_edu.lighting import pack_lights, pack_material
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
 from raster_edu.scene import Scene, load_scene
-from raster_edu.shading import Lighting, shade_fragments
-from raster_edu.transforms import normal_matrix, transform_points
+from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
+from raster_edu.transforms import normal_matrix, transform_normals, transform_points
+from raster_edu.workers import run_chunks
 
 RENDER_OVERRIDES = ("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma")
 IMAGE_OVERRIDES = ("width", "height", "background")
@@ -94,10 +96,8 @@ def transform_mesh(scene: Scene) -> Geometry:
     """
     mesh = scene.build_mesh()
     model = scene.model_matrix()
-    vertices_world = transform_points(model, mesh.vertices)[:, :3]
-    normals_world = mesh.normals @ normal_matrix(model).T
-    length = np.linalg.norm(normals_world, axis=1, keepdims=True)
-    normals_world = np.divide(normals_world, length, out=np.zeros_like(normals_world), where=length > 0)
+    vertices_world = np.ascontiguousarray(transform_points(model, mesh.vertices)[:, :3])
+    normals_world = transform_normals(normal_matrix(model), mesh.normals)
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
     vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
@@ -134,7 +134,19 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
 
 def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene) -> Frame:
     """Background where nothing was drawn, then gamma (the background is linear too)."""
-    covered = fragments.face_id >= 0
-    color = np.where(covered[..., None], color, np.asarray(scene.image["background"]))
-    color = encode_gamma(np.clip(color, 0.0, 1.0), scene.render["gamma"])
-    return Frame(color.astype(np.float32), fragments.depth.astype(np.float32), fragments.face_id)
+    linear = np.empty(color.shape, dtype=np.float32)
+    background = np.asarray(scene.image["background"], dtype=np.float64)
+    run_chunks(_background_and_clamp, len(color), ROW_CHUNK, color, fragments.face_id, background, linear)
+    color = encode_gamma(linear, scene.render["gamma"])
+    return Frame(color.astype(np.float32, copy=False), fragments.depth.astype(np.float32), fragments.face_id)
+
+
+@njit(cache=True, nogil=True)
+def _background_and_clamp(start, stop, color, face_id, background, out):
+    """Rows ``[start, stop)`` of the linear frame: the background where ``face_id`` is −1, else the
+    colour clamped to [0, 1], as float32 (one pass instead of numpy's where, clip and astype)."""
+    for row in range(start, stop):
+        for col in range(color.shape[1]):
+            for c in range(3):
+                value = color[row, col, c] if face_id[row, col] >= 0 else background[c]
+                out[row, col, c] = min(max(value, 0.0), 1.0)

@@ -14,12 +14,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from raster_edu.lighting import shade
 from raster_edu.rasterize import Fragments
 from raster_edu.reflection import dot, normalize
+from raster_edu.workers import run_chunks
 
+ROW_CHUNK = 16  # image rows per unit of parallel work
+ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
 SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", "phong": "phong"}
 
 
@@ -55,17 +58,31 @@ class Lighting:
 
 @njit(cache=True)
 def view_vector(p, eye, view_dir, orthographic):
-    """Unit vector from surface point ``p`` towards the viewer."""
+    """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
     if orthographic:
-        return -view_dir
-    return normalize(eye - p)
+        return (-view_dir[0], -view_dir[1], -view_dir[2])
+    return normalize((eye[0] - p[0], eye[1] - p[1], eye[2] - p[2]))
 
 
 @njit(cache=True)
 def centroid_and_normal(vertices, faces, f):
-    """Centroid of face ``f`` and its unit geometric normal ``(b − a) × (c − a)``."""
+    """Centroid of face ``f`` and its unit geometric normal ``(b − a) × (c − a)`` (3-tuples)."""
     a, b, c = vertices[faces[f, 0]], vertices[faces[f, 1]], vertices[faces[f, 2]]
-    return (a + b + c) / 3.0, normalize(np.cross(b - a, c - a))
+    centroid = ((a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0, (a[2] + b[2] + c[2]) / 3.0)
+    u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
+    w = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
+    cross = (u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0])
+    return centroid, normalize(cross)
+
+
+@njit(cache=True)
+def _blend(values, a, b, c, bary):
+    """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
+    return (
+        bary[0] * values[a, 0] + bary[1] * values[b, 0] + bary[2] * values[c, 0],
+        bary[0] * values[a, 1] + bary[1] * values[b, 1] + bary[2] * values[c, 1],
+        bary[0] * values[a, 2] + bary[1] * values[b, 2] + bary[2] * values[c, 2],
+    )
 
 
 @njit(cache=True)
@@ -75,54 +92,91 @@ def interpolated_point(vertices, normals, faces, f, bary):
     Where the interpolated normal vanishes (opposite vertex normals), the face normal stands in.
     """
     a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
-    p = bary[0] * vertices[a] + bary[1] * vertices[b] + bary[2] * vertices[c]
-    n = normalize(bary[0] * normals[a] + bary[1] * normals[b] + bary[2] * normals[c])
+    p = _blend(vertices, a, b, c, bary)
+    n = normalize(_blend(normals, a, b, c, bary))
     if dot(n, n) == 0.0:
         n = centroid_and_normal(vertices, faces, f)[1]
     return p, n
 
 
-@njit(cache=True, parallel=True)
+# The kernels below each handle the items [start, stop) of a split made by
+# raster_edu.workers.run_chunks: faces, vertices, or image rows.
+
+
+@njit(cache=True, nogil=True)
 def shade_faces(
-    face_needed, vertices, faces, eye, view_dir, orthographic, material, model, ambient, lights, out
+    start,
+    stop,
+    face_needed,
+    vertices,
+    faces,
+    eye,
+    view_dir,
+    orthographic,
+    material,
+    model,
+    ambient,
+    lights,
+    out,
 ):
     """Flat shading: one colour per needed face, at the centroid with the face normal."""
-    for f in prange(faces.shape[0]):
+    terms = np.empty((3, 3))
+    for f in range(start, stop):
         if face_needed[f]:
             p, n = centroid_and_normal(vertices, faces, f)
             v = view_vector(p, eye, view_dir, orthographic)
-            out[f] = shade(p, n, v, material, model, ambient, lights)
+            out[f] = shade(p, n, v, material, model, ambient, lights, terms)
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True)
 def shade_vertices(
-    vertex_needed, vertices, normals, eye, view_dir, orthographic, material, model, ambient, lights, out
+    start,
+    stop,
+    vertex_needed,
+    vertices,
+    normals,
+    eye,
+    view_dir,
+    orthographic,
+    material,
+    model,
+    ambient,
+    lights,
+    out,
 ):
     """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
-    for i in prange(vertices.shape[0]):
+    terms = np.empty((3, 3))
+    for i in range(start, stop):
         if vertex_needed[i]:
             p = vertices[i]
             v = view_vector(p, eye, view_dir, orthographic)
-            out[i] = shade(p, normals[i], v, material, model, ambient, lights)
+            out[i] = shade(p, normals[i], v, material, model, ambient, lights, terms)
 
 
-@njit(cache=True, parallel=True)
-def interpolate_vertex_colors(face_id, bary, faces, vertex_color, out):
-    """Gouraud's second half: each pixel blends its face's three vertex colours."""
-    for row in prange(face_id.shape[0]):
+@njit(cache=True, nogil=True)
+def fill_face_colors(start, stop, face_id, face_color, out):
+    """Flat shading's second half: each pixel takes its face's colour."""
+    for row in range(start, stop):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                w = bary[row, col]
-                out[row, col] = (
-                    w[0] * vertex_color[faces[f, 0]]
-                    + w[1] * vertex_color[faces[f, 1]]
-                    + w[2] * vertex_color[faces[f, 2]]
-                )
+                out[row, col] = face_color[f]
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, nogil=True)
+def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, out):
+    """Gouraud's second half: each pixel blends its face's three vertex colours."""
+    for row in range(start, stop):
+        for col in range(face_id.shape[1]):
+            f = face_id[row, col]
+            if f >= 0:
+                out[row, col] = _blend(vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], bary[row, col])
+
+
+@njit(cache=True, nogil=True)
 def shade_pixels(
+    start,
+    stop,
     face_id,
     bary,
     vertices,
@@ -138,13 +192,14 @@ def shade_pixels(
     out,
 ):
     """Phong shading: the lighting equation at every covered pixel."""
-    for row in prange(face_id.shape[0]):
+    terms = np.empty((3, 3))
+    for row in range(start, stop):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
                 p, n = interpolated_point(vertices, normals, faces, f, bary[row, col])
                 v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col] = shade(p, n, v, material, model, ambient, lights)
+                out[row, col] = shade(p, n, v, material, model, ambient, lights, terms)
 
 
 def shade_fragments(
@@ -161,22 +216,51 @@ def shade_fragments(
     mesh costs no more to light than the pixels it covers.
     """
     face_id, bary = fragments.face_id, fragments.bary
+    height = face_id.shape[0]
     color = np.zeros(face_id.shape + (3,))
     visible_faces = np.zeros(len(faces), dtype=np.bool_)
     visible_faces[face_id[face_id >= 0]] = True
     if mode == "lambert":
         face_color = np.zeros((len(faces), 3))
-        shade_faces(visible_faces, vertices_world, faces, *lighting.kernel_args(), face_color)
-        covered = face_id >= 0
-        color[covered] = face_color[face_id[covered]]
+        run_chunks(
+            shade_faces,
+            len(faces),
+            ITEM_CHUNK,
+            visible_faces,
+            vertices_world,
+            faces,
+            *lighting.kernel_args(),
+            face_color,
+        )
+        run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
         visible_vertices[faces[visible_faces].ravel()] = True
         vertex_color = np.zeros((len(vertices_world), 3))
-        shade_vertices(visible_vertices, vertices_world, normals_world, *lighting.kernel_args(), vertex_color)
-        interpolate_vertex_colors(face_id, bary, faces, vertex_color, color)
+        run_chunks(
+            shade_vertices,
+            len(vertices_world),
+            ITEM_CHUNK,
+            visible_vertices,
+            vertices_world,
+            normals_world,
+            *lighting.kernel_args(),
+            vertex_color,
+        )
+        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
     elif mode == "phong":
-        shade_pixels(face_id, bary, vertices_world, normals_world, faces, *lighting.kernel_args(), color)
+        run_chunks(
+            shade_pixels,
+            height,
+            ROW_CHUNK,
+            face_id,
+            bary,
+            vertices_world,
+            normals_world,
+            faces,
+            *lighting.kernel_args(),
+            color,
+        )
     else:
         raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
     return color

@@ -8,8 +8,12 @@ the camera looks down its own −z axis, and NDC spans [−1, 1] on every axis.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from raster_edu.validation import as_vector
+from raster_edu.workers import run_chunks
+
+POINT_CHUNK = 65536  # points per unit of parallel work
 
 
 def _unit(v: np.ndarray, field: str) -> np.ndarray:
@@ -119,5 +123,53 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
 
 def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Apply a ``(4, 4)`` matrix to ``(n, 3)`` points; returns ``(n, 4)`` homogeneous coordinates."""
-    homogeneous = np.concatenate([points, np.ones((len(points), 1))], axis=1)
-    return homogeneous @ matrix.T
+    matrix = np.ascontiguousarray(matrix, dtype=np.float64)
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    out = np.empty((len(points), 4))
+    run_chunks(_transform_points, len(points), POINT_CHUNK, matrix, points, out)
+    return out
+
+
+def transform_normals(normal_mat: np.ndarray, normals: np.ndarray) -> np.ndarray:
+    """Apply a ``(3, 3)`` normal matrix to ``(n, 3)`` normals and renormalise (zero stays zero)."""
+    normal_mat = np.ascontiguousarray(normal_mat, dtype=np.float64)
+    normals = np.ascontiguousarray(normals, dtype=np.float64)
+    out = np.empty((len(normals), 3))
+    run_chunks(_transform_normals, len(normals), POINT_CHUNK, normal_mat, normals, out)
+    return out
+
+
+# Written out as loops rather than ``points @ matrix.T``: for a tall (n, 3) array numpy hands the
+# product to BLAS, which is many times slower than this on a few cores.
+
+
+@njit(cache=True, nogil=True)
+def _transform_points(start, stop, matrix, points, out):
+    for i in range(start, stop):
+        for r in range(4):
+            out[i, r] = (
+                matrix[r, 0] * points[i, 0] + matrix[r, 1] * points[i, 1] + matrix[r, 2] * points[i, 2]
+            ) + matrix[r, 3]
+
+
+@njit(cache=True, nogil=True)
+def _transform_normals(start, stop, normal_mat, normals, out):
+    for i in range(start, stop):
+        x = (
+            normal_mat[0, 0] * normals[i, 0]
+            + normal_mat[0, 1] * normals[i, 1]
+            + normal_mat[0, 2] * normals[i, 2]
+        )
+        y = (
+            normal_mat[1, 0] * normals[i, 0]
+            + normal_mat[1, 1] * normals[i, 1]
+            + normal_mat[1, 2] * normals[i, 2]
+        )
+        z = (
+            normal_mat[2, 0] * normals[i, 0]
+            + normal_mat[2, 1] * normals[i, 1]
+            + normal_mat[2, 2] * normals[i, 2]
+        )
+        length = np.sqrt(x * x + y * y + z * z)
+        scale = 1.0 / length if length > 0.0 else 0.0
+        out[i, 0], out[i, 1], out[i, 2] = x * scale, y * scale, z * scale

@@ -1,0 +1,53 @@
+"""Running a kernel over chunks of work on several threads, with a result that never depends on
+how many threads there are.
+
+Why threads and not Numba's ``parallel=True``: a ``prange`` kernel takes seconds to compile and
+the renderer has a dozen kernels, so the first render would wait half a minute. Here every
+kernel is an ordinary serial ``@njit(nogil=True)`` function that works on the items
+``[start, stop)`` it is given; releasing the GIL lets several Python threads run such calls at
+the same time. Determinism comes from the split itself: each chunk writes only its own slice of
+the output, so it does not matter which thread runs which chunk, or in what order.
+
+The thread count is Numba's (``NUMBA_NUM_THREADS``, by default the number of cores).
+With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply take turns.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from functools import lru_cache
+
+import numba
+
+
+def thread_count() -> int:
+    """How many threads share the work (``NUMBA_NUM_THREADS``)."""
+    return max(1, int(numba.config.NUMBA_NUM_THREADS))
+
+
+@lru_cache(maxsize=4)
+def _pool(threads: int) -> ThreadPoolExecutor:
+    return ThreadPoolExecutor(max_workers=threads, thread_name_prefix="raster_edu")
+
+
+def chunk_bounds(count: int, chunk: int) -> list[tuple[int, int]]:
+    """``[(0, chunk), (chunk, 2·chunk), ..., (·, count)]``: consecutive half-open ranges."""
+    return [(start, min(start + chunk, count)) for start in range(0, count, chunk)]
+
+
+def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
+    """Call ``kernel(start, stop, *args)`` for every chunk of ``range(count)``, on all threads.
+
+    ``kernel`` must write only outputs that belong to its own items (that is what makes the
+    result independent of the thread count) and must be compiled with ``nogil=True``.
+    """
+    bounds = chunk_bounds(count, max(1, chunk))
+    threads = min(thread_count(), len(bounds))
+    if threads <= 1:
+        for start, stop in bounds:
+            kernel(start, stop, *args)
+        return
+    futures = [_pool(threads).submit(kernel, start, stop, *args) for start, stop in bounds]
+    for future in futures:
+        future.result()  # re-raises a kernel's exception here
