@@ -142,6 +142,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(exit_.code or 0)
     try:
         args.run(args)
+    except BrokenPipeError:  # output piped into `head` and closed early: not an error
+        sys.stderr.close()
+        return 0
     except (ValueError, OSError) as error:
         print(f"raster-edu: error: {error}", file=sys.stderr)
         return 2
