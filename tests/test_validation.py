@@ -227,7 +227,10 @@ def test_scene_vectors(section, key, value, expected):
         ({"mesh": {"primitive": "icosphere", "radius": -1}}, r"mesh\.radius: -1 must be > 0"),
         ({"mesh": {"primitive": "icosphere", "radius": 1e20}}, r"mesh\.radius: 1e\+20 must be <= 1e\+12"),
         ({"mesh": {"primitive": "uv_sphere", "rows": 4096, "columns": 4096}}, r"mesh: 16,777,216 vertices"),
-        ({"mesh": {"primitive": "torus_knot", "segments": 100000, "sides": 1024}}, r"mesh: 102,400,000 vertices"),
+        (
+            {"mesh": {"primitive": "torus_knot", "segments": 100000, "sides": 1024}},
+            r"mesh: 102,400,000 vertices",
+        ),
         (
             {"mesh": {"scale": 0.0}},
             r"mesh\.scale: 0\.0 must have every factor's size within \[1e-06, 1e\+06\]",
