@@ -275,7 +275,12 @@ def _mesh(table) -> dict:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
     else:
         name = as_choice(t["primitive"], PRIMITIVES, "mesh.primitive")
-        allowed = {"primitive", *MESH_PLACEMENT, *inspect.signature(PRIMITIVES[name]).parameters}
+        parameters = inspect.signature(PRIMITIVES[name]).parameters
+        allowed = {"primitive", *MESH_PLACEMENT, *parameters}
+        for key in parameters:
+            # Every primitive parameter is one number; the primitive itself checks its range.
+            if key in t and isinstance(t[key], (list, tuple, Mapping)):
+                raise ValueError(f"mesh.{key}: {t[key]!r} must be a single number")
     check_keys(t, sorted(allowed), "mesh")
     t["translate"] = as_vector(t["translate"], 3, "mesh.translate").tolist()
     t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()

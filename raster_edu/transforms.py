@@ -33,7 +33,9 @@ def look_at(eye, target, up) -> np.ndarray:
     eye = as_vector(eye, 3, "camera.eye")
     target = as_vector(target, 3, "camera.target")
     up = as_vector(up, 3, "camera.up")
-    forward = _unit(target - eye, "camera.target (must differ from camera.eye)")
+    if np.array_equal(target, eye):
+        raise ValueError(f"camera.target: {target.tolist()} must differ from camera.eye")
+    forward = _unit(target - eye, "camera.target")
     side = np.cross(forward, up)
     if np.linalg.norm(side) < 1e-12 * max(1.0, float(np.linalg.norm(up))):
         raise ValueError("camera.up: must not be parallel to the viewing direction")

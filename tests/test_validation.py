@@ -225,6 +225,14 @@ def test_scene_vectors(section, key, value, expected):
             r"mesh\.subdivisions: 2\.5 is not a whole",
         ),
         ({"mesh": {"primitive": "icosphere", "radius": -1}}, r"mesh\.radius: -1 must be > 0"),
+        (
+            {"mesh": {"primitive": "icosphere", "radius": [1, 2]}},
+            r"mesh\.radius: \[1, 2\] must be a single number",
+        ),
+        (
+            {"mesh": {"primitive": "cube", "size": {"x": 1}}},
+            r"mesh\.size: \{'x': 1\} must be a single number",
+        ),
         ({"mesh": {"primitive": "icosphere", "radius": 1e20}}, r"mesh\.radius: 1e\+20 must be <= 1e\+12"),
         ({"mesh": {"primitive": "uv_sphere", "rows": 4096, "columns": 4096}}, r"mesh: 16,777,216 vertices"),
         (

@@ -1,0 +1,66 @@
+"""The rasterizer and shading tests again, with every kernel compiled bounds-checked.
+
+Numba does not check array indices: an index one past the end reads or writes whatever memory is
+there. With ``NUMBA_BOUNDSCHECK=1`` every index is checked and a bad one raises IndexError, so
+running the kernel tests that way proves that none of them ever indexes out of bounds. The
+checked kernels go to a separate cache folder, so they never mix with the fast ones.
+"""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# A focused subset: the rasterizer (clipping, both rasterizers, the reference), every shading
+# mode and reflection model, and the degenerate cases where an index is most likely to go wrong.
+SUBSET = [
+    "tests/test_rasterize.py",
+    "tests/test_render.py::test_shading_modes_match_the_numpy_reference",
+    "tests/test_render.py::test_camera_inside_the_view_of_a_big_floor_clips_at_the_near_plane",
+    "tests/test_render.py::test_head_on_and_45_degree_directional_light",
+    "tests/test_degenerate.py",
+    "tests/test_properties.py::test_rasterize_any_clip_coordinates",
+    "tests/test_watertight.py::test_random_convex_meshes",
+]
+
+
+def checked_env(tmp_path):
+    env = {**os.environ, "NUMBA_BOUNDSCHECK": "1", "NUMBA_CACHE_DIR": str(tmp_path / "numba-boundscheck")}
+    env.pop("NUMBA_DISABLE_JIT", None)
+    return env
+
+
+def test_boundscheck_is_in_force(tmp_path):
+    # The switch itself: an out-of-range index in a compiled function raises instead of reading.
+    probe = (
+        "import numpy as np\nfrom numba import njit\n"
+        "@njit\ndef f(a, i):\n    return a[i]\n"
+        "try:\n    f(np.zeros(3), 5)\nexcept IndexError:\n    print('checked')\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", probe], env=checked_env(tmp_path), capture_output=True, text=True, timeout=120
+    )
+    assert result.stdout.strip() == "checked", result.stderr
+
+
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="needs compiled kernels")
+def test_kernel_tests_pass_with_bounds_checking(tmp_path):
+    result = subprocess.run(
+        [sys.executable, "-m", "pytest", "-o", "addopts=", "-q", "-x", "-p", "no:cacheprovider", *SUBSET],
+        cwd=ROOT,
+        env=checked_env(tmp_path),
+        capture_output=True,
+        text=True,
+        timeout=1200,
+    )
+    tail = "\n".join(result.stdout.splitlines()[-30:])
+    assert result.returncode == 0, tail + result.stderr[-3000:]
+    summary = re.search(r"^(\d+) passed", result.stdout.splitlines()[-1])
+    assert summary and int(summary.group(1)) >= 50, tail
+    # Every kernel was compiled afresh, with the checks, into the separate folder.
+    assert list((tmp_path / "numba-boundscheck").rglob("*.nbi"))
