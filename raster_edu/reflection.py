@@ -88,6 +88,122 @@ def blinn_phong(n, l, v, shininess):
     return max(dot(n, halfway(l, v)), 0.0) ** shininess
 
 
+# Selectors of the Cook-Torrance terms (see :func:`cook_torrance_brdf`).
+D_BECKMANN, D_GGX = 0, 1
+G_COOK_TORRANCE, G_SMITH_GGX = 0, 1
+DENOM_PI, DENOM_FOUR = 0, 1
+
+
+@njit(cache=True)
+def beckmann(n_dot_h, m):
+    """Beckmann's microfacet distribution ``D = exp(−tan²α / m²) / (π m² cos⁴α)``.
+
+    ``α`` is the angle between N and H (``cos α = n_dot_h``), ``m`` the RMS slope of the
+    facets (Beckmann & Spizzichino 1963, as used by Cook & Torrance 1982, eq. in §3). Normalised so that
+    ``∫ D cos α dω = 1`` over the hemisphere; zero for ``n_dot_h ≤ 0`` (facets facing away).
+    """
+    if n_dot_h <= 0.0:
+        return 0.0
+    cos2 = n_dot_h * n_dot_h
+    tan2 = (1.0 - cos2) / cos2
+    return np.exp(-tan2 / (m * m)) / (np.pi * m * m * cos2 * cos2)
+
+
+@njit(cache=True)
+def ggx(n_dot_h, alpha):
+    """GGX / Trowbridge-Reitz distribution ``D = α² / (π ((N·H)²(α² − 1) + 1)²)``.
+
+    Trowbridge & Reitz 1975; named GGX by Walter et al. 2007, "Microfacet Models for Refraction
+    through Rough Surfaces", eq. 33. Normalised like :func:`beckmann`; zero for ``n_dot_h ≤ 0``.
+    """
+    if n_dot_h <= 0.0:
+        return 0.0
+    a2 = alpha * alpha
+    t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0
+    return a2 / (np.pi * t * t)
+
+
+@njit(cache=True)
+def schlick_fresnel(cos_theta, f0):
+    """Schlick's Fresnel approximation ``F = f0 + (1 − f0)(1 − cos θ)^5``.
+
+    Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering". ``f0`` is the
+    reflectance at normal incidence; ``cos θ`` is clamped to [0, 1].
+    """
+    c = min(max(cos_theta, 0.0), 1.0)
+    return f0 + (1.0 - f0) * (1.0 - c) ** 5
+
+
+@njit(cache=True)
+def cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h):
+    """Cook-Torrance masking/shadowing ``G = min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))``.
+
+    Cook & Torrance 1982 (after Blinn 1977), V-groove facets: the share of a facet that is
+    neither hidden from the viewer nor shadowed from the light. Zero when ``V·H ≤ 0``.
+    """
+    if v_dot_h <= 0.0:
+        return 0.0
+    masking = 2.0 * n_dot_h * n_dot_v / v_dot_h
+    shadowing = 2.0 * n_dot_h * n_dot_l / v_dot_h
+    return max(min(1.0, masking, shadowing), 0.0)
+
+
+@njit(cache=True)
+def smith_ggx_g1(n_dot_x, alpha):
+    """Smith's one-direction GGX term ``G1 = 2 (N·X) / ((N·X) + sqrt(α² + (1 − α²)(N·X)²))``
+    (Walter et al. 2007, eq. 34); zero for ``N·X ≤ 0``."""
+    if n_dot_x <= 0.0:
+        return 0.0
+    a2 = alpha * alpha
+    return 2.0 * n_dot_x / (n_dot_x + np.sqrt(a2 + (1.0 - a2) * n_dot_x * n_dot_x))
+
+
+@njit(cache=True)
+def smith_ggx_geometry(n_dot_l, n_dot_v, alpha):
+    """Separable Smith masking-shadowing for GGX: ``G = G1(N·L) · G1(N·V)``
+    (Walter et al. 2007, eqs. 23 and 34), see :func:`smith_ggx_g1`."""
+    return smith_ggx_g1(n_dot_l, alpha) * smith_ggx_g1(n_dot_v, alpha)
+
+
+@njit(cache=True)
+def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominator):
+    """The Cook-Torrance specular BRDF ``ρs = F · D · G / (k (N·V)(N·L))``.
+
+    Cook & Torrance 1982, "A Reflectance Model for Computer Graphics"; document 000 prints it as
+    ``ρs = F D G / π[(N·V)(N·L)]``.
+
+    - ``distribution``: :data:`D_BECKMANN` (0, :func:`beckmann` with ``m = roughness``) or
+      :data:`D_GGX` (1, :func:`ggx` with ``α = roughness``). Roughness is used directly as
+      Beckmann's RMS slope ``m`` and as GGX's ``α``: with the same value both lobes have the
+      same peak ``D(N·H = 1) = 1 / (π roughness²)`` and nearly the same width near the peak.
+    - ``geometry``: :data:`G_COOK_TORRANCE` (0, :func:`cook_torrance_geometry`) or
+      :data:`G_SMITH_GGX` (1, :func:`smith_ggx_geometry` with ``α = roughness``).
+    - ``denominator``: :data:`DENOM_PI` (0, ``k = π``, as printed in the document) or
+      :data:`DENOM_FOUR` (1, ``k = 4``, the modern form that follows from the microfacet
+      Jacobian, Walter et al. 2007 eq. 20).
+    - Fresnel: :func:`schlick_fresnel` at ``cos θ = V·H`` with reflectance ``f0``.
+
+    Returns 0 where ``N·L ≤ 0`` or ``N·V ≤ 0`` (light or viewer below the surface).
+    """
+    n_dot_l = dot(n, l)
+    n_dot_v = dot(n, v)
+    if n_dot_l <= 0.0 or n_dot_v <= 0.0:
+        return 0.0
+    h = halfway(l, v)
+    n_dot_h = dot(n, h)
+    v_dot_h = dot(v, h)
+    if distribution == D_GGX:
+        d = ggx(n_dot_h, roughness)
+    else:
+        d = beckmann(n_dot_h, roughness)
+    if geometry == G_SMITH_GGX:
+        g = smith_ggx_geometry(n_dot_l, n_dot_v, roughness)
+    else:
+        g = cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h)
+    k = np.pi if denominator == DENOM_PI else 4.0
+    return schlick_fresnel(v_dot_h, f0) * d * g / (k * n_dot_v * n_dot_l)
+
+
 @njit(cache=True)
 def reflection_factors(model, n, l, v, params):
     """``(diffuse, specular)`` factors of ``model`` (an id from :data:`MODELS`).
