@@ -10,6 +10,16 @@ Each model returns two dimensionless factors that the lighting equation
 
     c = ka·I_a·C + Σ_l att_l · spot_l · I_l · (kd·C·diffuse_l + ks·S·specular_l)
 
+**From a BRDF to the two factors.** A physically based model is a BRDF ``f`` (per steradian).
+Lambert's BRDF is ``kd·C/π`` and its factor is ``max(N·L, 0)``, so the renderer reads a light's
+``I_l`` as ``π ×`` the irradiance it delivers at normal incidence, and every BRDF here becomes a
+factor the same way::
+
+    factor = π · f · max(N·L, 0)        (f without its kd·C or ks·S scale)
+
+The empirical models (Phong, Blinn-Phong, Gaussian) are factors already; their BRDF is
+``factor / (π N·L)`` (:mod:`raster_edu.energy` integrates that).
+
 The functions are Numba-compiled but callable from plain Python with numpy arrays.
 """
 
@@ -19,12 +29,56 @@ import numpy as np
 from numba import njit
 
 # Model identifiers passed into the kernels (strings stay in the Python layer).
-LAMBERT, PHONG, BLINN_PHONG = 0, 1, 2
-MODELS = {"lambert": LAMBERT, "phong": PHONG, "blinn-phong": BLINN_PHONG}
+LAMBERT, PHONG, BLINN_PHONG, GAUSSIAN = 0, 1, 2, 3
+PHONG_NORMALIZED, BLINN_PHONG_NORMALIZED, COOK_TORRANCE, OREN_NAYAR, WARD = 4, 5, 6, 7, 8
+MODELS = {
+    "lambert": LAMBERT,
+    "phong": PHONG,
+    "blinn-phong": BLINN_PHONG,
+    "gaussian": GAUSSIAN,
+    "phong-normalized": PHONG_NORMALIZED,
+    "blinn-phong-normalized": BLINN_PHONG_NORMALIZED,
+    "cook-torrance": COOK_TORRANCE,
+    "oren-nayar": OREN_NAYAR,
+    "ward": WARD,
+}
 
-# Layout of the material parameter vector handed to kernels.
+# The material keys each model reads (besides color, specular_color, ka, kd, ks, which belong to
+# the lighting equation and every model accepts). raster_edu.scene rejects any other key.
+MODEL_KEYS = {
+    "lambert": (),
+    "phong": ("shininess",),
+    "blinn-phong": ("shininess",),
+    "gaussian": ("m",),
+    "phong-normalized": ("shininess",),
+    "blinn-phong-normalized": ("shininess",),
+    "cook-torrance": ("roughness", "metallic", "f0", "ior", "distribution", "geometry", "denominator"),
+    "oren-nayar": ("sigma",),
+    "ward": ("alpha_x", "alpha_y", "tangent_axis"),
+}
+
+# Layout of the material parameter vector handed to kernels (one slot per key, so a lesson can
+# read any value back by name).
 P_SHININESS = 0
-N_PARAMS = 1
+P_M = 1
+P_ROUGHNESS = 2
+P_F0 = 3  # after ior and metallic were applied (see material_params)
+P_DISTRIBUTION = 4
+P_GEOMETRY = 5
+P_DENOMINATOR = 6
+P_SIGMA = 7
+P_ALPHA_X = 8
+P_ALPHA_Y = 9
+P_TANGENT_AXIS = 10  # 3 values
+N_PARAMS = 13
+
+# Selectors of the Cook-Torrance terms (see :func:`cook_torrance_brdf`).
+D_BECKMANN, D_GGX = 0, 1
+G_COOK_TORRANCE, G_SMITH_GGX = 0, 1
+DENOM_PI, DENOM_FOUR = 0, 1
+DISTRIBUTIONS = {"beckmann": D_BECKMANN, "ggx": D_GGX}
+GEOMETRIES = {"cook-torrance": G_COOK_TORRANCE, "smith-ggx": G_SMITH_GGX}
+DENOMINATORS = {"pi": DENOM_PI, "four": DENOM_FOUR}
 
 
 @njit(cache=True)
@@ -86,12 +140,6 @@ def blinn_phong(n, l, v, shininess):
     if dot(n, l) <= 0.0:
         return 0.0
     return max(dot(n, halfway(l, v)), 0.0) ** shininess
-
-
-# Selectors of the Cook-Torrance terms (see :func:`cook_torrance_brdf`).
-D_BECKMANN, D_GGX = 0, 1
-G_COOK_TORRANCE, G_SMITH_GGX = 0, 1
-DENOM_PI, DENOM_FOUR = 0, 1
 
 
 @njit(cache=True)
@@ -205,14 +253,217 @@ def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominat
 
 
 @njit(cache=True)
+def gaussian(n, l, v, m):
+    """Gaussian specular factor ``exp(−(∠(N, H) / m)²)``, ``m`` in (0, 1] (radians).
+
+    The highlight falls off with the angle between N and Blinn's H as a Gaussian of width ``m``
+    (larger ``m``: rougher, wider highlight); document 000, "Gaussian specular model", after the
+    facet distribution of Torrance & Sparrow 1967. Zero where ``N·L ≤ 0``; exactly 1 at ``N = H``.
+    """
+    if dot(n, l) <= 0.0:
+        return 0.0
+    angle = np.arccos(min(max(dot(n, halfway(l, v)), -1.0), 1.0))
+    return np.exp(-((angle / m) ** 2))
+
+
+@njit(cache=True)
+def phong_normalized(n, l, v, shininess):
+    """Energy-conserving Phong: BRDF ``(n + 2)/(2π) · max(R·V, 0)^n``, factor ``π f (N·L)``
+    ``= (n + 2)/2 · max(R·V, 0)^n · (N·L)``.
+
+    Lewis 1994, "Making Shaders More Physically Plausible": ``(n + 2)/2π`` makes the directional
+    albedo exactly 1 at normal incidence and less elsewhere (the lobe is cut by the horizon).
+    """
+    n_dot_l = dot(n, l)
+    if n_dot_l <= 0.0:
+        return 0.0
+    return 0.5 * (shininess + 2.0) * max(dot(reflect(l, n), v), 0.0) ** shininess * n_dot_l
+
+
+@njit(cache=True)
+def blinn_phong_normalized(n, l, v, shininess):
+    """Energy-conserving Blinn-Phong: BRDF ``(n + 8)/(8π) · max(N·H, 0)^n``, factor
+    ``(n + 8)/8 · max(N·H, 0)^n · (N·L)``.
+
+    Akenine-Möller, Haines & Hoffman, *Real-Time Rendering* 3rd ed. (2008) §7.6; the constant is
+    an approximation of the exact normalisation that keeps the albedo at or below 1.
+    """
+    n_dot_l = dot(n, l)
+    if n_dot_l <= 0.0:
+        return 0.0
+    return 0.125 * (shininess + 8.0) * max(dot(n, halfway(l, v)), 0.0) ** shininess * n_dot_l
+
+
+@njit(cache=True)
+def oren_nayar(n, l, v, sigma):
+    """Oren-Nayar rough diffuse factor ``(N·L) · (A + B · max(0, cos(φi − φr)) · sin α · tan β)``.
+
+    Oren & Nayar 1994, "Generalization of Lambert's Reflectance Model" (the qualitative model):
+    ``A = 1 − 0.5 σ²/(σ² + 0.33)``, ``B = 0.45 σ²/(σ² + 0.09)``, ``α = max(θi, θr)``,
+    ``β = min(θi, θr)``, ``σ`` the standard deviation of the facet slope angle in radians, and
+    ``φi − φr`` the azimuth between L and V about N. ``σ = 0`` gives ``A = 1, B = 0``: exactly
+    Lambert. A viewer below the surface (interpolated normals near a silhouette) counts as grazing.
+    """
+    n_dot_l = dot(n, l)
+    if n_dot_l <= 0.0:
+        return 0.0
+    n_dot_v = dot(n, v)
+    s2 = sigma * sigma
+    a = 1.0 - 0.5 * s2 / (s2 + 0.33)
+    b = 0.45 * s2 / (s2 + 0.09)
+    # Azimuth between L and V: the angle of their projections onto the tangent plane.
+    l_t = l - n_dot_l * n
+    v_t = v - n_dot_v * n
+    length = np.sqrt(dot(l_t, l_t) * dot(v_t, v_t))
+    cos_phi = dot(l_t, v_t) / length if length > 1e-12 else 0.0
+    # α = max(θi, θr) has the smaller cosine, β = min(θi, θr) the larger (which is > 0 here).
+    cos_alpha = min(n_dot_l, max(n_dot_v, 0.0))
+    cos_beta = max(n_dot_l, n_dot_v)
+    sin_alpha = np.sqrt(max(1.0 - cos_alpha * cos_alpha, 0.0))
+    tan_beta = np.sqrt(max(1.0 - cos_beta * cos_beta, 0.0)) / cos_beta
+    return n_dot_l * (a + b * max(cos_phi, 0.0) * sin_alpha * tan_beta)
+
+
+@njit(cache=True)
+def ward_tangent(n, axis):
+    """The tangent frame ``(T, B)`` of a mesh without UVs: ``T = normalize(axis × N)``,
+    ``B = N × T``.
+
+    With ``axis`` the world y axis, T runs along the circles of latitude about y (a lathe-turned
+    or spun-metal look). Where ``axis`` is parallel to N, the coordinate axis least aligned with N
+    stands in for it, so every normal gets a frame and the same normal always the same frame.
+    """
+    t = np.cross(axis, n)
+    if dot(t, t) < 1e-12:
+        k = np.argmin(np.abs(n))
+        fallback = np.zeros(3)
+        fallback[k] = 1.0
+        t = np.cross(fallback, n)
+    t = normalize(t)
+    return t, np.cross(n, t)
+
+
+@njit(cache=True)
+def ward(n, l, v, alpha_x, alpha_y, axis):
+    """Ward's anisotropic specular factor (Ward 1992, "Measuring and Modeling Anisotropic
+    Reflection", eq. 5), BRDF ``exp(−((H·T/αx)² + (H·B/αy)²) / (H·N)²) / (4π αx αy √((N·L)(N·V)))``.
+
+    ``αx`` is the slope roughness along T, ``αy`` along B (:func:`ward_tangent` with ``axis``).
+    As a factor ``π f (N·L)``: ``exp(...) · √((N·L)/(N·V)) / (4 αx αy)``; zero where
+    ``N·L ≤ 0`` or ``N·V ≤ 0``.
+    """
+    n_dot_l = dot(n, l)
+    n_dot_v = dot(n, v)
+    if n_dot_l <= 0.0 or n_dot_v <= 0.0:
+        return 0.0
+    h = halfway(l, v)
+    n_dot_h = dot(n, h)
+    if n_dot_h <= 0.0:
+        return 0.0
+    t, b = ward_tangent(n, axis)
+    x = dot(h, t) / alpha_x
+    y = dot(h, b) / alpha_y
+    return (
+        np.exp(-(x * x + y * y) / (n_dot_h * n_dot_h))
+        * np.sqrt(n_dot_l / n_dot_v)
+        / (4.0 * alpha_x * alpha_y)
+    )
+
+
+@njit(cache=True)
+def cook_torrance(n, l, v, params):
+    """Cook-Torrance specular factor ``π · ρs · max(N·L, 0)`` with ``ρs`` from
+    :func:`cook_torrance_brdf` and the selectors in ``params``."""
+    rho_s = cook_torrance_brdf(
+        n,
+        l,
+        v,
+        params[P_ROUGHNESS],
+        params[P_F0],
+        int(params[P_DISTRIBUTION]),
+        int(params[P_GEOMETRY]),
+        int(params[P_DENOMINATOR]),
+    )
+    return np.pi * rho_s * max(dot(n, l), 0.0)
+
+
+@njit(cache=True)
 def reflection_factors(model, n, l, v, params):
     """``(diffuse, specular)`` factors of ``model`` (an id from :data:`MODELS`).
 
-    ``params`` is the material parameter vector (layout ``P_*`` above).
+    ``params`` is the material parameter vector (layout ``P_*`` above). Every model but
+    Oren-Nayar uses Lambert's diffuse factor; Lambert and Oren-Nayar have no specular term.
     """
     diffuse = lambert(n, l)
     if model == PHONG:
         return diffuse, phong(n, l, v, params[P_SHININESS])
     if model == BLINN_PHONG:
         return diffuse, blinn_phong(n, l, v, params[P_SHININESS])
+    if model == GAUSSIAN:
+        return diffuse, gaussian(n, l, v, params[P_M])
+    if model == PHONG_NORMALIZED:
+        return diffuse, phong_normalized(n, l, v, params[P_SHININESS])
+    if model == BLINN_PHONG_NORMALIZED:
+        return diffuse, blinn_phong_normalized(n, l, v, params[P_SHININESS])
+    if model == COOK_TORRANCE:
+        return diffuse, cook_torrance(n, l, v, params)
+    if model == OREN_NAYAR:
+        return oren_nayar(n, l, v, params[P_SIGMA]), 0.0
+    if model == WARD:
+        axis = params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3]
+        return diffuse, ward(n, l, v, params[P_ALPHA_X], params[P_ALPHA_Y], axis)
     return diffuse, 0.0
+
+
+def f0_from_ior(ior: float) -> float:
+    """Reflectance at normal incidence of a dielectric in air, ``f0 = ((ior − 1)/(ior + 1))²``
+    (Fresnel's equations at θ = 0; ior 1.5, glass, gives 0.04)."""
+    return ((ior - 1.0) / (ior + 1.0)) ** 2
+
+
+def metallic_material(material: dict) -> dict:
+    """The lighting-equation coefficients of a (partly) metallic material.
+
+    ``metallic`` in [0, 1] blends a dielectric into a metal: a metal has no diffuse term and a
+    specular tinted by its own colour, so ``kd → kd · (1 − metallic)``,
+    ``S → mix(S, C, metallic)``, and (in :func:`material_params`) ``f0 → mix(f0, 1, metallic)``.
+    At normal incidence a full metal thus reflects ``ks · C``, as an RGB ``f0 = C`` would; the
+    whitening of RGB Fresnel towards grazing angles is not modelled (the factors are scalars).
+    Materials without ``metallic`` are returned unchanged.
+    """
+    metallic = material.get("metallic", 0.0)
+    if metallic == 0.0:
+        return material
+    color = np.asarray(material["color"], dtype=float)
+    specular = np.asarray(material["specular_color"], dtype=float)
+    return {
+        **material,
+        "kd": material["kd"] * (1.0 - metallic),
+        "specular_color": (specular + (color - specular) * metallic).tolist(),
+    }
+
+
+def material_params(model: str, material: dict) -> np.ndarray:
+    """The ``(N_PARAMS,) float64`` parameter vector of a validated material for ``model``.
+
+    Slots the model does not read stay 0. ``f0`` is derived from ``ior`` when that was given
+    (:func:`f0_from_ior`) and then moved towards 1 by ``metallic`` (:func:`metallic_material`).
+    """
+    params = np.zeros(N_PARAMS)
+    keys = MODEL_KEYS[model]
+    for key, slot in (("shininess", P_SHININESS), ("m", P_M), ("roughness", P_ROUGHNESS), ("sigma", P_SIGMA)):
+        if key in keys:
+            params[slot] = material[key]
+    if model == "cook-torrance":
+        f0 = f0_from_ior(material["ior"]) if "ior" in material else material["f0"]
+        params[P_F0] = f0 + (1.0 - f0) * material["metallic"]
+        params[P_DISTRIBUTION] = DISTRIBUTIONS[material["distribution"]]
+        params[P_GEOMETRY] = GEOMETRIES[material["geometry"]]
+        params[P_DENOMINATOR] = DENOMINATORS[material["denominator"]]
+    if model == "ward":
+        params[P_ALPHA_X] = material["alpha_x"]
+        params[P_ALPHA_Y] = material["alpha_y"]
+        params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3] = normalize(
+            np.asarray(material["tangent_axis"], dtype=float)
+        )
+    return params

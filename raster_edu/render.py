@@ -11,7 +11,7 @@ import numpy as np
 
 from raster_edu.lighting import pack_lights, pack_material
 from raster_edu.rasterize import Fragments, rasterize
-from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
+from raster_edu.reflection import MODELS, material_params, metallic_material
 from raster_edu.scene import Scene, load_scene
 from raster_edu.shading import Lighting, shade_fragments
 from raster_edu.transforms import normal_matrix, transform_points
@@ -109,14 +109,14 @@ def scene_lighting(scene: Scene) -> Lighting:
     eye = np.asarray(cam["eye"], dtype=float)
     view_dir = np.asarray(cam["target"], dtype=float) - eye
     view_dir /= np.linalg.norm(view_dir)
-    params = np.zeros(N_PARAMS)
-    params[P_SHININESS] = scene.material["shininess"]
+    material = metallic_material(scene.material)
+    params = material_params(scene.render["model"], material)
     ambient, lights = pack_lights(scene.lights)
     return Lighting(
         eye,
         view_dir,
         cam["projection"] == "orthographic",
-        pack_material(scene.material, params),
+        pack_material(material, params),
         MODELS[scene.render["model"]],
         ambient,
         lights,

@@ -2,6 +2,11 @@
 
 Every key has a default, so ``load_scene({})`` is a lit icosphere. Unknown keys and bad values
 are a ``ValueError`` naming the key (``material.shininess: -1.0 must be >= 0``).
+
+The ``[material]`` table holds the lighting equation's coefficients (``color``,
+``specular_color``, ``ka``, ``kd``, ``ks``, read by every model) and the parameters of the chosen
+reflection model (:data:`raster_edu.reflection.MODEL_KEYS`); a parameter the model does not read
+is an error, and defaults (:data:`MATERIAL_PARAMETERS`) fill in only the ones it reads.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ import numpy as np
 
 from raster_edu import meshes, teapot, transforms
 from raster_edu.rasterize import RASTERIZERS
-from raster_edu.reflection import MODELS
+from raster_edu.reflection import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
 from raster_edu.shading import SHADING_MODES
 from raster_edu.validation import (
     MAX_IMAGE_SIDE,
@@ -71,7 +76,6 @@ DEFAULTS: dict = {
         "ka": 0.1,
         "kd": 0.7,
         "ks": 0.5,
-        "shininess": 32.0,
     },
     "lights": [
         {"type": "ambient", "color": [1.0, 1.0, 1.0], "intensity": 1.0},
@@ -91,6 +95,24 @@ DEFAULTS: dict = {
         "cull_backfaces": False,
         "gamma": 1.0,
     },
+}
+# Reflection-model parameters: default and how each is checked. ``ior`` has no default: it is the
+# alternative to ``f0`` (f0 = ((ior − 1)/(ior + 1))²).
+MATERIAL_PARAMETERS: dict = {
+    "shininess": (32.0, lambda v, f: as_number(v, f, minimum=0.0)),
+    "m": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0, exclusive_minimum=True)),
+    # Roughness, αx and αy stop at 0.01: below it D's peak 1/(π α²) grows without bound.
+    "roughness": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
+    "metallic": (0.0, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0)),
+    "f0": (0.04, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0)),
+    "ior": (None, lambda v, f: as_number(v, f, minimum=1.0)),
+    "distribution": ("beckmann", lambda v, f: as_choice(v, DISTRIBUTIONS, f)),
+    "geometry": ("cook-torrance", lambda v, f: as_choice(v, GEOMETRIES, f)),
+    "denominator": ("four", lambda v, f: as_choice(v, DENOMINATORS, f)),
+    "sigma": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=np.pi / 2)),
+    "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
+    "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
+    "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: _nonzero_vector(v, f)),
 }
 LIGHT_KEYS = {
     "ambient": {"type", "color", "intensity"},
@@ -142,6 +164,8 @@ class Scene:
                 data["lights"][int(index)][light_key] = value
             else:
                 data[section][key] = value
+        if "render.model" in changes:
+            _keep_material_of_model(data, changes)
         return load_scene(data, base_dir=self.base_dir)
 
     @property
@@ -174,6 +198,19 @@ class Scene:
         return _cached_primitive(spec["primitive"], params)
 
 
+def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
+    """After a change of ``render.model``, drop the old model's parameters that the new model
+    does not read (a comparison across models keeps the colours and the shared parameters);
+    parameters set in the same ``changes`` stay, and are validated against the new model."""
+    material = data.get("material")
+    if not isinstance(material, dict):
+        return
+    reads = set(MODEL_KEYS.get(data["render"].get("model"), ()))
+    for key in list(material):
+        if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
+            del material[key]
+
+
 def _freeze(value):
     return tuple(value) if isinstance(value, list) else value
 
@@ -204,13 +241,14 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     if not isinstance(source, Mapping):
         raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
     check_keys(source, DEFAULTS, "scene")
+    render = _render(source.get("render", {}))  # first: the model decides the material keys
     scene = Scene(
         image=_image(source.get("image", {})),
         camera=_camera(source.get("camera", {})),
         mesh=_mesh(source.get("mesh", {})),
-        material=_material(source.get("material", {})),
+        material=_material(source.get("material", {}), render["model"]),
         lights=_lights(source.get("lights", DEFAULTS["lights"])),
-        render=_render(source.get("render", {})),
+        render=render,
         base_dir=os.fspath(base_dir) if base_dir is not None else ".",
     )
     scene.view_matrix()  # camera errors surface now, not at render time
@@ -266,15 +304,37 @@ def _mesh(table) -> dict:
     return t
 
 
-def _material(table) -> dict:
-    t = _section(table, "material")
+def _material(table, model: str) -> dict:
+    check_keys(table, [*DEFAULTS["material"], *MATERIAL_PARAMETERS], "material")
+    reads = MODEL_KEYS[model]
+    for key in table:
+        if key in MATERIAL_PARAMETERS and key not in reads:
+            used = ", ".join(reads) or "no parameters"
+            raise ValueError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
+    if "f0" in table and "ior" in table:
+        raise ValueError("material.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
+    t = {**copy.deepcopy(DEFAULTS["material"]), **table}
     material = {
         "color": as_color(t["color"], "material.color").tolist(),
         "specular_color": as_color(t["specular_color"], "material.specular_color").tolist(),
     }
-    for key in ("ka", "kd", "ks", "shininess"):
+    for key in ("ka", "kd", "ks"):
         material[key] = as_number(t[key], f"material.{key}", minimum=0.0)
+    for key in reads:
+        default, check = MATERIAL_PARAMETERS[key]
+        if key in t or default is not None:
+            value = check(t.get(key, default), f"material.{key}")
+            material[key] = value.tolist() if isinstance(value, np.ndarray) else value
+    if "ior" in material:
+        del material["f0"]
     return material
+
+
+def _nonzero_vector(value, field: str) -> np.ndarray:
+    vector = as_vector(value, 3, field)
+    if not np.any(vector):
+        raise ValueError(f"{field}: must not be the zero vector")
+    return vector
 
 
 def _lights(value) -> list:
