@@ -84,7 +84,19 @@ uniform float ka;
 uniform float kd;
 uniform float ks;
 uniform float shininess;
-uniform int model;            // 0 lambert, 1 phong, 2 blinn-phong
+uniform int model;            // raster_edu.reflection.MODELS: 0 lambert, 1 phong, 2 blinn-phong,
+                              // 3 gaussian, 4/5 normalized phong/blinn-phong, 6 cook-torrance,
+                              // 7 oren-nayar, 8 ward
+uniform float gauss_m;
+uniform float roughness;
+uniform float f0;             // after ior and metallic
+uniform int distribution;     // 0 beckmann, 1 ggx
+uniform int geometry;         // 0 cook-torrance, 1 smith-ggx
+uniform int denominator;      // 0 pi, 1 four
+uniform float sigma;
+uniform float alpha_x;
+uniform float alpha_y;
+uniform vec3 tangent_axis;
 uniform vec3 ambient;
 uniform int n_lights;
 uniform int light_type[8];    // 0 directional, 1 point
@@ -92,6 +104,64 @@ uniform vec3 light_color[8];
 uniform vec3 light_position[8];
 uniform vec3 light_direction[8];
 uniform vec3 light_attenuation[8];
+
+const float PI = 3.14159265358979;
+
+// Microfacet specular, written from the papers (not from reflection.py): the BRDF
+// F D G / (k (N.V)(N.L)) times PI (N.L), i.e. PI F D G / (k N.V).
+float microfacet(float nl, float nv, float nh, float vh) {
+    if (nv <= 0.0 || nh <= 0.0) return 0.0;
+    float r2 = roughness * roughness;
+    float d;
+    if (distribution == 1) {
+        float t = 1.0 + nh * nh * (r2 - 1.0);
+        d = r2 / (PI * t * t);
+    } else {
+        float c2 = nh * nh;
+        d = exp((c2 - 1.0) / (c2 * r2)) / (PI * r2 * c2 * c2);
+    }
+    float g;
+    if (geometry == 1) {
+        float gl = 2.0 * nl / (nl + sqrt(r2 + (1.0 - r2) * nl * nl));
+        float gv = 2.0 * nv / (nv + sqrt(r2 + (1.0 - r2) * nv * nv));
+        g = gl * gv;
+    } else {
+        g = vh > 0.0 ? clamp(min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh), 0.0, 1.0) : 0.0;
+    }
+    float fresnel = f0 + (1.0 - f0) * pow(1.0 - clamp(vh, 0.0, 1.0), 5.0);
+    return PI * fresnel * d * g / ((denominator == 0 ? PI : 4.0) * nv);
+}
+
+// Oren-Nayar with the angles themselves (reflection.py uses their sines and cosines).
+float oren_nayar(vec3 n, vec3 l, vec3 v, float nl) {
+    float nv = dot(n, v);
+    float s2 = sigma * sigma;
+    float theta_i = acos(clamp(nl, -1.0, 1.0));
+    float theta_r = acos(clamp(nv, 0.0, 1.0));
+    vec3 lt = l - nl * n;
+    vec3 vt = v - nv * n;
+    float len = length(lt) * length(vt);
+    float cos_phi = len > 1e-6 ? dot(lt, vt) / len : 0.0;
+    float a = 1.0 - 0.5 * s2 / (s2 + 0.33);
+    float b = 0.45 * s2 / (s2 + 0.09);
+    return nl * (a + b * max(cos_phi, 0.0) * sin(max(theta_i, theta_r)) * tan(min(theta_i, theta_r)));
+}
+
+float ward(vec3 n, vec3 h, float nl, float nv, float nh) {
+    if (nv <= 0.0 || nh <= 0.0) return 0.0;
+    vec3 t = cross(tangent_axis, n);
+    if (dot(t, t) < 1e-12) {
+        vec3 an = abs(n);
+        vec3 e = an.y <= an.z ? vec3(0, 1, 0) : vec3(0, 0, 1);
+        if (an.x <= an.y && an.x <= an.z) e = vec3(1, 0, 0);
+        t = cross(e, n);
+    }
+    t = normalize(t);
+    vec3 b = cross(n, t);
+    float x = dot(h, t) / alpha_x;
+    float y = dot(h, b) / alpha_y;
+    return exp(-(x * x + y * y) / (nh * nh)) * sqrt(nl / nv) / (4.0 * alpha_x * alpha_y);
+}
 
 vec3 shade(vec3 p, vec3 n) {
     vec3 v = orthographic ? -view_dir : normalize(eye - p);
@@ -109,15 +179,33 @@ vec3 shade(vec3 p, vec3 n) {
             att = 1.0 / (k.x + k.y * d + k.z * d * d);
         }
         float n_dot_l = dot(n, l);
+        float diff = max(n_dot_l, 0.0);
         float spec = 0.0;
         if (n_dot_l > 0.0) {
+            vec3 h = normalize(l + v);
+            float r_dot_v = dot(2.0 * n_dot_l * n - l, v);
+            float n_dot_h = dot(n, h);
+            float n_dot_v = dot(n, v);
             if (model == 1) {
-                spec = pow(max(dot(2.0 * n_dot_l * n - l, v), 0.0), shininess);
+                spec = pow(max(r_dot_v, 0.0), shininess);
             } else if (model == 2) {
-                spec = pow(max(dot(n, normalize(l + v)), 0.0), shininess);
+                spec = pow(max(n_dot_h, 0.0), shininess);
+            } else if (model == 3) {
+                float angle = acos(clamp(n_dot_h, -1.0, 1.0)) / gauss_m;
+                spec = exp(-angle * angle);
+            } else if (model == 4) {
+                spec = (shininess + 2.0) / 2.0 * pow(max(r_dot_v, 0.0), shininess) * n_dot_l;
+            } else if (model == 5) {
+                spec = (shininess + 8.0) / 8.0 * pow(max(n_dot_h, 0.0), shininess) * n_dot_l;
+            } else if (model == 6) {
+                spec = microfacet(n_dot_l, n_dot_v, n_dot_h, dot(v, h));
+            } else if (model == 7) {
+                diff = oren_nayar(n, l, v, n_dot_l);
+            } else if (model == 8) {
+                spec = ward(n, h, n_dot_l, n_dot_v, n_dot_h);
             }
         }
-        c += att * light_color[i] * (kd * mat_color * max(n_dot_l, 0.0) + ks * mat_specular * spec);
+        c += att * light_color[i] * (kd * mat_color * diff + ks * mat_specular * spec);
     }
     return clamp(c, 0.0, 1.0);
 }
@@ -148,8 +236,8 @@ def renderer_name() -> str:
 class ReferenceRenderer:
     """A scene uploaded once to OpenGL; :meth:`draw` renders it (repeatable, for benchmarks).
 
-    Only the features the GLSL above implements are accepted: lambert / phong / blinn-phong,
-    ambient, directional and point lights.
+    Only the features the GLSL above implements are accepted: the reflection models of
+    :data:`raster_edu.reflection.MODELS`, ambient, directional and point lights.
     """
 
     def __init__(self, scene, **overrides):
@@ -205,6 +293,20 @@ class ReferenceRenderer:
             M_KA,
             M_KD,
             M_KS,
+            M_PARAMS,
+        )
+        from raster_edu.reflection import (
+            MODELS,
+            P_ALPHA_X,
+            P_ALPHA_Y,
+            P_DENOMINATOR,
+            P_DISTRIBUTION,
+            P_F0,
+            P_GEOMETRY,
+            P_M,
+            P_ROUGHNESS,
+            P_SIGMA,
+            P_TANGENT_AXIS,
         )
 
         render = self.scene.render
@@ -220,10 +322,27 @@ class ReferenceRenderer:
             "kd": lighting.material[M_KD],
             "ks": lighting.material[M_KS],
             "shininess": self.scene.material.get("shininess", 0.0),
-            "model": {"lambert": 0, "phong": 1, "blinn-phong": 2}[render["model"]],
+            "model": MODELS[render["model"]],
             "ambient": tuple(lighting.ambient),
             "n_lights": len(lighting.lights),
         }
+        params = lighting.material[M_PARAMS:]
+        for name, slot in (
+            ("gauss_m", P_M),
+            ("roughness", P_ROUGHNESS),
+            ("f0", P_F0),
+            ("sigma", P_SIGMA),
+            ("alpha_x", P_ALPHA_X),
+            ("alpha_y", P_ALPHA_Y),
+        ):
+            values[name] = params[slot]
+        for name, slot in (
+            ("distribution", P_DISTRIBUTION),
+            ("geometry", P_GEOMETRY),
+            ("denominator", P_DENOMINATOR),
+        ):
+            values[name] = int(params[slot])
+        values["tangent_axis"] = tuple(params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3])
         lights = np.zeros((MAX_LIGHTS, lighting.lights.shape[1] if len(lighting.lights) else 16))
         lights[: len(lighting.lights)] = lighting.lights
         values["light_type"] = [int(t) for t in lights[:, L_TYPE]]
