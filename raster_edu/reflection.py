@@ -285,8 +285,9 @@ def blinn_phong_normalized(n, l, v, shininess):
     """Energy-conserving Blinn-Phong: BRDF ``(n + 8)/(8π) · max(N·H, 0)^n``, factor
     ``(n + 8)/8 · max(N·H, 0)^n · (N·L)``.
 
-    Akenine-Möller, Haines & Hoffman, *Real-Time Rendering* 3rd ed. (2008) §7.6; the constant is
-    an approximation of the exact normalisation that keeps the albedo at or below 1.
+    Akenine-Möller, Haines & Hoffman, *Real-Time Rendering* 3rd ed. (2008) §7.6. The constant
+    is an approximation: the albedo stays below 1 away from the normal but overshoots it at normal
+    incidence, by up to 7.5 % near n = 9 (tests/test_energy.py works out the closed form).
     """
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
