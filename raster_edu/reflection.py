@@ -351,7 +351,8 @@ def ward(n, l, v, alpha_x, alpha_y, axis):
 
     ``αx`` is the slope roughness along T, ``αy`` along B (:func:`ward_tangent` with ``axis``).
     As a factor ``π f (N·L)``: ``exp(...) · √((N·L)/(N·V)) / (4 αx αy)``; zero where
-    ``N·L ≤ 0`` or ``N·V ≤ 0``.
+    ``N·L ≤ 0`` or ``N·V ≤ 0``. The ``1/√(N·V)`` makes silhouettes seen edge-on flare: that is
+    Ward's model, not an artefact of the renderer.
     """
     n_dot_l = dot(n, l)
     n_dot_v = dot(n, v)
