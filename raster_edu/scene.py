@@ -112,7 +112,7 @@ MATERIAL_PARAMETERS: dict = {
     "sigma": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=np.pi / 2)),
     "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
     "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
-    "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: _nonzero_vector(v, f)),
+    "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: as_direction(v, f)),
 }
 LIGHT_KEYS = {
     "ambient": {"type", "color", "intensity"},
@@ -203,9 +203,10 @@ def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
     does not read (a comparison across models keeps the colours and the shared parameters);
     parameters set in the same ``changes`` stay, and are validated against the new model."""
     material = data.get("material")
-    if not isinstance(material, dict):
-        return
-    reads = set(MODEL_KEYS.get(data["render"].get("model"), ()))
+    model = data["render"].get("model") if isinstance(data.get("render"), dict) else None
+    if not isinstance(material, dict) or not isinstance(model, str):
+        return  # a bad model (say, a list) is reported by load_scene, naming render.model
+    reads = set(MODEL_KEYS.get(model, ()))
     for key in list(material):
         if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
             del material[key]
@@ -350,13 +351,6 @@ def _material(table, model: str) -> dict:
     if "ior" in material:
         del material["f0"]
     return material
-
-
-def _nonzero_vector(value, field: str) -> np.ndarray:
-    vector = as_vector(value, 3, field)
-    if not np.any(vector):
-        raise ValueError(f"{field}: must not be the zero vector")
-    return vector
 
 
 def _lights(value) -> list:

@@ -105,7 +105,7 @@ def model_matrix(translate=(0.0, 0.0, 0.0), rotate_deg=(0.0, 0.0, 0.0), scale=1.
     ``scale`` is one number or three (per axis); every factor's size must be in
     ``[1e-6, 1e6]`` (a negative factor mirrors), which keeps the normal matrix well conditioned.
     """
-    if np.ndim(scale) == 0:
+    if not isinstance(scale, (list, tuple, np.ndarray)) or np.ndim(scale) == 0:
         scale_xyz = np.full(3, as_number(scale, "mesh.scale"))
     else:
         scale_xyz = as_vector(scale, 3, "mesh.scale")

@@ -87,6 +87,24 @@ def lights(draw):
     return light
 
 
+# Each reflection model's parameters over their whole valid range, ends included (ior is left
+# out: it is the alternative to f0).
+MODEL_PARAMETERS = {
+    "shininess": st.sampled_from([0.0, 0.5, 1.0, 32.0, 1000.0, 1e6]),
+    "m": st.floats(1e-3, 1.0),
+    "roughness": st.floats(0.01, 1.0),
+    "metallic": unit_interval,
+    "f0": unit_interval,
+    "sigma": st.floats(0.0, np.pi / 2),
+    "alpha_x": st.floats(0.01, 1.0),
+    "alpha_y": st.floats(0.01, 1.0),
+    "tangent_axis": st.lists(st.sampled_from([0.0, 1.0, -1.0, 1e-3]), min_size=3, max_size=3),
+    "distribution": st.sampled_from(sorted(reflection.DISTRIBUTIONS)),
+    "geometry": st.sampled_from(sorted(reflection.GEOMETRIES)),
+    "denominator": st.sampled_from(sorted(reflection.DENOMINATORS)),
+}
+
+
 @st.composite
 def scenes(draw):
     model = draw(st.sampled_from(sorted(reflection.MODELS)))
@@ -96,8 +114,9 @@ def scenes(draw):
         "kd": draw(unit_interval),
         "ks": draw(unit_interval),
     }
-    if model in ("phong", "blinn-phong"):
-        material["shininess"] = draw(st.sampled_from([0.0, 1.0, 32.0, 1000.0]))
+    for key in reflection.MODEL_KEYS[model]:
+        if key in MODEL_PARAMETERS and draw(st.booleans()):
+            material[key] = draw(MODEL_PARAMETERS[key])
     return {
         "image": {"width": draw(st.integers(1, 24)), "height": draw(st.integers(1, 24))},
         "camera": draw(cameras()),

@@ -246,6 +246,7 @@ def test_scene_vectors(section, key, value, expected):
         ({"mesh": {"scale": [1, 1e7, 1]}}, r"mesh\.scale: .* within \[1e-06, 1e\+06\]"),
         ({"mesh": {"scale": "big"}}, r"mesh\.scale: 'big' is not a number"),
         ({"mesh": {"scale": True}}, r"mesh\.scale: True is not a number"),
+        ({"mesh": {"scale": [None, []]}}, r"mesh\.scale: \[None, \[\]\] is not a list of 3 numbers"),
         ({"mesh": {"file": 3}}, r"mesh\.file: 3 must be a path string"),
         (
             {"mesh": {"vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]], "faces": [[0, 1, 3]]}},
@@ -454,6 +455,8 @@ def test_mesh_file_that_is_a_folder_or_missing(tmp_path):
         ({"shading": 3}, r"^render\.shading: 3 is not one of"),
         ({"shading": "phnog"}, r"^render\.shading: 'phnog'.*did you mean 'phong'"),
         ({"model": "blinn"}, r"^render\.model: 'blinn' is not one of"),
+        ({"model": ["phong"]}, r"^render\.model: \['phong'\] is not one of"),
+        ({"model": {"name": "phong"}}, r"^render\.model: \{'name': 'phong'\} is not one of"),
         ({"rasterizer": "scan"}, r"^render\.rasterizer: 'scan'.*did you mean 'scanline'"),
         ({"cull_backfaces": "no"}, r"^render\.cull_backfaces: 'no' must be true or false"),
         ({"gamma": NAN}, r"^render\.gamma: nan must be finite"),

@@ -32,6 +32,8 @@ from collections import Counter
 
 import numpy as np
 
+from raster_edu import reflection
+
 FIELD = re.compile(r"^-*[a-z_]+(\[\d+\])?(\.[a-z_0-9]+(\[\d+\])?)*: ")
 SECTIONS = ("image", "camera", "mesh", "material", "lights", "render")
 KEYS = {
@@ -54,6 +56,22 @@ KEYS = {
 }
 OVERRIDES = ["shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma", "width", "height"]
 MESH_FORMATS = ["obj", "ply", "stl", "off", "glb"]
+# Reflection-model parameters over their valid ranges, ends included (ior is the alternative to
+# f0, so it is left out).
+MODEL_PARAMETERS = {
+    "shininess": lambda rng: float(rng.choice([0.0, 0.5, 1.0, 32.0, 1000.0, 1e6])),
+    "m": lambda rng: float(rng.choice([1e-3, 0.05, rng.uniform(0, 1), 1.0])),
+    "roughness": lambda rng: float(rng.choice([0.01, rng.uniform(0.01, 1), 1.0])),
+    "metallic": lambda rng: float(rng.uniform(0, 1)),
+    "f0": lambda rng: float(rng.choice([0.0, rng.uniform(0, 1), 1.0])),
+    "sigma": lambda rng: float(rng.uniform(0, np.pi / 2)),
+    "alpha_x": lambda rng: float(rng.choice([0.01, rng.uniform(0.01, 1), 1.0])),
+    "alpha_y": lambda rng: float(rng.choice([0.01, rng.uniform(0.01, 1), 1.0])),
+    "tangent_axis": lambda rng: rng.choice([0.0, 1.0, -1.0, 1e-3], size=3).tolist(),
+    "distribution": lambda rng: str(rng.choice(sorted(reflection.DISTRIBUTIONS))),
+    "geometry": lambda rng: str(rng.choice(sorted(reflection.GEOMETRIES))),
+    "denominator": lambda rng: str(rng.choice(sorted(reflection.DENOMINATORS))),
+}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -121,14 +139,16 @@ def random_scene(rng: np.random.Generator) -> dict:
                 float(v) for v in rng.choice([[1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0.1, 0.01]])
             ]
         lights.append(light)
-    model = str(rng.choice(["lambert", "phong", "blinn-phong"]))
+    model = str(rng.choice(sorted(reflection.MODELS)))
     material = {
         "color": rng.uniform(0, 1, 3).tolist(),
         "ka": float(rng.uniform(0, 1)),
         "kd": float(rng.uniform(0, 1)),
+        "ks": float(rng.uniform(0, 1)),
     }
-    if model != "lambert":
-        material.update(ks=float(rng.uniform(0, 1)), shininess=float(rng.choice([0.0, 1.0, 32.0, 500.0])))
+    for key in reflection.MODEL_KEYS[model]:
+        if key in MODEL_PARAMETERS and rng.random() < 0.6:
+            material[key] = MODEL_PARAMETERS[key](rng)
     return {
         "image": {"width": int(rng.integers(1, 33)), "height": int(rng.integers(1, 33))},
         "camera": {
