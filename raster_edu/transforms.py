@@ -105,10 +105,12 @@ def model_matrix(translate=(0.0, 0.0, 0.0), rotate_deg=(0.0, 0.0, 0.0), scale=1.
     ``scale`` is one number or three (per axis); every factor's size must be in
     ``[1e-6, 1e6]`` (a negative factor mirrors), which keeps the normal matrix well conditioned.
     """
-    if not isinstance(scale, (list, tuple, np.ndarray)) or np.ndim(scale) == 0:
-        scale_xyz = np.full(3, as_number(scale, "mesh.scale"))
-    else:
+    if isinstance(scale, np.ndarray) and scale.ndim == 0:
+        scale = scale.item()
+    if isinstance(scale, (list, tuple, np.ndarray)):
         scale_xyz = as_vector(scale, 3, "mesh.scale")
+    else:
+        scale_xyz = np.full(3, as_number(scale, "mesh.scale"))
     if np.any(np.abs(scale_xyz) < MIN_SCALE) or np.any(np.abs(scale_xyz) > 1.0 / MIN_SCALE):
         raise ValueError(f"mesh.scale: {scale!r} must have every factor's size within [1e-06, 1e+06]")
     model = np.eye(4)
