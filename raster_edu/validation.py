@@ -48,7 +48,7 @@ def as_direction(value, field: str) -> np.ndarray:
     length underflows or overflows (normalising it would then give the zero vector)."""
     vector = as_vector(value, 3, field)
     if not 1e-100 <= np.max(np.abs(vector)):
-        raise ValueError(f"{field}: {value!r} must not be the zero vector (it has no direction)")
+        raise ValueError(f"{field}: must not be the zero vector ({value!r} has no direction)")
     return vector
 
 

@@ -7,6 +7,8 @@ import os
 import subprocess
 import sys
 
+import pytest
+
 SCRIPT = r"""
 import hashlib, itertools, json, sys
 import numpy as np
@@ -48,6 +50,7 @@ def run(threads: str) -> dict:
     return json.loads(result.stdout)
 
 
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
 def test_bit_identical_for_one_and_two_threads_and_repeated_runs():
     one, two = run("1"), run("2")
     assert len(one) == 4 * 6

@@ -106,7 +106,7 @@ def test_as_vector_rejects(value, message):
 def test_as_direction_needs_a_length_that_normalises():
     np.testing.assert_array_equal(as_direction([0, 0, -2], "d"), [0, 0, -2])
     for value in ([0, 0, 0], [1e-200, 0, 0]):
-        with pytest.raises(ValueError, match=r"^d: .* must not be the zero vector"):
+        with pytest.raises(ValueError, match=r"^d: must not be the zero vector \(\[.*\] has no direction\)$"):
             as_direction(value, "d")
 
 
