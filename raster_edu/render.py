@@ -9,14 +9,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from raster_edu.lighting import pack_lights, pack_material
+from raster_edu import views
+from raster_edu.lighting import pack_lights, pack_material, shadow_views
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
-from raster_edu.scene import Scene, load_scene
+from raster_edu.scene import Scene, light_output_index, load_scene
 from raster_edu.shading import Lighting, shade_fragments
+from raster_edu.shadows import ShadowMaps, no_shadow_maps, stack_shadow_maps
 from raster_edu.transforms import normal_matrix, transform_points
 
-RENDER_OVERRIDES = ("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma")
+RENDER_OVERRIDES = (
+    *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
+    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
+)
 IMAGE_OVERRIDES = ("width", "height", "background")
 
 
@@ -48,8 +53,9 @@ class Geometry:
 def render(scene, **overrides) -> Frame:
     """Render a scene (a :class:`Scene`, a dict, or a TOML path) to a :class:`Frame`.
 
-    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``) or ``[image]`` keys
-    (``width=256``) for this render only.
+    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``, ``output="diffuse"``) or
+    ``[image]`` keys (``width=256``) for this render only. ``Frame.color`` holds the view that
+    ``output`` names (:mod:`raster_edu.views`).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     geometry = transform_mesh(scene)
@@ -61,13 +67,15 @@ def render(scene, **overrides) -> Frame:
         interpolation=scene.render["interpolation"],
         cull_backfaces=scene.render["cull_backfaces"],
     )
+    if scene.render["output"] in views.BUFFER_OUTPUTS:
+        return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
     color = shade_fragments(
         scene.render["shading"],
         fragments,
         geometry.vertices_world,
         geometry.normals_world,
         geometry.faces,
-        scene_lighting(scene),
+        scene_lighting(scene, geometry),
     )
     return framebuffer(color, fragments, scene)
 
@@ -103,15 +111,22 @@ def transform_mesh(scene: Scene) -> Geometry:
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 
-def scene_lighting(scene: Scene) -> Lighting:
-    """The camera, material and lights packed for the shading kernels."""
+def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
+    """The camera, material, lights and shadow maps packed for the shading kernels.
+
+    For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
+    ``geometry`` saves transforming it again.
+    """
     cam = scene.camera
     eye = np.asarray(cam["eye"], dtype=float)
     view_dir = np.asarray(cam["target"], dtype=float) - eye
     view_dir /= np.linalg.norm(view_dir)
     params = np.zeros(N_PARAMS)
     params[P_SHININESS] = scene.material["shininess"]
-    ambient, lights = pack_lights(scene.lights)
+    ambient, lights = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
+    shadows = no_shadow_maps()
+    if scene.render["shadows"]:
+        shadows = shadow_pass(scene, geometry or transform_mesh(scene), lights)
     return Lighting(
         eye,
         view_dir,
@@ -120,6 +135,26 @@ def scene_lighting(scene: Scene) -> Lighting:
         MODELS[scene.render["model"]],
         ambient,
         lights,
+        shadows.kernel_args(),
+        views.kernel_output(scene.render),
+    )
+
+
+def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowMaps:
+    """Render every light's shadow map(s) with the scene's rasterizer; fills the packed lights'
+    ``L_SHADOW`` columns in place. Maps are framed on the mesh's bounding sphere."""
+    lo, hi = geometry.vertices_world.min(axis=0), geometry.vertices_world.max(axis=0)
+    centre = (lo + hi) / 2.0
+    radius = float(np.linalg.norm(geometry.vertices_world - centre, axis=1).max())
+    size = scene.render["shadow_map_size"]
+    light_views = shadow_views(lights, centre, radius, size)
+    return stack_shadow_maps(
+        light_views,
+        geometry.vertices_world,
+        geometry.faces,
+        size,
+        scene.render["shadow_bias"],
+        scene.render["pcf"],
     )
 
 
@@ -133,8 +168,13 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
 
 
 def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene) -> Frame:
-    """Background where nothing was drawn, then gamma (the background is linear too)."""
-    covered = fragments.face_id >= 0
-    color = np.where(covered[..., None], color, np.asarray(scene.image["background"]))
-    color = encode_gamma(np.clip(color, 0.0, 1.0), scene.render["gamma"])
+    """Background where nothing was drawn (the depth view shows the whole depth buffer), then
+    tone mapping and gamma for views of light (the background is linear too)."""
+    output = scene.render["output"]
+    if output != "depth":
+        covered = fragments.face_id >= 0
+        color = np.where(covered[..., None], color, np.asarray(scene.image["background"]))
+    if output not in views.DATA_OUTPUTS:
+        color = views.tone_map(color, scene.render["tone_mapping"])
+        color = encode_gamma(np.clip(color, 0.0, 1.0), scene.render["gamma"])
     return Frame(color.astype(np.float32), fragments.depth.astype(np.float32), fragments.face_id)

@@ -90,14 +90,35 @@ DEFAULTS: dict = {
         "interpolation": "perspective",
         "cull_backfaces": False,
         "gamma": 1.0,
+        "shadows": False,
+        "shadow_map_size": 512,
+        "shadow_bias": [0.002, 2.0],
+        "pcf": 3,
+        "output": "color",
+        "tone_mapping": "none",
     },
 }
 LIGHT_KEYS = {
     "ambient": {"type", "color", "intensity"},
     "directional": {"type", "color", "intensity", "direction"},
     "point": {"type", "color", "intensity", "position", "attenuation"},
+    "spot": {"type", "color", "intensity", "position", "direction", "inner_deg", "outer_deg", "attenuation"},
+    "area": {"type", "color", "intensity", "position", "normal", "up", "size", "samples", "attenuation"},
 }
-LIGHT_DEFAULTS = {"color": [1.0, 1.0, 1.0], "intensity": 1.0, "attenuation": [1.0, 0.0, 0.0]}
+LIGHT_DEFAULTS = {
+    "color": [1.0, 1.0, 1.0],
+    "intensity": 1.0,
+    "attenuation": [1.0, 0.0, 0.0],
+    "inner_deg": 20.0,
+    "outer_deg": 30.0,
+    "up": [0.0, 1.0, 0.0],
+    "size": [1.0, 1.0],
+    "samples": 16,
+}
+MAX_SPOT_DEG = 89.0  # a cone up to a hemisphere; the spot's shadow map needs a frustum below 180°
+MAX_AREA_SAMPLES = 1024
+OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
+TONE_MAPPINGS = ("none", "reinhard")
 
 
 @dataclass(frozen=True)
@@ -213,6 +234,12 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
         render=_render(source.get("render", {})),
         base_dir=os.fspath(base_dir) if base_dir is not None else ".",
     )
+    index = light_output_index(scene.render["output"])
+    if index is not None and index >= len(scene.lights):
+        raise ValueError(
+            f"render.output: {scene.render['output']!r} names no light; the scene has "
+            f"{len(scene.lights)} (light:0 .. light:{len(scene.lights) - 1})"
+        )
     scene.view_matrix()  # camera errors surface now, not at render time
     scene.projection_matrix()
     return scene
@@ -287,30 +314,72 @@ def _lights(value) -> list:
             raise ValueError(f"{field}.type: every light needs a type ({', '.join(LIGHT_KEYS)})")
         kind = as_choice(table["type"], LIGHT_KEYS, f"{field}.type")
         check_keys(table, sorted(LIGHT_KEYS[kind]), field)
+        t = {**{k: v for k, v in LIGHT_DEFAULTS.items() if k in LIGHT_KEYS[kind]}, **table}
         light = {
             "type": kind,
-            "color": as_color(table.get("color", LIGHT_DEFAULTS["color"]), f"{field}.color").tolist(),
-            "intensity": as_number(table.get("intensity", 1.0), f"{field}.intensity", minimum=0.0),
+            "color": as_color(t["color"], f"{field}.color").tolist(),
+            "intensity": as_number(t["intensity"], f"{field}.intensity", minimum=0.0),
         }
-        if kind == "directional":
-            if "direction" not in table:
-                raise ValueError(f"{field}.direction: a directional light needs the direction it travels")
-            direction = as_vector(table["direction"], 3, f"{field}.direction")
-            if not np.any(direction):
-                raise ValueError(f"{field}.direction: must not be the zero vector")
-            light["direction"] = direction.tolist()
-        elif kind == "point":
-            if "position" not in table:
-                raise ValueError(f"{field}.position: a point light needs a position")
-            light["position"] = as_vector(table["position"], 3, f"{field}.position").tolist()
-            att = as_vector(
-                table.get("attenuation", LIGHT_DEFAULTS["attenuation"]), 3, f"{field}.attenuation"
-            )
-            if np.any(att < 0) or not np.any(att > 0):
-                raise ValueError(f"{field}.attenuation: {att.tolist()} must be >= 0 and not all zero")
-            light["attenuation"] = att.tolist()
+        for key, what in (("direction", "the direction it travels"), ("position", "a position")):
+            if key in LIGHT_KEYS[kind] and key not in t:
+                raise ValueError(f"{field}.{key}: a {kind} light needs {what}")
+        if "direction" in t:
+            light["direction"] = _direction(t["direction"], f"{field}.direction")
+        if "position" in t:
+            light["position"] = as_vector(t["position"], 3, f"{field}.position").tolist()
+        if "attenuation" in t:
+            light["attenuation"] = _attenuation(t["attenuation"], f"{field}.attenuation")
+        if kind == "spot":
+            light.update(_cone(t, field))
+        elif kind == "area":
+            light.update(_panel(t, field))
         lights.append(light)
     return lights
+
+
+def _direction(value, field: str) -> list:
+    direction = as_vector(value, 3, field)
+    if not np.any(direction):
+        raise ValueError(f"{field}: must not be the zero vector")
+    return direction.tolist()
+
+
+def _attenuation(value, field: str):
+    """``"inverse-square"`` (1/d²) or ``[constant, linear, quadratic]`` of 1/(c + l·d + q·d²)."""
+    if isinstance(value, str):
+        return as_choice(value, ("inverse-square",), field)
+    att = as_vector(value, 3, field)
+    if np.any(att < 0) or not np.any(att > 0):
+        raise ValueError(f'{field}: {att.tolist()} must be >= 0 and not all zero (or "inverse-square")')
+    return att.tolist()
+
+
+def _cone(t: Mapping, field: str) -> dict:
+    inner = as_number(t["inner_deg"], f"{field}.inner_deg", minimum=0.0, maximum=MAX_SPOT_DEG)
+    outer = as_number(t["outer_deg"], f"{field}.outer_deg", minimum=0.0, maximum=MAX_SPOT_DEG)
+    if outer < inner:
+        raise ValueError(f"{field}.outer_deg: {outer} must be >= inner_deg ({inner})")
+    return {"inner_deg": inner, "outer_deg": outer}
+
+
+def _panel(t: Mapping, field: str) -> dict:
+    """An area light's rectangle: normal, up (not parallel to it), size and a square sample count."""
+    if "normal" not in t:
+        raise ValueError(f"{field}.normal: an area light needs the normal of its emitting side")
+    normal = np.asarray(_direction(t["normal"], f"{field}.normal"))
+    up = np.asarray(_direction(t["up"], f"{field}.up"))
+    if np.linalg.norm(np.cross(normal, up)) < 1e-9 * np.linalg.norm(normal) * np.linalg.norm(up):
+        raise ValueError(f"{field}.up: {up.tolist()} must not be parallel to normal {normal.tolist()}")
+    size = as_vector(t["size"], 2, f"{field}.size")
+    if np.any(size <= 0):
+        raise ValueError(f"{field}.size: {size.tolist()} must be two positive numbers [width, height]")
+    samples = as_int(t["samples"], f"{field}.samples", 1, MAX_AREA_SAMPLES)
+    if round(np.sqrt(samples)) ** 2 != samples:
+        raise ValueError(
+            f"{field}.samples: {samples} must be a square number (1, 4, 9, 16, ...): "
+            "the samples are the cells of a k x k grid"
+        )
+    return {"normal": normal.tolist(), "up": up.tolist(), "size": size.tolist(), "samples": samples}
 
 
 def _render(table) -> dict:
@@ -325,4 +394,41 @@ def _render(table) -> dict:
         "interpolation": as_choice(t["interpolation"], ("perspective", "affine"), "render.interpolation"),
         "cull_backfaces": as_bool(t["cull_backfaces"], "render.cull_backfaces"),
         "gamma": gamma,
+        "shadows": as_bool(t["shadows"], "render.shadows"),
+        "shadow_map_size": as_int(t["shadow_map_size"], "render.shadow_map_size", 16, 4096),
+        "shadow_bias": _shadow_bias(t["shadow_bias"]),
+        "pcf": _pcf(t["pcf"]),
+        "output": _output(t["output"]),
+        "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
     }
+
+
+def _shadow_bias(value) -> list:
+    """``[constant, slope]`` (world units; slope in texels · tan θ), or one number for the constant."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = [value, 0.0]
+    bias = as_vector(value, 2, "render.shadow_bias")
+    if np.any(bias < 0):
+        raise ValueError(f"render.shadow_bias: {bias.tolist()} must be >= 0 ([constant, slope])")
+    return bias.tolist()
+
+
+def _pcf(value) -> int:
+    pcf = as_int(value, "render.pcf", 1, 15)
+    if pcf % 2 == 0:
+        raise ValueError(f"render.pcf: {pcf} must be odd (a block of pcf x pcf texels centred on the point)")
+    return pcf
+
+
+def _output(value) -> str:
+    """One of :data:`OUTPUTS`; ``light:N`` names the scene light N (checked against the lights later)."""
+    if isinstance(value, str) and value.startswith("light:") and value[6:].isdigit():
+        return f"light:{int(value[6:])}"
+    if value in OUTPUTS[:-1]:
+        return value
+    raise ValueError(f"render.output: {value!r} is not one of {', '.join(OUTPUTS)} (N: a light's number)")
+
+
+def light_output_index(output: str) -> int | None:
+    """N of a ``light:N`` output, else None."""
+    return int(output[6:]) if output.startswith("light:") else None

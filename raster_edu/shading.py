@@ -31,6 +31,8 @@ class Lighting:
     orthographic : True makes the viewer infinitely far (V = −view_dir everywhere)
     material : packed material vector (:func:`raster_edu.lighting.pack_material`)
     model : reflection model id; ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
+    shadows : the shadow maps' kernel tuple (:meth:`raster_edu.shadows.ShadowMaps.kernel_args`)
+    output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.lighting`
     """
 
     eye: np.ndarray
@@ -40,6 +42,8 @@ class Lighting:
     model: int
     ambient: np.ndarray
     lights: np.ndarray
+    shadows: tuple
+    output: int
 
     def kernel_args(self):
         return (
@@ -50,6 +54,8 @@ class Lighting:
             self.model,
             self.ambient,
             self.lights,
+            self.shadows,
+            self.output,
         )
 
 
@@ -84,26 +90,50 @@ def interpolated_point(vertices, normals, faces, f, bary):
 
 @njit(cache=True, parallel=True)
 def shade_faces(
-    face_needed, vertices, faces, eye, view_dir, orthographic, material, model, ambient, lights, out
+    face_needed,
+    vertices,
+    faces,
+    eye,
+    view_dir,
+    orthographic,
+    material,
+    model,
+    ambient,
+    lights,
+    shadows,
+    output,
+    out,
 ):
     """Flat shading: one colour per needed face, at the centroid with the face normal."""
     for f in prange(faces.shape[0]):
         if face_needed[f]:
             p, n = centroid_and_normal(vertices, faces, f)
             v = view_vector(p, eye, view_dir, orthographic)
-            out[f] = shade(p, n, v, material, model, ambient, lights)
+            out[f] = shade(p, n, v, material, model, ambient, lights, shadows, output)
 
 
 @njit(cache=True, parallel=True)
 def shade_vertices(
-    vertex_needed, vertices, normals, eye, view_dir, orthographic, material, model, ambient, lights, out
+    vertex_needed,
+    vertices,
+    normals,
+    eye,
+    view_dir,
+    orthographic,
+    material,
+    model,
+    ambient,
+    lights,
+    shadows,
+    output,
+    out,
 ):
     """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
     for i in prange(vertices.shape[0]):
         if vertex_needed[i]:
             p = vertices[i]
             v = view_vector(p, eye, view_dir, orthographic)
-            out[i] = shade(p, normals[i], v, material, model, ambient, lights)
+            out[i] = shade(p, normals[i], v, material, model, ambient, lights, shadows, output)
 
 
 @njit(cache=True, parallel=True)
@@ -135,6 +165,8 @@ def shade_pixels(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
 ):
     """Phong shading: the lighting equation at every covered pixel."""
@@ -144,7 +176,7 @@ def shade_pixels(
             if f >= 0:
                 p, n = interpolated_point(vertices, normals, faces, f, bary[row, col])
                 v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col] = shade(p, n, v, material, model, ambient, lights)
+                out[row, col] = shade(p, n, v, material, model, ambient, lights, shadows, output)
 
 
 def shade_fragments(
