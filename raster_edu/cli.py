@@ -53,7 +53,7 @@ def parse_size(text: str) -> tuple[int, int]:
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
     overrides = {}
-    for key in ("shading", "model"):
+    for key in ("shading", "model", "output"):
         if getattr(args, key, None) is not None:
             overrides[key] = getattr(args, key)
     if getattr(args, "size", None):
@@ -68,19 +68,19 @@ def check_output(path: str | None, flag: str) -> None:
 
 
 def cmd_render(args) -> None:
-    check_output(args.output, "--output")
+    check_output(args.out, "-o")
     check_output(args.npy, "--npy")
     frame = render(load_scene(args.scene), **render_overrides(args))
-    save_png(args.output, frame.color)
+    save_png(args.out, frame.color)
     if args.npy:
         save_npy(args.npy, frame.color)
-    print(f"wrote {args.output}" + (f" and {args.npy}" if args.npy else ""))
+    print(f"wrote {args.out}" + (f" and {args.npy}" if args.npy else ""))
 
 
 def cmd_compare(args) -> None:
     from raster_edu.plotting import compare, save_figure
 
-    check_output(args.output, "--output")
+    check_output(args.out, "-o")
     scene = load_scene(args.scene)
     overrides = render_overrides(args)
     if overrides:
@@ -89,14 +89,19 @@ def cmd_compare(args) -> None:
         )
     values = [parse_value(v.strip()) for v in args.values.split(";")] if args.values else None
     figure = compare(scene, vary=args.vary, values=values, differences=args.differences)
-    save_figure(figure, args.output)
-    print(f"wrote {args.output}")
+    save_figure(figure, args.out)
+    print(f"wrote {args.out}")
 
 
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", help="override [render] model (reflection model)")
     parser.add_argument("--size", metavar="WxH", help="override the image size, e.g. 512x512")
+    parser.add_argument(
+        "--output",
+        metavar="VIEW",
+        help="override [render] output: color, ambient, diffuse, specular, normals, depth, face_id, light:N",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -105,14 +110,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser("render", help="render a scene to a PNG")
     p.add_argument("scene", help="scene TOML file")
-    p.add_argument("-o", "--output", required=True, help="PNG file to write")
+    p.add_argument("-o", "--out", required=True, help="PNG file to write")
     p.add_argument("--npy", help="also save the float32 colour array (H, W, 3), row 0 = top")
     add_render_flags(p)
     p.set_defaults(run=cmd_render)
 
     p = commands.add_parser("compare", help="render variants side by side (matplotlib figure)")
     p.add_argument("scene", help="scene TOML file")
-    p.add_argument("-o", "--output", required=True, help="figure file to write (PNG, PDF, SVG)")
+    p.add_argument("-o", "--out", required=True, help="figure file to write (PNG, PDF, SVG)")
     p.add_argument("--vary", default="shading", help="what to vary: shading, model or a dotted scene key")
     p.add_argument("--values", help="values separated by ; (default for shading: lambert;gouraud;phong)")
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
