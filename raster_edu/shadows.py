@@ -12,17 +12,20 @@ something else is nearer the light: ``p`` is in shadow.
 - point light (and each sample of an area light): a *cube map*, six 90° perspective maps whose
   frusta tile every direction around the light.
 
-Depths are stored as *distance along the light's viewing axis* in world units (the window depth
-the rasterizer writes is converted back), so the bias is in world units for every light type:
+Each texel stores how far the nearest surface is from the light in world units (the window
+depth the rasterizer writes is converted back): the *distance from the light* for the
+perspective maps of spot, point and area lights, the *distance along the light's direction* for
+a directional light's orthographic map. So the bias is in world units for every light type:
 
     bias = constant + slope · texel · tan θ,      θ = angle between N and L
 
 ``texel`` is the world size of one shadow-map texel at the point's distance. A surface tilted by
-θ changes depth by ``texel · tan θ`` across one texel; without this slope term such a surface
-shadows itself in stripes (*shadow acne*). Percentage-closer filtering (PCF) repeats the
-depth test over a ``pcf × pcf`` block of texels around the point and averages the verdicts,
-which softens the staircase edge of a shadow; the block samples depths up to ``(pcf−1)/2``
-texels away, so the slope factor has to grow with the block (about ``(pcf + 1)/2``).
+θ to the light's rays changes that distance by up to ``texel · tan θ`` across one texel;
+without this slope term such a surface shadows itself in stripes (*shadow acne*).
+Percentage-closer filtering (PCF) repeats the depth test over a ``pcf × pcf`` block of texels
+around the point and averages the verdicts, which softens the staircase edge of a shadow. The
+block samples depths up to ``(pcf−1)/2`` texels away, so the slope factor has to grow with it
+(about ``(pcf + 1)/2``).
 """
 
 from __future__ import annotations
@@ -95,8 +98,10 @@ def light_views(kind: str, position, direction, half_angle_deg: float, centre, r
         return [LightView(view, projection, np.array([height / size, 0.0]), eye)]
     position = np.asarray(position, dtype=float)
     reach = float(np.linalg.norm(centre - position)) + radius
-    # Depths are kept in float64, so a near plane close to the light costs no precision.
-    near, far = max(1e-3 * radius, reach - 2.0 * radius), reach * 1.01
+    # Clip coordinates are float32, and perspective depth magnifies their rounding by about
+    # distance / near: the near plane stays at least 1 % of the mesh's radius from the light
+    # (nearer surfaces are clipped out of the map and never shadow anything).
+    near, far = max(1e-2 * radius, reach - 2.0 * radius), reach * 1.01
     if kind == "spot":
         fov = min(2.0 * half_angle_deg + FOV_MARGIN_DEG, 179.0)
         faces = [(np.asarray(direction, dtype=float), _up_for(np.asarray(direction, dtype=float)))]
@@ -112,12 +117,13 @@ def light_views(kind: str, position, direction, half_angle_deg: float, centre, r
 class ShadowMaps:
     """Every shadow map of a scene, stacked, plus the settings of the depth test.
 
-    distance : (M, S, S) float64 distance along each light view's axis to the nearest surface
-        (``inf`` where the light sees nothing), row 0 = top
+    distance : (M, S, S) float64 distance from the light (along its direction, for an orthographic
+        map) to the nearest surface (``inf`` where the light sees nothing), row 0 = top
     window_depth : (M, S, S) float64 the rasterizer's window depth (1 where nothing): the image
         a GPU keeps, shown by :func:`raster_edu.shadows.shadow_map_image`
-    clip_from_world : (M, 4, 4); axis_row : (M, 4), ``distance = axis_row · (p, 1)``
-    texel : (M, 2) (see :class:`LightView`); centre : (M, 3)
+    clip_from_world : (M, 4, 4); axis_row : (M, 4), orthographic ``distance = axis_row · (p, 1)``
+    texel : (M, 2) (see :class:`LightView`); centre : (M, 3) the light's position
+    radial : (M,) bool, True for perspective maps (distance = ``|p − centre|``)
     settings : (3,) ``[bias constant, bias slope, pcf radius]``
     """
 
@@ -127,11 +133,20 @@ class ShadowMaps:
     axis_row: np.ndarray
     texel: np.ndarray
     centre: np.ndarray
+    radial: np.ndarray
     settings: np.ndarray
 
     def kernel_args(self) -> tuple:
         """The tuple the shading kernels receive (window_depth is for viewing only)."""
-        return (self.distance, self.clip_from_world, self.axis_row, self.texel, self.centre, self.settings)
+        return (
+            self.distance,
+            self.clip_from_world,
+            self.axis_row,
+            self.texel,
+            self.centre,
+            self.radial,
+            self.settings,
+        )
 
 
 def no_shadow_maps() -> ShadowMaps:
@@ -150,12 +165,21 @@ def render_light_view(
     clip_from_world = light_view.projection @ light_view.view
     vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     window_depth = rasterize(vertices_clip, faces, size, size).depth
-    # Invert z_ndc = (P22·z + P23) / (P32·z + P33) for the view-space z; distance is −z.
+    # Invert z_ndc = (P22·z + P23) / (P32·z + P33) for the view-space z (the axis distance is −z).
     p = light_view.projection
     z_ndc = 2.0 * window_depth - 1.0
     z_view = (p[2, 3] - z_ndc * p[3, 3]) / (z_ndc * p[3, 2] - p[2, 2])
-    distance = np.where(window_depth < 1.0, -z_view, np.inf)
-    return distance, window_depth
+    distance = -z_view
+    if is_perspective(light_view):
+        # The texel centre's ray, scaled to that depth: x_view = x_ndc · (−z) / P00, likewise y.
+        centres = (np.arange(size) + 0.5) / size * 2.0 - 1.0
+        x_ndc, y_ndc = np.meshgrid(centres, centres[::-1])  # row 0 = top = +y
+        distance = -z_view * np.sqrt((x_ndc / p[0, 0]) ** 2 + (y_ndc / p[1, 1]) ** 2 + 1.0)
+    return np.where(window_depth < 1.0, distance, np.inf), window_depth
+
+
+def is_perspective(light_view: LightView) -> bool:
+    return light_view.projection[3, 2] != 0.0
 
 
 def stack_shadow_maps(
@@ -181,6 +205,7 @@ def stack_shadow_maps(
         np.array([-v.view[2] for v in light_views_list]).reshape(count, 4),
         np.array([v.texel for v in light_views_list]).reshape(count, 2),
         np.array([v.centre for v in light_views_list]).reshape(count, 3),
+        np.array([is_perspective(v) for v in light_views_list], dtype=np.bool_),
         np.array([float(bias[0]), float(bias[1]), float((pcf - 1) // 2)]),
     )
 
@@ -203,7 +228,7 @@ def map_visibility(shadows, m, p, tan_theta):
     Texel indices are clamped to the map (a point outside the light's frustum reads the edge
     texel), so the lookup can never leave the array.
     """
-    distance, clip_from_world, axis_row, texel, _, settings = shadows
+    distance, clip_from_world, axis_row, texel, centre, radial, settings = shadows
     size = distance.shape[1]
     c = clip_from_world[m]
     clip = np.empty(4)
@@ -216,7 +241,13 @@ def map_visibility(shadows, m, p, tan_theta):
     y_window = min(max((clip[1] / clip[3] + 1.0) * 0.5 * size, -1.0), size + 1.0)
     col = int(np.floor(x_window))
     row = size - 1 - int(np.floor(y_window))
-    d = axis_row[m, 0] * p[0] + axis_row[m, 1] * p[1] + axis_row[m, 2] * p[2] + axis_row[m, 3]
+    if radial[m]:
+        to_light = p - centre[m]
+        d = np.sqrt(dot(to_light, to_light))
+    else:
+        d = axis_row[m, 0] * p[0] + axis_row[m, 1] * p[1] + axis_row[m, 2] * p[2] + axis_row[m, 3]
+    # texel[m, 1] · d bounds the texel's width anywhere in a perspective map: the width shrinks
+    # off the axis (by cos α at a fixed radial distance), so the bias is never too small.
     bias = settings[0] + settings[1] * (texel[m, 0] + texel[m, 1] * d) * tan_theta
     radius = int(settings[2])
     lit = 0
