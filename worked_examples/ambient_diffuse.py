@@ -5,8 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.lighting import light_terms, pack_lights, pack_material, shade
+from raster_edu.lighting import OUT_COLOR, light_terms, pack_lights, pack_material, shade
 from raster_edu.reflection import LAMBERT, N_PARAMS, lambert, normalize
+from raster_edu.shadows import no_shadow_maps
 
 NAME = "ambient-diffuse"
 TITLE = "Ambient and diffuse light, as printed and corrected"
@@ -29,6 +30,7 @@ GIVEN = {
     "N_dot_L": 0.7,
 }
 WHITE = [1.0, 1.0, 1.0]
+NO_SHADOWS = no_shadow_maps().kernel_args()  # an exercise's surface has nothing in the way
 
 
 def _pack(color, ka: float, kd: float, ambient_light, light_color, to_light):
@@ -55,7 +57,7 @@ def _terms(color, ka: float, kd: float, ambient_light, light_color, to_light) ->
     material, ambient, lights = _pack(color, ka, kd, ambient_light, light_color, to_light)
     out = np.empty((3, 3))
     n = np.array(GIVEN["N"])
-    light_terms(np.zeros(3), n, n, material, LAMBERT, ambient, lights, out)
+    light_terms(np.zeros(3), n, n, material, LAMBERT, ambient, lights, NO_SHADOWS, out)
     return out
 
 
@@ -82,7 +84,9 @@ def solve() -> dict:
         # The document's own sum, Ci = Ia + Id + Is, with Is = 0 for a diffuse surface.
         "color_as_printed": ambient + as_printed,
         "color_corrected": ambient + corrected,
-        "color_renderer": shade(np.zeros(3), n, n, material, LAMBERT, packed_ambient, packed),
+        "color_renderer": shade(
+            np.zeros(3), n, n, material, LAMBERT, packed_ambient, packed, NO_SHADOWS, OUT_COLOR
+        ),
         "notes": [
             "Error in document 001: its diffuse formula Id = Kd·La·max(0, N·L) multiplies by La, "
             "the ambient light. Diffuse reflection scatters the directional light, so it is "

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from raster_edu.lighting import light_sample, light_terms, shade
+from raster_edu.lighting import OUT_COLOR, light_sample, light_terms, shade
 from raster_edu.rasterize import SUBPIXEL, project_to_window
 from raster_edu.reflection import dot, halfway, reflect
 from raster_edu.render import Frame, Geometry, scene_lighting, transform_mesh
@@ -75,7 +75,7 @@ def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | N
     r = reflect(l, n)
     h = halfway(l, v)
     terms = np.empty((3, 3))
-    light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, terms)
+    light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, lighting.shadows, terms)
     return {
         "point": p,
         "N": n,
@@ -93,7 +93,9 @@ def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | N
         "ambient": terms[0].copy(),
         "diffuse": terms[1].copy(),
         "specular": terms[2].copy(),
-        "color": shade(p, n, v, lighting.material, model, lighting.ambient, lighting.lights),
+        "color": shade(
+            p, n, v, lighting.material, model, lighting.ambient, lighting.lights, lighting.shadows, OUT_COLOR
+        ),
     }
 
 
