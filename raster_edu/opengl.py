@@ -16,8 +16,11 @@ from functools import lru_cache
 
 import numpy as np
 
+from raster_edu.lighting import AREA_SAMPLE, DIRECTIONAL, L_CONE, L_DIRECTION, L_TYPE
 from raster_edu.render import RENDER_OVERRIDES, apply_overrides, encode_gamma, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene
+from raster_edu.shadows import bounding_sphere, light_views
+from raster_edu.transforms import transform_points
 
 MAX_LIGHTS = 8
 GLSL_VERSION = "#version 330\n"
@@ -92,6 +95,51 @@ uniform vec3 light_color[8];
 uniform vec3 light_position[8];
 uniform vec3 light_direction[8];
 uniform vec3 light_attenuation[8];
+uniform vec2 light_cone[8];   // cos(inner), cos(outer) of a spot light
+uniform int shadow_light;     // the light with a shadow map, or -1
+uniform sampler2D shadow_map; // window depth, rendered by this reference from the light
+uniform mat4 shadow_clip;     // world -> the light's clip space (not y-flipped)
+uniform vec4 shadow_axis;     // distance along the light = dot(shadow_axis, (p, 1))
+uniform vec4 shadow_proj_z;   // P22, P23, P32, P33 of the light's projection
+uniform vec2 shadow_texel;    // texel width = x + y * distance
+uniform vec3 shadow_bias;     // constant, slope, pcf radius
+
+float cone_falloff(float c, float c_inner, float c_outer) {
+    if (c >= c_inner) return 1.0;
+    if (c <= c_outer) return 0.0;
+    float t = (c - c_outer) / (c_inner - c_outer);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+float shadow_factor(vec3 p, vec3 n, vec3 l) {
+    float cos_theta = dot(n, l);
+    if (cos_theta <= 0.0) return 1.0;
+    float tan_theta = min(sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, 10.0);
+    vec4 clip = shadow_clip * vec4(p, 1.0);
+    if (clip.w <= 0.0) return 1.0;
+    int size = textureSize(shadow_map, 0).x;
+    float x_window = clamp((clip.x / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
+    float y_window = clamp((clip.y / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
+    // The depth map was drawn y-flipped, so texel row r holds what raster_edu keeps in image row r.
+    int col = int(floor(x_window));
+    int row = size - 1 - int(floor(y_window));
+    float d = dot(shadow_axis, vec4(p, 1.0));
+    float bias = shadow_bias.x + shadow_bias.y * (shadow_texel.x + shadow_texel.y * d) * tan_theta;
+    int radius = int(shadow_bias.z);
+    float lit = 0.0;
+    for (int dr = -radius; dr <= radius; ++dr) {
+        for (int dc = -radius; dc <= radius; ++dc) {
+            ivec2 texel = clamp(ivec2(col + dc, row + dr), ivec2(0), ivec2(size - 1));
+            float depth = texelFetch(shadow_map, texel, 0).r;
+            float z_ndc = 2.0 * depth - 1.0;
+            vec4 k = shadow_proj_z;
+            float occluder = -(k.y - z_ndc * k.w) / (z_ndc * k.z - k.x);   // -z_view of the texel
+            if (depth >= 1.0 || d - bias <= occluder) lit += 1.0;
+        }
+    }
+    float side = float(2 * radius + 1);
+    return lit / (side * side);
+}
 
 vec3 shade(vec3 p, vec3 n) {
     vec3 v = orthographic ? -view_dir : normalize(eye - p);
@@ -108,6 +156,12 @@ vec3 shade(vec3 p, vec3 n) {
             vec3 k = light_attenuation[i];
             att = 1.0 / (k.x + k.y * d + k.z * d * d);
         }
+        if (light_type[i] == 2) {
+            att *= cone_falloff(dot(-l, light_direction[i]), light_cone[i].x, light_cone[i].y);
+        }
+        if (i == shadow_light) {
+            att *= shadow_factor(p, n, l);
+        }
         float n_dot_l = dot(n, l);
         float spec = 0.0;
         if (n_dot_l > 0.0) {
@@ -121,6 +175,17 @@ vec3 shade(vec3 p, vec3 n) {
     }
     return clamp(c, 0.0, 1.0);
 }
+"""
+
+
+DEPTH_VERTEX_SHADER = """
+in vec4 in_light_clip;
+void main() {
+    gl_Position = vec4(in_light_clip.x, -in_light_clip.y, in_light_clip.z, in_light_clip.w);
+}
+"""
+DEPTH_FRAGMENT_SHADER = """
+void main() {}
 """
 
 
@@ -149,22 +214,27 @@ class ReferenceRenderer:
     """A scene uploaded once to OpenGL; :meth:`draw` renders it (repeatable, for benchmarks).
 
     Only the features the GLSL above implements are accepted: lambert / phong / blinn-phong,
-    ambient, directional and point lights.
+    ambient, directional, point and spot lights, and with ``shadows = true`` the shadow map of
+    one directional light, which this reference renders itself (:meth:`_shadow_pass`).
     """
 
     def __init__(self, scene, **overrides):
         import moderngl
 
         self.scene = apply_overrides(load_scene(scene), overrides)
-        lighting = scene_lighting(self.scene)
+        # raster_edu's own shadow pass is not wanted here: the reference draws its own map.
+        lighting = scene_lighting(self.scene.with_values({"render.shadows": False}))
         if len(lighting.lights) > MAX_LIGHTS:
             raise ValueError(f"lights: the OpenGL reference takes at most {MAX_LIGHTS} lights")
+        if np.any(lighting.lights[:, L_TYPE] == AREA_SAMPLE):
+            raise ValueError("lights: the OpenGL reference has no area lights")
         ctx = self.ctx = context()
         self.program = ctx.program(
             vertex_shader=GLSL_VERSION + LIGHTING_GLSL + VERTEX_SHADER,
             fragment_shader=GLSL_VERSION + LIGHTING_GLSL + FRAGMENT_SHADER,
         )
         self._set_uniforms(lighting)
+        self.shadow = self._shadow_pass(lighting) if self.scene.render["shadows"] else None
         width, height = self.scene.size
         self.fbo = ctx.framebuffer(
             color_attachments=[ctx.renderbuffer((width, height), 4, dtype="f4")],
@@ -195,13 +265,68 @@ class ReferenceRenderer:
             position, normals = geometry.vertices_world[corners], geometry.normals_world[corners]
         return np.concatenate([clip, position, normals], axis=1).astype("f4").tobytes()
 
+    def _shadow_pass(self, lighting):
+        """Draw the directional light's depth map with OpenGL: the mesh from the light, depth only.
+
+        The light's camera is framed as raster_edu frames it (the same
+        :func:`raster_edu.shadows.light_views` on the same bounding sphere) and gets the same
+        float32 clip vertices, y-flipped like the main pass. Returns ``(texture, fbo, vao,
+        program)``; the lighting shader reads the texture with ``texelFetch`` and does its own
+        depth test, bias and PCF.
+        """
+        import moderngl
+
+        rows = lighting.lights
+        if len(rows) != 1 or rows[0, L_TYPE] != DIRECTIONAL:
+            raise ValueError(
+                "render.shadows: the OpenGL reference draws the shadow map of one directional light"
+            )
+        render = self.scene.render
+        size = render["shadow_map_size"]
+        geometry = transform_mesh(self.scene)
+        centre, radius = bounding_sphere(geometry.vertices_world)
+        direction = rows[0, L_DIRECTION : L_DIRECTION + 3]
+        (light_view,) = light_views("directional", np.zeros(3), direction, 0.0, centre, radius, size)
+        clip_from_world = light_view.projection @ light_view.view
+        light_clip = transform_points(clip_from_world, geometry.vertices_world)[geometry.faces.reshape(-1)]
+        ctx = self.ctx
+        program = ctx.program(
+            vertex_shader=GLSL_VERSION + DEPTH_VERTEX_SHADER,
+            fragment_shader=GLSL_VERSION + DEPTH_FRAGMENT_SHADER,
+        )
+        texture = ctx.depth_texture((size, size))
+        fbo = ctx.framebuffer(depth_attachment=texture)
+        vao = ctx.vertex_array(
+            program,
+            [(ctx.buffer(light_clip.astype("f4").tobytes()), "4f", "in_light_clip")],
+            mode=moderngl.TRIANGLES,
+        )
+        fbo.use()
+        ctx.enable(moderngl.DEPTH_TEST)
+        ctx.disable(moderngl.CULL_FACE)
+        ctx.depth_func = "<"
+        fbo.clear(depth=1.0)
+        vao.render()
+        p = light_view.projection
+        values = {
+            "shadow_light": 0,
+            "shadow_map": 0,
+            "shadow_clip": tuple(clip_from_world.T.ravel()),  # GLSL matrices are column-major
+            "shadow_axis": tuple(-light_view.view[2]),
+            "shadow_proj_z": (p[2, 2], p[2, 3], p[3, 2], p[3, 3]),
+            "shadow_texel": tuple(light_view.texel),
+            "shadow_bias": (*render["shadow_bias"], (render["pcf"] - 1) // 2),
+        }
+        for name, value in values.items():
+            if name in self.program:
+                self.program[name].value = value
+        return texture, fbo, vao, program
+
     def _set_uniforms(self, lighting) -> None:
         from raster_edu.lighting import (
             L_ATTENUATION,
             L_COLOR,
-            L_DIRECTION,
             L_POSITION,
-            L_TYPE,
             M_KA,
             M_KD,
             M_KS,
@@ -234,6 +359,8 @@ class ReferenceRenderer:
             ("light_attenuation", L_ATTENUATION),
         ):
             values[name] = [tuple(row) for row in lights[:, column : column + 3]]
+        values["light_cone"] = [tuple(row) for row in lights[:, L_CONE : L_CONE + 2]]
+        values["shadow_light"] = -1
         for name, value in values.items():
             if name in self.program:
                 self.program[name].value = value
@@ -253,6 +380,8 @@ class ReferenceRenderer:
             self.ctx.disable(moderngl.CULL_FACE)
         background = self.scene.image["background"]
         self.fbo.clear(*background, 0.0, depth=1.0)
+        if self.shadow is not None:
+            self.shadow[0].use(location=0)
         self.vao.render()
         rgba = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(
             height, width, 4
@@ -262,7 +391,7 @@ class ReferenceRenderer:
         return color.astype(np.float32), covered
 
     def release(self) -> None:
-        for resource in (self.vao, self.fbo, self.program):
+        for resource in (self.vao, self.fbo, self.program, *(self.shadow or ())):
             resource.release()
 
 

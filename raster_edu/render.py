@@ -15,7 +15,7 @@ from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
 from raster_edu.scene import Scene, light_output_index, load_scene
 from raster_edu.shading import Lighting, shade_fragments
-from raster_edu.shadows import ShadowMaps, no_shadow_maps, stack_shadow_maps
+from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 from raster_edu.transforms import normal_matrix, transform_points
 
 RENDER_OVERRIDES = (
@@ -143,9 +143,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
 def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowMaps:
     """Render every light's shadow map(s) with the scene's rasterizer; fills the packed lights'
     ``L_SHADOW`` columns in place. Maps are framed on the mesh's bounding sphere."""
-    lo, hi = geometry.vertices_world.min(axis=0), geometry.vertices_world.max(axis=0)
-    centre = (lo + hi) / 2.0
-    radius = float(np.linalg.norm(geometry.vertices_world - centre, axis=1).max())
+    centre, radius = bounding_sphere(geometry.vertices_world)
     size = scene.render["shadow_map_size"]
     light_views = shadow_views(lights, centre, radius, size)
     return stack_shadow_maps(

@@ -67,6 +67,13 @@ class LightView:
     centre: np.ndarray
 
 
+def bounding_sphere(vertices_world: np.ndarray) -> tuple[np.ndarray, float]:
+    """``(centre (3,), radius)``: the box centre of the points and the farthest point from it."""
+    lo, hi = vertices_world.min(axis=0), vertices_world.max(axis=0)
+    centre = (lo + hi) / 2.0
+    return centre, float(np.linalg.norm(vertices_world - centre, axis=1).max())
+
+
 def _up_for(direction: np.ndarray) -> np.ndarray:
     """A world up vector that is not parallel to ``direction`` (for look_at)."""
     return np.array([0.0, 1.0, 0.0]) if abs(direction[1]) < 0.99 else np.array([1.0, 0.0, 0.0])
