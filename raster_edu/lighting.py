@@ -68,9 +68,9 @@ def area_frame(light: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ``up`` is the given up vector made perpendicular to the normal; ``right = up × normal``, so a
     panel facing +z with up +y has right = +x. ``size = [w, h]`` runs along right and up.
     """
-    normal = normalize(np.asarray(light["normal"], dtype=float))
+    normal = np.array(normalize(np.asarray(light["normal"], dtype=float)))
     up = np.asarray(light["up"], dtype=float)
-    up = normalize(up - dot(up, normal) * normal)
+    up = np.array(normalize(up - dot(up, normal) * normal))
     return normal, np.cross(up, normal), up
 
 
@@ -153,8 +153,8 @@ def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
     if light[L_TYPE] == DIRECTIONAL:
-        return -light[L_DIRECTION : L_DIRECTION + 3], np.inf
-    to_light = light[L_POSITION : L_POSITION + 3] - p
+        return (-light[L_DIRECTION], -light[L_DIRECTION + 1], -light[L_DIRECTION + 2]), np.inf
+    to_light = (light[L_POSITION] - p[0], light[L_POSITION + 1] - p[1], light[L_POSITION + 2] - p[2])
     distance = np.sqrt(dot(to_light, to_light))
     return normalize(to_light), distance
 
@@ -188,16 +188,21 @@ def cone_falloff(cos_angle, cos_inner, cos_outer):
 
 
 @njit(cache=True)
+def axis_dot(light, l):
+    """``direction · l``: the light's axis (spot) or panel normal (area sample) against ``l``."""
+    return light[L_DIRECTION] * l[0] + light[L_DIRECTION + 1] * l[1] + light[L_DIRECTION + 2] * l[2]
+
+
+@njit(cache=True)
 def spot_factor(light, l):
     """How strongly a light emits towards the point that sees it in direction ``l``: the cone
     falloff of a spot, the emission cosine ``max(n_panel · −L, 0)`` of an area-light sample, 1
     otherwise."""
     kind = light[L_TYPE]
     if kind == SPOT:
-        cos_angle = -dot(l, light[L_DIRECTION : L_DIRECTION + 3])
-        return cone_falloff(cos_angle, light[L_CONE], light[L_CONE + 1])
+        return cone_falloff(-axis_dot(light, l), light[L_CONE], light[L_CONE + 1])
     if kind == AREA_SAMPLE:
-        return max(-dot(l, light[L_DIRECTION : L_DIRECTION + 3]), 0.0)
+        return max(-axis_dot(light, l), 0.0)
     return 1.0
 
 
@@ -227,41 +232,46 @@ def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
     ``out`` is a ``(3, 3)`` array that receives the ambient, diffuse and specular RGB sums.
+    The sums run channel by channel on scalars: no temporary arrays in a per-pixel kernel.
     """
-    color = material[M_COLOR : M_COLOR + 3]
-    specular_color = material[M_SPECULAR : M_SPECULAR + 3]
-    out[0] = material[M_KA] * ambient * color
-    out[1] = 0.0
-    out[2] = 0.0
+    for c in range(3):
+        out[0, c] = material[M_KA] * ambient[c] * material[M_COLOR + c]
+        out[1, c] = 0.0
+        out[2, c] = 0.0
     for i in range(lights.shape[0]):
         light = lights[i]
         l, _, att, spot, diffuse, specular = light_sample(light, p, n, v, material, model)
         if att * spot == 0.0 or (diffuse == 0.0 and specular == 0.0):
             continue  # contributes nothing: skip the shadow lookup
-        scale = att * spot * light_shadow(light, p, n, l, shadows) * light[L_COLOR : L_COLOR + 3]
-        out[1] += scale * material[M_KD] * color * diffuse
-        out[2] += scale * material[M_KS] * specular_color * specular
+        reach = att * spot * light_shadow(light, p, n, l, shadows)
+        for c in range(3):
+            scale = reach * light[L_COLOR + c]
+            out[1, c] += scale * material[M_KD] * material[M_COLOR + c] * diffuse
+            out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
 @njit(cache=True)
-def shade(p, n, v, material, model, ambient, lights, shadows, output):
-    """What ``output`` asks for at one point (an ``OUT_*`` id):
+def shade(p, n, v, material, model, ambient, lights, shadows, output, terms=None):
+    """What ``output`` asks for at one point (an ``OUT_*`` id), as ``(r, g, b)``:
 
     OUT_COLOR ambient + diffuse + specular clamped to [0, 1]; OUT_RADIANCE the same sum clamped
     below only (for tone mapping, which needs values above 1); OUT_AMBIENT, OUT_DIFFUSE,
     OUT_SPECULAR one unclamped term; OUT_NORMALS the normal mapped to colours, ``(N + 1)/2``.
+
+    ``terms`` is an optional ``(3, 3)`` scratch array for :func:`light_terms`; kernels pass one
+    per chunk of pixels so that no pixel allocates.
     """
     if output == OUT_NORMALS:
-        return (n + 1.0) * 0.5
-    terms = np.empty((3, 3))
+        return ((n[0] + 1.0) * 0.5, (n[1] + 1.0) * 0.5, (n[2] + 1.0) * 0.5)
+    if terms is None:
+        terms = np.empty((3, 3))
     light_terms(p, n, v, material, model, ambient, lights, shadows, terms)
-    if output == OUT_AMBIENT:
-        return terms[0]
-    if output == OUT_DIFFUSE:
-        return terms[1]
-    if output == OUT_SPECULAR:
-        return terms[2]
-    total = np.maximum(terms[0] + terms[1] + terms[2], 0.0)
-    if output == OUT_RADIANCE:
-        return total
-    return np.minimum(total, 1.0)
+    if output == OUT_AMBIENT or output == OUT_DIFFUSE or output == OUT_SPECULAR:
+        k = output - OUT_AMBIENT  # the row of that term
+        return (terms[k, 0], terms[k, 1], terms[k, 2])
+    high = 1.0 if output == OUT_COLOR else np.inf
+    return (
+        min(max(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0), high),
+        min(max(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), high),
+        min(max(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), high),
+    )

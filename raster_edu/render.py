@@ -8,15 +8,17 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from raster_edu import views
 from raster_edu.lighting import pack_lights, pack_material, shadow_views
 from raster_edu.rasterize import Fragments, rasterize
-from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
+from raster_edu.reflection import MODELS, material_params, metallic_material
 from raster_edu.scene import Scene, light_output_index, load_scene
-from raster_edu.shading import Lighting, shade_fragments
+from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
 from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
-from raster_edu.transforms import normal_matrix, transform_points
+from raster_edu.transforms import normal_matrix, transform_normals, transform_points
+from raster_edu.workers import run_chunks
 
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
@@ -102,10 +104,8 @@ def transform_mesh(scene: Scene) -> Geometry:
     """
     mesh = scene.build_mesh()
     model = scene.model_matrix()
-    vertices_world = transform_points(model, mesh.vertices)[:, :3]
-    normals_world = mesh.normals @ normal_matrix(model).T
-    length = np.linalg.norm(normals_world, axis=1, keepdims=True)
-    normals_world = np.divide(normals_world, length, out=np.zeros_like(normals_world), where=length > 0)
+    vertices_world = np.ascontiguousarray(transform_points(model, mesh.vertices)[:, :3])
+    normals_world = transform_normals(normal_matrix(model), mesh.normals)
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
     vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
@@ -121,8 +121,8 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
     eye = np.asarray(cam["eye"], dtype=float)
     view_dir = np.asarray(cam["target"], dtype=float) - eye
     view_dir /= np.linalg.norm(view_dir)
-    params = np.zeros(N_PARAMS)
-    params[P_SHININESS] = scene.material["shininess"]
+    material = metallic_material(scene.material)
+    params = material_params(scene.render["model"], material)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
     shadows = no_shadow_maps()
     if scene.render["shadows"]:
@@ -131,7 +131,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
         eye,
         view_dir,
         cam["projection"] == "orthographic",
-        pack_material(scene.material, params),
+        pack_material(material, params),
         MODELS[scene.render["model"]],
         ambient,
         lights,
@@ -166,13 +166,27 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
 
 
 def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene) -> Frame:
-    """Background where nothing was drawn (the depth view shows the whole depth buffer), then
-    tone mapping and gamma for views of light (the background is linear too)."""
+    """Tone mapping (views of light only), the background where nothing was drawn, then gamma
+    (views of light only; the background is linear too). The depth view shows the whole depth
+    buffer, so it gets no background."""
     output = scene.render["output"]
-    if output != "depth":
-        covered = fragments.face_id >= 0
-        color = np.where(covered[..., None], color, np.asarray(scene.image["background"]))
-    if output not in views.DATA_OUTPUTS:
+    is_light = output not in views.DATA_OUTPUTS
+    if is_light:
         color = views.tone_map(color, scene.render["tone_mapping"])
-        color = encode_gamma(np.clip(color, 0.0, 1.0), scene.render["gamma"])
-    return Frame(color.astype(np.float32), fragments.depth.astype(np.float32), fragments.face_id)
+    drawn = fragments.face_id if output != "depth" else np.zeros_like(fragments.face_id)
+    linear = np.empty(color.shape, dtype=np.float32)
+    background = np.asarray(scene.image["background"], dtype=np.float64)
+    run_chunks(_background_and_clamp, len(color), ROW_CHUNK, color, drawn, background, linear)
+    color = encode_gamma(linear, scene.render["gamma"]) if is_light else linear
+    return Frame(color.astype(np.float32, copy=False), fragments.depth.astype(np.float32), fragments.face_id)
+
+
+@njit(cache=True, nogil=True)
+def _background_and_clamp(start, stop, color, face_id, background, out):
+    """Rows ``[start, stop)`` of the linear frame: the background where ``face_id`` is −1, else the
+    colour clamped to [0, 1], as float32 (one pass instead of numpy's where, clip and astype)."""
+    for row in range(start, stop):
+        for col in range(color.shape[1]):
+            for c in range(3):
+                value = color[row, col, c] if face_id[row, col] >= 0 else background[c]
+                out[row, col, c] = min(max(value, 0.0), 1.0)

@@ -238,19 +238,18 @@ def map_visibility(shadows, m, p, tan_theta):
     distance, clip_from_world, axis_row, texel, centre, radial, settings = shadows
     size = distance.shape[1]
     c = clip_from_world[m]
-    clip = np.empty(4)
-    for k in range(4):
-        clip[k] = c[k, 0] * p[0] + c[k, 1] * p[1] + c[k, 2] * p[2] + c[k, 3]
-    if clip[3] <= 0.0:
+    x_clip = c[0, 0] * p[0] + c[0, 1] * p[1] + c[0, 2] * p[2] + c[0, 3]
+    y_clip = c[1, 0] * p[0] + c[1, 1] * p[1] + c[1, 2] * p[2] + c[1, 3]
+    w_clip = c[3, 0] * p[0] + c[3, 1] * p[1] + c[3, 2] * p[2] + c[3, 3]
+    if w_clip <= 0.0:
         return 1.0  # behind the light's eye: outside every frustum, nothing there to block it
     # The same viewport transform as the rasterizer; texel (col, row) holds pixel centre (i+½, j+½).
-    x_window = min(max((clip[0] / clip[3] + 1.0) * 0.5 * size, -1.0), size + 1.0)
-    y_window = min(max((clip[1] / clip[3] + 1.0) * 0.5 * size, -1.0), size + 1.0)
+    x_window = min(max((x_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
+    y_window = min(max((y_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
     col = int(np.floor(x_window))
     row = size - 1 - int(np.floor(y_window))
     if radial[m]:
-        to_light = p - centre[m]
-        d = np.sqrt(dot(to_light, to_light))
+        d = np.sqrt((p[0] - centre[m, 0]) ** 2 + (p[1] - centre[m, 1]) ** 2 + (p[2] - centre[m, 2]) ** 2)
     else:
         d = axis_row[m, 0] * p[0] + axis_row[m, 1] * p[1] + axis_row[m, 2] * p[2] + axis_row[m, 3]
     # texel[m, 1] · d bounds the texel's width anywhere in a perspective map: the width shrinks
@@ -284,5 +283,6 @@ def visibility(shadows, first, count, p, n, l):
     tan_theta = min(np.sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, MAX_SLOPE)
     m = first
     if count == 6:
-        m = first + cube_face(p - shadows[4][first])
+        centre = shadows[4][first]
+        m = first + cube_face((p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]))
     return map_visibility(shadows, m, p, tan_theta)

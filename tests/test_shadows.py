@@ -162,17 +162,15 @@ def test_an_area_light_casts_a_penumbra_a_point_light_does_not():
     assert ratios["area"] > 20
 
 
-def test_shadows_are_the_same_bit_for_bit_on_any_number_of_threads():
+def test_shadows_are_the_same_bit_for_bit_on_any_number_of_threads(monkeypatch):
+    # raster_edu.workers reads the thread count on every call.
     scene = stage(POINT, pcf=3)
-    before = numba.get_num_threads()
-    try:
-        numba.set_num_threads(1)
-        one = render(scene).color
-        numba.set_num_threads(before)
-        many = render(scene).color
-    finally:
-        numba.set_num_threads(before)
-    np.testing.assert_array_equal(one, many)
+    images = []
+    for threads in (1, 2, 3):
+        monkeypatch.setattr(numba.config, "NUMBA_NUM_THREADS", threads)
+        images.append(render(scene).color)
+    np.testing.assert_array_equal(images[0], images[1])
+    np.testing.assert_array_equal(images[0], images[2])
 
 
 def test_lookups_outside_the_map_stay_inside_the_array():

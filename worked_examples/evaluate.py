@@ -68,12 +68,14 @@ def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | N
     model = lighting.model if model is None else model
     p = np.asarray(p, dtype=np.float64)
     n = np.asarray(n, dtype=np.float64)
-    v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
+    # The library's vector helpers return 3-tuples (cheap inside kernels); arrays print better.
+    v = np.asarray(view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic))
     l, distance, att, _, diffuse_factor, specular_factor = light_sample(
         lighting.lights[0], p, n, v, lighting.material, model
     )
-    r = reflect(l, n)
-    h = halfway(l, v)
+    l = np.asarray(l)
+    r = np.asarray(reflect(l, n))
+    h = np.asarray(halfway(l, v))
     terms = np.empty((3, 3))
     light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, lighting.shadows, terms)
     return {
@@ -93,8 +95,18 @@ def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | N
         "ambient": terms[0].copy(),
         "diffuse": terms[1].copy(),
         "specular": terms[2].copy(),
-        "color": shade(
-            p, n, v, lighting.material, model, lighting.ambient, lighting.lights, lighting.shadows, OUT_COLOR
+        "color": np.asarray(
+            shade(
+                p,
+                n,
+                v,
+                lighting.material,
+                model,
+                lighting.ambient,
+                lighting.lights,
+                lighting.shadows,
+                OUT_COLOR,
+            )
         ),
     }
 
@@ -116,12 +128,18 @@ def face_modes(setup: Setup, f: int, bary) -> dict:
     """
     g, lighting = setup.geometry, setup.lighting
     bary = np.asarray(bary, dtype=np.float64)
-    centroid, face_normal = centroid_and_normal(g.vertices_world, g.faces, f)
+    centroid, face_normal = (np.asarray(x) for x in centroid_and_normal(g.vertices_world, g.faces, f))
     blended = np.zeros((1, 1, 3))
     interpolate_vertex_colors(
-        np.full((1, 1), f, dtype=np.int32), bary.reshape(1, 1, 3), g.faces, vertex_colors(setup), blended
+        0,
+        1,
+        np.full((1, 1), f, dtype=np.int32),
+        bary.reshape(1, 1, 3),
+        g.faces,
+        vertex_colors(setup),
+        blended,
     )
-    p, n = interpolated_point(g.vertices_world, g.normals_world, g.faces, f, bary)
+    p, n = (np.asarray(x) for x in interpolated_point(g.vertices_world, g.normals_world, g.faces, f, bary))
     return {
         "point": p,
         "flat": point_terms(lighting, centroid, face_normal)["color"],
@@ -141,7 +159,7 @@ def window_positions(scene: Scene, points_world) -> np.ndarray:
     k = len(clip)
     x, y = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
     z, inv_w = np.empty(k), np.empty(k)
-    project_to_window(clip, *scene.size, x, y, z, inv_w)
+    project_to_window(0, k, clip, *scene.size, x, y, z, inv_w)
     return np.stack([x / SUBPIXEL, y / SUBPIXEL, z], axis=1)
 
 
