@@ -79,7 +79,45 @@ def cmd_compare(args) -> None:
         )
     values = [parse_value(v.strip()) for v in args.values.split(";")] if args.values else None
     figure = compare(scene, vary=args.vary, values=values, differences=args.differences)
-    save_figure(figure, args.output)
+    save_figure(figure, args.output, dpi=args.dpi)
+    print(f"wrote {args.output}")
+
+
+def cmd_explain(args) -> None:
+    from raster_edu.explain import explain
+
+    explanation = explain(load_scene(args.scene), *args.pixel, **render_overrides(args))
+    print(explanation.to_json() if args.json else explanation)
+
+
+def cmd_view(args) -> None:
+    from raster_edu.viewer import open_viewer
+
+    open_viewer(args.scene, size=args.size)
+
+
+def cmd_lesson(args) -> None:
+    from raster_edu import course
+
+    if args.action == "list":
+        for lesson in course.lessons():
+            print(f"{lesson.number}  {lesson.title}")
+        return
+    if args.number is None:
+        raise UsageError("lesson run: give the lesson number, e.g. raster-edu lesson run 05")
+    lesson = course.find(args.number)
+    if args.export_ipynb:
+        print(f"wrote {course.export_ipynb(lesson, args.out)}")
+        return
+    for path in course.run(lesson, args.out, size=args.size):
+        print(f"wrote {path}")
+
+
+def cmd_turntable(args) -> None:
+    from raster_edu.animation import turntable
+
+    overrides = render_overrides(args)
+    turntable(load_scene(args.scene), args.output, frames=args.frames, fps=args.fps, **overrides)
     print(f"wrote {args.output}")
 
 
@@ -107,7 +145,43 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--values", help="values separated by ; (default for shading: lambert;gouraud;phong)")
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
     add_render_flags(p)
+    p.add_argument("--dpi", type=int, default=100, help="figure resolution (dots per inch)")
     p.set_defaults(run=cmd_compare)
+
+    p = commands.add_parser("explain", help="every number behind one pixel's colour")
+    p.add_argument("scene", help="scene TOML file")
+    p.add_argument(
+        "--pixel",
+        nargs=2,
+        type=int,
+        required=True,
+        metavar=("X", "Y"),
+        help="column X from the left, row Y from the TOP (as in the image and frame.color[Y, X])",
+    )
+    p.add_argument("--json", action="store_true", help="print JSON (the final value is the key color)")
+    add_render_flags(p)
+    p.set_defaults(run=cmd_explain)
+
+    p = commands.add_parser("view", help="interactive viewer (matplotlib window with widgets)")
+    p.add_argument("scene", nargs="?", help="scene TOML file (default: a lit sphere)")
+    p.add_argument("--size", type=int, default=256, help="image side in pixels (default 256)")
+    p.set_defaults(run=cmd_view)
+
+    p = commands.add_parser("lesson", help="list the course lessons, run one or export it as a notebook")
+    p.add_argument("action", choices=["list", "run"])
+    p.add_argument("number", nargs="?", help="lesson number, e.g. 05")
+    p.add_argument("--out", default="lesson_output", help="folder for the figures (default lesson_output)")
+    p.add_argument("--size", type=int, help="image side for the lesson's renders (smaller is faster)")
+    p.add_argument("--export-ipynb", action="store_true", help="write the lesson as a .ipynb into --out")
+    p.set_defaults(run=cmd_lesson)
+
+    p = commands.add_parser("turntable", help="an animated GIF of the object spinning about y")
+    p.add_argument("scene", help="scene TOML file")
+    p.add_argument("-o", "--output", required=True, help="GIF file to write")
+    p.add_argument("--frames", type=int, default=36, help="frames per turn (default 36)")
+    p.add_argument("--fps", type=float, default=12.0, help="frames per second (default 12)")
+    add_render_flags(p)
+    p.set_defaults(run=cmd_turntable)
     return parser
 
 

@@ -1,0 +1,336 @@
+"""Explain one pixel: every number the renderer computed on the way to its colour.
+
+:func:`explain` runs the renderer's own stages (transform, rasterize, the shading functions,
+the lighting equation, the framebuffer's clamp and gamma) and records what they produce at one
+pixel. Nothing is re-derived here: the explanation calls the same functions the kernels call, so
+the colour it reports is the rendered pixel, bit for bit (the tests check this).
+
+Pixel coordinates are image coordinates: ``x`` is the column (0 = left) and ``y`` the row
+(0 = **top**), as in ``frame.color[y, x]``. The rasterizer's window row is ``H − 1 − y``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from raster_edu import clipping
+from raster_edu.lighting import L_COLOR, light_sample, light_terms, shade
+from raster_edu.rasterize import (
+    HALF,
+    SUBPIXEL,
+    edge_bias,
+    edge_value,
+    project_to_window,
+    rasterize,
+    triangle_setup,
+)
+from raster_edu.reflection import dot, halfway, reflect
+from raster_edu.render import apply_overrides, encode_gamma, scene_lighting, transform_mesh
+from raster_edu.scene import Scene, load_scene
+from raster_edu.shading import centroid_and_normal, interpolated_point, view_vector
+from raster_edu.validation import as_int
+
+WHERE_SHADED = {
+    "lambert": "once per face, at its centroid, with the geometric face normal",
+    "gouraud": "at the three vertices; the pixel blends their clamped colours",
+    "phong": "at the pixel, with interpolated position and renormalised normal",
+}
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """What the renderer did at one pixel.
+
+    data : nested dict of plain numbers and lists (``json.dumps``-able); ``data["color"]`` is the
+        final pixel value, as in ``frame.color[y, x]``
+    """
+
+    data: dict
+
+    @property
+    def color(self) -> np.ndarray:
+        """(3,) float32, the rendered pixel value."""
+        return np.asarray(self.data["color"], dtype=np.float32)
+
+    def to_json(self) -> str:
+        return json.dumps(self.data, indent=2)
+
+    def __str__(self) -> str:
+        return format_explanation(self.data)
+
+
+def explain(scene, x: int, y: int, **overrides) -> Explanation:
+    """Trace pixel column ``x``, row ``y`` (row 0 = top) through the pipeline.
+
+    ``overrides`` are those of :func:`raster_edu.render` (``shading="gouraud"``, ``width=64``).
+    """
+    scene = apply_overrides(load_scene(scene), overrides)
+    width, height = scene.size
+    col = as_int(x, "pixel x (column)", 0, width - 1)
+    row = as_int(y, "pixel y (row from the top)", 0, height - 1)
+    geometry = transform_mesh(scene)
+    fragments = rasterize(
+        geometry.vertices_clip,
+        geometry.faces,
+        width,
+        height,
+        rasterizer=scene.render["rasterizer"],
+        interpolation=scene.render["interpolation"],
+        cull_backfaces=scene.render["cull_backfaces"],
+    )
+    face = int(fragments.face_id[row, col])
+    data: dict = {
+        "pixel": {
+            "x": col,
+            "y": row,
+            "window_row": height - 1 - row,
+            "centre": [col + 0.5, height - row - 0.5],
+        },
+        "shading": scene.render["shading"],
+        "model": scene.render["model"],
+        "face": face if face >= 0 else None,
+    }
+    if face < 0:
+        linear = np.clip(np.asarray(scene.image["background"], dtype=float), 0.0, 1.0)
+        data["background"] = scene.image["background"]
+        data["color"] = _final(linear, scene)
+        return Explanation(_plain(data))
+    data["corners"] = geometry.faces[face].tolist()
+    data["depth"] = float(fragments.depth[row, col])
+    data["coverage"] = coverage(geometry, face, col, row, scene)
+    bary = fragments.bary[row, col]
+    data["barycentric_used"] = bary
+    data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
+    linear = _shade_pixel(scene, geometry, face, bary, data)
+    data["color"] = _final(linear, scene)
+    return Explanation(_plain(data))
+
+
+def coverage(geometry, face: int, col: int, row: int, scene: Scene) -> dict:
+    """Edge functions, the top-left decision and both kinds of barycentrics for one face.
+
+    The numbers are the rasterizer's: fixed-point window corners from ``project_to_window``, the
+    counter-clockwise order from ``triangle_setup``, ``edge_value`` and ``edge_bias``. A face that
+    crosses the near plane or the guard band was cut up before rasterizing; its pieces have other
+    corners, so only the fact is reported.
+    """
+    width, height = scene.size
+    corners = geometry.faces[face]
+    vertices_clip = np.ascontiguousarray(geometry.vertices_clip[corners])
+    verdict = np.empty(1, dtype=np.int8)
+    local = np.array([[0, 1, 2]], dtype=np.int32)
+    clipping.classify_faces(vertices_clip, local, clipping.VIEW_VOLUME, clipping.NEAR_AND_GUARD, verdict)
+    if verdict[0] != clipping.DRAW:
+        return {
+            "clipped": True,
+            "note": "the face was cut by the near plane or guard band before rasterizing",
+        }
+    x, y = np.empty(3, dtype=np.int64), np.empty(3, dtype=np.int64)
+    z, inv_w = np.empty(3), np.empty(3)
+    project_to_window(vertices_clip, width, height, x, y, z, inv_w)
+    x0, y0, x1, y1, x2, y2, area2, swapped = triangle_setup(x, y, local[0], scene.render["cull_backfaces"])
+    px, py = col * SUBPIXEL + HALF, (height - 1 - row) * SUBPIXEL + HALF
+    ccw = [(x0, y0), (x1, y1), (x2, y2)]
+    # Corner k of the counter-clockwise order is original corner order[k].
+    order = [0, 2, 1] if swapped else [0, 1, 2]
+    edges = []
+    for k in range(3):
+        (xa, ya), (xb, yb) = ccw[(k + 1) % 3], ccw[(k + 2) % 3]
+        value = int(edge_value(xa, ya, xb, yb, px, py))
+        bias = int(edge_bias(xa, ya, xb, yb))
+        edges.append(
+            {
+                "opposite_corner": order[k],
+                "from": [xa / SUBPIXEL, ya / SUBPIXEL],
+                "to": [xb / SUBPIXEL, yb / SUBPIXEL],
+                "value": value,
+                "top_or_left": bias == 0,
+                "passes": value + bias >= 0,
+            }
+        )
+    affine = np.zeros(3)
+    for k in range(3):
+        affine[order[k]] = edges[k]["value"] / area2 if area2 else 0.0
+    perspective = affine * inv_w
+    perspective = perspective / perspective.sum() if perspective.sum() else perspective
+    return {
+        "clipped": False,
+        "window_corners": np.stack([x, y], axis=1) / SUBPIXEL,
+        "window_depth": z,
+        "w": 1.0 / inv_w,
+        "back_face": bool(swapped),
+        "area2_fixed_point": int(area2),
+        "edges": edges,
+        "on_an_edge": any(e["value"] == 0 for e in edges),
+        "inside": all(e["passes"] for e in edges) and area2 != 0,
+        "barycentric_affine": affine,
+        "barycentric_perspective": perspective,
+    }
+
+
+def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
+    """The linear colour the shading mode produced at this pixel (before the framebuffer)."""
+    lighting = scene_lighting(scene)
+    mode = scene.render["shading"]
+    vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
+    if mode == "lambert":
+        p, n = centroid_and_normal(vertices, faces, face)
+        data["points"] = [evaluate_point("face centroid", p, n, lighting, scene)]
+        return np.asarray(data["points"][0]["clamped"])
+    if mode == "gouraud":
+        points = [
+            evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene) for i in faces[face]
+        ]
+        data["points"] = points
+        c = [np.asarray(point["clamped"]) for point in points]
+        # The same blend, in the same order, as shading.interpolate_vertex_colors.
+        blended = bary[0] * c[0] + bary[1] * c[1] + bary[2] * c[2]
+        data["interpolated_color"] = blended
+        return blended
+    p, n = interpolated_point(vertices, normals, faces, face, bary)
+    data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene)]
+    return np.asarray(data["points"][0]["clamped"])
+
+
+def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene) -> dict:
+    """The lighting equation at one surface point, light by light, with its terms and sum."""
+    v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
+    lit = [light for light in scene.lights if light["type"] != "ambient"]
+    per_light = []
+    no_ambient = np.zeros(3)
+    terms = np.empty((3, 3))
+    for index, light_row in enumerate(lighting.lights):
+        l, distance, att, spot, diffuse, specular = light_sample(
+            light_row, p, n, v, lighting.material, lighting.model
+        )
+        light_terms(
+            p, n, v, lighting.material, lighting.model, no_ambient, lighting.lights[index : index + 1], terms
+        )
+        r = reflect(l, n)
+        h = halfway(l, v)
+        per_light.append(
+            {
+                "light": f"{lit[index]['type']} light #{index + 1}",
+                "radiance": light_row[L_COLOR : L_COLOR + 3],
+                "L": l,
+                "distance": float(distance) if np.isfinite(distance) else "infinite",
+                "R": r,
+                "H": h,
+                "N.L": dot(n, l),
+                "R.V": dot(r, v),
+                "N.H": dot(n, h),
+                "attenuation": att,
+                "spot": spot,
+                "shadow": "no shadows (not implemented yet): the light counts as visible",
+                "diffuse_factor": diffuse,
+                "specular_factor": specular,
+                "diffuse_term": terms[1].copy(),
+                "specular_term": terms[2].copy(),
+            }
+        )
+    light_terms(p, n, v, lighting.material, lighting.model, lighting.ambient, lighting.lights, terms)
+    return {
+        "at": label,
+        "position": p,
+        "normal": n,
+        "V": v,
+        "lights": per_light,
+        "ambient_term": terms[0].copy(),
+        "diffuse_sum": terms[1].copy(),
+        "specular_sum": terms[2].copy(),
+        "sum": terms.sum(axis=0),
+        "clamped": shade(p, n, v, lighting.material, lighting.model, lighting.ambient, lighting.lights),
+    }
+
+
+def _final(linear: np.ndarray, scene: Scene) -> list:
+    """The framebuffer's last step: clamp to [0, 1], gamma, float32 (as render.framebuffer)."""
+    value = encode_gamma(np.clip(linear, 0.0, 1.0), scene.render["gamma"])
+    return np.asarray(value, dtype=np.float32).tolist()
+
+
+def _plain(value):
+    """numpy values to plain Python, recursively, for JSON."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _vec(values) -> str:
+    return "(" + ", ".join(f"{v:.4f}" for v in values) + ")"
+
+
+def format_explanation(data: dict) -> str:
+    """A readable report of :func:`explain`'s data."""
+    px = data["pixel"]
+    lines = [f"pixel x={px['x']} (column), y={px['y']} (row from the top); window row {px['window_row']}"]
+    if data["face"] is None:
+        lines.append("no triangle covers this pixel: background " + _vec(data["background"]))
+        lines.append("color " + _vec(data["color"]))
+        return "\n".join(lines)
+    lines.append(
+        f"covered by face {data['face']} (vertices {data['corners']}), window depth {data['depth']:.6f}"
+    )
+    cov = data["coverage"]
+    if cov["clipped"]:
+        lines.append("  " + cov["note"])
+    else:
+        lines.append(
+            f"  twice the area (1/256-pixel units): {cov['area2_fixed_point']}"
+            + (" (back face)" if cov["back_face"] else "")
+        )
+        for edge in cov["edges"]:
+            kind = "top/left" if edge["top_or_left"] else "other"
+            verdict = (
+                "inside"
+                if edge["value"] > 0
+                else (
+                    "on the edge: " + ("drawn" if edge["passes"] else "not drawn")
+                    if edge["value"] == 0
+                    else "outside"
+                )
+            )
+            lines.append(
+                f"  edge opposite corner {edge['opposite_corner']}: E = {edge['value']} "
+                f"({kind} edge) -> {verdict}"
+            )
+        lines.append("  barycentrics, screen-space (affine):  " + _vec(cov["barycentric_affine"]))
+        lines.append("  barycentrics, perspective-correct:    " + _vec(cov["barycentric_perspective"]))
+    lines.append("  barycentrics the shader used:         " + _vec(data["barycentric_used"]))
+    lines.append(f"shading {data['shading']}: lit {data['where_shaded']}; reflection model {data['model']}")
+    for point in data["points"]:
+        lines.append(
+            f"  at {point['at']}: P = {_vec(point['position'])}, N = {_vec(point['normal'])}, "
+            f"V = {_vec(point['V'])}"
+        )
+        for light in point["lights"]:
+            lines.append(
+                f"    {light['light']}: L = {_vec(light['L'])}, R = {_vec(light['R'])}, "
+                f"H = {_vec(light['H'])}"
+            )
+            lines.append(
+                f"      N.L = {light['N.L']:.4f}, R.V = {light['R.V']:.4f}, N.H = {light['N.H']:.4f}; "
+                f"attenuation {light['attenuation']:.4f}, spot {light['spot']:.4f}; {light['shadow']}"
+            )
+            lines.append(
+                f"      diffuse factor {light['diffuse_factor']:.4f} -> term {_vec(light['diffuse_term'])}; "
+                f"specular factor {light['specular_factor']:.4f} -> term {_vec(light['specular_term'])}"
+            )
+        lines.append(
+            f"    ambient {_vec(point['ambient_term'])} + diffuse {_vec(point['diffuse_sum'])} "
+            f"+ specular {_vec(point['specular_sum'])}"
+        )
+        lines.append(f"    = {_vec(point['sum'])}, clamped {_vec(point['clamped'])}")
+    if "interpolated_color" in data:
+        lines.append("  blended vertex colours: " + _vec(data["interpolated_color"]))
+    lines.append("color (clamped, gamma-encoded, as in the image) " + _vec(data["color"]))
+    return "\n".join(lines)
