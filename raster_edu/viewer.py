@@ -1,0 +1,221 @@
+"""An interactive viewer: matplotlib widgets around one rendered image.
+
+:class:`Viewer` holds the scene and one callback method per widget (``set_mesh``,
+``set_shading``, ``set_output``, ``set_model``, ``set_color``, ``set_value``); each callback
+changes the scene and re-renders. The callbacks are ordinary methods, so tests (and notebooks)
+drive them directly under the Agg backend; :func:`open_viewer` puts the same viewer in a window.
+At 256 × 256 a re-render takes a few tens of milliseconds once the kernels are compiled.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.widgets import RadioButtons, Slider
+
+from raster_edu.plotting import COMPONENTS, render_component
+from raster_edu.rasterize import rasterize
+from raster_edu.reflection import MODELS
+from raster_edu.render import transform_mesh
+from raster_edu.scene import Scene, load_scene
+from raster_edu.shading import interpolated_point
+
+MESHES = {
+    "Knot": {"primitive": "torus_knot"},
+    "Cube": {"primitive": "cube", "size": 1.2, "rotate_deg": [25.0, 35.0, 0.0]},
+    "Plane": {"primitive": "plane", "subdivisions": 8, "rotate_deg": [-60.0, 0.0, 0.0]},
+    "Sphere": {"primitive": "icosphere", "subdivisions": 3},
+    "Hose": {"primitive": "hose"},
+    "Teapot": {"primitive": "teapot", "subdivisions": 6, "scale": 0.45, "translate": [0.0, -0.3, 0.0]},
+}
+SHADINGS = ("lambert", "gouraud", "phong")
+OUTPUTS = ("colour", "normals", *COMPONENTS)
+COLORS = {
+    "clay": [0.8, 0.3, 0.2],
+    "jade": [0.2, 0.65, 0.4],
+    "gold": [0.85, 0.65, 0.15],
+    "slate": [0.35, 0.4, 0.55],
+    "chalk": [0.9, 0.9, 0.88],
+}
+# slider name → (scene key, lowest, highest)
+SLIDERS = {
+    "ka": ("material.ka", 0.0, 1.0),
+    "kd": ("material.kd", 0.0, 1.0),
+    "ks": ("material.ks", 0.0, 1.0),
+    "shininess": ("material.shininess", 1.0, 256.0),
+    "light x": (0, -5.0, 5.0),
+    "light y": (1, -5.0, 5.0),
+    "light z": (2, -5.0, 5.0),
+}
+
+
+def normals_image(scene: Scene) -> np.ndarray:
+    """``(H, W, 3)`` image of the unit normal Phong shading uses at each pixel, mapped from
+    [−1, 1] to [0, 1] (x → red, y → green, z → blue); background black."""
+    geometry = transform_mesh(scene)
+    fragments = rasterize(
+        geometry.vertices_clip,
+        geometry.faces,
+        *scene.size,
+        rasterizer=scene.render["rasterizer"],
+        interpolation=scene.render["interpolation"],
+        cull_backfaces=scene.render["cull_backfaces"],
+    )
+    image = np.zeros(fragments.face_id.shape + (3,))
+    for row, col in np.argwhere(fragments.face_id >= 0):
+        face = fragments.face_id[row, col]
+        _, n = interpolated_point(
+            geometry.vertices_world, geometry.normals_world, geometry.faces, face, fragments.bary[row, col]
+        )
+        image[row, col] = 0.5 * (n + 1.0)
+    return image
+
+
+class Viewer:
+    """The viewer's state, its widgets and their callbacks.
+
+    scene : the scene being shown (a TOML path, dict or Scene; default: a lit sphere)
+    size : image side in pixels
+    figure : a Figure to draw into (default: a new one, not attached to any window)
+    """
+
+    def __init__(self, scene=None, size: int = 256, figure: Figure | None = None):
+        base = load_scene(scene if scene is not None else {})
+        self.scene = base.with_values({"image.width": size, "image.height": size})
+        self.scene = self._ensure_light(self.scene)
+        self.scene_mesh = dict(self.scene.mesh)
+        self.output = "colour"
+        self.figure = figure if figure is not None else Figure(figsize=(10, 6.5))
+        self.image = self.render()
+        self._build()
+
+    @staticmethod
+    def _ensure_light(scene: Scene) -> Scene:
+        """The light sliders move the first non-ambient light; add a point light if there is none."""
+        if any(light["type"] != "ambient" for light in scene.lights):
+            return scene
+        return scene.with_values({"lights": scene.lights + [{"type": "point", "position": [2.0, 2.0, 3.0]}]})
+
+    @property
+    def light_index(self) -> int:
+        return next(i for i, light in enumerate(self.scene.lights) if light["type"] != "ambient")
+
+    def light_position(self) -> list:
+        """Where the moving light is: a point light's position, or −direction of a directional one."""
+        light = self.scene.lights[self.light_index]
+        if light["type"] == "directional":
+            return [-c for c in light["direction"]]
+        return list(light["position"])
+
+    def render(self) -> np.ndarray:
+        """The current output as an ``(H, W, 3)`` image."""
+        if self.output == "normals":
+            return normals_image(self.scene)
+        return render_component(self.scene, "color" if self.output == "colour" else self.output)
+
+    # --- callbacks: each changes the scene, then redraws ---------------------------------
+
+    def set_mesh(self, label: str) -> None:
+        if label == "scene":
+            mesh = self.scene_mesh
+        elif label in MESHES:
+            mesh = MESHES[label]
+        else:
+            raise ValueError(f"viewer mesh: {label!r} is not one of scene, {', '.join(MESHES)}")
+        self._update({"mesh": dict(mesh)})
+
+    def set_shading(self, label: str) -> None:
+        self._update({"render.shading": label})
+
+    def set_model(self, label: str) -> None:
+        self._update({"render.model": label})
+
+    def set_output(self, label: str) -> None:
+        if label not in OUTPUTS:
+            raise ValueError(f"viewer output: {label!r} is not one of {', '.join(OUTPUTS)}")
+        self.output = label
+        self._update({})
+
+    def set_color(self, label: str) -> None:
+        if label not in COLORS:
+            raise ValueError(f"viewer colour: {label!r} is not one of {', '.join(COLORS)}")
+        self._update({"material.color": COLORS[label]})
+
+    def set_value(self, name: str, value: float) -> None:
+        """A slider moved: ``name`` is a key of :data:`SLIDERS`."""
+        if name not in SLIDERS:
+            raise ValueError(f"viewer slider: {name!r} is not one of {', '.join(SLIDERS)}")
+        key = SLIDERS[name][0]
+        if isinstance(key, str):
+            self._update({key: float(value)})
+            return
+        position = self.light_position()
+        position[key] = float(value)
+        light = self.scene.lights[self.light_index]
+        if light["type"] == "directional":
+            if not any(position):
+                return  # a directional light needs a direction; keep the last one
+            self._update({f"lights.{self.light_index}.direction": [-c for c in position]})
+        else:
+            self._update({f"lights.{self.light_index}.position": position})
+
+    def _update(self, changes: dict) -> None:
+        if changes:
+            self.scene = self.scene.with_values(changes)
+        self.image = self.render()
+        if hasattr(self, "shown"):
+            self.shown.set_data(self.image)
+            self.image_axes.set_title(self._title())
+            self.figure.canvas.draw_idle()
+
+    def _title(self) -> str:
+        r = self.scene.render
+        return f"{r['shading']} shading, {r['model']} model, {self.output}"
+
+    # --- layout --------------------------------------------------------------------------
+
+    def _build(self) -> None:
+        fig = self.figure
+        self.image_axes = fig.add_axes((0.02, 0.08, 0.5, 0.86))
+        self.image_axes.set_axis_off()
+        self.shown = self.image_axes.imshow(self.image, interpolation="nearest")
+        self.image_axes.set_title(self._title())
+        self.widgets: dict = {}
+        r = self.scene.render
+        radios = [
+            ("mesh", ["scene", *MESHES], "scene", self.set_mesh, (0.55, 0.55, 0.13, 0.4)),
+            ("shading", list(SHADINGS), r["shading"], self.set_shading, (0.69, 0.78, 0.13, 0.17)),
+            ("model", list(MODELS), r["model"], self.set_model, (0.69, 0.55, 0.13, 0.2)),
+            ("output", list(OUTPUTS), "colour", self.set_output, (0.84, 0.7, 0.14, 0.25)),
+            ("colour", list(COLORS), None, self.set_color, (0.84, 0.45, 0.14, 0.23)),
+        ]
+        for name, labels, active, callback, rect in radios:
+            ax = fig.add_axes(rect)
+            ax.set_title(name, fontsize="small")
+            buttons = RadioButtons(ax, labels, active=labels.index(active) if active in labels else 0)
+            buttons.on_clicked(callback)
+            self.widgets[name] = buttons
+        values = {name: self._slider_value(name) for name in SLIDERS}
+        for k, (name, (_, low, high)) in enumerate(SLIDERS.items()):
+            ax = fig.add_axes((0.62, 0.38 - 0.045 * k, 0.3, 0.03))
+            slider = Slider(ax, name, low, high, valinit=min(max(values[name], low), high))
+            slider.on_changed(lambda value, name=name: self.set_value(name, value))
+            self.widgets[name] = slider
+
+    def _slider_value(self, name: str) -> float:
+        key = SLIDERS[name][0]
+        if isinstance(key, str):
+            section, _, field = key.partition(".")
+            return float(getattr(self.scene, section)[field])
+        return float(self.light_position()[key])
+
+
+def open_viewer(scene=None, size: int = 256) -> Viewer:
+    """Open the viewer in a matplotlib window (blocks until the window is closed)."""
+    from matplotlib import pyplot
+
+    figure = pyplot.figure(figsize=(11, 7))
+    figure.canvas.manager.set_window_title("raster-edu viewer")
+    viewer = Viewer(scene, size=size, figure=figure)
+    pyplot.show()
+    return viewer
