@@ -114,7 +114,12 @@ def cmd_lesson(args) -> None:
             print(f"{lesson.number}  {lesson.title}")
         return
     if args.number is None:
-        raise UsageError("lesson run: give the lesson number, e.g. raster-edu lesson run 05")
+        raise UsageError("lesson run: give the lesson number, e.g. raster-edu lesson run 05 (or all)")
+    if args.number == "all" and not args.export_ipynb:
+        for paths in course.run_all(args.out, size=args.size).values():
+            for path in paths:
+                print(f"wrote {path}")
+        return
     lesson = course.find(args.number)
     if args.export_ipynb:
         print(f"wrote {course.export_ipynb(lesson, args.out)}")
@@ -179,7 +184,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser("lesson", help="list the course lessons, run one or export it as a notebook")
     p.add_argument("action", choices=["list", "run"])
-    p.add_argument("number", nargs="?", help="lesson number, e.g. 05")
+    p.add_argument("number", nargs="?", help="lesson number, e.g. 05, or all")
     p.add_argument("--out", default="lesson_output", help="folder for the figures (default lesson_output)")
     p.add_argument("--size", type=int, help="image side for the lesson's renders (smaller is faster)")
     p.add_argument("--export-ipynb", action="store_true", help="write the lesson as a .ipynb into --out")

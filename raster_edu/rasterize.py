@@ -315,6 +315,8 @@ def rasterize(
     rasterizer: str = "barycentric",
     interpolation: str = "perspective",
     cull_backfaces: bool = False,
+    depth_clear: float = 1.0,
+    divide_by_w: bool = True,
 ) -> Fragments:
     """Clip, project and rasterize a mesh given in clip space; returns the per-pixel record.
 
@@ -326,6 +328,8 @@ def rasterize(
     rasterizer : ``"barycentric"`` or ``"scanline"`` (identical coverage)
     interpolation : ``"perspective"`` or ``"affine"``
     cull_backfaces : skip triangles that are clockwise on screen
+    depth_clear, divide_by_w : leave at 1.0 and True; anything else is a deliberate mistake
+        for teaching (:mod:`raster_edu.mistakes`)
     """
     vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int32)
@@ -360,10 +364,14 @@ def rasterize(
     count = len(all_clip)
     x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
     z, inv_w = np.empty(count), np.empty(count)
+    if not divide_by_w:
+        # The mistake: x and y multiplied by w first, so the divide leaves them as they were.
+        all_clip = all_clip.copy()
+        all_clip[:, :2] *= all_clip[:, 3:4]
     project_to_window(all_clip, width, height, x, y, z, inv_w)
 
     # Depth test LESS against a buffer cleared to the far plane.
-    depth = np.ones((height, width))
+    depth = np.full((height, width), float(depth_clear))
     tri_buf = np.full((height, width), -1, dtype=np.int64)
     offsets, members = bin_triangles(tri_corners, y, height)
     rasterize_all(

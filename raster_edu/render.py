@@ -5,11 +5,12 @@ mesh → model/view/projection → clip → rasterize (z-buffer) → shade → f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from raster_edu.lighting import pack_lights, pack_material
+from raster_edu.lighting import M_KA, M_KD, M_KS, pack_lights, pack_material
+from raster_edu.mistakes import check_mistakes
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, N_PARAMS, P_SHININESS
 from raster_edu.scene import Scene, load_scene
@@ -44,15 +45,20 @@ class Geometry:
     vertices_clip: np.ndarray
     faces: np.ndarray
 
+    def shading_args(self) -> tuple:
+        return self.vertices_world, self.normals_world, self.faces
 
-def render(scene, **overrides) -> Frame:
+
+def render(scene, mistakes=(), **overrides) -> Frame:
     """Render a scene (a :class:`Scene`, a dict, or a TOML path) to a :class:`Frame`.
 
     ``overrides`` replace ``[render]`` keys (``shading="gouraud"``) or ``[image]`` keys
-    (``width=256``) for this render only.
+    (``width=256``) for this render only. ``mistakes`` switches on deliberate bugs for teaching
+    (:mod:`raster_edu.mistakes`); leave it empty for a correct image.
     """
+    mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
-    geometry = transform_mesh(scene)
+    geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(
         geometry.vertices_clip,
         geometry.faces,
@@ -60,16 +66,19 @@ def render(scene, **overrides) -> Frame:
         rasterizer=scene.render["rasterizer"],
         interpolation=scene.render["interpolation"],
         cull_backfaces=scene.render["cull_backfaces"],
+        depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
+        divide_by_w="no_divide_by_w" not in mistakes,
     )
-    color = shade_fragments(
-        scene.render["shading"],
-        fragments,
-        geometry.vertices_world,
-        geometry.normals_world,
-        geometry.faces,
-        scene_lighting(scene),
-    )
-    return framebuffer(color, fragments, scene)
+    lighting = scene_lighting(scene)
+    if "no_clamp" in mistakes:
+        # Shaded one term at a time, each is clamped alone; their sum is never clamped.
+        color = sum(
+            shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), term)
+            for term in _terms_alone(lighting)
+        )
+    else:
+        color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
+    return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -86,8 +95,11 @@ def apply_overrides(scene: Scene, overrides: dict) -> Scene:
     return scene.with_values(changes) if changes else scene
 
 
-def transform_mesh(scene: Scene) -> Geometry:
+def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     """Object → world (positions and normals) → clip space.
+
+    The normal matrix scales normals when the model matrix scales; they are made unit length
+    again unless ``renormalize=False`` (the ``unnormalized_normals`` mistake).
 
     Clip coordinates are rounded to float32, the precision of a GPU's vertex stage, so that the
     OpenGL cross-check sees exactly the vertices this rasterizer sees.
@@ -96,8 +108,9 @@ def transform_mesh(scene: Scene) -> Geometry:
     model = scene.model_matrix()
     vertices_world = transform_points(model, mesh.vertices)[:, :3]
     normals_world = mesh.normals @ normal_matrix(model).T
-    length = np.linalg.norm(normals_world, axis=1, keepdims=True)
-    normals_world = np.divide(normals_world, length, out=np.zeros_like(normals_world), where=length > 0)
+    if renormalize:
+        length = np.linalg.norm(normals_world, axis=1, keepdims=True)
+        normals_world = np.divide(normals_world, length, out=np.zeros_like(normals_world), where=length > 0)
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
     vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
@@ -123,6 +136,14 @@ def scene_lighting(scene: Scene) -> Lighting:
     )
 
 
+def _terms_alone(lighting: Lighting):
+    """Three copies of ``lighting`` keeping only the ambient, the diffuse or the specular term."""
+    for keep in (M_KA, M_KD, M_KS):
+        material = lighting.material.copy()
+        material[[k for k in (M_KA, M_KD, M_KS) if k != keep]] = 0.0
+        yield replace(lighting, material=material)
+
+
 def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     """Linear [0, 1] values to display values: ``c^(1/γ)``, or the sRGB transfer curve."""
     if gamma == "srgb":
@@ -132,9 +153,11 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     return np.power(linear, 1.0 / gamma)
 
 
-def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene) -> Frame:
-    """Background where nothing was drawn, then gamma (the background is linear too)."""
+def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene, clamp: bool = True) -> Frame:
+    """Background where nothing was drawn, then gamma (the background is linear too).
+
+    ``clamp=False`` is the ``no_clamp`` mistake: values outside [0, 1] stay in the frame."""
     covered = fragments.face_id >= 0
     color = np.where(covered[..., None], color, np.asarray(scene.image["background"]))
-    color = encode_gamma(np.clip(color, 0.0, 1.0), scene.render["gamma"])
+    color = encode_gamma(np.clip(color, 0.0, 1.0) if clamp else color, scene.render["gamma"])
     return Frame(color.astype(np.float32), fragments.depth.astype(np.float32), fragments.face_id)

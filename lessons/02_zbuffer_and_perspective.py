@@ -1,0 +1,97 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown]
+# # Lesson 02: the z-buffer and perspective-correct interpolation
+#
+# When several triangles cover a pixel, the nearest one wins. The **z-buffer** keeps, for every
+# pixel, the depth of the nearest fragment drawn so far. It starts at the far plane (window
+# depth 1); a new fragment is kept only if it is nearer (the test LESS). Triangles can then be
+# drawn in any order.
+#
+# Window depth is *not* distance: it is `(z_ndc + 1)/2`, and with a perspective camera
+# `z_ndc = (f + n)/(f − n) − 2fn / ((f − n)·d)` for a point at distance `d` in front of the eye.
+# Most of the range [0, 1] is spent close to the near plane.
+#
+# Depth can be interpolated linearly on screen, but the surface's *attributes* (position,
+# normal, colour) cannot: the divide by `w` bends straight lines in parameter space. The
+# renderer weights each corner by `1/w` and renormalises — **perspective-correct**
+# interpolation. Skipping that (the `affine` switch) is a classic mistake.
+
+# %%
+import numpy as np
+
+from raster_edu import render
+from raster_edu.course import scene_path, setup
+from raster_edu.explain import explain
+from raster_edu.plotting import buffers_figure, compare
+
+lesson = setup("02")
+size = {"width": lesson.size, "height": lesson.size}
+
+# %%
+teapot = scene_path("teapot.toml")
+frame = render(teapot, **size)
+lesson.save(buffers_figure(frame, "teapot"), "buffers")
+
+# %% [markdown]
+# ## Exercise 1: the depth of a plane in front of the camera
+# A square at z = 0, eye at (0, 0, 3), near 0.1, far 100. What window depth does its centre pixel
+# get? `z_ndc = 100.1/99.9 − 20/(99.9·3)`, window depth `(z_ndc + 1)/2`.
+
+# %%
+n, f, d = 0.1, 100.0, 3.0
+z_ndc = (f + n) / (f - n) - 2 * f * n / ((f - n) * d)
+expected = (z_ndc + 1) / 2
+plane = {"image": size, "mesh": {"primitive": "plane"}}
+centre = lesson.size // 2
+measured = render(plane).depth[centre, centre]
+print(f"by hand {expected:.6f}, rendered {measured:.6f}")
+assert abs(measured - expected) < 1e-6
+assert render(plane).depth[0, 0] == 1.0  # background keeps the cleared value, the far plane
+
+# %% [markdown]
+# ## Exercise 2: affine versus perspective-correct
+# A long floor tilted away from the camera, lit by a point light close to it. The highlight is
+# computed from the interpolated *position*; interpolating it affinely puts the highlight in the
+# wrong place, and the error grows with the depth range of each triangle.
+
+# %%
+floor = {
+    "image": size,
+    "camera": {"eye": [0.0, 0.6, 2.5], "target": [0.0, 0.0, -2.0]},
+    "mesh": {"primitive": "plane", "size": 6.0, "subdivisions": 2, "rotate_deg": [-90.0, 0.0, 0.0]},
+    "lights": [{"type": "ambient", "intensity": 0.3}, {"type": "point", "position": [0.0, 0.4, 0.0], "attenuation": [0.2, 0.0, 1.0]}],
+    "material": {"shininess": 64.0},
+}
+lesson.save(compare(floor, vary="interpolation", values=["perspective", "affine"], differences=True), "affine")
+
+# %% [markdown]
+# Each corner's screen-space weight λ_k is divided by its w_k and the three renormalised.
+# Check that on one pixel with the numbers `explain` reports:
+
+# %%
+covered = np.argwhere(render(floor).face_id >= 0)
+# Faces cut by the near plane are reported as clipped; take the first pixel of an uncut face.
+cov = next(c for c in (explain(floor, col, row).data["coverage"] for row, col in covered[::-7]) if not c["clipped"])
+affine, w = np.array(cov["barycentric_affine"]), np.array(cov["w"])
+by_hand = (affine / w) / (affine / w).sum()
+assert np.allclose(by_hand, cov["barycentric_perspective"])
+print("affine", affine.round(4), "w", w.round(3), "perspective", by_hand.round(4))
+
+# %% [markdown]
+# ## Exercise 3: the midpoint on screen is not the midpoint in the world
+# An edge runs from a corner at w = 1 to one at w = 3. At the screen midpoint (λ = ½, ½), how far
+# along the edge are we in the world? `t = (½/3) / (½/1 + ½/3) = 1/4`: a quarter of the way,
+# because the far half of the edge is squeezed on screen.
+
+# %%
+lam = np.array([0.5, 0.5])
+weights = (lam / np.array([1.0, 3.0])) / (lam / np.array([1.0, 3.0])).sum()
+assert np.isclose(weights[1], 0.25)
