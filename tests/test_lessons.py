@@ -1,0 +1,74 @@
+"""Every lesson runs headless at a small size, checks its own exercises and writes its figures."""
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from raster_edu import course, render
+from raster_edu.animation import turntable, turntable_frames
+from raster_edu.cli import main
+from raster_edu.mistakes import check_mistakes
+
+LESSONS = course.lessons()
+
+
+def test_there_are_eleven_numbered_lessons():
+    assert [lesson.number for lesson in LESSONS] == [f"{k:02d}" for k in range(1, 12)]
+    assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
+
+
+@pytest.mark.parametrize("lesson", LESSONS, ids=[lesson.path.stem for lesson in LESSONS])
+def test_lesson_runs_and_writes_real_figures(lesson, tmp_path):
+    written = course.run(lesson, tmp_path, size=64)
+    assert written, "a lesson must save at least one figure"
+    for path in written:
+        with Image.open(path) as image:
+            pixels = np.asarray(image.convert("L"))
+        assert image.size[0] >= 200 and image.size[1] >= 150
+        assert pixels.std() > 5, f"{path.name} looks blank"
+
+
+def test_export_ipynb_keeps_the_cells(tmp_path):
+    path = course.export_ipynb(course.find(5), tmp_path)
+    notebook = json.loads(path.read_text())
+    kinds = [cell["cell_type"] for cell in notebook["cells"]]
+    assert kinds.count("markdown") >= 4 and kinds.count("code") >= 4
+    assert "Gouraud" in "".join(notebook["cells"][0]["source"])
+
+
+def test_cli_lesson_list_run_and_unknown(tmp_path, capsys):
+    assert main(["lesson", "list"]) == 0
+    listing = capsys.readouterr().out.splitlines()
+    assert len(listing) == 11 and listing[4].startswith("05  Lesson 05")
+    assert main(["lesson", "run", "4", "--out", str(tmp_path), "--size", "48"]) == 0
+    assert (tmp_path / "04_facets.png").is_file()
+    assert main(["lesson", "run", "42"]) == 2
+    assert "lesson: '42' not found" in capsys.readouterr().err
+
+
+def test_turntable_turns_the_object(tmp_path):
+    scene = {
+        "image": {"width": 32, "height": 32},
+        "mesh": {"primitive": "cube", "size": 1.0, "rotate_deg": [20, 0, 0]},
+    }
+    frames = turntable_frames(scene, frames=8)
+    assert not np.array_equal(frames[0], frames[1])
+    # Frame k is the scene turned by k·45° about y; frame 0 is the scene itself.
+    turned = {**scene, "mesh": {**scene["mesh"], "rotate_deg": [20, 90, 0]}}
+    np.testing.assert_array_equal(frames[0], render(scene).color)
+    np.testing.assert_array_equal(frames[2], render(turned).color)
+    path = tmp_path / "spin.gif"
+    turntable(scene, path, frames=4, fps=10)  # GIF stores centiseconds
+    with Image.open(path) as gif:
+        assert gif.n_frames == 4 and gif.info["duration"] == 100
+    with pytest.raises(ValueError, match="must end in .gif"):
+        turntable(scene, tmp_path / "spin.png", frames=2)
+    assert main(["turntable", "missing.toml", "-o", str(tmp_path / "x.gif")]) == 2
+
+
+def test_mistake_names_are_checked():
+    assert check_mistakes("no_clamp") == {"no_clamp"}
+    with pytest.raises(ValueError, match="render.mistakes: typo"):
+        render({"image": {"width": 8, "height": 8}}, mistakes=("typo",))
