@@ -5,12 +5,13 @@ mesh → model/view/projection → clip → rasterize (z-buffer) → shade → f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
 
-from raster_edu.lighting import pack_lights, pack_material
+from raster_edu.lighting import M_KA, M_KD, M_KS, pack_lights, pack_material
+from raster_edu.mistakes import check_mistakes
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, material_params, metallic_material
 from raster_edu.scene import Scene, load_scene
@@ -46,15 +47,20 @@ class Geometry:
     vertices_clip: np.ndarray
     faces: np.ndarray
 
+    def shading_args(self) -> tuple:
+        return self.vertices_world, self.normals_world, self.faces
 
-def render(scene, **overrides) -> Frame:
+
+def render(scene, mistakes=(), **overrides) -> Frame:
     """Render a scene (a :class:`Scene`, a dict, or a TOML path) to a :class:`Frame`.
 
     ``overrides`` replace ``[render]`` keys (``shading="gouraud"``) or ``[image]`` keys
-    (``width=256``) for this render only.
+    (``width=256``) for this render only. ``mistakes`` switches on deliberate bugs for teaching
+    (:mod:`raster_edu.mistakes`); leave it empty for a correct image.
     """
+    mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
-    geometry = transform_mesh(scene)
+    geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(
         geometry.vertices_clip,
         geometry.faces,
@@ -62,16 +68,19 @@ def render(scene, **overrides) -> Frame:
         rasterizer=scene.render["rasterizer"],
         interpolation=scene.render["interpolation"],
         cull_backfaces=scene.render["cull_backfaces"],
+        depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
+        divide_by_w="no_divide_by_w" not in mistakes,
     )
-    color = shade_fragments(
-        scene.render["shading"],
-        fragments,
-        geometry.vertices_world,
-        geometry.normals_world,
-        geometry.faces,
-        scene_lighting(scene),
-    )
-    return framebuffer(color, fragments, scene)
+    lighting = scene_lighting(scene)
+    if "no_clamp" in mistakes:
+        # Shaded one term at a time, each is clamped alone; their sum is never clamped.
+        color = sum(
+            shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), term)
+            for term in _terms_alone(lighting)
+        )
+    else:
+        color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
+    return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -88,8 +97,11 @@ def apply_overrides(scene: Scene, overrides: dict) -> Scene:
     return scene.with_values(changes) if changes else scene
 
 
-def transform_mesh(scene: Scene) -> Geometry:
+def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     """Object → world (positions and normals) → clip space.
+
+    The normal matrix scales normals when the model matrix scales; they are made unit length
+    again unless ``renormalize=False`` (the ``unnormalized_normals`` mistake).
 
     Clip coordinates are rounded to float32, the precision of a GPU's vertex stage, so that the
     OpenGL cross-check sees exactly the vertices this rasterizer sees.
@@ -97,7 +109,10 @@ def transform_mesh(scene: Scene) -> Geometry:
     mesh = scene.build_mesh()
     model = scene.model_matrix()
     vertices_world = np.ascontiguousarray(transform_points(model, mesh.vertices)[:, :3])
-    normals_world = transform_normals(normal_matrix(model), mesh.normals)
+    if renormalize:
+        normals_world = transform_normals(normal_matrix(model), mesh.normals)
+    else:  # the unnormalized-normals mistake
+        normals_world = mesh.normals @ normal_matrix(model).T
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
     vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
@@ -123,6 +138,14 @@ def scene_lighting(scene: Scene) -> Lighting:
     )
 
 
+def _terms_alone(lighting: Lighting):
+    """Three copies of ``lighting`` keeping only the ambient, the diffuse or the specular term."""
+    for keep in (M_KA, M_KD, M_KS):
+        material = lighting.material.copy()
+        material[[k for k in (M_KA, M_KD, M_KS) if k != keep]] = 0.0
+        yield replace(lighting, material=material)
+
+
 def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     """Linear [0, 1] values to display values: ``c^(1/γ)``, or the sRGB transfer curve."""
     if gamma == "srgb":
@@ -132,21 +155,26 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     return np.power(linear, 1.0 / gamma)
 
 
-def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene) -> Frame:
-    """Background where nothing was drawn, then gamma (the background is linear too)."""
+def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene, clamp: bool = True) -> Frame:
+    """Background where nothing was drawn, then gamma (the background is linear too).
+
+    ``clamp=False`` is the ``no_clamp`` mistake: values outside [0, 1] stay in the frame."""
     linear = np.empty(color.shape, dtype=np.float32)
     background = np.asarray(scene.image["background"], dtype=np.float64)
-    run_chunks(_background_and_clamp, len(color), ROW_CHUNK, color, fragments.face_id, background, linear)
+    run_chunks(
+        _background_and_clamp, len(color), ROW_CHUNK, color, fragments.face_id, background, clamp, linear
+    )
     color = encode_gamma(linear, scene.render["gamma"])
     return Frame(color.astype(np.float32, copy=False), fragments.depth.astype(np.float32), fragments.face_id)
 
 
 @njit(cache=True, nogil=True)
-def _background_and_clamp(start, stop, color, face_id, background, out):
+def _background_and_clamp(start, stop, color, face_id, background, clamp, out):
     """Rows ``[start, stop)`` of the linear frame: the background where ``face_id`` is −1, else the
-    colour clamped to [0, 1], as float32 (one pass instead of numpy's where, clip and astype)."""
+    colour clamped to [0, 1] (unless ``clamp`` is off), as float32 — one pass instead of numpy's
+    where, clip and astype."""
     for row in range(start, stop):
         for col in range(color.shape[1]):
             for c in range(3):
                 value = color[row, col, c] if face_id[row, col] >= 0 else background[c]
-                out[row, col, c] = min(max(value, 0.0), 1.0)
+                out[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value
