@@ -88,7 +88,7 @@ def pack_lights(lights: list[dict], only: int | None = None) -> tuple[np.ndarray
     """``(I_a (3,), rows (k, L_WIDTH))`` from validated light dicts (see :mod:`raster_edu.scene`).
 
     ``only`` keeps just that scene light (for the ``light:N`` view). Rows carry no shadow map
-    (``L_SHADOW = −1``) until :func:`shadow_views` assigns them.
+    (``L_SHADOW = −1``) until :func:`assign_shadow_maps` assigns them.
     """
     ambient = np.zeros(3)
     rows = []
@@ -126,7 +126,7 @@ def pack_lights(lights: list[dict], only: int | None = None) -> tuple[np.ndarray
     return ambient, np.array(rows).reshape(len(rows), L_WIDTH)
 
 
-def shadow_views(rows: np.ndarray, centre, radius: float, size: int) -> list:
+def assign_shadow_maps(rows: np.ndarray, centre, radius: float, size: int) -> list:
     """Give each packed light its shadow map(s): fills ``L_SHADOW`` of ``rows`` in place and
     returns the list of :class:`raster_edu.shadows.LightView` the indices refer to."""
     views = []

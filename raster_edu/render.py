@@ -11,7 +11,7 @@ import numpy as np
 from numba import njit
 
 from raster_edu import views
-from raster_edu.lighting import M_KA, M_KD, M_KS, pack_lights, pack_material, shadow_views
+from raster_edu.lighting import M_KA, M_KD, M_KS, assign_shadow_maps, pack_lights, pack_material
 from raster_edu.mistakes import check_mistakes
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, material_params, metallic_material
@@ -160,7 +160,7 @@ def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowM
     ``L_SHADOW`` columns in place. Maps are framed on the mesh's bounding sphere."""
     centre, radius = bounding_sphere(geometry.vertices_world)
     size = scene.render["shadow_map_size"]
-    light_views = shadow_views(lights, centre, radius, size)
+    light_views = assign_shadow_maps(lights, centre, radius, size)
     return stack_shadow_maps(
         light_views,
         geometry.vertices_world,

@@ -201,3 +201,11 @@ def test_bad_shadow_settings_name_the_field(keys, field):
 def test_only_lights_cast_shadow_maps():
     with pytest.raises(ValueError, match="light: 0"):
         light_shadow_maps({}, 0)  # light 0 of the default scene is the ambient light
+
+
+def test_the_spotlight_scene_file_casts_shadows():
+    scene = load_scene("scenes/spotlight.toml").with_values({"image.width": 128, "image.height": 96})
+    lit = render(scene, output="light:1", shadows=False).color
+    shadowed = render(scene, output="light:1").color
+    assert np.all(shadowed <= lit + 1e-7)  # a shadow only ever takes light away
+    assert np.mean(lit.max(axis=-1) - shadowed.max(axis=-1) > 0.05) > 0.002  # the spout's shadow
