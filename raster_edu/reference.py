@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.clipping import GUARD
+from raster_edu.lighting import attenuation_coefficients
 from raster_edu.render import Frame, apply_overrides, encode_gamma, transform_mesh
 from raster_edu.scene import load_scene
 
@@ -144,7 +145,7 @@ def lighting(points, normals, scene) -> np.ndarray:
             to_light = np.array(light["position"]) - points
             d = np.linalg.norm(to_light, axis=1)
             l = to_light / d[:, None]
-            c, lin, quad = light["attenuation"]
+            c, lin, quad = attenuation_coefficients(light["attenuation"])
             att = 1 / (c + lin * d + quad * d * d)
         n_dot_l = np.sum(normals * l, axis=1)
         model = scene.render["model"]
@@ -162,9 +163,23 @@ def lighting(points, normals, scene) -> np.ndarray:
     return np.clip(total, 0, 1)
 
 
+def _unsupported(scene) -> str | None:
+    """The first feature of ``scene`` that this reference does not implement, or None."""
+    for index, light in enumerate(scene.lights):
+        if light["type"] not in ("ambient", "directional", "point"):
+            return f"lights[{index}].type: {light['type']!r}"
+    for key, plain in (("shadows", False), ("output", "color"), ("tone_mapping", "none")):
+        if scene.render[key] != plain:
+            return f"render.{key}: {scene.render[key]!r}"
+    return None
+
+
 def render(scene, **overrides) -> Frame:
     """Render like :func:`raster_edu.render`, with numpy only (for the supported features)."""
     scene = apply_overrides(load_scene(scene), overrides)
+    unsupported = _unsupported(scene)
+    if unsupported:
+        raise ValueError(f"{unsupported}: the numpy reference has ambient, directional and point lights only")
     if scene.render["model"] not in ("lambert", "phong", "blinn-phong"):
         raise ValueError(
             f"render.model: the numpy reference supports lambert, phong and blinn-phong, "

@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from raster_edu import reference
 from raster_edu.lighting import (
     L_COLOR,
     L_POSITION,
@@ -204,3 +205,16 @@ def test_more_area_samples_converge_to_the_same_light():
 def test_bad_light_keys_name_the_field(light, message):
     with pytest.raises(ValueError, match=message.replace("[", r"\[").replace("]", r"\]")):
         load_scene({"lights": [light]})
+
+
+def test_inverse_square_agrees_with_the_numpy_reference_which_rejects_what_it_lacks():
+    scene = {
+        "image": {"width": 32, "height": 32},
+        "lights": [
+            {"type": "point", "position": [1, 1, 2], "attenuation": "inverse-square", "intensity": 4.0}
+        ],
+    }
+    np.testing.assert_allclose(render(scene).color, reference.render(scene).color, atol=2e-6)
+    spot = {"type": "spot", "position": [0, 0, 3], "direction": [0, 0, -1]}
+    with pytest.raises(ValueError, match=r"lights\[0\].type"):
+        reference.render({"lights": [spot]})
