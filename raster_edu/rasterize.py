@@ -23,7 +23,7 @@ from numba import njit
 
 from raster_edu import clipping
 from raster_edu.clipping import classify_faces, vertex_outcodes
-from raster_edu.validation import check_image_size
+from raster_edu.validation import as_number, check_image_size
 from raster_edu.workers import run_chunks
 
 SUBPIXEL = 256  # fixed-point steps per pixel
@@ -415,6 +415,36 @@ def draw_bands(
         )
 
 
+def window_coordinates(vertices_clip: np.ndarray, width: int, height: int):
+    """``(x, y, z, inv_w)`` of ``(n, 4)`` clip-space points: fixed-point window x and y (int64,
+    1/256 pixel), window depth and 1/w, exactly as the rasterizer computes them."""
+    vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
+    count = len(vertices_clip)
+    x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
+    z, inv_w = np.empty(count), np.empty(count)
+    run_chunks(project_to_window, count, VERTEX_CHUNK, vertices_clip, width, height, x, y, z, inv_w)
+    return x, y, z, inv_w
+
+
+def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """``(m,) int8`` verdict per face: ``clipping.DRAW``, ``REJECT`` or ``CLIP`` (validated inputs)."""
+    code_view = np.empty(len(vertices_clip), dtype=np.int32)
+    code_clip = np.empty(len(vertices_clip), dtype=np.int32)
+    run_chunks(
+        vertex_outcodes,
+        len(vertices_clip),
+        VERTEX_CHUNK,
+        vertices_clip,
+        clipping.VIEW_VOLUME,
+        clipping.NEAR_AND_GUARD,
+        code_view,
+        code_clip,
+    )
+    verdict = np.empty(len(faces), dtype=np.int8)
+    run_chunks(classify_faces, len(faces), TRIANGLE_CHUNK, faces, code_view, code_clip, verdict)
+    return verdict
+
+
 def rasterize(
     vertices_clip: np.ndarray,
     faces: np.ndarray,
@@ -423,6 +453,8 @@ def rasterize(
     rasterizer: str = "barycentric",
     interpolation: str = "perspective",
     cull_backfaces: bool = False,
+    depth_clear: float = 1.0,
+    divide_by_w: bool = True,
 ) -> Fragments:
     """Clip, project and rasterize a mesh given in clip space; returns the per-pixel record.
 
@@ -434,6 +466,8 @@ def rasterize(
     rasterizer : ``"barycentric"`` or ``"scanline"`` (identical coverage)
     interpolation : ``"perspective"`` or ``"affine"``
     cull_backfaces : skip triangles that are clockwise on screen
+    depth_clear, divide_by_w : leave at 1.0 and True; anything else is a deliberate mistake
+        for teaching (:mod:`raster_edu.mistakes`)
     """
     vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
     faces = np.asarray(faces)
@@ -449,6 +483,7 @@ def rasterize(
         raise ValueError("faces: index out of range of vertices_clip")
     faces = np.ascontiguousarray(faces, dtype=np.int32)
     width, height = check_image_size(width, height, "rasterize")
+    depth_clear = as_number(depth_clear, "rasterize.depth_clear")
     if rasterizer not in RASTERIZERS:
         raise ValueError(f"render.rasterizer: {rasterizer!r} is not one of {', '.join(RASTERIZERS)}")
     if interpolation not in ("perspective", "affine"):
@@ -456,20 +491,7 @@ def rasterize(
 
     # Clip: keep faces that need nothing, drop invisible ones, cut the rest into new triangles.
     n_original = len(vertices_clip)
-    code_view = np.empty(n_original, dtype=np.int32)
-    code_clip = np.empty(n_original, dtype=np.int32)
-    run_chunks(
-        vertex_outcodes,
-        n_original,
-        VERTEX_CHUNK,
-        vertices_clip,
-        clipping.VIEW_VOLUME,
-        clipping.NEAR_AND_GUARD,
-        code_view,
-        code_clip,
-    )
-    verdict = np.empty(len(faces), dtype=np.int8)
-    run_chunks(classify_faces, len(faces), TRIANGLE_CHUNK, faces, code_view, code_clip, verdict)
+    verdict = classify(vertices_clip, faces)
     drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
     cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
     new_clip, new_weights, new_source = clipping.clip_faces(
@@ -484,10 +506,11 @@ def rasterize(
         tri_source = np.concatenate([drawn, new_source])
 
     # Project every vertex to the window, in 1/256-pixel fixed point.
-    count = len(all_clip)
-    x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
-    z, inv_w = np.empty(count), np.empty(count)
-    run_chunks(project_to_window, count, VERTEX_CHUNK, all_clip, width, height, x, y, z, inv_w)
+    if not divide_by_w:
+        # The mistake: x and y multiplied by w first, so the divide leaves them as they were.
+        all_clip = all_clip.copy()
+        all_clip[:, :2] *= all_clip[:, 3:4]
+    x, y, z, inv_w = window_coordinates(all_clip, width, height)
     # A corner with w <= 0 left after clipping (possible only for hand-made clip coordinates such
     # as w = 0 at the origin, which no plane cuts away) has no place on screen: skip its triangle.
     if np.any(inv_w <= 0.0):
@@ -496,7 +519,7 @@ def rasterize(
 
     # Depth test LESS against a buffer cleared to the far plane; then the per-pixel record.
     offsets, members = bin_triangles(tri_corners, x, y, width, height, cull_backfaces)
-    depth = np.ones((height, width))
+    depth = np.full((height, width), float(depth_clear))
     tri_buf = np.full((height, width), -1, dtype=np.int32)
     face_id = np.empty((height, width), dtype=np.int32)
     bary = np.empty((height, width, 3))

@@ -34,6 +34,8 @@ class Lighting:
     orthographic : True makes the viewer infinitely far (V = −view_dir everywhere)
     material : packed material vector (:func:`raster_edu.lighting.pack_material`)
     model : reflection model id; ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
+    shadows : the shadow maps' kernel tuple (:meth:`raster_edu.shadows.ShadowMaps.kernel_args`)
+    output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.lighting`
     """
 
     eye: np.ndarray
@@ -43,6 +45,8 @@ class Lighting:
     model: int
     ambient: np.ndarray
     lights: np.ndarray
+    shadows: tuple
+    output: int
 
     def kernel_args(self):
         return (
@@ -53,6 +57,8 @@ class Lighting:
             self.model,
             self.ambient,
             self.lights,
+            self.shadows,
+            self.output,
         )
 
 
@@ -117,6 +123,8 @@ def shade_faces(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
 ):
     """Flat shading: one colour per needed face, at the centroid with the face normal."""
@@ -125,7 +133,7 @@ def shade_faces(
         if face_needed[f]:
             p, n = centroid_and_normal(vertices, faces, f)
             v = view_vector(p, eye, view_dir, orthographic)
-            out[f] = shade(p, n, v, material, model, ambient, lights, terms)
+            out[f] = shade(p, n, v, material, model, ambient, lights, shadows, output, terms)
 
 
 @njit(cache=True, nogil=True)
@@ -142,6 +150,8 @@ def shade_vertices(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
 ):
     """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
@@ -150,7 +160,7 @@ def shade_vertices(
         if vertex_needed[i]:
             p = vertices[i]
             v = view_vector(p, eye, view_dir, orthographic)
-            out[i] = shade(p, normals[i], v, material, model, ambient, lights, terms)
+            out[i] = shade(p, normals[i], v, material, model, ambient, lights, shadows, output, terms)
 
 
 @njit(cache=True, nogil=True)
@@ -189,6 +199,8 @@ def shade_pixels(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
 ):
     """Phong shading: the lighting equation at every covered pixel."""
@@ -199,7 +211,7 @@ def shade_pixels(
             if f >= 0:
                 p, n = interpolated_point(vertices, normals, faces, f, bary[row, col])
                 v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col] = shade(p, n, v, material, model, ambient, lights, terms)
+                out[row, col] = shade(p, n, v, material, model, ambient, lights, shadows, output, terms)
 
 
 def shade_fragments(

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from raster_edu.lighting import light_sample, light_terms, shade
-from raster_edu.rasterize import SUBPIXEL, project_to_window
+from raster_edu.lighting import OUT_COLOR, light_sample, light_terms, shade
+from raster_edu.rasterize import SUBPIXEL, window_coordinates
 from raster_edu.reflection import dot, halfway, reflect
 from raster_edu.render import Frame, Geometry, scene_lighting, transform_mesh
 from raster_edu.scene import Scene, load_scene
@@ -77,7 +77,7 @@ def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | N
     r = np.asarray(reflect(l, n))
     h = np.asarray(halfway(l, v))
     terms = np.empty((3, 3))
-    light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, terms)
+    light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, lighting.shadows, terms)
     return {
         "point": p,
         "N": n,
@@ -95,7 +95,19 @@ def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | N
         "ambient": terms[0].copy(),
         "diffuse": terms[1].copy(),
         "specular": terms[2].copy(),
-        "color": np.asarray(shade(p, n, v, lighting.material, model, lighting.ambient, lighting.lights)),
+        "color": np.asarray(
+            shade(
+                p,
+                n,
+                v,
+                lighting.material,
+                model,
+                lighting.ambient,
+                lighting.lights,
+                lighting.shadows,
+                OUT_COLOR,
+            )
+        ),
     }
 
 
@@ -119,7 +131,13 @@ def face_modes(setup: Setup, f: int, bary) -> dict:
     centroid, face_normal = (np.asarray(x) for x in centroid_and_normal(g.vertices_world, g.faces, f))
     blended = np.zeros((1, 1, 3))
     interpolate_vertex_colors(
-        0, 1, np.full((1, 1), f, dtype=np.int32), bary.reshape(1, 1, 3), g.faces, vertex_colors(setup), blended
+        0,
+        1,
+        np.full((1, 1), f, dtype=np.int32),
+        bary.reshape(1, 1, 3),
+        g.faces,
+        vertex_colors(setup),
+        blended,
     )
     p, n = (np.asarray(x) for x in interpolated_point(g.vertices_world, g.normals_world, g.faces, f, bary))
     return {
@@ -134,14 +152,11 @@ def window_positions(scene: Scene, points_world) -> np.ndarray:
     """``(k, 3)`` window ``x, y`` (pixels, y up, as the rasterizer snaps them to 1/256) and depth.
 
     The points go through the scene's view and projection and the rasterizer's own viewport
-    transform (:func:`raster_edu.rasterize.project_to_window`).
+    transform (:func:`raster_edu.rasterize.window_coordinates`).
     """
     points_world = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
     clip = transform_points(scene.projection_matrix() @ scene.view_matrix(), points_world)
-    k = len(clip)
-    x, y = np.empty(k, dtype=np.int64), np.empty(k, dtype=np.int64)
-    z, inv_w = np.empty(k), np.empty(k)
-    project_to_window(0, k, clip, *scene.size, x, y, z, inv_w)
+    x, y, z, _ = window_coordinates(clip, *scene.size)
     return np.stack([x / SUBPIXEL, y / SUBPIXEL, z], axis=1)
 
 
