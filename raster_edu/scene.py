@@ -30,6 +30,7 @@ from raster_edu.validation import (
     as_choice,
     as_color,
     as_direction,
+    as_int,
     as_number,
     as_vector,
     check_image_size,
