@@ -28,7 +28,8 @@ def turntable_frames(scene, frames: int = 36, **overrides) -> list[np.ndarray]:
 
 def turntable(scene, path: str | os.PathLike, frames: int = 36, fps: float = 12.0, **overrides) -> None:
     """Write the turntable as a looping GIF at ``fps`` frames per second (atomically)."""
-    fps = as_number(fps, "turntable.fps", 0.0, exclusive_minimum=True)
+    # A GIF stores each frame's duration in hundredths of a second, as a 16-bit number.
+    fps = as_number(fps, "turntable.fps", minimum=0.1, maximum=100.0)
     if os.path.splitext(os.fspath(path))[1].lower() != ".gif":
         raise ValueError(f"turntable output: {os.fspath(path)!r} must end in .gif")
     pictures = [Image.fromarray(to_uint8(image)) for image in turntable_frames(scene, frames, **overrides)]

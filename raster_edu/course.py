@@ -18,6 +18,8 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
+from raster_edu.images import atomic_path
+
 LESSON_DIR = Path(__file__).resolve().parent.parent / "lessons"
 SCENE_DIR = LESSON_DIR.parent / "scenes"
 SIZE_VARIABLE = "RASTER_EDU_LESSON_SIZE"
@@ -128,5 +130,6 @@ def export_ipynb(lesson: Lesson, out: str | os.PathLike = "lesson_output") -> Pa
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     target = out / f"{lesson.path.stem}.ipynb"
-    jupytext.write(jupytext.read(lesson.path), target)
+    with atomic_path(target) as temporary:
+        jupytext.write(jupytext.read(lesson.path), temporary, fmt="ipynb")
     return target

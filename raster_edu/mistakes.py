@@ -30,6 +30,10 @@ def check_mistakes(mistakes) -> frozenset:
     """The set of mistake names, each checked against :data:`MISTAKES`."""
     if isinstance(mistakes, str):
         mistakes = (mistakes,)
+    if not isinstance(mistakes, (list, tuple, set, frozenset)) or not all(
+        isinstance(m, str) for m in mistakes
+    ):
+        raise ValueError(f"render.mistakes: {mistakes!r} must be a list of names from {', '.join(MISTAKES)}")
     chosen = frozenset(mistakes)
     unknown = sorted(chosen - set(MISTAKES))
     if unknown:

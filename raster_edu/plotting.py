@@ -20,6 +20,7 @@ from raster_edu.rasterize import SUBPIXEL, rasterize, window_coordinates
 from raster_edu.reflection import MODELS, reflection_factors
 from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene
+from raster_edu.validation import as_int
 
 DEFAULT_VALUES = {"shading": ["lambert", "gouraud", "phong"], "model": ["lambert", "phong", "blinn-phong"]}
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
@@ -268,8 +269,15 @@ def buffers_figure(frame, title: str = "") -> Figure:
 
 
 def save_figure(figure: Figure, path: str | os.PathLike, dpi: int = 100) -> None:
-    """Write a figure atomically (no partial file if saving fails)."""
+    """Write a figure atomically (no partial file if saving fails).
+
+    ``dpi`` is at most 1200: beyond that a figure of a few inches needs gigabytes of pixels.
+    """
     fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower() or "png"
+    formats = figure.canvas.get_supported_filetypes()
+    if fmt not in formats:
+        raise ValueError(f"output: {os.fspath(path)!r} is not a figure format ({', '.join(sorted(formats))})")
+    dpi = as_int(dpi, "figure.dpi", 10, 1200)
     with atomic_path(path) as temporary:
         figure.savefig(temporary, dpi=dpi, format=fmt)
 

@@ -176,7 +176,7 @@ def test_scene_numbers(section, key, value, expected):
     "value, expected",
     [
         ([1.0, 2.0], r"must be a list of 3 numbers"),
-        ("red", r"is not a list of 3 numbers"),
+        ("red", r"is not a list of 3 numbers|'red' is not one of inverse-square"),
         ([0.5, "1", 0.5], r"is not a list of 3 numbers"),
         ([True, False, True], r"is not a list of 3 numbers"),
         ([0.5, NAN, 0.5], r"must be finite"),
@@ -186,7 +186,7 @@ def test_scene_numbers(section, key, value, expected):
 )
 def test_scene_vectors(section, key, value, expected):
     field = "lights\\[0\\]" if section == "lights" else section
-    with pytest.raises(ValueError, match=rf"^{field}\.{key}: .*{expected}"):
+    with pytest.raises(ValueError, match=rf"^{field}\.{key}: .*({expected})"):
         load_scene(scene_with(section, key, value))
 
 
@@ -281,12 +281,107 @@ def test_scene_vectors(section, key, value, expected):
         ({"render": {"gamma": "sRGB"}}, r"render\.gamma: 'sRGB' is not a number"),
         ({"render": {"interpolation": "linear"}}, r"render\.interpolation: 'linear' is not one of"),
         ({"rendr": {}}, r"scene\.rendr: unknown key \(did you mean 'render'\?\)"),
+        ({"render": {"shadows": 1}}, r"render\.shadows: 1 must be true or false"),
+        ({"render": {"shadow_map_size": 8}}, r"render\.shadow_map_size: 8 must be between 16 and 4096"),
+        ({"render": {"pcf": 4}}, r"render\.pcf: 4 must be odd"),
+        ({"render": {"shadow_bias": [-1, 0]}}, r"render\.shadow_bias: .* must be >= 0"),
+        ({"render": {"output": "normal"}}, r"render\.output: 'normal' is not one of"),
+        (
+            {"render": {"tone_mapping": "reinhardt"}},
+            r"render\.tone_mapping: 'reinhardt'.*did you mean 'reinhard'",
+        ),
+        # spot and area lights
+        (
+            {
+                "lights": [
+                    {
+                        "type": "spot",
+                        "position": [0, 0, 2],
+                        "direction": [0, 0, -1],
+                        "inner_deg": 30,
+                        "outer_deg": 20,
+                    }
+                ]
+            },
+            r"lights\[0\]\.outer_deg: 20(\.0)? must be >= inner_deg",
+        ),
+        (
+            {"lights": [{"type": "spot", "position": [0, 0, 2], "direction": [0, 0, 0]}]},
+            r"lights\[0\]\.direction: must not",
+        ),
+        (
+            {"lights": [{"type": "spot", "position": [0, 0, 2], "direction": [0, 0, -1], "outer_deg": 95}]},
+            r"outer_deg: 95",
+        ),
+        ({"lights": [{"type": "area", "position": [0, 2, 0]}]}, r"lights\[0\]\.normal: an area light needs"),
+        (
+            {"lights": [{"type": "area", "position": [0, 2, 0], "normal": [0, 0, -1], "samples": 5}]},
+            r"lights\[0\]\.samples: 5 must be a square number",
+        ),
+        (
+            {"lights": [{"type": "area", "position": [0, 2, 0], "normal": [0, -1, 0], "up": [0, 2, 0]}]},
+            r"lights\[0\]\.up: .* must not be parallel to normal",
+        ),
+        (
+            {"lights": [{"type": "area", "position": [0, 2, 0], "normal": [0, 0, -1], "size": [1, 0]}]},
+            r"lights\[0\]\.size: .* must be two positive numbers",
+        ),
+        (
+            {"lights": [{"type": "point", "position": [0, 2, 0], "attenuation": "inverse-squared"}]},
+            r"lights\[0\]\.attenuation: 'inverse-squared'.*did you mean 'inverse-square'",
+        ),
     ],
 )
 def test_scene_mistakes_name_the_key(data, message):
     # Mesh parameters are checked when the mesh is built (render time), the rest at load time.
     with pytest.raises(ValueError, match=message):
         load_scene(data).build_mesh()
+
+
+@pytest.mark.parametrize(
+    "mistakes, message",
+    [
+        ("forget_to_divide", r"^render\.mistakes: forget_to_divide not one of"),
+        ([["nested"]], r"^render\.mistakes: \[\['nested'\]\] must be a list of names"),
+        (5, r"^render\.mistakes: 5 must be a list of names"),
+    ],
+)
+def test_render_mistakes_are_checked(mistakes, message):
+    with pytest.raises(ValueError, match=message):
+        render(TINY, mistakes=mistakes)
+
+
+def test_explain_pixel_is_inside_the_image():
+    from raster_edu.explain import explain
+
+    for x, y, message in (
+        (8, 0, r"pixel x.*: 8 must be between 0 and 7"),
+        (0, -1, r"pixel y.*: -1 must be"),
+        (1.5, 0, r"pixel x.*: 1\.5 is not a whole number"),
+        (True, 0, r"is not a whole number"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            explain(TINY, x, y)
+
+
+def test_turntable_checks_frames_fps_and_writes_atomically(tmp_path):
+    from raster_edu.animation import turntable
+
+    path = tmp_path / "spin.gif"
+    path.write_bytes(b"precious")
+    for kwargs, message in (
+        ({"frames": 0}, r"^turntable\.frames: 0 must be between 1 and 3600"),
+        ({"fps": 1e-6}, r"^turntable\.fps: 1e-06 must be >= 0\.1"),
+        ({"fps": 1e9}, r"^turntable\.fps: 1000000000\.0 must be <= 100"),
+        ({"fps": "fast"}, r"^turntable\.fps: 'fast' is not a number"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            turntable(TINY, path, **kwargs)
+    with pytest.raises(ValueError, match=r"must end in \.gif"):
+        turntable(TINY, tmp_path / "spin.png", frames=2)
+    assert path.read_bytes() == b"precious" and leftovers(tmp_path) == []
+    turntable(TINY, path, frames=2)
+    assert path.read_bytes()[:6] == b"GIF89a"
 
 
 def test_a_scene_that_is_not_a_table():
@@ -560,8 +655,14 @@ def test_figures_are_written_atomically(tmp_path):
     path = tmp_path / "figure.png"
     path.write_bytes(b"precious")
     figure = compare(TINY, vary="shading", values=["lambert"])
-    with pytest.raises(ValueError, match="Format 'nope' is not supported"):
+    with pytest.raises(ValueError, match=r"^output: .*figure\.nope' is not a figure format \(.*png"):
         save_figure(figure, tmp_path / "figure.nope")
+    for dpi, message in (
+        (0, r"^figure\.dpi: 0 must be between 10 and 1200"),
+        (10**6, r"figure\.dpi: 1000000"),
+    ):
+        with pytest.raises(ValueError, match=message):
+            save_figure(figure, path, dpi=dpi)
     assert path.read_bytes() == b"precious" and leftovers(tmp_path) == []
     assert not (tmp_path / "figure.nope").exists()
     save_figure(figure, path)
@@ -632,7 +733,7 @@ def test_cli_output_folders_must_exist(scene_file, tmp_path, capsys):
     assert code == 2 and "--npy: folder of" in capsys.readouterr().err
     assert not good.exists()  # checked before rendering: no half-written set of outputs
     assert main(["compare", str(scene_file), "-o", str(tmp_path / "no" / "fig.png")]) == 2
-    assert "--output: folder of" in capsys.readouterr().err
+    assert "-o: folder of" in capsys.readouterr().err
 
 
 def test_cli_output_that_is_a_folder(scene_file, tmp_path, capsys):
