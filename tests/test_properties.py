@@ -77,13 +77,20 @@ def cameras(draw):
 
 @st.composite
 def lights(draw):
-    kind = draw(st.sampled_from(["ambient", "directional", "point"]))
+    kind = draw(st.sampled_from(["ambient", "directional", "point", "spot", "area"]))
     light = {"type": kind, "color": draw(color), "intensity": draw(st.floats(0.0, 5.0))}
-    if kind == "directional":
+    if kind in ("directional", "spot"):
         light["direction"] = draw(point)
-    elif kind == "point":
+    if kind in ("point", "spot", "area"):
         light["position"] = draw(point)
-        light["attenuation"] = draw(st.sampled_from([[1, 0, 0], [0, 0, 1], [0, 1, 0], [0.5, 0.2, 0.1]]))
+        falloff = [[1, 0, 0], [0, 0, 1], [0, 1, 0], [0.5, 0.2, 0.1], "inverse-square"]
+        light["attenuation"] = draw(st.sampled_from(falloff))
+    if kind == "spot":
+        light["inner_deg"] = draw(st.floats(0.0, 89.0))
+        light["outer_deg"] = draw(st.floats(light["inner_deg"], 89.0))
+    if kind == "area":
+        light.update(normal=draw(point), up=draw(point), size=[draw(st.floats(0.01, 2.0))] * 2)
+        light["samples"] = draw(st.sampled_from([1, 4, 9]))
     return light
 
 
@@ -130,6 +137,15 @@ def scenes(draw):
             "interpolation": draw(st.sampled_from(["perspective", "affine"])),
             "cull_backfaces": draw(st.booleans()),
             "gamma": draw(st.sampled_from([1.0, 2.2, "srgb", 0.5])),
+            "shadows": draw(st.booleans()),
+            "shadow_map_size": 16,
+            "pcf": draw(st.sampled_from([1, 3])),
+            "output": draw(
+                st.sampled_from(
+                    ["color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:0"]
+                )
+            ),
+            "tone_mapping": draw(st.sampled_from(["none", "reinhard"])),
         },
     }
 

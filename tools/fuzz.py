@@ -51,11 +51,21 @@ KEYS = {
         "faces",
     ],
     "material": ["color", "specular_color", "ka", "kd", "ks", "shininess"],
-    "render": ["shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"],
-    "lights": ["type", "color", "intensity", "position", "direction", "attenuation"],
+    "render": [
+        *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
+        *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
+    ],
+    "lights": [
+        *("type", "color", "intensity", "position", "direction", "attenuation"),
+        *("inner_deg", "outer_deg", "normal", "up", "size", "samples"),
+    ],
 }
-OVERRIDES = ["shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma", "width", "height"]
+OVERRIDES = [
+    *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma", "width", "height"),
+    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping", "background"),
+]
 MESH_FORMATS = ["obj", "ply", "stl", "off", "glb"]
+OUTPUTS = ["color"] * 6 + ["ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:0"]
 # Reflection-model parameters over their valid ranges, ends included (ior is the alternative to
 # f0, so it is left out).
 MODEL_PARAMETERS = {
@@ -125,7 +135,7 @@ def random_scene(rng: np.random.Generator) -> dict:
     )
     lights = []
     for _ in range(int(rng.integers(0, 4))):
-        light_type = str(rng.choice(["ambient", "directional", "point"]))
+        light_type = str(rng.choice(["ambient", "directional", "point", "spot", "area"]))
         light = {
             "type": light_type,
             "color": rng.uniform(0, 2, 3).tolist(),
@@ -133,11 +143,27 @@ def random_scene(rng: np.random.Generator) -> dict:
         }
         if light_type == "directional":
             light["direction"] = rng.normal(size=3).tolist()
-        elif light_type == "point":
+        elif light_type != "ambient":
             light["position"] = (rng.normal(size=3) * 2).tolist()
-            light["attenuation"] = [
-                float(v) for v in rng.choice([[1, 0, 0], [0, 0, 1], [0, 1, 0], [1, 0.1, 0.01]])
+            attenuations = [
+                [1.0, 0.0, 0.0],
+                [0.0, 0.0, 1.0],
+                [0.0, 1.0, 0.0],
+                [1.0, 0.1, 0.01],
+                "inverse-square",
             ]
+            light["attenuation"] = attenuations[int(rng.integers(len(attenuations)))]
+        if light_type == "spot":
+            light["direction"] = rng.normal(size=3).tolist()
+            inner = float(rng.uniform(0, 80))
+            light.update(inner_deg=inner, outer_deg=float(rng.uniform(inner, 89)))
+        elif light_type == "area":
+            light.update(
+                normal=rng.normal(size=3).tolist(),
+                up=rng.normal(size=3).tolist(),
+                size=rng.uniform(0.01, 2, 2).tolist(),
+                samples=int(rng.choice([1, 4, 9])),
+            )
         lights.append(light)
     model = str(rng.choice(sorted(reflection.MODELS)))
     material = {
@@ -170,6 +196,12 @@ def random_scene(rng: np.random.Generator) -> dict:
             "interpolation": str(rng.choice(["perspective", "affine"])),
             "cull_backfaces": bool(rng.integers(2)),
             "gamma": [1.0, 2.2, "srgb"][int(rng.integers(3))],
+            "shadows": bool(rng.random() < 0.2),
+            "shadow_map_size": int(rng.choice([16, 32, 64])),
+            "shadow_bias": rng.uniform(0, 0.01, 2).tolist(),
+            "pcf": int(rng.choice([1, 3, 5])),
+            "output": str(rng.choice(OUTPUTS)),
+            "tone_mapping": str(rng.choice(["none", "reinhard"])),
         },
     }
 
@@ -221,6 +253,8 @@ def make_case(seed: int, index: int) -> dict:
         case["corruption"] = str(rng.choice(["none", "none", "none", "truncate", "bytes", "empty"]))
         case["corruption_at"] = float(rng.random())
         case["size_flag"] = str(rng.choice(["", "", "0x0", "8x6", "16x", "9000x9000", "-2x2", "3x4"]))
+        case["command"] = "explain" if rng.random() < 0.3 else "render"
+        case["pixel"] = [int(v) for v in rng.integers(-2, 34, size=2)]
     return case
 
 
@@ -356,16 +390,21 @@ def run_cli(case: dict, scene_path: str, folder: str) -> tuple[str, str]:
     output = os.path.join(folder, "out.png")
     with open(output, "wb") as handle:
         handle.write(b"an older, good file")
-    argv = ["render", scene_path, "-o", output]
+    if case["command"] == "explain":
+        argv = ["explain", scene_path, "--pixel", *map(str, case["pixel"])]
+    else:
+        argv = ["render", scene_path, "-o", output]
     if case["size_flag"]:
         argv += ["--size=" + case["size_flag"]]
-    err = io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+    err, out = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
         code = main(argv)
     lines = err.getvalue().splitlines()
     leftovers = [name for name in os.listdir(folder) if name.startswith(".raster_edu-")]
     if leftovers:
         return "crash", f"temporary files left: {leftovers}"
+    if code == 0 and case["command"] == "explain":
+        return ("ok", "") if out.getvalue().strip() else ("crash", "explain printed nothing")
     if code == 0:
         with Image.open(output) as image:
             image.load()
