@@ -17,7 +17,8 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 
 # A focused subset: the rasterizer (clipping, both rasterizers, the reference), every shading
-# mode and reflection model, and the degenerate cases where an index is most likely to go wrong.
+# mode, reflection model, light type and output view, shadow maps, and the degenerate cases
+# where an index is most likely to go wrong.
 SUBSET = [
     "tests/test_rasterize.py",
     "tests/test_render.py::test_shading_modes_match_the_numpy_reference",
@@ -26,6 +27,10 @@ SUBSET = [
     "tests/test_degenerate.py",
     "tests/test_properties.py::test_rasterize_any_clip_coordinates",
     "tests/test_watertight.py::test_random_convex_meshes",
+    "tests/test_lighting.py",
+    "tests/test_shadows.py",
+    "tests/test_views.py",
+    "tests/test_reflection.py::test_every_model_renders_in_every_shading_mode",
 ]
 
 
