@@ -146,8 +146,12 @@ def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
 @njit(cache=True)
 def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
-    beyond the far plane."""
-    z = (w0 * z0 + w1 * z1 + w2 * z2) / area2
+    beyond the far plane.
+
+    Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
+    computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
+    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
+    z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
     row = height - 1 - j
     if z < depth[row, i] and z <= 1.0:
         depth[row, i] = z

@@ -102,7 +102,7 @@ def _draw(f, clip, weights, width, height, interpolation, cull_backfaces, face_i
         edges.append((value, value >= 0 if top_left else value > 0))
     inside = edges[0][1] & edges[1][1] & edges[2][1]
     lam = np.stack([e[0] for e in edges], axis=-1) / area
-    frag_z = lam @ z
+    frag_z = np.maximum(lam @ z, 0.0)  # clamped like the kernel's depth test
     window_rows = rows[:, None].repeat(len(cols), 1)
     image_rows = height - 1 - window_rows
     image_cols = np.broadcast_to(cols, inside.shape)

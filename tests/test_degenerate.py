@@ -204,3 +204,13 @@ def test_clip_coordinates_with_w_zero_are_not_drawn():
     fragments = rasterize(clip, np.array([[0, 1, 2], [1, 3, 2]]), 16, 16)
     assert set(np.unique(fragments.face_id)) == {-1, 1}  # only the proper triangle
     np.testing.assert_allclose(fragments.bary[fragments.face_id == 1].sum(axis=1), 1.0)
+
+
+def test_clip_coordinates_of_wildly_different_sizes_keep_depth_in_range():
+    # Found by the property test: with w = 1e30 beside w = 1, the near-plane crossing rounds to a
+    # point off the plane, whose window depth came out near -250000. Depth is clamped at 0.
+    clip = np.array([[0.0, 0.0, 0.0, 1e30], [1.0, 1e6, 0.0, 1.0], [0.0, -1.0, -1.0, 0.0]])
+    fragments = rasterize(clip, np.array([[0, 1, 2]]), 2, 1)
+    covered = fragments.face_id >= 0
+    assert covered.any()
+    assert np.all((fragments.depth[covered] >= 0) & (fragments.depth[covered] <= 1))
