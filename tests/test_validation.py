@@ -753,3 +753,29 @@ def test_cli_in_a_subprocess_prints_no_traceback(tmp_path):
     )
     assert result.returncode == 2 and "Traceback" not in result.stderr
     assert result.stderr.strip() == "raster-edu: error: material.shininess: 'shiny' is not a number"
+
+
+@pytest.mark.parametrize(
+    "pixel, message",
+    [
+        (["99", "0"], "pixel x (column): 99 must be between 0 and 15"),
+        (["0", "12"], "pixel y (row from the top): 12 must be between 0 and 11"),
+        (["1.5", "2"], "argument --pixel: invalid int value: '1.5'"),
+        (["3"], "argument --pixel: expected 2 arguments"),
+    ],
+)
+def test_cli_explain_pixel(scene_file, capsys, pixel, message):
+    assert main(["explain", str(scene_file), "--pixel", *pixel]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err and err.startswith("raster-edu: error: ")
+
+
+def test_cli_turntable_and_compare_flags(scene_file, tmp_path, capsys):
+    gif = tmp_path / "spin.gif"
+    assert main(["turntable", str(scene_file), "-o", str(gif), "--fps", "1e-6", "--frames", "2"]) == 2
+    assert "turntable.fps: 1e-06 must be >= 0.1" in capsys.readouterr().err and not gif.exists()
+    assert main(["compare", str(scene_file), "-o", str(tmp_path / "c.png"), "--dpi", "0"]) == 2
+    assert "figure.dpi: 0 must be between 10 and 1200" in capsys.readouterr().err
+    assert main(["compare", str(scene_file), "-o", str(tmp_path / "c.xyz")]) == 2
+    assert "is not a figure format" in capsys.readouterr().err
+    assert leftovers(tmp_path) == []
