@@ -16,8 +16,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from raster_edu import clipping
-from raster_edu.lighting import L_COLOR, L_SOURCE, OUT_COLOR, light_sample, light_shadow, light_terms, shade
+from raster_edu import clipping, views
+from raster_edu.lighting import (
+    AREA_SAMPLE,
+    L_COLOR,
+    L_CONE,
+    L_SHADOW,
+    L_SOURCE,
+    L_TYPE,
+    SPOT,
+    axis_dot,
+    light_sample,
+    light_shadow,
+    light_terms,
+    shade,
+)
 from raster_edu.rasterize import (
     HALF,
     SUBPIXEL,
@@ -34,6 +47,13 @@ from raster_edu.scene import Scene, load_scene
 from raster_edu.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.validation import as_int
 
+OUTPUT_WORDS = {
+    "color": "ambient + diffuse + specular, clamped to [0, 1]",
+    "ambient": "the ambient term alone",
+    "diffuse": "the diffuse term alone",
+    "specular": "the specular term alone",
+    "normals": "the normal as a colour, (N + 1)/2",
+}
 WHERE_SHADED = {
     "lambert": "once per face, at its centroid, with the geometric face normal",
     "gouraud": "at the three vertices; the pixel blends their clamped colours",
@@ -94,10 +114,19 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
         "model": scene.render["model"],
         "face": face if face >= 0 else None,
     }
+    output = scene.render["output"]
+    data["output"] = output
+    if output == "depth" or (output == "face_id" and face >= 0):
+        # Read straight off the rasterizer's record: no lighting, no background, no gamma.
+        data["color"] = np.float32(views.buffer_image(output, fragments)[row, col]).tolist()
+        return Explanation(_plain(data))
+    data["framebuffer"] = _framebuffer_steps(scene)
+    data["kernel_returns"] = OUTPUT_WORDS.get(output, "this light's share, clamped below at 0")
+    if output == "color" and scene.render["tone_mapping"] != "none":
+        data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (tone mapping follows)"
     if face < 0:
-        linear = np.clip(np.asarray(scene.image["background"], dtype=float), 0.0, 1.0)
         data["background"] = scene.image["background"]
-        data["color"] = _final(linear, scene)
+        data["color"] = _final(np.asarray(scene.image["background"], dtype=float), scene, background=True)
         return Explanation(_plain(data))
     data["corners"] = geometry.faces[face].tolist()
     data["depth"] = float(fragments.depth[row, col])
@@ -169,35 +198,40 @@ def coverage(geometry, face: int, col: int, row: int, scene: Scene) -> dict:
 
 
 def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
-    """The linear colour the shading mode produced at this pixel (before the framebuffer)."""
+    """The linear value the shading mode produced at this pixel (before the framebuffer)."""
     lighting = scene_lighting(scene, geometry)
     mode = scene.render["shading"]
     vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
     if mode == "lambert":
         p, n = centroid_and_normal(vertices, faces, face)
         data["points"] = [evaluate_point("face centroid", p, n, lighting, scene)]
-        return np.asarray(data["points"][0]["clamped"])
+        return np.asarray(data["points"][0]["shaded"])
     if mode == "gouraud":
         points = [
             evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene) for i in faces[face]
         ]
         data["points"] = points
-        c = [np.asarray(point["clamped"]) for point in points]
+        c = [np.asarray(point["shaded"]) for point in points]
         # The same blend, in the same order, as shading.interpolate_vertex_colors.
         blended = bary[0] * c[0] + bary[1] * c[1] + bary[2] * c[2]
         data["interpolated_color"] = blended
         return blended
     p, n = interpolated_point(vertices, normals, faces, face, bary)
     data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene)]
-    return np.asarray(data["points"][0]["clamped"])
+    return np.asarray(data["points"][0]["shaded"])
 
 
 def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene) -> dict:
-    """The lighting equation at one surface point, light by light, with its terms and sum."""
+    """The lighting equation at one surface point, light by light, with its terms and sum.
+
+    ``shaded`` is what the kernels return there for the scene's output: the sum clamped to
+    [0, 1] for ``color``, clamped below only when tone mapping follows, one term for a term view.
+    """
     v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
     per_light = []
     no_ambient = np.zeros(3)
     terms = np.empty((3, 3))
+    sources = lighting.lights[:, L_SOURCE].astype(int)
     for index, light_row in enumerate(lighting.lights):
         l, distance, att, spot, diffuse, specular = light_sample(
             light_row, p, n, v, lighting.material, lighting.model
@@ -206,31 +240,44 @@ def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Sc
         light_terms(
             p, n, v, lighting.material, lighting.model, no_ambient, one_light, lighting.shadows, terms
         )
-        source = int(light_row[L_SOURCE])  # an area light gives one row per sample
+        source = int(sources[index])  # an area light gives one row per sample
         r = reflect(l, n)
         h = halfway(l, v)
-        per_light.append(
-            {
-                "light": f"{scene.lights[source]['type']} light #{source}",
-                "radiance": light_row[L_COLOR : L_COLOR + 3],
-                "L": l,
-                "distance": float(distance) if np.isfinite(distance) else "infinite",
-                "R": r,
-                "H": h,
-                "N.L": dot(n, l),
-                "R.V": dot(r, v),
-                "N.H": dot(n, h),
-                "attenuation": att,
-                "spot": spot,
-                "shadow": light_shadow(light_row, p, n, l, lighting.shadows),
-                "diffuse_factor": diffuse,
-                "specular_factor": specular,
-                "diffuse_term": terms[1].copy(),
-                "specular_term": terms[2].copy(),
-            }
-        )
+        entry = {
+            "light": f"{scene.lights[source]['type']} light #{source}",
+            "source": source,
+            "radiance": light_row[L_COLOR : L_COLOR + 3],
+            "L": l,
+            "distance": float(distance) if np.isfinite(distance) else "infinite",
+            "R": r,
+            "H": h,
+            "N.L": dot(n, l),
+            "R.V": dot(r, v),
+            "N.H": dot(n, h),
+            "attenuation": att,
+            "spot": spot,
+            **_emission(light_row, l, scene.lights[source], index - int(np.argmax(sources == source))),
+            "shadow": light_shadow(light_row, p, n, l, lighting.shadows),
+            "shadow_test": _shadow_test(light_row, p, n, l, lighting.shadows),
+            "diffuse_factor": diffuse,
+            "specular_factor": specular,
+            "diffuse_term": terms[1].copy(),
+            "specular_term": terms[2].copy(),
+        }
+        per_light.append(entry)
     light_terms(
         p, n, v, lighting.material, lighting.model, lighting.ambient, lighting.lights, lighting.shadows, terms
+    )
+    shaded = shade(
+        p,
+        n,
+        v,
+        lighting.material,
+        lighting.model,
+        lighting.ambient,
+        lighting.lights,
+        lighting.shadows,
+        lighting.output,
     )
     return {
         "at": label,
@@ -242,25 +289,63 @@ def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Sc
         "diffuse_sum": terms[1].copy(),
         "specular_sum": terms[2].copy(),
         "sum": terms.sum(axis=0),
-        "clamped": shade(
-            p,
-            n,
-            v,
-            lighting.material,
-            lighting.model,
-            lighting.ambient,
-            lighting.lights,
-            lighting.shadows,
-            OUT_COLOR,
-        ),
+        "shaded": shaded,
     }
 
 
-def _final(linear: np.ndarray, scene: Scene) -> list:
-    """The framebuffer's last step, in its order: clamp to [0, 1] as float32, then gamma
-    (as render.framebuffer)."""
-    value = encode_gamma(np.clip(linear, 0.0, 1.0).astype(np.float32), scene.render["gamma"])
+def _emission(light_row: np.ndarray, l, light: dict, sample: int) -> dict:
+    """What the spot factor is made of: a spot's angle off its axis and its cone, or an area
+    sample's place in the grid and its emission cosine."""
+    kind = int(light_row[L_TYPE])
+    if kind == SPOT:
+        cos_angle = min(max(-axis_dot(light_row, l), -1.0), 1.0)
+        return {
+            "angle_from_axis_deg": float(np.degrees(np.arccos(cos_angle))),
+            "inner_deg": light["inner_deg"],
+            "outer_deg": light["outer_deg"],
+            "cone_cos": light_row[L_CONE : L_CONE + 2],
+        }
+    if kind == AREA_SAMPLE:
+        return {"sample": sample, "samples": light["samples"], "emission_cos": -axis_dot(light_row, l)}
+    return {}
+
+
+def _shadow_test(light_row: np.ndarray, p, n, l, shadows) -> str:
+    """The shadow factor in words: no map, lit, in shadow, or the PCF fraction."""
+    if light_row[L_SHADOW] < 0:
+        return "no shadow map (render.shadows is off)"
+    if dot(n, l) <= 0.0:
+        return "not looked up: the surface faces away from the light (N.L <= 0)"
+    factor = light_shadow(light_row, p, n, l, shadows)
+    if factor == 1.0:
+        return "lit: nothing nearer the light in its shadow map"
+    if factor == 0.0:
+        return "in shadow: the shadow map holds a nearer surface"
+    return f"partly lit: {factor:.3f} of the PCF block sees the point (soft edge)"
+
+
+def _final(linear: np.ndarray, scene: Scene, background: bool = False) -> list:
+    """The framebuffer's last steps, in its order (as render.framebuffer): tone mapping (not
+    for the background), clamp to [0, 1] as float32, then gamma — the last two only for views
+    of light, not for the data views (normals, face_id)."""
+    is_light = scene.render["output"] not in views.DATA_OUTPUTS
+    if is_light and not background:
+        linear = views.tone_map(linear, scene.render["tone_mapping"])
+    value = np.clip(linear, 0.0, 1.0).astype(np.float32)
+    if is_light:
+        value = encode_gamma(value, scene.render["gamma"])
     return np.asarray(value, dtype=np.float32).tolist()
+
+
+def _framebuffer_steps(scene: Scene) -> str:
+    """The framebuffer's steps for this scene, in words (for the report)."""
+    if scene.render["output"] in views.DATA_OUTPUTS:
+        return "data: shown as it is"
+    gamma = scene.render["gamma"]
+    steps = ["Reinhard c/(1 + c)"] if scene.render["tone_mapping"] == "reinhard" else []
+    steps.append("clamped to [0, 1]")
+    steps.append("linear" if gamma == 1.0 else f"gamma {gamma}")
+    return ", then ".join(steps)
 
 
 def _plain(value):
@@ -318,30 +403,46 @@ def format_explanation(data: dict) -> str:
         lines.append("  barycentrics, perspective-correct:    " + _vec(cov["barycentric_perspective"]))
     lines.append("  barycentrics the shader used:         " + _vec(data["barycentric_used"]))
     lines.append(f"shading {data['shading']}: lit {data['where_shaded']}; reflection model {data['model']}")
+    shaded = data["kernel_returns"]
     for point in data["points"]:
         lines.append(
             f"  at {point['at']}: P = {_vec(point['position'])}, N = {_vec(point['normal'])}, "
             f"V = {_vec(point['V'])}"
         )
-        for light in point["lights"]:
-            lines.append(
-                f"    {light['light']}: L = {_vec(light['L'])}, R = {_vec(light['R'])}, "
-                f"H = {_vec(light['H'])}"
-            )
-            lines.append(
-                f"      N.L = {light['N.L']:.4f}, R.V = {light['R.V']:.4f}, N.H = {light['N.H']:.4f}; "
-                f"attenuation {light['attenuation']:.4f}, spot {light['spot']:.4f}; {light['shadow']}"
-            )
-            lines.append(
-                f"      diffuse factor {light['diffuse_factor']:.4f} -> term {_vec(light['diffuse_term'])}; "
-                f"specular factor {light['specular_factor']:.4f} -> term {_vec(light['specular_term'])}"
-            )
+        lines.extend(_light_lines(light) for light in point["lights"])
         lines.append(
             f"    ambient {_vec(point['ambient_term'])} + diffuse {_vec(point['diffuse_sum'])} "
             f"+ specular {_vec(point['specular_sum'])}"
         )
-        lines.append(f"    = {_vec(point['sum'])}, clamped {_vec(point['clamped'])}")
+        lines.append(f"    = {_vec(point['sum'])}; the kernel returns {_vec(point['shaded'])} ({shaded})")
     if "interpolated_color" in data:
         lines.append("  blended vertex colours: " + _vec(data["interpolated_color"]))
-    lines.append("color (clamped, gamma-encoded, as in the image) " + _vec(data["color"]))
+    lines.append(f"color (output {data['output']}; {data['framebuffer']}) " + _vec(data["color"]))
     return "\n".join(lines)
+
+
+def _light_lines(light: dict) -> str:
+    """One light's share at one point; an area-light sample gets one compact line."""
+    if "sample" in light:
+        return (
+            f"    {light['light']} sample {light['sample'] + 1}/{light['samples']}: "
+            f"N.L = {light['N.L']:.4f}, emission cos {light['emission_cos']:.4f}, "
+            f"attenuation {light['attenuation']:.4f}, shadow {light['shadow']:.3f} -> "
+            f"diffuse {_vec(light['diffuse_term'])}, specular {_vec(light['specular_term'])}"
+        )
+    spot = f"spot {light['spot']:.4f}"
+    if "angle_from_axis_deg" in light:
+        spot += (
+            f" ({light['angle_from_axis_deg']:.2f} deg off the axis; "
+            f"inner {light['inner_deg']:g}, outer {light['outer_deg']:g})"
+        )
+    return "\n".join(
+        [
+            f"    {light['light']}: L = {_vec(light['L'])}, R = {_vec(light['R'])}, H = {_vec(light['H'])}",
+            f"      N.L = {light['N.L']:.4f}, R.V = {light['R.V']:.4f}, N.H = {light['N.H']:.4f}; "
+            f"attenuation {light['attenuation']:.4f}, {spot}",
+            f"      shadow {light['shadow']:.3f}: {light['shadow_test']}",
+            f"      diffuse factor {light['diffuse_factor']:.4f} -> term {_vec(light['diffuse_term'])}; "
+            f"specular factor {light['specular_factor']:.4f} -> term {_vec(light['specular_term'])}",
+        ]
+    )

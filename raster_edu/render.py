@@ -5,13 +5,13 @@ mesh → model/view/projection → clip → rasterize (z-buffer) → shade → f
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
 from raster_edu import views
-from raster_edu.lighting import M_KA, M_KD, M_KS, assign_shadow_maps, pack_lights, pack_material
+from raster_edu.lighting import assign_shadow_maps, pack_lights, pack_material
 from raster_edu.mistakes import check_mistakes
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, material_params, metallic_material
@@ -79,16 +79,10 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     )
     if scene.render["output"] in views.BUFFER_OUTPUTS:
         return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
-    lighting = scene_lighting(scene, geometry)
-    if "no_clamp" in mistakes:
-        # Shaded one term at a time, each is clamped alone; their sum is never clamped.
-        color = sum(
-            shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), term)
-            for term in _terms_alone(lighting)
-        )
-    else:
-        color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
-    return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
+    clamp = "no_clamp" not in mistakes
+    lighting = scene_lighting(scene, geometry, clamp=clamp)
+    color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
+    return framebuffer(color, fragments, scene, clamp=clamp)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -126,11 +120,12 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 
-def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
+def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool = True) -> Lighting:
     """The camera, material, lights and shadow maps packed for the shading kernels.
 
     For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
-    ``geometry`` saves transforming it again.
+    ``geometry`` saves transforming it again. ``clamp=False`` (the ``no_clamp`` mistake) has the
+    kernels return the colour unclamped (:func:`raster_edu.views.kernel_output`).
     """
     cam = scene.camera
     eye = np.asarray(cam["eye"], dtype=float)
@@ -151,7 +146,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
         ambient,
         lights,
         shadows.kernel_args(),
-        views.kernel_output(scene.render),
+        views.kernel_output(scene.render, clamp),
     )
 
 
@@ -169,14 +164,6 @@ def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowM
         scene.render["shadow_bias"],
         scene.render["pcf"],
     )
-
-
-def _terms_alone(lighting: Lighting):
-    """Three copies of ``lighting`` keeping only the ambient, the diffuse or the specular term."""
-    for keep in (M_KA, M_KD, M_KS):
-        material = lighting.material.copy()
-        material[[k for k in (M_KA, M_KD, M_KS) if k != keep]] = 0.0
-        yield replace(lighting, material=material)
 
 
 def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:

@@ -37,12 +37,15 @@ BUFFER_OUTPUTS = ("depth", "face_id")  # read off the rasterizer's record: no li
 DATA_OUTPUTS = ("normals", "depth", "face_id")  # not light: no tone mapping, no gamma
 
 
-def kernel_output(render: dict) -> int:
-    """The ``OUT_*`` id the shading kernels compute for a validated ``[render]`` table."""
+def kernel_output(render: dict, clamp: bool = True) -> int:
+    """The ``OUT_*`` id the shading kernels compute for a validated ``[render]`` table.
+
+    ``clamp=False`` is the ``no_clamp`` mistake: the colour leaves the kernels unclamped, as it
+    does for tone mapping, and nothing downstream clamps it either."""
     output = render["output"]
     if output in KERNEL_OUTPUTS:
         return KERNEL_OUTPUTS[output]
-    if output == "color" and render["tone_mapping"] == "none":
+    if output == "color" and render["tone_mapping"] == "none" and clamp:
         return OUT_COLOR
     return OUT_RADIANCE  # one light's share, or colour that tone mapping will compress
 

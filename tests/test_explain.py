@@ -91,7 +91,7 @@ def test_barycentrics_used_are_the_ones_named(interpolation):
 
 def test_gouraud_blends_the_vertex_colours():
     data = explain(SPHERE, 24, 14, shading="gouraud").data
-    blend = sum(w * np.array(p["clamped"]) for w, p in zip(data["barycentric_used"], data["points"]))
+    blend = sum(w * np.array(p["shaded"]) for w, p in zip(data["barycentric_used"], data["points"]))
     np.testing.assert_allclose(data["color"], blend, rtol=1e-6)
     assert [p["at"] for p in data["points"]] == [f"vertex {i}" for i in data["corners"]]
 
@@ -114,3 +114,136 @@ def test_cli_json_and_text(tmp_path, capsys):
     assert "no triangle covers this pixel" in capsys.readouterr().out
     assert main(["explain", str(path), "--pixel", "99", "0"]) == 2
     assert "pixel x" in capsys.readouterr().err
+
+
+# A bright Cook-Torrance highlight (values above 1) and a spot light: Reinhard has work to do.
+BRIGHT_SPOT = {
+    "image": {"width": 40, "height": 40},
+    "material": {"ks": 1.0, "kd": 0.9, "roughness": 0.15},
+    "lights": [
+        {"type": "ambient", "intensity": 0.2},
+        {
+            "type": "spot",
+            "position": [1.0, 1.0, 3.0],
+            "direction": [-1.0, -1.0, -3.0],
+            "intensity": 6.0,
+            "inner_deg": 8.0,
+            "outer_deg": 14.0,
+        },
+    ],
+    "render": {"model": "cook-torrance", "tone_mapping": "reinhard", "gamma": 2.2},
+}
+
+
+@pytest.mark.parametrize("shading", ["lambert", "gouraud", "phong"])
+def test_tone_mapped_color_is_the_rendered_pixel(shading):
+    frame = render(BRIGHT_SPOT, shading=shading)
+    radiance = render(BRIGHT_SPOT, shading=shading, tone_mapping="none", gamma=1.0)
+    covered = np.argwhere(frame.face_id >= 0)
+    brightest = np.unravel_index(np.argmax(radiance.color.sum(axis=2)), frame.face_id.shape)
+    for row, col in [brightest, *covered[:: len(covered) // 5]]:
+        data = explain(BRIGHT_SPOT, col, row, shading=shading).data
+        assert np.array_equal(np.float32(data["color"]), frame.color[row, col]), (row, col)
+    # Reinhard by hand at one point: the kernel value c goes to (c / (1 + c))^(1/2.2).
+    data = explain(BRIGHT_SPOT, brightest[1], brightest[0], shading="phong").data
+    c = np.asarray(data["points"][0]["shaded"])
+    assert c.max() > 1.0  # above 1: without tone mapping this pixel would clip
+    np.testing.assert_allclose(data["color"], (c / (1 + c)) ** (1 / 2.2), rtol=1e-6)
+    assert "Reinhard" in data["framebuffer"]
+
+
+@pytest.mark.parametrize("output", ["diffuse", "specular", "light:1", "normals", "depth", "face_id"])
+def test_explained_output_views_are_the_rendered_pixel(output):
+    frame = render(BRIGHT_SPOT, output=output)
+    for row, col in [(20, 20), (12, 25), (0, 0)]:
+        assert np.array_equal(explain(BRIGHT_SPOT, col, row, output=output).color, frame.color[row, col])
+
+
+def test_spot_factor_is_reported_with_its_angle():
+    data = explain(BRIGHT_SPOT, 20, 20, tone_mapping="none").data
+    spot = data["points"][0]["lights"][0]
+    # The smoothstep of cos θ between the cone cosines, worked here from the reported angle.
+    cos_inner, cos_outer = np.cos(np.radians([8.0, 14.0]))
+    t = np.clip((np.cos(np.radians(spot["angle_from_axis_deg"])) - cos_outer) / (cos_inner - cos_outer), 0, 1)
+    assert spot["spot"] == pytest.approx(t * t * (3 - 2 * t), abs=1e-9)
+    assert (spot["inner_deg"], spot["outer_deg"]) == (8.0, 14.0)
+    assert "deg off the axis" in str(explain(BRIGHT_SPOT, 20, 20))
+
+
+AREA_OVER_FLOOR = {
+    "image": {"width": 32, "height": 32},
+    "camera": {"projection": "orthographic", "height": 2.0},
+    "mesh": {"primitive": "plane", "size": 2.0},
+    "material": {"ks": 0.0},
+    "lights": [
+        {
+            "type": "area",
+            "position": [0.0, 0.0, 1.0],
+            "normal": [0.0, 0.0, -1.0],
+            "size": [0.5, 0.5],
+            "samples": 4,
+            "intensity": 2.0,
+        },
+    ],
+    "render": {"shadows": True, "shadow_map_size": 64},
+}
+
+
+def test_area_light_samples_are_reported_one_by_one():
+    frame = render(AREA_OVER_FLOOR)
+    explanation = explain(AREA_OVER_FLOOR, 16, 16)
+    assert np.array_equal(explanation.color, frame.color[16, 16])
+    samples = explanation.data["points"][0]["lights"]
+    assert [s["sample"] for s in samples] == [0, 1, 2, 3] and all(s["samples"] == 4 for s in samples)
+    # Each sample carries a quarter of the panel; its emission cosine is its spot factor, and the
+    # four diffuse terms add up to the point's diffuse sum.
+    for s in samples:
+        np.testing.assert_allclose(s["radiance"], [0.5, 0.5, 0.5])
+        assert s["spot"] == pytest.approx(s["emission_cos"]) and 0.9 < s["emission_cos"] < 1.0
+        assert s["shadow"] == 1.0 and s["shadow_test"].startswith("lit")
+    np.testing.assert_allclose(
+        sum(np.array(s["diffuse_term"]) for s in samples), explanation.data["points"][0]["diffuse_sum"]
+    )
+    assert "sample 4/4" in str(explanation)
+
+
+def test_shadow_test_per_light_in_and_out_of_shadow():
+    # A small square lid 0.5 above the floor under the panel: the floor below it is in shadow.
+    scene = {
+        **AREA_OVER_FLOOR,
+        "mesh": {
+            "vertices": [
+                [-1, -1, 0],
+                [1, -1, 0],
+                [1, 1, 0],
+                [-1, 1, 0],
+                [-0.2, -0.2, 0.5],
+                [0.2, -0.2, 0.5],
+                [0.2, 0.2, 0.5],
+                [-0.2, 0.2, 0.5],
+            ],
+            "faces": [[0, 1, 2], [0, 2, 3], [4, 5, 6], [4, 6, 7]],
+        },
+        "lights": [
+            {"type": "ambient", "intensity": 0.1},
+            {"type": "directional", "direction": [0.0, 0.0, -1.0]},
+        ],
+    }
+    frame = render(scene)
+    lid = explain(scene, 16, 16).data  # the lid itself, lit
+    floor = explain(scene, 2, 2).data  # the floor far from the lid, lit
+    assert lid["face"] >= 2 and floor["face"] < 2
+    for data in (lid, floor):
+        sun = data["points"][0]["lights"][0]
+        assert sun["shadow"] == 1.0 and sun["shadow_test"].startswith("lit")
+    off = explain(scene, 16, 16, shadows=False).data["points"][0]["lights"][0]
+    assert off["shadow_test"].startswith("no shadow map")
+    # The camera's near plane (z = 0.4) cuts the lid out of the image but not out of the sun's
+    # shadow map, so the pixel at the centre now shows the floor under the lid's shadow.
+    hidden = {**scene, "camera": {"projection": "orthographic", "height": 2.0, "eye": [0, 0, 3], "near": 2.6}}
+    shadowed = explain(hidden, 16, 16).data
+    assert shadowed["face"] < 2  # the near plane at z = 0.4 cut the lid away
+    sun = shadowed["points"][0]["lights"][0]
+    assert sun["shadow"] == 0.0 and sun["shadow_test"].startswith("in shadow")
+    assert np.array_equal(explain(hidden, 16, 16).color, render(hidden).color[16, 16])
+    assert frame.face_id[16, 16] >= 2
