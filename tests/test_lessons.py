@@ -72,3 +72,17 @@ def test_mistake_names_are_checked():
     assert check_mistakes("no_clamp") == {"no_clamp"}
     with pytest.raises(ValueError, match="render.mistakes: typo"):
         render({"image": {"width": 8, "height": 8}}, mistakes=("typo",))
+
+
+def test_no_clamp_keeps_the_sum_of_the_terms():
+    # ks·S + kd·C·(N·L) + ka·C exceeds 1 at the highlight, while no term alone does.
+    scene = {"image": {"width": 32, "height": 32}, "material": {"ks": 0.9, "kd": 0.8}}
+    for shading in ("lambert", "gouraud", "phong"):
+        wrong = render(scene, shading=shading, mistakes=("no_clamp",)).color
+        terms = sum(
+            render(scene, shading=shading, output=o).color for o in ("ambient", "diffuse", "specular")
+        )
+        np.testing.assert_allclose(wrong, terms, atol=2e-7)
+        assert wrong.max() > 1.05
+        if shading != "gouraud":  # Gouraud clamps at the vertices, before blending
+            np.testing.assert_allclose(render(scene, shading=shading).color, np.clip(wrong, 0, 1), atol=1e-7)
