@@ -5,6 +5,13 @@
 changes the scene and re-renders. The callbacks are ordinary methods, so tests (and notebooks)
 drive them directly under the Agg backend; :func:`open_viewer` puts the same viewer in a window.
 At 256 × 256 a re-render takes a few tens of milliseconds once the kernels are compiled.
+
+Every output choice is one of the renderer's own views, ``render(scene, output=...)``
+(:mod:`raster_edu.views`). The ``parameter`` slider moves the chosen model's own parameter
+(:data:`MODEL_PARAMETER`); switching models drops the parameters the new model does not read
+(:meth:`raster_edu.scene.Scene.with_values`) and carries the highlight's width across with
+:func:`raster_edu.matching.match_parameter`, so Phong n = 32 becomes the Blinn-Phong exponent or
+the Cook-Torrance roughness whose highlight is as wide.
 """
 
 from __future__ import annotations
@@ -13,7 +20,8 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.widgets import RadioButtons, Slider
 
-from raster_edu.plotting import COMPONENTS, render_component
+from raster_edu.matching import LOBES, match_parameter
+from raster_edu.plotting import COMPONENTS
 from raster_edu.reflection import MODELS
 from raster_edu.render import render
 from raster_edu.scene import Scene, load_scene
@@ -27,7 +35,8 @@ MESHES = {
     "Teapot": {"primitive": "teapot", "subdivisions": 6, "scale": 0.45, "translate": [0.0, -0.3, 0.0]},
 }
 SHADINGS = ("lambert", "gouraud", "phong")
-OUTPUTS = ("colour", "normals", *COMPONENTS)
+# Radio label → render output (raster_edu.views).
+OUTPUTS = {"colour": "color", "normals": "normals", **{name: name for name in COMPONENTS}}
 COLORS = {
     "clay": [0.8, 0.3, 0.2],
     "jade": [0.2, 0.65, 0.4],
@@ -40,11 +49,33 @@ SLIDERS = {
     "ka": ("material.ka", 0.0, 1.0),
     "kd": ("material.kd", 0.0, 1.0),
     "ks": ("material.ks", 0.0, 1.0),
-    "shininess": ("material.shininess", 1.0, 256.0),
+    "parameter": ("the model's parameter", 0.0, 1.0),  # range and key: MODEL_PARAMETER
     "light x": (0, -5.0, 5.0),
     "light y": (1, -5.0, 5.0),
     "light z": (2, -5.0, 5.0),
 }
+
+# The material key the "parameter" slider moves for each model, and its range.
+MODEL_PARAMETER = {
+    "lambert": None,
+    "phong": ("shininess", 1.0, 256.0),
+    "blinn-phong": ("shininess", 1.0, 1024.0),
+    "phong-normalized": ("shininess", 1.0, 256.0),
+    "blinn-phong-normalized": ("shininess", 1.0, 1024.0),
+    "gaussian": ("m", 0.02, 1.0),
+    "cook-torrance": ("roughness", 0.02, 1.0),
+    "oren-nayar": ("sigma", 0.0, 1.5),
+    "ward": ("alpha_x", 0.02, 1.0),
+}
+
+
+def lobe_name(scene: Scene) -> str | None:
+    """The highlight lobe of the scene's model, as :data:`raster_edu.matching.LOBES` names it
+    (Cook-Torrance's is its distribution), or None for a model without one."""
+    model = scene.render["model"]
+    if model == "cook-torrance":
+        return scene.material["distribution"]
+    return model if model in LOBES else None
 
 
 def normals_image(scene: Scene) -> np.ndarray:
@@ -92,10 +123,8 @@ class Viewer:
         return list(light["position"])
 
     def render(self) -> np.ndarray:
-        """The current output as an ``(H, W, 3)`` image."""
-        if self.output == "normals":
-            return normals_image(self.scene)
-        return render_component(self.scene, "color" if self.output == "colour" else self.output)
+        """The current output as an ``(H, W, 3)`` image: the renderer's own output view."""
+        return render(self.scene, output=OUTPUTS[self.output]).color
 
     # --- callbacks: each changes the scene, then redraws ---------------------------------
 
@@ -112,7 +141,31 @@ class Viewer:
         self._update({"render.shading": label})
 
     def set_model(self, label: str) -> None:
-        self._update({"render.model": label})
+        """Switch the reflection model, keeping the highlight as wide as it was where both the old
+        and the new model have one (:func:`matched_parameter`)."""
+        if label not in MODELS:
+            raise ValueError(f"viewer model: {label!r} is not one of {', '.join(MODELS)}")
+        changes = {"render.model": label}
+        new = MODEL_PARAMETER[label]
+        matched = self.matched_parameter(label)
+        if matched is not None:
+            changes[f"material.{new[0]}"] = matched
+        self._update(changes)
+        self._show_parameter()
+
+    def matched_parameter(self, model: str) -> float | None:
+        """The new model's lobe parameter matched (half-maximum widths) to the current one, kept
+        inside the slider's range; None where either model has no lobe or no match exists."""
+        source, new = lobe_name(self.scene), MODEL_PARAMETER[model]
+        target = model if model in LOBES else ("beckmann" if model == "cook-torrance" else None)
+        if source is None or target is None or new is None:
+            return None
+        value = self.scene.material[LOBES[source]]
+        try:
+            matched = match_parameter(value, source, target).value
+        except ValueError:  # no parameter of the target is that wide or narrow
+            return None
+        return float(min(max(matched, new[1]), new[2]))
 
     def set_output(self, label: str) -> None:
         if label not in OUTPUTS:
@@ -129,6 +182,11 @@ class Viewer:
         """A slider moved: ``name`` is a key of :data:`SLIDERS`."""
         if name not in SLIDERS:
             raise ValueError(f"viewer slider: {name!r} is not one of {', '.join(SLIDERS)}")
+        if name == "parameter":
+            moved = MODEL_PARAMETER[self.scene.render["model"]]
+            if moved is not None:  # Lambert has no parameter: the slider is idle
+                self._update({f"material.{moved[0]}": float(value)})
+            return
         key = SLIDERS[name][0]
         if isinstance(key, str):
             self._update({key: float(value)})
@@ -167,16 +225,18 @@ class Viewer:
         self.widgets: dict = {}
         r = self.scene.render
         radios = [
-            ("mesh", ["scene", *MESHES], "scene", self.set_mesh, (0.55, 0.55, 0.13, 0.4)),
-            ("shading", list(SHADINGS), r["shading"], self.set_shading, (0.69, 0.78, 0.13, 0.17)),
-            ("model", list(MODELS), r["model"], self.set_model, (0.69, 0.55, 0.13, 0.2)),
-            ("output", list(OUTPUTS), "colour", self.set_output, (0.84, 0.7, 0.14, 0.25)),
-            ("colour", list(COLORS), None, self.set_color, (0.84, 0.45, 0.14, 0.23)),
+            ("mesh", ["scene", *MESHES], "scene", self.set_mesh, (0.54, 0.62, 0.12, 0.32)),
+            ("shading", list(SHADINGS), r["shading"], self.set_shading, (0.54, 0.45, 0.12, 0.13)),
+            ("model", list(MODELS), r["model"], self.set_model, (0.67, 0.45, 0.18, 0.49)),
+            ("output", list(OUTPUTS), "colour", self.set_output, (0.86, 0.7, 0.13, 0.24)),
+            ("colour", list(COLORS), None, self.set_color, (0.86, 0.45, 0.13, 0.21)),
         ]
         for name, labels, active, callback, rect in radios:
             ax = fig.add_axes(rect)
             ax.set_title(name, fontsize="small")
             buttons = RadioButtons(ax, labels, active=labels.index(active) if active in labels else 0)
+            for text in buttons.labels:
+                text.set_fontsize("small")
             buttons.on_clicked(callback)
             self.widgets[name] = buttons
         values = {name: self._slider_value(name) for name in SLIDERS}
@@ -185,8 +245,26 @@ class Viewer:
             slider = Slider(ax, name, low, high, valinit=min(max(values[name], low), high))
             slider.on_changed(lambda value, name=name: self.set_value(name, value))
             self.widgets[name] = slider
+        self._show_parameter()
+
+    def _show_parameter(self) -> None:
+        """Give the parameter slider the current model's key, range and value (no re-render)."""
+        slider = self.widgets.get("parameter")
+        if slider is None:
+            return
+        moved = MODEL_PARAMETER[self.scene.render["model"]]
+        key, low, high = moved if moved is not None else ("(no parameter)", 0.0, 1.0)
+        slider.label.set_text(key)
+        slider.valmin, slider.valmax = low, high
+        slider.ax.set_xlim(low, high)
+        slider.eventson = False  # the scene already holds this value
+        slider.set_val(min(max(self._slider_value("parameter"), low), high))
+        slider.eventson = True
 
     def _slider_value(self, name: str) -> float:
+        if name == "parameter":
+            moved = MODEL_PARAMETER[self.scene.render["model"]]
+            return float(self.scene.material[moved[0]]) if moved is not None else 0.0
         key = SLIDERS[name][0]
         if isinstance(key, str):
             section, _, field = key.partition(".")
