@@ -88,7 +88,7 @@ def cmd_compare(args) -> None:
             {(f"image.{k}" if k in ("width", "height") else f"render.{k}"): v for k, v in overrides.items()}
         )
     values = [parse_value(v.strip()) for v in args.values.split(";")] if args.values else None
-    figure = compare(scene, vary=args.vary, values=values, differences=args.differences)
+    figure = compare(scene, vary=args.vary, values=values, differences=args.differences, match=args.match)
     save_figure(figure, args.out, dpi=args.dpi)
     print(f"wrote {args.out}")
 
@@ -171,6 +171,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--vary", default="shading", help="what to vary: shading, model or a dotted scene key")
     p.add_argument("--values", help="values separated by ; (default for shading: lambert;gouraud;phong)")
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
+    p.add_argument(
+        "--match", action="store_true", help="with --vary model: match the highlight widths across models"
+    )
     add_render_flags(p)
     p.add_argument("--dpi", type=int, default=100, help="figure resolution (dots per inch)")
     p.set_defaults(run=cmd_compare)

@@ -26,6 +26,7 @@ another and says how. Two methods:
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,3 +159,31 @@ def match_parameter(value: float, source: str, target: str, method: str = "half-
         f"their peak {np.degrees(delta):.3g}° from the peak, measured as the angle between N and H."
     )
     return Match(matched, how)
+
+
+def model_lobe(model: str, material: Mapping) -> str | None:
+    """The highlight lobe of reflection ``model`` as :data:`LOBES` names it (Cook-Torrance's is its
+    ``distribution``), or None for a model without one (Lambert, Oren-Nayar, Ward)."""
+    if model == "cook-torrance":
+        return material["distribution"]
+    return model if model in LOBES else None
+
+
+def switch_model(scene, model: str, method: str = "half-maximum") -> tuple:
+    """``(scene', match)``: ``scene`` (a :class:`raster_edu.scene.Scene`) with ``render.model``
+    set to ``model`` and the new model's highlight parameter matched to the current one's.
+
+    The old model's other parameters are dropped (:meth:`~raster_edu.scene.Scene.with_values`).
+    ``match`` is the :class:`Match`, or None where either model has no highlight lobe or no
+    parameter of the new one is as wide (the new model then keeps its default).
+    """
+    switched = scene.with_values({"render.model": model})
+    source = model_lobe(scene.render["model"], scene.material)
+    target = model_lobe(model, switched.material)
+    if source is None or target is None:
+        return switched, None
+    try:
+        match = match_parameter(scene.material[LOBES[source]], source, target, method)
+        return switched.with_values({f"material.{LOBES[target]}": match.value}), match
+    except ValueError:  # too wide or too narrow for the new model's parameter range
+        return switched, None

@@ -16,12 +16,17 @@ from tqdm.auto import tqdm
 
 from raster_edu.images import atomic_path
 from raster_edu.lighting import M_KD, M_KS, M_PARAMS
+from raster_edu.matching import LOBES, model_lobe, switch_model
 from raster_edu.rasterize import SUBPIXEL, rasterize, window_coordinates
 from raster_edu.reflection import MODELS, reflection_factors
 from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene
 
-DEFAULT_VALUES = {"shading": ["lambert", "gouraud", "phong"], "model": ["lambert", "phong", "blinn-phong"]}
+DEFAULT_VALUES = {
+    "shading": ["lambert", "gouraud", "phong"],
+    # One of each family: diffuse only, the empirical lobes, a microfacet model, rough diffuse.
+    "model": ["lambert", "phong", "blinn-phong", "gaussian", "cook-torrance", "oren-nayar"],
+}
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 # The terms of the lighting equation, each a render output of its own (raster_edu.views).
 COMPONENTS = ("ambient", "diffuse", "specular")
@@ -32,14 +37,18 @@ def _key(vary: str) -> str:
     return vary if "." in vary else f"render.{vary}"
 
 
-def compare(scene, vary: str = "shading", values=None, differences: bool = False, **overrides) -> Figure:
+def compare(
+    scene, vary: str = "shading", values=None, differences: bool = False, match: bool = False, **overrides
+) -> Figure:
     """Render the scene once per value of one key and draw the images side by side.
 
     ``vary`` is ``"shading"``, ``"model"`` or any dotted scene key (``"material.shininess"``,
     ``"lights.1.position"``); a bare render key such as ``"rasterizer"`` means ``render.<key>``.
     With ``differences=True`` a second row shows each image minus the first (signed, luminance),
-    titled with the largest and mean absolute difference. ``overrides`` are render's
-    (``width=128``).
+    titled with the largest and mean absolute difference. ``match=True`` (for ``vary="model"``)
+    gives every model the highlight parameter whose lobe is as wide as the scene's own
+    (:func:`raster_edu.matching.switch_model`); each panel names its value and the figure says how
+    they were matched. ``overrides`` are render's (``width=128``).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     if values is None:
@@ -49,13 +58,40 @@ def compare(scene, vary: str = "shading", values=None, differences: bool = False
     values = list(values)
     if not values:
         raise ValueError("compare.values: needs at least one value")
-    images = [render(scene.with_values({_key(vary): value})).color for value in values]
-    titles = [f"{vary} = {value}" for value in values]
+    if match and vary != "model":
+        raise ValueError(f"compare.match: matching is for vary='model', not {vary!r}")
+    variants, titles, note = _variants(scene, vary, values, match)
+    images = [render(variant).color for variant in variants]
     if not (differences and len(images) > 1):
-        return image_grid([images], [titles])
-    figure = image_grid([images, images], [titles, titles])
+        return image_grid([images], [titles], suptitle=note)
+    figure = image_grid([images, images], [titles, titles], suptitle=note)
     _difference_row(figure, figure.axes[len(images) :], images, values)
     return figure
+
+
+def _variants(scene, vary: str, values: list, match: bool) -> tuple[list, list, str | None]:
+    """The scenes to render, their panel titles, and (when matching) how they were matched."""
+    if not match:
+        return [scene.with_values({_key(vary): v}) for v in values], [f"{vary} = {v}" for v in values], None
+    source = model_lobe(scene.render["model"], scene.material)
+    if source is None:
+        raise ValueError(
+            f"compare.match: the scene's model {scene.render['model']!r} has no highlight lobe to match; "
+            f"use one of {', '.join(LOBES)} (or cook-torrance)"
+        )
+    variants, titles = [], []
+    for model in values:
+        variant, matched = switch_model(scene, model)
+        variants.append(variant)
+        lobe = model_lobe(model, variant.material)
+        detail = f"{LOBES[lobe]} = {variant.material[LOBES[lobe]]:.3g}" if lobe else "no highlight lobe"
+        titles.append(f"{model}\n{detail}" + ("" if matched or not lobe else " (default)"))
+    value = scene.material[LOBES[source]]
+    note = (
+        f"highlights matched to {source} {LOBES[source]} = {value:.3g}:\nequal half-width at half "
+        "maximum in the angle between N and H (raster_edu.matching)"
+    )
+    return variants, titles, note
 
 
 def _difference_row(figure: Figure, axes, images, values) -> None:

@@ -9,9 +9,8 @@ At 256 × 256 a re-render takes a few tens of milliseconds once the kernels are 
 Every output choice is one of the renderer's own views, ``render(scene, output=...)``
 (:mod:`raster_edu.views`). The ``parameter`` slider moves the chosen model's own parameter
 (:data:`MODEL_PARAMETER`); switching models drops the parameters the new model does not read
-(:meth:`raster_edu.scene.Scene.with_values`) and carries the highlight's width across with
-:func:`raster_edu.matching.match_parameter`, so Phong n = 32 becomes the Blinn-Phong exponent or
-the Cook-Torrance roughness whose highlight is as wide.
+and carries the highlight's width across (:func:`raster_edu.matching.switch_model`): Phong
+n = 32 becomes the Blinn-Phong exponent or the Cook-Torrance roughness whose highlight is as wide.
 """
 
 from __future__ import annotations
@@ -20,7 +19,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.widgets import RadioButtons, Slider
 
-from raster_edu.matching import LOBES, match_parameter
+from raster_edu.matching import switch_model
 from raster_edu.plotting import COMPONENTS
 from raster_edu.reflection import MODELS
 from raster_edu.render import render
@@ -67,15 +66,6 @@ MODEL_PARAMETER = {
     "oren-nayar": ("sigma", 0.0, 1.5),
     "ward": ("alpha_x", 0.02, 1.0),
 }
-
-
-def lobe_name(scene: Scene) -> str | None:
-    """The highlight lobe of the scene's model, as :data:`raster_edu.matching.LOBES` names it
-    (Cook-Torrance's is its distribution), or None for a model without one."""
-    model = scene.render["model"]
-    if model == "cook-torrance":
-        return scene.material["distribution"]
-    return model if model in LOBES else None
 
 
 def normals_image(scene: Scene) -> np.ndarray:
@@ -142,30 +132,18 @@ class Viewer:
 
     def set_model(self, label: str) -> None:
         """Switch the reflection model, keeping the highlight as wide as it was where both the old
-        and the new model have one (:func:`matched_parameter`)."""
+        and the new model have one (:func:`raster_edu.matching.switch_model`), within the
+        slider's range."""
         if label not in MODELS:
             raise ValueError(f"viewer model: {label!r} is not one of {', '.join(MODELS)}")
-        changes = {"render.model": label}
-        new = MODEL_PARAMETER[label]
-        matched = self.matched_parameter(label)
-        if matched is not None:
-            changes[f"material.{new[0]}"] = matched
-        self._update(changes)
+        self.scene, match = switch_model(self.scene, label)
+        moved = MODEL_PARAMETER[label]
+        if match is not None and not moved[1] <= match.value <= moved[2]:
+            self.scene = self.scene.with_values(
+                {f"material.{moved[0]}": min(max(match.value, moved[1]), moved[2])}
+            )
+        self._update({})
         self._show_parameter()
-
-    def matched_parameter(self, model: str) -> float | None:
-        """The new model's lobe parameter matched (half-maximum widths) to the current one, kept
-        inside the slider's range; None where either model has no lobe or no match exists."""
-        source, new = lobe_name(self.scene), MODEL_PARAMETER[model]
-        target = model if model in LOBES else ("beckmann" if model == "cook-torrance" else None)
-        if source is None or target is None or new is None:
-            return None
-        value = self.scene.material[LOBES[source]]
-        try:
-            matched = match_parameter(value, source, target).value
-        except ValueError:  # no parameter of the target is that wide or narrow
-            return None
-        return float(min(max(matched, new[1]), new[2]))
 
     def set_output(self, label: str) -> None:
         if label not in OUTPUTS:

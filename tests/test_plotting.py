@@ -6,6 +6,7 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from raster_edu import render
+from raster_edu.matching import match_parameter
 from raster_edu.plotting import (
     brdf_figure,
     brdf_lobe,
@@ -60,6 +61,33 @@ def test_compare_any_scene_key_and_bad_values():
         compare(SMALL, vary="material.ks")
     with pytest.raises(ValueError, match="shininess"):
         compare(SMALL, vary="material.shininess", values=[-1])
+
+
+def test_compare_models_default_and_matched():
+    figure = compare(SMALL, vary="model")
+    titles = [ax.get_title() for ax in figure.axes if ax.images]
+    assert titles == [
+        f"model = {m}" for m in ("lambert", "phong", "blinn-phong", "gaussian", "cook-torrance", "oren-nayar")
+    ]
+    # Matched to the default Blinn-Phong n = 32, each model gets the parameter of equal half-width.
+    scene = {**SMALL, "material": {"shininess": 32.0}}
+    figure = compare(scene, vary="model", values=["phong", "cook-torrance", "lambert"], match=True)
+    phong_n = match_parameter(32.0, "blinn-phong", "phong").value
+    roughness = match_parameter(32.0, "blinn-phong", "beckmann").value
+    titles = [ax.get_title() for ax in figure.axes if ax.images]
+    assert titles == [
+        f"phong\nshininess = {phong_n:.3g}",
+        f"cook-torrance\nroughness = {roughness:.3g}",
+        "lambert\nno highlight lobe",
+    ]
+    images = shown_images(figure)
+    matched_ct = {**SMALL, "material": {"roughness": roughness}, "render": {"model": "cook-torrance"}}
+    np.testing.assert_array_equal(images[1], render(matched_ct).color)
+    assert "half-width at half maximum" in figure.get_suptitle()
+    with pytest.raises(ValueError, match="compare.match"):
+        compare(SMALL, vary="shading", match=True)
+    with pytest.raises(ValueError, match="no highlight lobe"):
+        compare({**SMALL, "render": {"model": "lambert"}}, vary="model", match=True)
 
 
 def test_ambient_component_is_ka_times_ia_times_c():
