@@ -8,80 +8,222 @@
 # ---
 
 # %% [markdown]
-# # Lesson 09: physically based reflection and energy conservation
+# # Lesson 09: physically based reflection — Cook-Torrance, Oren-Nayar, energy conservation
 #
-# A surface cannot reflect more light than reaches it. The fraction it does reflect, for light
-# from one direction, is its **directional albedo**: the reflected radiance integrated over the
-# hemisphere of outgoing directions, each weighted by `cos θ_o`, divided by the irradiance.
+# Phong's highlight is a good-looking guess. **Physically based** models start from a picture of
+# the surface: a rough surface is a crowd of tiny mirror facets (*microfacets*) tilted at random.
 #
-# The classic equation of this course is empirical and breaks that rule. Its diffuse term
-# `kd·C·(N·L)` has albedo `π·kd` (the physical Lambertian BRDF is `kd/π`), and Phong's lobe
-# `ks·(R·V)^n` has albedo `2π·ks/(n + 2)` at normal incidence: large for low exponents, tiny
-# for high ones. A *normalised* Phong multiplies by `(n + 2)/(2π)`; microfacet models such as
-# **Cook-Torrance** and the rough-diffuse **Oren-Nayar** are built to conserve energy.
+# **Cook-Torrance** (1982) writes the specular BRDF as
+# `ρs = F · D · G / (k (N·V)(N·L))`:
 #
-# *Cook-Torrance and Oren-Nayar arrive with the reflection-model work on another branch; when
-# they are in `raster_edu.reflection` this lesson adds their lobes, renders and albedo tables.
-# The albedo integral below already runs on whatever model it is given.*
+# * `D` — how many facets face along the half vector H (facets that mirror L into V):
+#   **Beckmann** `exp(−tan²α/m²)/(π m² cos⁴α)` or **GGX** `α²/(π((N·H)²(α² − 1) + 1)²)`, α the
+#   angle between N and H; GGX has longer tails (a glow around the highlight).
+# * `F` — Fresnel: how much a facet reflects at that angle. **Schlick**:
+#   `F = f0 + (1 − f0)(1 − V·H)⁵`, `f0 = ((ior − 1)/(ior + 1))²` (0.04 for glass).
+# * `G` — masking and shadowing: facets hidden from the viewer or the light by other facets.
+# * `k` — the course document prints `π`; the derivation from the microfacet picture gives `4`
+#   (Walter et al. 2007), the form every modern renderer uses. `[material] denominator`
+#   chooses.
+#
+# **Oren-Nayar** (1994) does the same for *diffuse* facets: a rough matte surface (clay, the
+# moon) looks flatter than Lambert predicts. Its roughness `σ` is the spread of facet slopes in
+# radians; `σ = 0` is exactly Lambert.
+#
+# And the rule both are built around: a surface cannot reflect more light than reaches it.
 
 # %%
 import numpy as np
 
-from raster_edu.course import setup
-from raster_edu.plotting import brdf_figure, sweep_grid
-from raster_edu.reflection import MODELS, reflection_factors
+from raster_edu import render
+from raster_edu.course import scene_path, setup
+from raster_edu.energy import directional_albedo
+from raster_edu.matching import match_parameter
+from raster_edu.plotting import albedo_figure, brdf_figure, compare
+from raster_edu.reflection import (
+    D_BECKMANN,
+    D_GGX,
+    DENOM_FOUR,
+    DENOM_PI,
+    G_COOK_TORRANCE,
+    cook_torrance_brdf,
+    f0_from_ior,
+    schlick_fresnel,
+)
+from raster_edu.scene import load_scene
 
 lesson = setup("09")
-sphere = {"image": {"width": lesson.size, "height": lesson.size}}
-
-# %%
-lesson.save(brdf_figure(sphere, models=("lambert", "phong")), "lobes")
-lesson.save(sweep_grid(sphere, "material.shininess", [2, 10, 50]), "shininess")
+size = {"width": lesson.size, "height": lesson.size}
+sphere = {"image": size, "material": {"ks": 1.0}, "lights": [{"type": "ambient", "intensity": 0.5},
+                                                            {"type": "point", "position": [2.0, 2.0, 3.0]}]}
 
 # %% [markdown]
-# ## The albedo integral
-# At normal incidence the lobe is symmetric about the normal, so the hemisphere integral is
-# `2π ∫ f(θ) cos θ sin θ dθ`; a midpoint rule over θ is accurate enough. `f` is the renderer's
-# own reflection function, called through `reflection_factors`.
+# ## Lobes next to renders
+# Each polar plot is the light reflected into each direction in the plane of incidence, for light
+# arriving 45° from the normal (the gold line); below it, the same model on a sphere. Lambert
+# reflects the same amount everywhere; Phong's lobe is centred on the mirror direction; Cook-
+# Torrance's highlight is dimmer (f0 = 0.04: a plastic reflects 4 % head-on) and grows towards
+# grazing angles, where Fresnel takes over.
 
 # %%
-def albedo_at_normal_incidence(model, kd, ks, shininess, samples=4000):
-    n = np.array([0.0, 0.0, 1.0])
-    params = np.array([float(shininess)])
-    theta = (np.arange(samples) + 0.5) * (np.pi / 2) / samples
-    total = 0.0
-    for t in theta:
-        v = np.array([np.sin(t), 0.0, np.cos(t)])
-        diffuse, specular = reflection_factors(MODELS[model], n, n, v, params)
-        total += (kd * diffuse + ks * specular) * np.cos(t) * np.sin(t)
-    return 2 * np.pi * total * (np.pi / 2) / samples
-
+lesson.save(brdf_figure(sphere, models=("lambert", "phong", "cook-torrance", "oren-nayar")), "lobes")
 
 # %% [markdown]
-# ## Exercise 1: the missing π
-# The diffuse term alone (kd = 0.7): albedo `π·0.7 ≈ 2.2` — more than twice the light that came in.
+# ## Beckmann or GGX, π or 4
+# The same roughness (0.25) in both distributions: equal peaks, but GGX's tails spread a haze
+# around the highlight. The document's π in the denominator makes the highlight 4/π ≈ 1.27 times
+# brighter than the modern 4 — not a different shape, a different scale.
 
 # %%
-diffuse_albedo = albedo_at_normal_incidence("lambert", kd=0.7, ks=0.0, shininess=1)
-assert np.isclose(diffuse_albedo, np.pi * 0.7, rtol=1e-4)
-print(f"Lambert term with kd = 0.7 reflects {diffuse_albedo:.3f} of the incoming light")
+ct = load_scene(sphere).with_values({"render.model": "cook-torrance", "material.roughness": 0.25, "material.f0": 0.2})
+lesson.save(compare(ct, vary="material.distribution", values=["beckmann", "ggx"], differences=True), "beckmann_ggx")
+lesson.save(compare(ct, vary="material.denominator", values=["four", "pi"], differences=True), "denominator")
 
 # %% [markdown]
-# ## Exercise 2: Phong's lobe loses energy as it sharpens
-# With ks = 1 the albedo is `2π/(n + 2)`: above 1 for n < 4.3, about 0.12 for n = 50.
+# ## Exercise 1: Cook-Torrance at normal incidence, by hand
+# With N = L = V, H = N too: α = 0, so Beckmann's `D = 1/(π m²)`; every G term is 1; and
+# `F = f0` (V·H = 1). So `ρs = f0 / (4 π m²)` with the modern denominator and `f0 / (π² m²)` with
+# the document's. For m = 0.3 and f0 = 0.04: `0.04/(4π·0.09) = 0.03537` and `0.04/(π²·0.09) = 0.04503`.
 
 # %%
-for shininess in (1, 4, 50):
-    albedo = albedo_at_normal_incidence("phong", kd=0.0, ks=1.0, shininess=shininess)
-    assert np.isclose(albedo, 2 * np.pi / (shininess + 2), rtol=1e-3), (shininess, albedo)
-    print(f"n = {shininess:3d}: albedo {albedo:.3f}")
+n = np.array([0.0, 0.0, 1.0])
+m, f0 = 0.3, 0.04
+four = cook_torrance_brdf(n, n, n, m, f0, D_BECKMANN, G_COOK_TORRANCE, DENOM_FOUR)
+pi_form = cook_torrance_brdf(n, n, n, m, f0, D_BECKMANN, G_COOK_TORRANCE, DENOM_PI)
+assert np.isclose(four, f0 / (4 * np.pi * m * m)) and abs(four - 0.03537) < 1e-5
+assert np.isclose(pi_form, f0 / (np.pi**2 * m * m)) and abs(pi_form - 0.04503) < 1e-5
+assert np.isclose(pi_form / four, 4 / np.pi)
+# GGX has the same peak for α = m: D(0) = 1/(π α²).
+assert np.isclose(cook_torrance_brdf(n, n, n, m, f0, D_GGX, G_COOK_TORRANCE, DENOM_FOUR), four)
 
 # %% [markdown]
-# ## Exercise 3: normalising fixes it
-# Multiplying the lobe by `(n + 2)/(2π)` makes its albedo 1 for every exponent: sharper
-# highlights become brighter instead of merely smaller.
+# ## Exercise 2: Fresnel
+# Glass (ior 1.5) reflects `((1.5 − 1)/(1.5 + 1))² = 0.04` head-on; at grazing incidence every
+# surface becomes a mirror (F → 1); halfway, at 60°, Schlick gives `0.04 + 0.96·0.5⁵ = 0.07`.
 
 # %%
-for shininess in (1, 10, 100):
-    albedo = albedo_at_normal_incidence("phong", kd=0.0, ks=(shininess + 2) / (2 * np.pi), shininess=shininess)
-    assert np.isclose(albedo, 1.0, rtol=1e-3)
+assert np.isclose(f0_from_ior(1.5), 0.04)
+assert schlick_fresnel(1.0, 0.04) == 0.04 and schlick_fresnel(0.0, 0.04) == 1.0
+assert np.isclose(schlick_fresnel(0.5, 0.04), 0.04 + 0.96 / 32)
+
+# %% [markdown]
+# ## Oren-Nayar: rough diffuse
+# `scenes/oren_nayar.toml`: a clay sphere lit from near the camera. As σ grows the disc looks
+# flatter — its rim almost as bright as its centre, as the full moon looks.
+
+# %%
+clay = load_scene(scene_path("oren_nayar.toml")).with_values({"image.width": lesson.size, "image.height": lesson.size})
+lesson.save(compare(clay, vary="material.sigma", values=[0.0, 0.4, 1.0]), "oren_nayar_sigma")
+
+# %% [markdown]
+# ## Exercise 3: σ = 0 is Lambert, exactly
+# `A = 1 − 0.5 σ²/(σ² + 0.33) = 1` and `B = 0.45 σ²/(σ² + 0.09) = 0` at σ = 0, so the factor
+# is `N·L` — the render is Lambert's, bit for bit. With σ = 1 the rim is brighter relative to the
+# centre.
+
+# %%
+smooth_clay = render(clay.with_values({"material.sigma": 0.0})).color
+lambert_clay = render(clay.with_values({"render.model": "lambert"})).color
+assert np.array_equal(smooth_clay, lambert_clay)
+
+
+def rim_to_centre(image):
+    middle = image.shape[0] // 2
+    row = image[middle, :, 0]
+    lit = np.flatnonzero(row > 0.1)
+    return row[lit[0] + 2] / row[middle]
+
+
+rough_clay = render(clay.with_values({"material.sigma": 1.0})).color
+assert rim_to_centre(rough_clay) > rim_to_centre(smooth_clay) + 0.1
+
+# %% [markdown]
+# ## Energy conservation: the directional albedo
+# Shine light on a surface from one direction and catch everything it reflects, over the whole
+# hemisphere: the fraction is the **directional albedo** (`raster_edu.energy.directional_albedo`,
+# a deterministic quadrature over the hemisphere with the renderer's own reflection functions).
+# It must never exceed 1. In this renderer's convention (a light's intensity is π × the
+# irradiance it delivers head-on) the Lambert term's albedo is exactly `kd`.
+#
+# * **Plain Phong** has no `N·L` in its specular factor, so its BRDF grows like `1/(N·L)`
+#   towards grazing light, where it reflects far more than arrives: it does **not** conserve
+#   energy. At normal incidence its albedo is `2/(n + 2)`: sharp highlights lose energy instead.
+# * **Normalised Phong** (`(n + 2)/2π`) reflects exactly 1 at normal incidence and less elsewhere.
+# * **Normalised Blinn-Phong** (`(n + 8)/8π`) is an approximation: it overshoots 1 slightly (at most
+#   7.5 %) near normal incidence — the stated exception.
+# * **Cook-Torrance** with the modern 4 stays below 1; with the document's π it is 4/π larger and
+#   can exceed 1 — the other stated exception.
+# * **Oren-Nayar** stays at or below 1.
+
+# %%
+quick = {"n_theta": 96, "n_phi": 192}
+entries = [
+    ("phong n = 1", "phong", {"shininess": 1.0, "kd": 0.0, "ks": 1.0}),
+    ("phong-normalized n = 32", "phong-normalized", {"shininess": 32.0, "kd": 0.0, "ks": 1.0}),
+    ("blinn-phong-normalized n = 9", "blinn-phong-normalized", {"shininess": 9.0, "kd": 0.0, "ks": 1.0}),
+    ("cook-torrance, 4, m = 0.3, f0 = 1", "cook-torrance", {"roughness": 0.3, "f0": 1.0, "kd": 0.0, "ks": 1.0}),
+    ("cook-torrance, π, m = 0.3, f0 = 1", "cook-torrance",
+     {"roughness": 0.3, "f0": 1.0, "kd": 0.0, "ks": 1.0, "denominator": "pi"}),
+    ("oren-nayar σ = 0.5, kd = 1", "oren-nayar", {"sigma": 0.5, "kd": 1.0}),
+]
+lesson.save(albedo_figure(entries, angles_deg=range(0, 90, 10), **quick), "albedo")
+
+# %% [markdown]
+# ## Exercise 4: plain Phong breaks the rule, the normalised forms keep it
+# Phong with n = 0 has specular factor 1 wherever the light is above the surface; its albedo is
+# `∫ cos θ_V dω / (π cos θ_i) = 1/cos θ_i` — 2 at 60°. At normal incidence and n = 8 it is
+# `2/(8 + 2) = 0.2`.
+
+# %%
+mirror_white = {"kd": 0.0, "ks": 1.0}
+assert np.isclose(directional_albedo("phong", 60.0, {"shininess": 0.0, **mirror_white}, **quick).total, 2.0)
+assert np.isclose(directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}).total, 0.2, rtol=1e-3)
+for angle in (0.0, 30.0, 60.0, 80.0):
+    albedo = directional_albedo("phong-normalized", angle, {"shininess": 32.0, **mirror_white}).total
+    assert albedo <= 1.0 + 1e-3, (angle, albedo)
+assert np.isclose(directional_albedo("phong-normalized", 0.0, {"shininess": 32.0, **mirror_white}).total, 1.0, rtol=1e-3)
+blinn = directional_albedo("blinn-phong-normalized", 0.0, {"shininess": 9.0, **mirror_white}).total
+assert 1.0 < blinn < 1.076  # the stated exception: (n + 8)/8π overshoots a little
+print(f"normalised Blinn-Phong n = 9 at normal incidence: albedo {blinn:.4f}")
+
+# %% [markdown]
+# ## Exercise 5: Cook-Torrance, 4 against π, and Oren-Nayar
+# A perfect reflector (f0 = 1): with 4 in the denominator the facets can only lose light to
+# masking, never gain it; with π the same surface reflects 4/π as much — more than arrives.
+
+# %%
+for angle in (0.0, 45.0, 75.0):
+    ct_four = directional_albedo("cook-torrance", angle, {"roughness": 0.3, "f0": 1.0, **mirror_white}, **quick)
+    ct_pi = directional_albedo("cook-torrance", angle, {"roughness": 0.3, "f0": 1.0, "denominator": "pi", **mirror_white},
+                               **quick)
+    assert ct_four.total <= 1.0 + 1e-3 and np.isclose(ct_pi.total, ct_four.total * 4 / np.pi)
+assert directional_albedo("cook-torrance", 0.0, {"roughness": 0.3, "f0": 1.0, "denominator": "pi", **mirror_white}).total > 1.0
+for angle in (0.0, 45.0, 80.0):
+    assert directional_albedo("oren-nayar", angle, {"sigma": 0.5, "kd": 1.0}, **quick).total <= 1.0 + 1e-9
+
+# %% [markdown]
+# ## Parameter matching: a fair comparison
+# A Phong exponent, a Blinn-Phong exponent and a Cook-Torrance roughness all set how wide the
+# highlight is, each on its own scale. `raster_edu.matching` converts between them: by the rules
+# of thumb (`n_blinn ≈ 4 n_phong`, `m ≈ √(2/(n_blinn + 2))`), or by making the lobes equally
+# wide where they fall to half their peak. Here every model gets the parameter matched to
+# Blinn-Phong n = 32, so the figure compares the *shapes* of the models, not arbitrary numbers.
+
+# %%
+shiny = load_scene(sphere).with_values({"material.shininess": 32.0})
+lesson.save(compare(shiny, vary="model", values=["phong", "blinn-phong", "gaussian", "cook-torrance"], match=True),
+            "matched_models")
+
+# %% [markdown]
+# ## Exercise 6: matching by hand
+# Blinn-Phong's `cosⁿ δ` falls to ½ at `δ = acos(2^(−1/n))` — 11.9° for n = 32. Phong's lobe is
+# `cosⁿ ψ` with ψ ≈ 2δ, so the matching Phong exponent solves `cosⁿ(2δ) = ½`:
+# `n = −ln 2 / ln cos(2δ)` ≈ 7.8. The rule of thumb says 32/4 = 8.
+
+# %%
+delta = np.arccos(2 ** (-1 / 32))
+by_hand = -np.log(2) / np.log(np.cos(2 * delta))
+assert abs(np.degrees(delta) - 11.9) < 0.05
+assert np.isclose(match_parameter(32.0, "blinn-phong", "phong").value, by_hand)
+assert match_parameter(32.0, "blinn-phong", "phong", method="classic").value == 8.0
+print(f"Blinn-Phong n = 32 matches Phong n = {by_hand:.2f} (rule of thumb: 8)")

@@ -9,11 +9,13 @@ themselves (:func:`raster_edu.reflection.reflection_factors`), never from a copy
 from __future__ import annotations
 
 import os
+import textwrap
 
 import numpy as np
 from matplotlib.figure import Figure
 from tqdm.auto import tqdm
 
+from raster_edu.energy import directional_albedo
 from raster_edu.images import atomic_path
 from raster_edu.lighting import M_KD, M_KS, M_PARAMS
 from raster_edu.matching import LOBES, model_lobe, switch_model
@@ -124,10 +126,17 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
             if c < len(row) and row[c] is not None:
                 ax.imshow(row[c], interpolation="nearest", cmap="gray" if np.ndim(row[c]) == 2 else None)
                 if titles:
-                    ax.set_title(titles[r][c])
+                    ax.set_title(_wrapped(titles[r][c], cell))
     if suptitle:
         figure.suptitle(suptitle)
     return figure
+
+
+def _wrapped(title: str, cell: float) -> str:
+    """A panel title broken into lines that fit a ``cell``-inch panel (about 9 characters an
+    inch at the default title size), so neighbouring titles never run into each other."""
+    width = max(int(cell * 9), 12)
+    return "\n".join(textwrap.fill(line, width) for line in str(title).split("\n"))
 
 
 def render_component(scene, component: str) -> np.ndarray:
@@ -249,6 +258,29 @@ def brdf_figure(scene, models=("phong", "blinn-phong"), incidence_deg: float = 4
         ax = figure.add_subplot(2, len(models), len(models) + k + 1)
         ax.imshow(render(scene.with_values({"render.model": model})).color, interpolation="nearest")
         ax.set_axis_off()
+    return figure
+
+
+def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figure:
+    """Directional albedo against the light's angle from the normal, one curve per entry.
+
+    ``entries`` is a sequence of ``(label, model, material)``; each curve is
+    :func:`raster_edu.energy.directional_albedo`'s ``total`` (``albedo_options`` go to it, e.g.
+    ``n_theta=64``). The dashed line at 1 is energy conservation: a curve above it reflects more
+    than arrives.
+    """
+    angles = [float(a) for a in angles_deg]
+    figure = Figure(figsize=(6.4, 4.2), layout="constrained")
+    ax = figure.subplots()
+    for label, model, material in tqdm(list(entries), desc="albedo", leave=False):
+        values = [directional_albedo(model, angle, material, **albedo_options).total for angle in angles]
+        ax.plot(angles, values, marker=".", label=label)
+    ax.axhline(1.0, color="black", linestyle="--", linewidth=1, label="energy in = energy out")
+    ax.set_xlabel("light's angle from the normal (degrees)")
+    ax.set_ylabel("directional albedo")
+    ax.set_title("How much of the arriving light is reflected")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
     return figure
 
 
