@@ -25,7 +25,7 @@ from raster_edu import render
 from raster_edu.course import setup
 from raster_edu.explain import explain
 from raster_edu.meshes import plane
-from raster_edu.plotting import component_grid, image_grid, render_component
+from raster_edu.plotting import compare, component_grid, image_grid, render_component
 from raster_edu.shadow_views import shadow_acne, shadow_map_image
 
 lesson = setup("10")
@@ -63,18 +63,22 @@ print(f"N.L = {light['N.L']:.3f}; shadow test: {light['shadow']}")
 
 # %% [markdown]
 # ## Cast shadows: a shadow map
-# A square lid hovers one unit above a floor, and the sun shines at 45° (travelling towards +x).
+# A square lid hovers one unit above a floor, tilted by 25° (its right edge higher, so it faces
+# the sun more squarely and looks brighter than the floor), and the sun shines at 45° (travelling towards +x).
 # First the renderer draws the scene *from the sun* and keeps only depth: the shadow map. Then,
 # shading a floor point, it projects the point into that map: if the map holds something nearer
-# the sun than the point, the point is in shadow. The lid's shadow lands one unit to the right.
+# the sun than the point, the point is in shadow. The lid's shadow lands about one unit to the
+# right: a lid point at height z throws its shadow z to the right, here from x ≈ 0.34 to 1.66.
 
 # %%
 floor, lid = plane(size=4.0, subdivisions=16), plane(size=1.0)
+tilt = np.radians(25.0)
+lid_vertices = np.stack([lid.vertices[:, 0] * np.cos(tilt), lid.vertices[:, 1], 1.0 + lid.vertices[:, 0] * np.sin(tilt)], 1)
 stage = {
     "image": {"width": lesson.size, "height": lesson.size},
     "camera": {"projection": "orthographic", "height": 4.0, "eye": [0.0, 0.0, 5.0]},
     "mesh": {
-        "vertices": np.concatenate([floor.vertices, lid.vertices + [0.0, 0.0, 1.0]]).tolist(),
+        "vertices": np.concatenate([floor.vertices, lid_vertices]).tolist(),
         "faces": np.concatenate([floor.faces, lid.faces + len(floor.vertices)]).tolist(),
     },
     "material": {"ks": 0.0},
@@ -85,14 +89,14 @@ depth_seen_by_sun = shadow_map_image(stage, 1)
 lesson.save(
     image_grid(
         [[render(stage, shadows=False).color, render(stage).color, np.repeat(depth_seen_by_sun[..., None], 3, -1)]],
-        [["shadows off", "shadows on", "the sun's depth image"]],
+        [["shadows off", "shadows on", "sun's depth (dark = near)"]],
     ),
     "shadow_map",
 )
 
 # %% [markdown]
 # ## Exercise 3: a point in full shadow gets only ambient light
-# Below the lid's shadow (x from 0.5 to 1.5, |y| < 0.5) nothing of the sun arrives: the pixel
+# Below the middle of the lid's shadow nothing of the sun arrives: the pixel
 # equals the ambient term. `explain` shows the shadow factor the lighting equation used.
 
 # %%
@@ -124,3 +128,45 @@ lesson.save(
     image_grid([[v.color for v in views]], [[f"bias {v.bias}: {v.fraction:.0%} acne" for v in views]]), "acne"
 )
 assert views[0].fraction > 0.2 > views[1].fraction > views[2].fraction
+
+# %% [markdown]
+# ## Percentage-closer filtering: soft edges from a hard test
+# The depth test is all or nothing, so a shadow map draws a staircase along the shadow's edge,
+# one step per texel. PCF repeats the test over a `pcf × pcf` block of texels around the point
+# and uses the fraction that passed: near the edge some texels see the lid and some do not, and
+# the pixel is partly lit. (This softens the edge by a fixed number of texels; it is not a
+# penumbra — an area light's soft shadow, lesson 08, comes from the light's size.)
+
+# %%
+# The block reaches (pcf − 1)/2 texels away, where a tilted floor is that many texels' slope
+# deeper: the slope bias grows with it, to about (pcf + 1)/2 (4 for pcf = 7), or the block
+# shadows the floor itself.
+coarse = {**stage, "render": {"shadows": True, "shadow_map_size": 64, "shadow_bias": [0.002, 4.0]}}
+pcf_values = [1, 3, 7]
+lesson.save(compare(coarse, vary="pcf", values=pcf_values), "pcf")
+
+# %% [markdown]
+# ## Exercise 5: PCF makes partly lit pixels, in steps of 1/pcf²
+# Count the floor pixels that are neither fully lit nor in full shadow: with pcf = 1 there are
+# none; they grow with the block. At such a pixel `explain` reports the fraction of the block
+# that passed, a multiple of 1/49 for pcf = 7.
+
+# %%
+lit_floor = render(coarse, shadows=False).color
+ambient_floor = render(coarse, output="ambient").color
+
+
+def partly_lit(pcf):
+    image = render(coarse, pcf=pcf).color
+    between = (image > ambient_floor + 1e-4) & (image < lit_floor - 1e-4)
+    return np.argwhere(between.any(axis=2))
+
+
+counts = [len(partly_lit(pcf)) for pcf in pcf_values]
+print("partly lit pixels for pcf 1, 3, 7:", counts)
+assert counts[0] == 0 and counts[0] < counts[1] < counts[2]
+row, col = partly_lit(7)[len(partly_lit(7)) // 2]
+sun = explain(coarse, col, row, pcf=7).data["points"][0]["lights"][0]
+assert 0.0 < sun["shadow"] < 1.0 and sun["shadow_test"].startswith("partly lit")
+assert np.isclose(sun["shadow"] * 49, round(sun["shadow"] * 49))
+print(f"pixel ({col}, {row}): {round(sun['shadow'] * 49)} of 49 texels see the sun")

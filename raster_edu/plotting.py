@@ -13,6 +13,7 @@ import textwrap
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 from tqdm.auto import tqdm
 
 from raster_edu.energy import directional_albedo
@@ -133,9 +134,9 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
 
 
 def _wrapped(title: str, cell: float) -> str:
-    """A panel title broken into lines that fit a ``cell``-inch panel (about 9 characters an
+    """A panel title broken into lines that fit a ``cell``-inch panel (about 11 characters an
     inch at the default title size), so neighbouring titles never run into each other."""
-    width = max(int(cell * 9), 12)
+    width = max(int(cell * 11), 12)
     return "\n".join(textwrap.fill(line, width) for line in str(title).split("\n"))
 
 
@@ -254,6 +255,8 @@ def brdf_figure(scene, models=("phong", "blinn-phong"), incidence_deg: float = 4
         polar.set_thetamin(-90)
         polar.set_thetamax(90)
         polar.set_title(f"{model}, light at {incidence_deg:g}°")
+        polar.yaxis.set_major_locator(MaxNLocator(3))  # few radial labels: they share one line
+        polar.tick_params(axis="y", labelsize="x-small")
         polar.legend(loc="lower left", fontsize="small")
         ax = figure.add_subplot(2, len(models), len(models) + k + 1)
         ax.imshow(render(scene.with_values({"render.model": model})).color, interpolation="nearest")
@@ -270,7 +273,7 @@ def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figu
     than arrives.
     """
     angles = [float(a) for a in angles_deg]
-    figure = Figure(figsize=(6.4, 4.2), layout="constrained")
+    figure = Figure(figsize=(6.4, 5.2), layout="constrained")
     ax = figure.subplots()
     for label, model, material in tqdm(list(entries), desc="albedo", leave=False):
         values = [directional_albedo(model, angle, material, **albedo_options).total for angle in angles]
@@ -280,7 +283,7 @@ def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figu
     ax.set_ylabel("directional albedo")
     ax.set_title("How much of the arriving light is reflected")
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
     return figure
 
 
