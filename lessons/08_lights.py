@@ -67,7 +67,9 @@ print(f"d = {d:.3f}, attenuation = {light['attenuation']:.4f}")
 # %%
 frame = render(scene)
 covered = np.argwhere(frame.face_id >= 0)
-first, last = (explain(scene, col, row).data["points"][0]["lights"][1] for row, col in (covered[0], covered[-1]))
+first, last = (
+    explain(scene, col, row).data["points"][0]["lights"][1] for row, col in (covered[0], covered[-1])
+)
 assert np.allclose(first["L"], last["L"]) and first["attenuation"] == 1.0
 assert np.allclose(first["L"], -np.array([1.0, 0.2, -0.4]) / np.linalg.norm([1.0, 0.2, -0.4]))
 
@@ -95,8 +97,17 @@ lesson.save(compare(floor, vary="lights.0.attenuation", values=falloffs), "atten
 # render: a surface twice as far from the light receives a quarter as much.
 
 # %%
-_, rows = pack_lights([{"type": "point", "position": [0, 0, 0], "color": [1, 1, 1], "intensity": 1.0,
-                        "attenuation": "inverse-square"}])
+_, rows = pack_lights(
+    [
+        {
+            "type": "point",
+            "position": [0, 0, 0],
+            "color": [1, 1, 1],
+            "intensity": 1.0,
+            "attenuation": "inverse-square",
+        }
+    ]
+)
 assert attenuation(rows[0], 1.0) == 1.0 and attenuation(rows[0], 2.0) == 0.25
 
 
@@ -106,7 +117,14 @@ def lit(distance):
         "camera": {"projection": "orthographic", "height": 0.1},
         "mesh": {"primitive": "plane", "size": 0.1},
         "material": {"ka": 0.0, "ks": 0.0, "kd": 1.0, "color": [1.0, 1.0, 1.0]},
-        "lights": [{"type": "point", "position": [0.0, 0.0, distance], "intensity": 0.1, "attenuation": "inverse-square"}],
+        "lights": [
+            {
+                "type": "point",
+                "position": [0.0, 0.0, distance],
+                "intensity": 0.1,
+                "attenuation": "inverse-square",
+            }
+        ],
     }
     return render(square).color[4, 4, 0]
 
@@ -126,14 +144,23 @@ spot_floor = {
     **floor,
     "lights": [
         {"type": "ambient", "intensity": 0.05},
-        {"type": "spot", "position": [0.0, 0.0, 1.5], "direction": [0.0, 0.0, -1.0], "inner_deg": 25.0,
-         "outer_deg": 25.0, "attenuation": [1.0, 0.0, 0.0]},
+        {
+            "type": "spot",
+            "position": [0.0, 0.0, 1.5],
+            "direction": [0.0, 0.0, -1.0],
+            "inner_deg": 25.0,
+            "outer_deg": 25.0,
+            "attenuation": [1.0, 0.0, 0.0],
+        },
     ],
 }
 lesson.save(compare(spot_floor, vary="lights.1.outer_deg", values=[25.0, 35.0, 45.0]), "spot_outer_cone")
 lesson.save(
-    compare(load_scene(spot_floor).with_values({"lights.1.outer_deg": 35.0}), vary="lights.1.inner_deg",
-            values=[35.0, 20.0, 5.0]),
+    compare(
+        load_scene(spot_floor).with_values({"lights.1.outer_deg": 35.0}),
+        vary="lights.1.inner_deg",
+        values=[35.0, 20.0, 5.0],
+    ),
     "spot_inner_cone",
 )
 
@@ -165,8 +192,12 @@ rim = np.argwhere((pool > 0.05) & (pool < 0.6 * pool.max()))  # in the smooth st
 row, col = rim[len(rim) // 2]
 spot = explain(wide, col, row).data["points"][0]["lights"][0]
 p = np.array(explain(wide, col, row).data["points"][0]["position"])
-theta = np.degrees(np.arccos((np.array([0.0, 0.0, 1.5]) - p)[2] / np.linalg.norm(np.array([0.0, 0.0, 1.5]) - p)))
-t = (np.cos(np.radians(theta)) - np.cos(np.radians(35.0))) / (np.cos(np.radians(15.0)) - np.cos(np.radians(35.0)))
+theta = np.degrees(
+    np.arccos((np.array([0.0, 0.0, 1.5]) - p)[2] / np.linalg.norm(np.array([0.0, 0.0, 1.5]) - p))
+)
+t = (np.cos(np.radians(theta)) - np.cos(np.radians(35.0))) / (
+    np.cos(np.radians(15.0)) - np.cos(np.radians(35.0))
+)
 print(f"pixel ({col}, {row}): {theta:.2f}° off the axis, spot factor {spot['spot']:.4f}")
 assert 15.0 < theta < 35.0 and np.isclose(spot["angle_from_axis_deg"], theta)
 assert np.isclose(spot["spot"], t * t * (3 - 2 * t))
@@ -191,10 +222,21 @@ lesson.save(compare(panel, vary="lights.1.samples", values=[1, 4, 16]), "area_li
 # along both axes, and each carries a quarter of the intensity. `explain` lists the samples.
 
 # %%
-square_panel = {"type": "area", "position": [0.0, 0.0, 2.0], "normal": [0.0, 0.0, -1.0], "up": [0.0, 1.0, 0.0],
-                "size": [1.0, 1.0], "samples": 4, "color": [1.0, 1.0, 1.0], "intensity": 2.0, "attenuation": [1.0, 0.0, 0.0]}
+square_panel = {
+    "type": "area",
+    "position": [0.0, 0.0, 2.0],
+    "normal": [0.0, 0.0, -1.0],
+    "up": [0.0, 1.0, 0.0],
+    "size": [1.0, 1.0],
+    "samples": 4,
+    "color": [1.0, 1.0, 1.0],
+    "intensity": 2.0,
+    "attenuation": [1.0, 0.0, 0.0],
+}
 points = area_samples(square_panel)
-assert np.allclose(sorted(map(tuple, points)), [(-0.25, -0.25, 2), (-0.25, 0.25, 2), (0.25, -0.25, 2), (0.25, 0.25, 2)])
+assert np.allclose(
+    sorted(map(tuple, points)), [(-0.25, -0.25, 2), (-0.25, 0.25, 2), (0.25, -0.25, 2), (0.25, 0.25, 2)]
+)
 under_panel = {**floor, "lights": [square_panel]}
 samples = explain(under_panel, centre, centre).data["points"][0]["lights"]
 assert len(samples) == 4 and all(np.allclose(s["radiance"], 0.5) for s in samples)
@@ -204,6 +246,7 @@ assert len(samples) == 4 and all(np.allclose(s["radiance"], 0.5) for s in sample
 # In the 16-sample render some floor pixels are darker than with shadows off but brighter than
 # the ambient term alone: only part of the panel sees them. With one sample there are (almost)
 # none: the hard shadow is all or nothing.
+
 
 # %%
 def partly_lit(samples):

@@ -54,8 +54,11 @@ from raster_edu.scene import load_scene
 
 lesson = setup("09")
 size = {"width": lesson.size, "height": lesson.size}
-sphere = {"image": size, "material": {"ks": 1.0}, "lights": [{"type": "ambient", "intensity": 0.5},
-                                                            {"type": "point", "position": [2.0, 2.0, 3.0]}]}
+sphere = {
+    "image": size,
+    "material": {"ks": 1.0},
+    "lights": [{"type": "ambient", "intensity": 0.5}, {"type": "point", "position": [2.0, 2.0, 3.0]}],
+}
 
 # %% [markdown]
 # ## Lobes next to renders
@@ -75,8 +78,12 @@ lesson.save(brdf_figure(sphere, models=("lambert", "phong", "cook-torrance", "or
 # brighter than the modern 4 — not a different shape, a different scale.
 
 # %%
-ct = load_scene(sphere).with_values({"render.model": "cook-torrance", "material.roughness": 0.25, "material.f0": 0.2})
-lesson.save(compare(ct, vary="material.distribution", values=["beckmann", "ggx"], differences=True), "beckmann_ggx")
+ct = load_scene(sphere).with_values(
+    {"render.model": "cook-torrance", "material.roughness": 0.25, "material.f0": 0.2}
+)
+lesson.save(
+    compare(ct, vary="material.distribution", values=["beckmann", "ggx"], differences=True), "beckmann_ggx"
+)
 lesson.save(compare(ct, vary="material.denominator", values=["four", "pi"], differences=True), "denominator")
 
 # %% [markdown]
@@ -112,7 +119,9 @@ assert np.isclose(schlick_fresnel(0.5, 0.04), 0.04 + 0.96 / 32)
 # flatter — its rim almost as bright as its centre, as the full moon looks.
 
 # %%
-clay = load_scene(scene_path("oren_nayar.toml")).with_values({"image.width": lesson.size, "image.height": lesson.size})
+clay = load_scene(scene_path("oren_nayar.toml")).with_values(
+    {"image.width": lesson.size, "image.height": lesson.size}
+)
 lesson.save(compare(clay, vary="material.sigma", values=[0.0, 0.4, 1.0]), "oren_nayar_sigma")
 
 # %% [markdown]
@@ -161,9 +170,16 @@ entries = [
     ("phong n = 1", "phong", {"shininess": 1.0, "kd": 0.0, "ks": 1.0}),
     ("phong-normalized n = 32", "phong-normalized", {"shininess": 32.0, "kd": 0.0, "ks": 1.0}),
     ("blinn-phong-normalized n = 9", "blinn-phong-normalized", {"shininess": 9.0, "kd": 0.0, "ks": 1.0}),
-    ("cook-torrance, 4, m = 0.3, f0 = 1", "cook-torrance", {"roughness": 0.3, "f0": 1.0, "kd": 0.0, "ks": 1.0}),
-    ("cook-torrance, π, m = 0.3, f0 = 1", "cook-torrance",
-     {"roughness": 0.3, "f0": 1.0, "kd": 0.0, "ks": 1.0, "denominator": "pi"}),
+    (
+        "cook-torrance, 4, m = 0.3, f0 = 1",
+        "cook-torrance",
+        {"roughness": 0.3, "f0": 1.0, "kd": 0.0, "ks": 1.0},
+    ),
+    (
+        "cook-torrance, π, m = 0.3, f0 = 1",
+        "cook-torrance",
+        {"roughness": 0.3, "f0": 1.0, "kd": 0.0, "ks": 1.0, "denominator": "pi"},
+    ),
     ("oren-nayar σ = 0.5, kd = 1", "oren-nayar", {"sigma": 0.5, "kd": 1.0}),
 ]
 lesson.save(albedo_figure(entries, angles_deg=range(0, 90, 10), **quick), "albedo")
@@ -177,12 +193,18 @@ lesson.save(albedo_figure(entries, angles_deg=range(0, 90, 10), **quick), "albed
 # %%
 mirror_white = {"kd": 0.0, "ks": 1.0}
 assert np.isclose(directional_albedo("phong", 60.0, {"shininess": 0.0, **mirror_white}, **quick).total, 2.0)
-assert np.isclose(directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}).total, 0.2, rtol=1e-3)
+assert np.isclose(
+    directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}, **quick).total, 0.2, rtol=1e-3
+)
 for angle in (0.0, 30.0, 60.0, 80.0):
-    albedo = directional_albedo("phong-normalized", angle, {"shininess": 32.0, **mirror_white}).total
+    albedo = directional_albedo("phong-normalized", angle, {"shininess": 32.0, **mirror_white}, **quick).total
     assert albedo <= 1.0 + 1e-3, (angle, albedo)
-assert np.isclose(directional_albedo("phong-normalized", 0.0, {"shininess": 32.0, **mirror_white}).total, 1.0, rtol=1e-3)
-blinn = directional_albedo("blinn-phong-normalized", 0.0, {"shininess": 9.0, **mirror_white}).total
+assert np.isclose(
+    directional_albedo("phong-normalized", 0.0, {"shininess": 32.0, **mirror_white}, **quick).total,
+    1.0,
+    rtol=1e-3,
+)
+blinn = directional_albedo("blinn-phong-normalized", 0.0, {"shininess": 9.0, **mirror_white}, **quick).total
 assert 1.0 < blinn < 1.076  # the stated exception: (n + 8)/8π overshoots a little
 print(f"normalised Blinn-Phong n = 9 at normal incidence: albedo {blinn:.4f}")
 
@@ -193,11 +215,19 @@ print(f"normalised Blinn-Phong n = 9 at normal incidence: albedo {blinn:.4f}")
 
 # %%
 for angle in (0.0, 45.0, 75.0):
-    ct_four = directional_albedo("cook-torrance", angle, {"roughness": 0.3, "f0": 1.0, **mirror_white}, **quick)
-    ct_pi = directional_albedo("cook-torrance", angle, {"roughness": 0.3, "f0": 1.0, "denominator": "pi", **mirror_white},
-                               **quick)
+    ct_four = directional_albedo(
+        "cook-torrance", angle, {"roughness": 0.3, "f0": 1.0, **mirror_white}, **quick
+    )
+    ct_pi = directional_albedo(
+        "cook-torrance", angle, {"roughness": 0.3, "f0": 1.0, "denominator": "pi", **mirror_white}, **quick
+    )
     assert ct_four.total <= 1.0 + 1e-3 and np.isclose(ct_pi.total, ct_four.total * 4 / np.pi)
-assert directional_albedo("cook-torrance", 0.0, {"roughness": 0.3, "f0": 1.0, "denominator": "pi", **mirror_white}).total > 1.0
+assert (
+    directional_albedo(
+        "cook-torrance", 0.0, {"roughness": 0.3, "f0": 1.0, "denominator": "pi", **mirror_white}, **quick
+    ).total
+    > 1.0
+)
 for angle in (0.0, 45.0, 80.0):
     assert directional_albedo("oren-nayar", angle, {"sigma": 0.5, "kd": 1.0}, **quick).total <= 1.0 + 1e-9
 
@@ -211,8 +241,10 @@ for angle in (0.0, 45.0, 80.0):
 
 # %%
 shiny = load_scene(sphere).with_values({"material.shininess": 32.0})
-lesson.save(compare(shiny, vary="model", values=["phong", "blinn-phong", "gaussian", "cook-torrance"], match=True),
-            "matched_models")
+lesson.save(
+    compare(shiny, vary="model", values=["phong", "blinn-phong", "gaussian", "cook-torrance"], match=True),
+    "matched_models",
+)
 
 # %% [markdown]
 # ## Exercise 6: matching by hand

@@ -73,7 +73,9 @@ print(f"N.L = {light['N.L']:.3f}; shadow test: {light['shadow']}")
 # %%
 floor, lid = plane(size=4.0, subdivisions=16), plane(size=1.0)
 tilt = np.radians(25.0)
-lid_vertices = np.stack([lid.vertices[:, 0] * np.cos(tilt), lid.vertices[:, 1], 1.0 + lid.vertices[:, 0] * np.sin(tilt)], 1)
+lid_vertices = np.stack(
+    [lid.vertices[:, 0] * np.cos(tilt), lid.vertices[:, 1], 1.0 + lid.vertices[:, 0] * np.sin(tilt)], 1
+)
 stage = {
     "image": {"width": lesson.size, "height": lesson.size},
     "camera": {"projection": "orthographic", "height": 4.0, "eye": [0.0, 0.0, 5.0]},
@@ -88,7 +90,13 @@ stage = {
 depth_seen_by_sun = shadow_map_image(stage, 1)
 lesson.save(
     image_grid(
-        [[render(stage, shadows=False).color, render(stage).color, np.repeat(depth_seen_by_sun[..., None], 3, -1)]],
+        [
+            [
+                render(stage, shadows=False).color,
+                render(stage).color,
+                np.repeat(depth_seen_by_sun[..., None], 3, -1),
+            ]
+        ],
         [["shadows off", "shadows on", "sun's depth (dark = near)"]],
     ),
     "shadow_map",

@@ -6,8 +6,10 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from raster_edu import render
+from raster_edu.energy import directional_albedo
 from raster_edu.matching import match_parameter
 from raster_edu.plotting import (
+    albedo_figure,
     brdf_figure,
     brdf_lobe,
     buffers_figure,
@@ -166,3 +168,14 @@ def test_coverage_and_buffers_figures(tmp_path):
     save_figure(figure, path, dpi=50)
     with Image.open(path) as image:
         assert image.size == (500, 180)
+
+
+def test_albedo_figure_draws_the_energy_integrals():
+    entries = [("lambert", "lambert", {"kd": 0.7}), ("phong n = 0", "phong", {"shininess": 0.0, "kd": 0.0})]
+    figure = albedo_figure(entries, angles_deg=[0, 60], n_theta=32, n_phi=64)
+    lambert, phong, limit = figure.axes[0].lines
+    np.testing.assert_allclose(lambert.get_ydata(), [0.7, 0.7], atol=1e-12)  # albedo = kd
+    # ks = 0.5 (default) times 1/cos θi: 0.5 at normal incidence, 1.0 at 60°.
+    np.testing.assert_allclose(phong.get_ydata(), [0.5, 1.0], rtol=1e-6)
+    assert phong.get_ydata()[1] == directional_albedo("phong", 60, entries[1][2], n_theta=32, n_phi=64).total
+    assert list(limit.get_ydata()) == [1.0, 1.0]
