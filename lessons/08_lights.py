@@ -43,8 +43,8 @@ scene = {
     "image": size,
     "lights": [
         {"type": "ambient", "intensity": 0.3},
-        {"type": "point", "position": [2.0, 2.0, 2.0], "attenuation": [1.0, 0.0, 0.2]},
-        {"type": "directional", "direction": [1.0, 0.2, -0.4], "color": [0.3, 0.5, 1.0]},
+        {"type": "point", "position": [2.0, 2.0, 2.0], "attenuation": [1.0, 0.0, 0.2], "intensity": 2.5},
+        {"type": "directional", "direction": [1.0, 0.2, -0.4], "color": [0.3, 0.5, 1.0], "intensity": 1.5},
     ],
 }
 lesson.save(light_grid(scene), "each_light")

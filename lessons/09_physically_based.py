@@ -238,6 +238,8 @@ for angle in (0.0, 45.0, 80.0):
 # of thumb (`n_blinn ≈ 4 n_phong`, `m ≈ √(2/(n_blinn + 2))`), or by making the lobes equally
 # wide where they fall to half their peak. Here every model gets the parameter matched to
 # Blinn-Phong n = 32, so the figure compares the *shapes* of the models, not arbitrary numbers.
+# Matched in width, not in height: Cook-Torrance's highlight is dimmer because its Fresnel term
+# with f0 = 0.04 reflects only 4 % head-on, as a plastic does.
 
 # %%
 shiny = load_scene(sphere).with_values({"material.shininess": 32.0})

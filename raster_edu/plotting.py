@@ -118,7 +118,11 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
     """Images in rows and columns: ``images[r][c]`` is an ``(H, W, 3)`` or ``(H, W)`` array
     (or None for an empty cell), ``titles[r][c]`` its title."""
     rows, cols = len(images), max(len(row) for row in images)
-    figure = Figure(figsize=(cell * cols, (cell + 0.4) * rows), layout="constrained")
+    wrapped = [[_wrapped(title, cell) for title in row] for row in titles] if titles else None
+    # Room for the tallest title of each row (about 0.2 inch a line) and for the suptitle.
+    lines = [max((t.count("\n") + 1 for t in row), default=0) for row in wrapped] if wrapped else [0] * rows
+    height = sum(cell + 0.2 + 0.2 * n for n in lines) + (0.25 * (suptitle.count("\n") + 1) if suptitle else 0)
+    figure = Figure(figsize=(cell * cols, height), layout="constrained")
     axes = figure.subplots(rows, cols, squeeze=False)
     for r, row in enumerate(images):
         for c in range(cols):
@@ -126,18 +130,18 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
             ax.set_axis_off()
             if c < len(row) and row[c] is not None:
                 ax.imshow(row[c], interpolation="nearest", cmap="gray" if np.ndim(row[c]) == 2 else None)
-                if titles:
-                    ax.set_title(_wrapped(titles[r][c], cell))
+                if wrapped:
+                    ax.set_title(wrapped[r][c])
     if suptitle:
         figure.suptitle(suptitle)
     return figure
 
 
 def _wrapped(title: str, cell: float) -> str:
-    """A panel title broken into lines that fit a ``cell``-inch panel (about 11 characters an
+    """A panel title broken into lines that fit a ``cell``-inch panel (about 9 characters an
     inch at the default title size), so neighbouring titles never run into each other."""
-    width = max(int(cell * 11), 12)
-    return "\n".join(textwrap.fill(line, width) for line in str(title).split("\n"))
+    width = max(int(cell * 9), 12)
+    return "\n".join(textwrap.fill(line, width, break_on_hyphens=False) for line in str(title).split("\n"))
 
 
 def render_component(scene, component: str) -> np.ndarray:
