@@ -86,23 +86,22 @@ def _clip_polygon(poly, count, plane, out):
     against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.
 
     The crossing point is always interpolated from the inside vertex towards the outside one,
-    so two triangles sharing an edge compute bit-identical crossings and stay watertight."""
+    so two triangles sharing an edge compute bit-identical crossings and stay watertight.
+    (Rows are copied element by element: whole-row assignments would make Numba compile its
+    shape-mismatch error machinery, seconds of start-up for nothing.)"""
     kept = 0
     for i in range(count):
-        a = poly[i]
-        b = poly[(i + 1) % count]
-        da = a[0] * plane[0] + a[1] * plane[1] + a[2] * plane[2] + a[3] * plane[3]
-        db = b[0] * plane[0] + b[1] * plane[1] + b[2] * plane[2] + b[3] * plane[3]
+        a, b = i, (i + 1) % count
+        da = poly[a, 0] * plane[0] + poly[a, 1] * plane[1] + poly[a, 2] * plane[2] + poly[a, 3] * plane[3]
+        db = poly[b, 0] * plane[0] + poly[b, 1] * plane[1] + poly[b, 2] * plane[2] + poly[b, 3] * plane[3]
         if da >= 0.0:
-            out[kept] = a
+            for k in range(7):
+                out[kept, k] = poly[a, k]
             kept += 1
         if (da >= 0.0) != (db >= 0.0):
-            if da >= 0.0:
-                t = da / (da - db)
-                out[kept] = a + t * (b - a)
-            else:
-                t = db / (db - da)
-                out[kept] = b + t * (a - b)
+            inside, outside, t = (a, b, da / (da - db)) if da >= 0.0 else (b, a, db / (db - da))
+            for k in range(7):
+                out[kept, k] = poly[inside, k] + t * (poly[outside, k] - poly[inside, k])
             kept += 1
     return kept
 
@@ -123,9 +122,10 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
     written = 0
     for f in face_ids:
         for k in range(3):
-            poly[k, :4] = vertices_clip[faces[f, k]]
-            poly[k, 4:] = 0.0
-            poly[k, 4 + k] = 1.0
+            for c in range(4):
+                poly[k, c] = vertices_clip[faces[f, k], c]
+            for c in range(3):
+                poly[k, 4 + c] = 1.0 if c == k else 0.0
         count = 3
         for p in range(planes.shape[0]):
             count = _clip_polygon(poly, count, planes[p], scratch)
@@ -135,8 +135,10 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
         for k in range(1, count - 1):
             for corner in range(3):
                 row = 0 if corner == 0 else k + corner - 1
-                out_vertices[written + corner] = poly[row, :4]
-                out_weights[written + corner] = poly[row, 4:]
+                for c in range(4):
+                    out_vertices[written + corner, c] = poly[row, c]
+                for c in range(3):
+                    out_weights[written + corner, c] = poly[row, 4 + c]
             out_source[written // 3] = f
             written += 3
     return out_vertices[:written], out_weights[:written], out_source[: written // 3]

@@ -10,7 +10,6 @@ import os
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
 
 from raster_edu.validation import as_int, as_number
 
@@ -108,6 +107,8 @@ def load_mesh(path: str | os.PathLike) -> Mesh:
 
     Normals come from the file when it stores one per vertex, otherwise they are area-weighted.
     """
+    import trimesh  # imported on first use: it takes most of a second
+
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise ValueError(f"mesh.file: {path!r} does not exist")
@@ -131,6 +132,8 @@ def _file_normals(path: str, ext: str, vertex_count: int) -> np.ndarray | None:
     ``trimesh.load`` recomputes normals when it builds the mesh, so the format loader's own
     output is read for them; they are used only when they line up with the loaded vertices.
     """
+    import trimesh
+
     loader = trimesh.exchange.load.mesh_loaders.get(ext)
     if loader is None or ext not in ("obj", "ply", "off"):
         return None
@@ -152,12 +155,54 @@ def _file_normals(path: str, ext: str, vertex_count: int) -> np.ndarray | None:
 # Primitives
 
 
+# The regular icosahedron: its 12 corners are the cyclic permutations of (0, ±1, ±φ).
+_PHI = (1.0 + 5.0**0.5) / 2.0
+_ICOSAHEDRON_VERTICES = np.array(
+    [
+        [-1, _PHI, 0], [1, _PHI, 0], [-1, -_PHI, 0], [1, -_PHI, 0],
+        [0, -1, _PHI], [0, 1, _PHI], [0, -1, -_PHI], [0, 1, -_PHI],
+        [_PHI, 0, -1], [_PHI, 0, 1], [-_PHI, 0, -1], [-_PHI, 0, 1],
+    ]
+)  # fmt: skip
+_ICOSAHEDRON_FACES = np.array(
+    [
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
+        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
+        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ]
+)  # fmt: skip
+
+
 def icosphere(subdivisions: int = 3, radius: float = 1.0) -> Mesh:
-    """A subdivided icosahedron: ``20 · 4^subdivisions`` triangles, normals exactly radial."""
+    """A subdivided icosahedron: ``20 · 4^subdivisions`` triangles, normals exactly radial.
+
+    Each step cuts every triangle into four at its edge midpoints and pushes the new vertices
+    out onto the sphere. An edge shared by two triangles gets one midpoint vertex (found by
+    sorting the edges), so the mesh stays closed. Built here rather than with trimesh: at
+    subdivision 8 (1.3 M triangles) this is several times faster and needs far less memory.
+    """
     subdivisions = as_int(subdivisions, "mesh.subdivisions", 0, 9)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
-    sphere = trimesh.creation.icosphere(subdivisions=subdivisions, radius=radius)
-    return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius)
+    vertices = _normalize_rows(_ICOSAHEDRON_VERTICES.astype(np.float64))
+    faces = _ICOSAHEDRON_FACES.astype(np.int64)
+    for _ in range(subdivisions):
+        vertices, faces = _split_in_four(vertices, faces)
+    return make_mesh(vertices * radius, faces, vertices)
+
+
+def _split_in_four(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One subdivision step of a closed mesh on the unit sphere (counter-clockwise kept)."""
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    keys = edges[:, 0] * len(vertices) + edges[:, 1]
+    _, first, midpoint_of = np.unique(keys, return_index=True, return_inverse=True)
+    a, b = edges[first, 0], edges[first, 1]
+    midpoints = _normalize_rows(vertices[a] + vertices[b])
+    m = (midpoint_of.reshape(-1, 3) + len(vertices)).astype(np.int64)
+    ab, bc, ca = m[:, 0], m[:, 1], m[:, 2]
+    x, y, z = faces[:, 0], faces[:, 1], faces[:, 2]
+    new_faces = np.stack([x, ab, ca, ab, y, bc, ca, bc, z, ab, bc, ca], axis=1).reshape(-1, 3)
+    return np.concatenate([vertices, midpoints]), new_faces
 
 
 def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
@@ -165,6 +210,8 @@ def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
     rows = as_int(rows, "mesh.rows", 3, 4096)
     columns = as_int(columns, "mesh.columns", 3, 4096)
     radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    import trimesh
+
     sphere = trimesh.creation.uv_sphere(radius=radius, count=[rows, columns])
     return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius)
 
@@ -172,6 +219,8 @@ def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
 def cube(size: float = 2.0) -> Mesh:
     """An axis-aligned cube centred on the origin, with separate vertices per face (sharp edges)."""
     size = as_number(size, "mesh.size", 0.0, exclusive_minimum=True)
+    import trimesh
+
     box = trimesh.creation.box(extents=(size, size, size))
     vertices = box.vertices[box.faces].reshape(-1, 3)
     faces = np.arange(len(vertices)).reshape(-1, 3)

@@ -67,8 +67,8 @@ def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, o
         inv_w = 1.0 / w
         x_window = (vertices_clip[i, 0] * inv_w + 1.0) * (0.5 * width)
         y_window = (vertices_clip[i, 1] * inv_w + 1.0) * (0.5 * height)
-        out_x[i] = np.int64(np.round(x_window * SUBPIXEL))
-        out_y[i] = np.int64(np.round(y_window * SUBPIXEL))
+        out_x[i] = np.int64(np.rint(x_window * SUBPIXEL))
+        out_y[i] = np.int64(np.rint(y_window * SUBPIXEL))
         out_z[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
         out_inv_w[i] = inv_w
 
@@ -460,9 +460,12 @@ def rasterize(
     run_chunks(classify_faces, len(faces), TRIANGLE_CHUNK, faces, code_view, code_clip, verdict)
     drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
     cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
-    new_clip, new_weights, new_source = clipping.clip_faces(
-        vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
-    )
+    if len(cut):
+        new_clip, new_weights, new_source = clipping.clip_faces(
+            vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
+        )
+    else:  # nothing crosses the near plane or the guard band (the usual case)
+        new_clip, new_weights, new_source = np.empty((0, 4)), np.empty((0, 3)), np.empty(0, dtype=np.int32)
     all_clip = np.concatenate([vertices_clip, new_clip]) if len(new_clip) else vertices_clip
     new_corners = (n_original + np.arange(len(new_clip), dtype=np.int32)).reshape(-1, 3)
     if len(drawn) == len(faces):  # the common case: nothing to cut or drop, so no copy either

@@ -125,7 +125,7 @@ def shade_faces(
         if face_needed[f]:
             p, n = centroid_and_normal(vertices, faces, f)
             v = view_vector(p, eye, view_dir, orthographic)
-            out[f] = shade(p, n, v, material, model, ambient, lights, terms)
+            out[f, 0], out[f, 1], out[f, 2] = shade(p, n, v, material, model, ambient, lights, terms)
 
 
 @njit(cache=True, nogil=True)
@@ -148,9 +148,11 @@ def shade_vertices(
     terms = np.empty((3, 3))
     for i in range(start, stop):
         if vertex_needed[i]:
-            p = vertices[i]
+            # Tuples, as in the other kernels: one compiled version of the lighting code for all.
+            p = (vertices[i, 0], vertices[i, 1], vertices[i, 2])
+            n = (normals[i, 0], normals[i, 1], normals[i, 2])
             v = view_vector(p, eye, view_dir, orthographic)
-            out[i] = shade(p, normals[i], v, material, model, ambient, lights, terms)
+            out[i, 0], out[i, 1], out[i, 2] = shade(p, n, v, material, model, ambient, lights, terms)
 
 
 @njit(cache=True, nogil=True)
@@ -160,7 +162,11 @@ def fill_face_colors(start, stop, face_id, face_color, out):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                out[row, col] = face_color[f]
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = (
+                    face_color[f, 0],
+                    face_color[f, 1],
+                    face_color[f, 2],
+                )
 
 
 @njit(cache=True, nogil=True)
@@ -170,7 +176,10 @@ def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, o
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                out[row, col] = _blend(vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], bary[row, col])
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = _blend(
+                    vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], w
+                )
 
 
 @njit(cache=True, nogil=True)
@@ -197,9 +206,12 @@ def shade_pixels(
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                p, n = interpolated_point(vertices, normals, faces, f, bary[row, col])
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                p, n = interpolated_point(vertices, normals, faces, f, w)
                 v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col] = shade(p, n, v, material, model, ambient, lights, terms)
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade(
+                    p, n, v, material, model, ambient, lights, terms
+                )
 
 
 def shade_fragments(
