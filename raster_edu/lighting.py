@@ -98,7 +98,7 @@ def light_sample(light, p, n, v, material, model):
     return l, distance, attenuation(light, distance), 1.0, diffuse, specular
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_terms(p, n, v, material, model, ambient, lights, out):
     """The three terms of the lighting equation at one point, unclamped.
 
@@ -118,7 +118,7 @@ def light_terms(p, n, v, material, model, ambient, lights, out):
             out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def shade(p, n, v, material, model, ambient, lights, terms=None):
     """The lit colour ``(r, g, b)`` at one point: ambient + diffuse + specular, clamped to [0, 1].
 
