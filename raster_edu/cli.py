@@ -8,6 +8,7 @@ and writes no file.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 try:
@@ -60,7 +61,15 @@ def render_overrides(args) -> dict:
     return overrides
 
 
+def check_output(path: str | None, flag: str) -> None:
+    """Fail before any work if an output could not be written (so no partial set of files)."""
+    if path is not None and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
+        raise UsageError(f"{flag}: folder of {path!r} does not exist")
+
+
 def cmd_render(args) -> None:
+    check_output(args.output, "--output")
+    check_output(args.npy, "--npy")
     frame = render(load_scene(args.scene), **render_overrides(args))
     save_png(args.output, frame.color)
     if args.npy:
@@ -71,6 +80,7 @@ def cmd_render(args) -> None:
 def cmd_compare(args) -> None:
     from raster_edu.plotting import compare, save_figure
 
+    check_output(args.output, "--output")
     scene = load_scene(args.scene)
     overrides = render_overrides(args)
     if overrides:
@@ -81,6 +91,13 @@ def cmd_compare(args) -> None:
     figure = compare(scene, vary=args.vary, values=values, differences=args.differences)
     save_figure(figure, args.output)
     print(f"wrote {args.output}")
+
+
+def cmd_example(args) -> None:
+    # Imported here: the worked examples are built on the package, not part of its core.
+    from worked_examples.run import run
+
+    print(run(args.name, as_json=args.json, figure_path=args.figure))
 
 
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
@@ -108,6 +125,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
     add_render_flags(p)
     p.set_defaults(run=cmd_compare)
+
+    p = commands.add_parser("example", help="list the worked examples, or solve one step by step")
+    p.add_argument("name", nargs="?", help="the example to solve (omit to list them)")
+    p.add_argument("--json", action="store_true", help="print the solution as JSON")
+    p.add_argument("--figure", metavar="PNG", help="also render the example's scene to this figure")
+    p.set_defaults(run=cmd_example)
     return parser
 
 
@@ -119,6 +142,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(exit_.code or 0)
     try:
         args.run(args)
+    except BrokenPipeError:  # output piped into `head` and closed early: not an error
+        sys.stderr.close()
+        return 0
     except (ValueError, OSError) as error:
         print(f"raster-edu: error: {error}", file=sys.stderr)
         return 2
