@@ -62,7 +62,7 @@ def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
     return np.concatenate([head, params]).astype(np.float64)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
@@ -73,7 +73,7 @@ def light_direction(light, p):
     return normalize(to_light), distance
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def attenuation(light, distance):
     """Distance falloff ``1 / (c + l·d + q·d²)`` of a point light; 1 for a directional light."""
     if light[L_TYPE] == DIRECTIONAL:

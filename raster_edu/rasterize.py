@@ -370,9 +370,16 @@ def draw_bands(
     out_face,
     out_bary,
 ):
-    """Bands ``[start, stop)``: rasterize each band's triangles in list order, then resolve its
-    rows. No two bands share a pixel, so the image is the same for any number of threads."""
+    """Bands ``[start, stop)``: clear, rasterize each band's triangles in list order, then resolve
+    its rows. No two bands share a pixel, so the image is the same for any number of threads.
+    (Clearing here rather than with np.ones/np.full keeps that work parallel and the rows hot
+    in cache.)"""
     for band in range(start, stop):
+        # Window rows [row_lo, row_hi) of the band are image rows [H - row_hi, H - row_lo).
+        row_lo = band * BAND
+        row_hi = min(row_lo + BAND, height)
+        depth[height - row_hi : height - row_lo] = 1.0  # the far plane
+        tri_buf[height - row_hi : height - row_lo] = -1
         rasterize_band(
             band,
             members[offsets[band] : offsets[band + 1]],
@@ -387,9 +394,6 @@ def draw_bands(
             depth,
             tri_buf,
         )
-        # Window rows [row_lo, row_hi] of the band are image rows [H-1-row_hi, H-1-row_lo].
-        row_lo = band * BAND
-        row_hi = min(row_lo + BAND, height)
         resolve_rows(
             height - row_hi,
             height - row_lo,
@@ -482,8 +486,8 @@ def rasterize(
 
     # Depth test LESS against a buffer cleared to the far plane; then the per-pixel record.
     offsets, members = bin_triangles(tri_corners, x, y, width, height, cull_backfaces)
-    depth = np.ones((height, width))
-    tri_buf = np.full((height, width), -1, dtype=np.int32)
+    depth = np.empty((height, width))
+    tri_buf = np.empty((height, width), dtype=np.int32)
     face_id = np.empty((height, width), dtype=np.int32)
     bary = np.empty((height, width, 3))
     run_chunks(

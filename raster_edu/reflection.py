@@ -402,7 +402,7 @@ def cook_torrance(n, l, v, params):
     return np.pi * rho_s * max(dot(n, l), 0.0)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def reflection_factors(model, n, l, v, params):
     """``(diffuse, specular)`` factors of ``model`` (an id from :data:`MODELS`).
 

@@ -15,7 +15,7 @@ from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, material_params, metallic_material
 from raster_edu.scene import Scene, load_scene
 from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
-from raster_edu.transforms import normal_matrix, transform_normals, transform_points
+from raster_edu.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.workers import run_chunks
 
 RENDER_OVERRIDES = ("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma")
@@ -96,10 +96,9 @@ def transform_mesh(scene: Scene) -> Geometry:
     """
     mesh = scene.build_mesh()
     model = scene.model_matrix()
-    vertices_world = np.ascontiguousarray(transform_points(model, mesh.vertices)[:, :3])
-    normals_world = transform_normals(normal_matrix(model), mesh.normals)
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
-    vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
+    vertices_world, vertices_clip = world_and_clip(model, clip_from_world, mesh.vertices)
+    normals_world = transform_normals(normal_matrix(model), mesh.normals)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 

@@ -167,6 +167,8 @@ def fill_face_colors(start, stop, face_id, face_color, out):
                     face_color[f, 1],
                     face_color[f, 2],
                 )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
 @njit(cache=True, nogil=True)
@@ -180,6 +182,8 @@ def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, o
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = _blend(
                     vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], w
                 )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
 @njit(cache=True, nogil=True)
@@ -212,6 +216,8 @@ def shade_pixels(
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade(
                     p, n, v, material, model, ambient, lights, terms
                 )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
 def shade_fragments(
@@ -229,9 +235,10 @@ def shade_fragments(
     """
     face_id, bary = fragments.face_id, fragments.bary
     height = face_id.shape[0]
-    color = np.zeros(face_id.shape + (3,))
-    visible_faces = np.zeros(len(faces), dtype=np.bool_)
-    visible_faces[face_id[face_id >= 0]] = True
+    color = np.empty(face_id.shape + (3,))  # every kernel below writes every pixel
+    if mode in ("lambert", "gouraud"):
+        visible_faces = np.zeros(len(faces), dtype=np.bool_)
+        visible_faces[face_id[face_id >= 0]] = True
     if mode == "lambert":
         face_color = np.zeros((len(faces), 3))
         run_chunks(

@@ -139,6 +139,19 @@ def transform_normals(normal_mat: np.ndarray, normals: np.ndarray) -> np.ndarray
     return out
 
 
+def world_and_clip(model: np.ndarray, clip_from_world: np.ndarray, points: np.ndarray):
+    """``(vertices_world (n, 3), vertices_clip (n, 4))`` of ``(n, 3)`` object-space points, in one
+    pass: ``M · p`` and ``(P · V) · (M · p)``, the clip coordinates rounded to float32 (a GPU
+    vertex stage's precision). ``model`` must be affine (last row 0, 0, 0, 1), as
+    :func:`model_matrix` makes it."""
+    model = np.ascontiguousarray(model, dtype=np.float64)
+    clip_from_world = np.ascontiguousarray(clip_from_world, dtype=np.float64)
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    world, clip = np.empty((len(points), 3)), np.empty((len(points), 4))
+    run_chunks(_world_and_clip, len(points), POINT_CHUNK, model, clip_from_world, points, world, clip)
+    return world, clip
+
+
 # Written out as loops rather than ``points @ matrix.T``: for a tall (n, 3) array numpy hands the
 # product to BLAS, which is many times slower than this on a few cores.
 
@@ -173,3 +186,19 @@ def _transform_normals(start, stop, normal_mat, normals, out):
         length = np.sqrt(x * x + y * y + z * z)
         scale = 1.0 / length if length > 0.0 else 0.0
         out[i, 0], out[i, 1], out[i, 2] = x * scale, y * scale, z * scale
+
+
+@njit(cache=True, nogil=True)
+def _world_and_clip(start, stop, model, clip_from_world, points, out_world, out_clip):
+    for i in range(start, stop):
+        for r in range(3):
+            out_world[i, r] = (
+                model[r, 0] * points[i, 0] + model[r, 1] * points[i, 1] + model[r, 2] * points[i, 2]
+            ) + model[r, 3]
+        for r in range(4):
+            value = (
+                clip_from_world[r, 0] * out_world[i, 0]
+                + clip_from_world[r, 1] * out_world[i, 1]
+                + clip_from_world[r, 2] * out_world[i, 2]
+            ) + clip_from_world[r, 3]
+            out_clip[i, r] = np.float64(np.float32(value))
