@@ -131,7 +131,10 @@ def probe(kind: str) -> dict:
         return {"import_s": imported - start, "total_s": time.perf_counter() - start}
     if kind == "warm":
         raster_edu.render(bench_scene(5, 1024, "phong"))
-        return {"import_s": imported - start, "total_s": time.perf_counter() - start}
+        total = time.perf_counter() - start
+        hashing = time.perf_counter()
+        raster_edu.jit_cache.source_hash()
+        return {"import_s": imported - start, "total_s": total, "hash_s": time.perf_counter() - hashing}
     if kind == "rss":
         raster_edu.render(bench_scene(8, 1024, "phong"))
         # VmHWM, not getrusage: ru_maxrss survives exec and would report the parent's peak.
@@ -222,7 +225,8 @@ def main() -> None:
     )
     print(
         f"first render in a new process with a warm cache (20k phong at 1024², import included): "
-        f"{warm['total_s']:.2f} s (import {warm['import_s']:.2f} s)"
+        f"{warm['total_s']:.2f} s (import {warm['import_s']:.2f} s, of which hashing the package sources "
+        f"for the cache folder {1000 * warm['hash_s']:.1f} ms)"
     )
     rss = run_probe("rss")
     print(f"peak RSS, 1.3M-triangle phong render at 1024² (fresh process): {rss['peak_rss_mb']:.0f} MB")

@@ -35,8 +35,13 @@ def cache_root() -> Path:
     return Path(base) / "raster_edu" if base else Path.home() / ".cache" / "raster_edu"
 
 
+def cache_folder() -> Path:
+    """The kernel cache folder for the package's current sources."""
+    return cache_root() / f"numba-{source_hash()}"
+
+
 def configure() -> Path:
     """Point Numba's cache at the folder for the current sources and return it."""
-    folder = cache_root() / f"numba-{source_hash()}"
+    folder = cache_folder()
     numba.config.CACHE_DIR = str(folder)
     return folder

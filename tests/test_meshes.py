@@ -41,6 +41,24 @@ def test_icosphere_triangle_counts():
     assert len(meshes.icosphere(3).faces) == 20 * 4**3
 
 
+@pytest.mark.parametrize("subdivisions", [0, 1, 3])
+def test_icosphere_is_closed_welded_and_on_the_sphere(subdivisions):
+    sphere = meshes.icosphere(subdivisions, radius=2.0)
+    edges = np.sort(sphere.faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    _, uses = np.unique(edges, axis=0, return_counts=True)
+    assert np.all(uses == 2)  # every edge between exactly two faces: no cracks, no duplicates
+    # Euler: V − E + F = 2 for a closed surface of genus 0.
+    assert len(sphere.vertices) - len(uses) + len(sphere.faces) == 2
+    np.testing.assert_allclose(np.linalg.norm(sphere.vertices, axis=1), 2.0, rtol=1e-12)
+    np.testing.assert_allclose(sphere.normals, sphere.vertices / 2.0, atol=1e-12)
+
+
+def test_icosphere_has_the_same_vertices_as_trimesh():
+    ours = np.unique(np.round(meshes.icosphere(3).vertices, 9), axis=0)
+    theirs = np.unique(np.round(trimesh.creation.icosphere(3).vertices, 9), axis=0)
+    np.testing.assert_allclose(ours, theirs, atol=1e-9)
+
+
 def test_teapot_from_bezier_patches():
     patches = teapot.bezier_patches()
     assert patches.shape == (32, 4, 4, 3)
