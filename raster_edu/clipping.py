@@ -53,7 +53,7 @@ def _outside_bits(x, y, z, w, planes):
     return bits
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out_view, out_clip):
     """Cohen–Sutherland style outcodes of vertices ``[start, stop)``: one bit per plane that the
     vertex is outside of, for the view volume and for the near plane plus guard band.
@@ -65,7 +65,7 @@ def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out
         out_clip[i] = _outside_bits(x, y, z, w, near_and_guard)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def classify_faces(start, stop, faces, code_view, code_clip, out_class):
     """Mark faces ``[start, stop)`` REJECT (all corners outside one view-volume plane: the AND of
     their outcodes is not 0), CLIP (some corner outside the near plane or the guard band: the OR

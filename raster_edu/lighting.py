@@ -84,7 +84,7 @@ def attenuation(light, distance):
     return 1.0 / (c + lin * distance + quad * distance * distance)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 
@@ -119,17 +119,23 @@ def light_terms(p, n, v, material, model, ambient, lights, out):
 
 
 @njit(cache=True, inline="always")
-def shade(p, n, v, material, model, ambient, lights, terms=None):
-    """The lit colour ``(r, g, b)`` at one point: ambient + diffuse + specular, clamped to [0, 1].
-
-    ``terms`` is an optional ``(3, 3)`` scratch array for :func:`light_terms`; kernels pass one
-    per chunk of pixels so that no pixel allocates.
-    """
-    if terms is None:
-        terms = np.empty((3, 3))
-    light_terms(p, n, v, material, model, ambient, lights, terms)
+def clamped_sum(terms):
+    """``terms[0] + terms[1] + terms[2]`` (ambient + diffuse + specular) clamped to [0, 1], as
+    an ``(r, g, b)`` tuple: the last step of the lighting equation."""
     return (
         min(max(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0), 1.0),
         min(max(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), 1.0),
         min(max(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), 1.0),
     )
+
+
+@njit(cache=True)
+def shade(p, n, v, material, model, ambient, lights):
+    """The lit colour ``(r, g, b)`` at one point: ambient + diffuse + specular, clamped to [0, 1].
+
+    The renderer's kernels call :func:`light_terms` and :func:`clamped_sum` themselves, with one
+    scratch array per chunk of pixels instead of this one per call.
+    """
+    terms = np.empty((3, 3))
+    light_terms(p, n, v, material, model, ambient, lights, terms)
+    return clamped_sum(terms)

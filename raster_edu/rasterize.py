@@ -48,7 +48,7 @@ class Fragments:
     bary: np.ndarray
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
     """Perspective divide and viewport transform of vertices ``[start, stop)``, to fixed-point
     x, y and float depth.
@@ -85,7 +85,7 @@ def _ceil_div(a, b):
     return -((-a) // b)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def triangle_setup(x, y, corners, cull_backfaces):
     """Fixed-point corners of one triangle, in counter-clockwise order, or None if not drawn.
 
@@ -158,7 +158,7 @@ def _span(e_at_0, step, lo, hi):
     return lo, hi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf):
     """Rasterize the listed triangles into the rows of one band, in list order."""
     row_lo = band * BAND
@@ -218,7 +218,7 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                         _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backfaces, first, last, counts):
     """Binning, first pass over triangles ``[start, stop)``: the bands each one touches.
 
@@ -239,7 +239,7 @@ def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backf
             counts[k, b] += 1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def fill_bands(start, stop, chunk, first, last, cursor, members):
     """Binning, second pass: write triangles ``[start, stop)`` into their bands' lists.
 
@@ -290,7 +290,7 @@ def bin_triangles(tri_corners, x, y, width, height, cull_backfaces):
     return offsets, members
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def resolve_rows(
     row_lo,
     row_hi,
@@ -346,7 +346,7 @@ def resolve_rows(
                     )
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def draw_bands(
     start,
     stop,

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from raster_edu.lighting import shade
+from raster_edu.lighting import clamped_sum, light_terms
 from raster_edu.rasterize import Fragments
 from raster_edu.reflection import dot, normalize
 from raster_edu.workers import run_chunks
@@ -100,10 +100,12 @@ def interpolated_point(vertices, normals, faces, f, bary):
 
 
 # The kernels below each handle the items [start, stop) of a split made by
-# raster_edu.workers.run_chunks: faces, vertices, or image rows.
+# raster_edu.workers.run_chunks: faces, vertices, or image rows. They are compiled without
+# reference counting (_nrt=False, see raster_edu.workers), so they allocate nothing: the
+# lighting kernels take ``scratch``, one (3, 3) array per chunk for light_terms.
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def shade_faces(
     start,
     stop,
@@ -118,17 +120,19 @@ def shade_faces(
     ambient,
     lights,
     out,
+    scratch,
 ):
     """Flat shading: one colour per needed face, at the centroid with the face normal."""
-    terms = np.empty((3, 3))
+    terms = scratch[start // ITEM_CHUNK]
     for f in range(start, stop):
         if face_needed[f]:
             p, n = centroid_and_normal(vertices, faces, f)
             v = view_vector(p, eye, view_dir, orthographic)
-            out[f, 0], out[f, 1], out[f, 2] = shade(p, n, v, material, model, ambient, lights, terms)
+            light_terms(p, n, v, material, model, ambient, lights, terms)
+            out[f, 0], out[f, 1], out[f, 2] = clamped_sum(terms)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def shade_vertices(
     start,
     stop,
@@ -143,19 +147,21 @@ def shade_vertices(
     ambient,
     lights,
     out,
+    scratch,
 ):
     """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
-    terms = np.empty((3, 3))
+    terms = scratch[start // ITEM_CHUNK]
     for i in range(start, stop):
         if vertex_needed[i]:
             # Tuples, as in the other kernels: one compiled version of the lighting code for all.
             p = (vertices[i, 0], vertices[i, 1], vertices[i, 2])
             n = (normals[i, 0], normals[i, 1], normals[i, 2])
             v = view_vector(p, eye, view_dir, orthographic)
-            out[i, 0], out[i, 1], out[i, 2] = shade(p, n, v, material, model, ambient, lights, terms)
+            light_terms(p, n, v, material, model, ambient, lights, terms)
+            out[i, 0], out[i, 1], out[i, 2] = clamped_sum(terms)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def fill_face_colors(start, stop, face_id, face_color, out):
     """Flat shading's second half: each pixel takes its face's colour."""
     for row in range(start, stop):
@@ -171,7 +177,7 @@ def fill_face_colors(start, stop, face_id, face_color, out):
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, out):
     """Gouraud's second half: each pixel blends its face's three vertex colours."""
     for row in range(start, stop):
@@ -186,7 +192,7 @@ def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, o
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def shade_pixels(
     start,
     stop,
@@ -203,9 +209,10 @@ def shade_pixels(
     ambient,
     lights,
     out,
+    scratch,
 ):
     """Phong shading: the lighting equation at every covered pixel."""
-    terms = np.empty((3, 3))
+    terms = scratch[start // ROW_CHUNK]
     for row in range(start, stop):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
@@ -213,11 +220,15 @@ def shade_pixels(
                 w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
                 p, n = interpolated_point(vertices, normals, faces, f, w)
                 v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade(
-                    p, n, v, material, model, ambient, lights, terms
-                )
+                light_terms(p, n, v, material, model, ambient, lights, terms)
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = clamped_sum(terms)
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+
+
+def _scratch(count: int, chunk: int) -> np.ndarray:
+    """One (3, 3) light_terms scratch per chunk of ``count`` items (chunks never share one)."""
+    return np.empty((max(1, -(-count // chunk)), 3, 3))
 
 
 def shade_fragments(
@@ -250,6 +261,7 @@ def shade_fragments(
             faces,
             *lighting.kernel_args(),
             face_color,
+            _scratch(len(faces), ITEM_CHUNK),
         )
         run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
     elif mode == "gouraud":
@@ -265,6 +277,7 @@ def shade_fragments(
             normals_world,
             *lighting.kernel_args(),
             vertex_color,
+            _scratch(len(vertices_world), ITEM_CHUNK),
         )
         run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
     elif mode == "phong":
@@ -279,6 +292,7 @@ def shade_fragments(
             faces,
             *lighting.kernel_args(),
             color,
+            _scratch(height, ROW_CHUNK),
         )
     else:
         raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")

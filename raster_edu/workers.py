@@ -8,6 +8,11 @@ kernel is an ordinary serial ``@njit(nogil=True)`` function that works on the it
 the same time. Determinism comes from the split itself: each chunk writes only its own slice of
 the output, so it does not matter which thread runs which chunk, or in what order.
 
+The kernels that run per pixel or per triangle are also compiled with ``_nrt=False``: no
+reference counting. Each array view a kernel makes (``lights[i]``, a corner row) would
+otherwise cost an atomic increment and decrement, on a counter that both threads share — about
+half the time of Phong shading. Such a kernel may not allocate; it gets scratch space passed in.
+
 The thread count is Numba's (``NUMBA_NUM_THREADS``, by default the number of cores).
 With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply take turns.
 """
