@@ -84,7 +84,7 @@ def attenuation(light, distance):
     return 1.0 / (c + lin * distance + quad * distance * distance)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, _nrt=False)
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 
