@@ -365,6 +365,7 @@ def draw_bands(
     cull_backfaces,
     scanline,
     perspective,
+    depth_clear,
     depth,
     tri_buf,
     out_face,
@@ -378,7 +379,7 @@ def draw_bands(
         # Window rows [row_lo, row_hi) of the band are image rows [H - row_hi, H - row_lo).
         row_lo = band * BAND
         row_hi = min(row_lo + BAND, height)
-        depth[height - row_hi : height - row_lo] = 1.0  # the far plane
+        depth[height - row_hi : height - row_lo] = depth_clear  # the far plane, 1.0
         tri_buf[height - row_hi : height - row_lo] = -1
         rasterize_band(
             band,
@@ -411,6 +412,36 @@ def draw_bands(
         )
 
 
+def window_coordinates(vertices_clip: np.ndarray, width: int, height: int):
+    """``(x, y, z, inv_w)`` of ``(n, 4)`` clip-space points: fixed-point window x and y (int64,
+    1/256 pixel), window depth and 1/w, exactly as the rasterizer computes them."""
+    vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
+    count = len(vertices_clip)
+    x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
+    z, inv_w = np.empty(count), np.empty(count)
+    run_chunks(project_to_window, count, VERTEX_CHUNK, vertices_clip, width, height, x, y, z, inv_w)
+    return x, y, z, inv_w
+
+
+def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """``(m,) int8`` verdict per face: ``clipping.DRAW``, ``REJECT`` or ``CLIP`` (validated inputs)."""
+    code_view = np.empty(len(vertices_clip), dtype=np.int32)
+    code_clip = np.empty(len(vertices_clip), dtype=np.int32)
+    run_chunks(
+        vertex_outcodes,
+        len(vertices_clip),
+        VERTEX_CHUNK,
+        vertices_clip,
+        clipping.VIEW_VOLUME,
+        clipping.NEAR_AND_GUARD,
+        code_view,
+        code_clip,
+    )
+    verdict = np.empty(len(faces), dtype=np.int8)
+    run_chunks(classify_faces, len(faces), TRIANGLE_CHUNK, faces, code_view, code_clip, verdict)
+    return verdict
+
+
 def rasterize(
     vertices_clip: np.ndarray,
     faces: np.ndarray,
@@ -419,6 +450,8 @@ def rasterize(
     rasterizer: str = "barycentric",
     interpolation: str = "perspective",
     cull_backfaces: bool = False,
+    depth_clear: float = 1.0,
+    divide_by_w: bool = True,
 ) -> Fragments:
     """Clip, project and rasterize a mesh given in clip space; returns the per-pixel record.
 
@@ -430,6 +463,8 @@ def rasterize(
     rasterizer : ``"barycentric"`` or ``"scanline"`` (identical coverage)
     interpolation : ``"perspective"`` or ``"affine"``
     cull_backfaces : skip triangles that are clockwise on screen
+    depth_clear, divide_by_w : leave at 1.0 and True; anything else is a deliberate mistake
+        for teaching (:mod:`raster_edu.mistakes`)
     """
     vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
     faces = np.ascontiguousarray(faces, dtype=np.int32)
@@ -448,20 +483,7 @@ def rasterize(
 
     # Clip: keep faces that need nothing, drop invisible ones, cut the rest into new triangles.
     n_original = len(vertices_clip)
-    code_view = np.empty(n_original, dtype=np.int32)
-    code_clip = np.empty(n_original, dtype=np.int32)
-    run_chunks(
-        vertex_outcodes,
-        n_original,
-        VERTEX_CHUNK,
-        vertices_clip,
-        clipping.VIEW_VOLUME,
-        clipping.NEAR_AND_GUARD,
-        code_view,
-        code_clip,
-    )
-    verdict = np.empty(len(faces), dtype=np.int8)
-    run_chunks(classify_faces, len(faces), TRIANGLE_CHUNK, faces, code_view, code_clip, verdict)
+    verdict = classify(vertices_clip, faces)
     drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
     cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
     if len(cut):
@@ -479,14 +501,15 @@ def rasterize(
         tri_source = np.concatenate([drawn, new_source])
 
     # Project every vertex to the window, in 1/256-pixel fixed point.
-    count = len(all_clip)
-    x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
-    z, inv_w = np.empty(count), np.empty(count)
-    run_chunks(project_to_window, count, VERTEX_CHUNK, all_clip, width, height, x, y, z, inv_w)
+    if not divide_by_w:
+        # The mistake: x and y multiplied by w first, so the divide leaves them as they were.
+        all_clip = all_clip.copy()
+        all_clip[:, :2] *= all_clip[:, 3:4]
+    x, y, z, inv_w = window_coordinates(all_clip, width, height)
 
     # Depth test LESS against a buffer cleared to the far plane; then the per-pixel record.
     offsets, members = bin_triangles(tri_corners, x, y, width, height, cull_backfaces)
-    depth = np.empty((height, width))
+    depth = np.empty((height, width))  # cleared to depth_clear band by band in draw_bands
     tri_buf = np.empty((height, width), dtype=np.int32)
     face_id = np.empty((height, width), dtype=np.int32)
     bary = np.empty((height, width, 3))
@@ -509,6 +532,7 @@ def rasterize(
         cull_backfaces,
         rasterizer == "scanline",
         interpolation == "perspective",
+        float(depth_clear),
         depth,
         tri_buf,
         face_id,

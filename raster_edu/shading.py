@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from raster_edu.lighting import clamped_sum, light_terms
+from raster_edu.lighting import shade_with_scratch
 from raster_edu.rasterize import Fragments
 from raster_edu.reflection import dot, normalize
 from raster_edu.workers import run_chunks
@@ -34,6 +34,8 @@ class Lighting:
     orthographic : True makes the viewer infinitely far (V = −view_dir everywhere)
     material : packed material vector (:func:`raster_edu.lighting.pack_material`)
     model : reflection model id; ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
+    shadows : the shadow maps' kernel tuple (:meth:`raster_edu.shadows.ShadowMaps.kernel_args`)
+    output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.lighting`
     """
 
     eye: np.ndarray
@@ -43,6 +45,8 @@ class Lighting:
     model: int
     ambient: np.ndarray
     lights: np.ndarray
+    shadows: tuple
+    output: int
 
     def kernel_args(self):
         return (
@@ -53,6 +57,8 @@ class Lighting:
             self.model,
             self.ambient,
             self.lights,
+            self.shadows,
+            self.output,
         )
 
 
@@ -119,6 +125,8 @@ def shade_faces(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
     scratch,
 ):
@@ -128,8 +136,9 @@ def shade_faces(
         if face_needed[f]:
             p, n = centroid_and_normal(vertices, faces, f)
             v = view_vector(p, eye, view_dir, orthographic)
-            light_terms(p, n, v, material, model, ambient, lights, terms)
-            out[f, 0], out[f, 1], out[f, 2] = clamped_sum(terms)
+            out[f, 0], out[f, 1], out[f, 2] = shade_with_scratch(
+                p, n, v, material, model, ambient, lights, shadows, output, terms
+            )
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -146,6 +155,8 @@ def shade_vertices(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
     scratch,
 ):
@@ -157,8 +168,9 @@ def shade_vertices(
             p = (vertices[i, 0], vertices[i, 1], vertices[i, 2])
             n = (normals[i, 0], normals[i, 1], normals[i, 2])
             v = view_vector(p, eye, view_dir, orthographic)
-            light_terms(p, n, v, material, model, ambient, lights, terms)
-            out[i, 0], out[i, 1], out[i, 2] = clamped_sum(terms)
+            out[i, 0], out[i, 1], out[i, 2] = shade_with_scratch(
+                p, n, v, material, model, ambient, lights, shadows, output, terms
+            )
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -208,6 +220,8 @@ def shade_pixels(
     model,
     ambient,
     lights,
+    shadows,
+    output,
     out,
     scratch,
 ):
@@ -220,8 +234,9 @@ def shade_pixels(
                 w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
                 p, n = interpolated_point(vertices, normals, faces, f, w)
                 v = view_vector(p, eye, view_dir, orthographic)
-                light_terms(p, n, v, material, model, ambient, lights, terms)
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = clamped_sum(terms)
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
+                    p, n, v, material, model, ambient, lights, shadows, output, terms
+                )
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
