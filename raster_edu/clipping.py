@@ -42,7 +42,7 @@ VIEW_VOLUME = np.array(
 )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _outside_bits(x, y, z, w, planes):
     """Bit ``p`` set where the point ``(x, y, z, w)`` is outside plane ``p``."""
     bits = 0

@@ -73,19 +73,19 @@ def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, o
         out_inv_w[i] = inv_w
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _floor_div(a, b):
     """``floor(a / b)`` for integers with ``b > 0`` (exact, unlike float division)."""
     return a // b
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ceil_div(a, b):
     """``ceil(a / b)`` for integers with ``b > 0``."""
     return -((-a) // b)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, inline="always")
 def triangle_setup(x, y, corners, cull_backfaces):
     """Fixed-point corners of one triangle, in counter-clockwise order, or None if not drawn.
 
@@ -103,7 +103,7 @@ def triangle_setup(x, y, corners, cull_backfaces):
     return x[a], y[a], x[b], y[b], x[c], y[c], area2, False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def edge_bias(xa, ya, xb, yb):
     """0 for a top or left edge, −1 otherwise: ``E + bias ≥ 0`` is the top-left inclusion test.
 
@@ -119,13 +119,13 @@ def edge_bias(xa, ya, xb, yb):
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def edge_value(xa, ya, xb, yb, px, py):
     """The edge function ``E_ab(p) = (b − a) × (p − a)``: > 0 left of a → b, 0 on the line."""
     return (xb - xa) * (py - ya) - (yb - ya) * (px - xa)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
     """Pixel columns and window rows whose centres can lie inside the triangle, clamped."""
     i0 = max(_ceil_div(min(x0, x1, x2) - HALF, SUBPIXEL), 0)
@@ -135,7 +135,7 @@ def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
     return i0, i1, j0, j1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
     beyond the far plane."""
@@ -146,7 +146,7 @@ def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
         tri_buf[row, i] = t
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _span(e_at_0, step, lo, hi):
     """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
     if step > 0:

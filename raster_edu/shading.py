@@ -62,7 +62,7 @@ class Lighting:
         )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def view_vector(p, eye, view_dir, orthographic):
     """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
     if orthographic:
@@ -81,7 +81,7 @@ def centroid_and_normal(vertices, faces, f):
     return centroid, normalize(cross)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _blend(values, a, b, c, bary):
     """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
     return (
