@@ -188,6 +188,8 @@ def main() -> None:
     from raster_edu.workers import thread_count
 
     print(f"raster_edu threads: {thread_count()}, OpenGL: {renderer_name()}, cores: {os.cpu_count()}")
+    load = " ".join(f"{value:.2f}" for value in os.getloadavg())
+    print(f"load average at start (other work on this machine slows both renderers): {load}")
     print(f"median of {repeats} frames after a warm-up; the two renderers alternate\n")
     raster_edu.render(bench_scene(1, 64))  # compile (or load) the kernels before timing
 
@@ -234,6 +236,7 @@ def main() -> None:
     two = run_probe("image-hash", NUMBA_NUM_THREADS="2")["sha256"]
     verdict = "bit-identical" if one == two else "DIFFERENT"
     print(f"320k at 512², all modes, NUMBA_NUM_THREADS=1 vs 2: {one} vs {two}: {verdict}")
+    print("load average at the end: " + " ".join(f"{value:.2f}" for value in os.getloadavg()))
 
 
 if __name__ == "__main__":

@@ -221,9 +221,14 @@ def light_sample(light, p, n, v, material, model):
     return l, distance, attenuation(light, distance), spot_factor(light, l), diffuse, specular
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_shadow(light, p, n, l, shadows):
-    """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup)."""
+    """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup).
+
+    A light without shadow maps is answered here, without the call: passing the seven shadow
+    arrays costs more than the rest of a light's share at a pixel."""
+    if light[L_SHADOW] < 0:
+        return 1.0
     return visibility(shadows, int(light[L_SHADOW]), int(light[L_SHADOW + 1]), p, n, l)
 
 
