@@ -6,7 +6,8 @@
 - ``phong``: at each pixel, with the position and normal interpolated from the vertices and
   the normal renormalised (interpolating unit vectors shortens them).
 
-All three call the same :func:`raster_edu.lighting.shade`; they differ only in its inputs.
+All three evaluate the same lighting (:func:`raster_edu.lighting.shade_with_scratch`); they differ
+only in its inputs: flat shading and Gouraud share one kernel, :func:`shade_points`.
 """
 
 from __future__ import annotations
@@ -112,41 +113,19 @@ def interpolated_point(vertices, normals, faces, f, bary):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def shade_faces(
-    start,
-    stop,
-    face_needed,
-    vertices,
-    faces,
-    eye,
-    view_dir,
-    orthographic,
-    material,
-    model,
-    ambient,
-    lights,
-    shadows,
-    output,
-    out,
-    scratch,
-):
-    """Flat shading: one colour per needed face, at the centroid with the face normal."""
-    terms = scratch[start // ITEM_CHUNK]
-    for f in range(start, stop):
-        if face_needed[f]:
-            p, n = centroid_and_normal(vertices, faces, f)
-            v = view_vector(p, eye, view_dir, orthographic)
-            out[f, 0], out[f, 1], out[f, 2] = shade_with_scratch(
-                p, n, v, material, model, ambient, lights, shadows, output, terms
-            )
+def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals):
+    """Flat shading's inputs: centroid and unit geometric normal of faces ``face_ids[start:stop]``."""
+    for k in range(start, stop):
+        p, n = centroid_and_normal(vertices, faces, face_ids[k])
+        out_points[k, 0], out_points[k, 1], out_points[k, 2] = p
+        out_normals[k, 0], out_normals[k, 1], out_normals[k, 2] = n
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def shade_vertices(
+def shade_points(
     start,
     stop,
-    vertex_needed,
-    vertices,
+    points,
     normals,
     eye,
     view_dir,
@@ -160,17 +139,18 @@ def shade_vertices(
     out,
     scratch,
 ):
-    """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
+    """The lighting equation at points ``[start, stop)`` with their unit normals: face centroids
+    for flat shading, vertices for Gouraud (one kernel, so the lighting code compiles once for
+    both)."""
     terms = scratch[start // ITEM_CHUNK]
     for i in range(start, stop):
-        if vertex_needed[i]:
-            # Tuples, as in the other kernels: one compiled version of the lighting code for all.
-            p = (vertices[i, 0], vertices[i, 1], vertices[i, 2])
-            n = (normals[i, 0], normals[i, 1], normals[i, 2])
-            v = view_vector(p, eye, view_dir, orthographic)
-            out[i, 0], out[i, 1], out[i, 2] = shade_with_scratch(
-                p, n, v, material, model, ambient, lights, shadows, output, terms
-            )
+        # Tuples, as in shade_pixels: one compiled version of the lighting code for all.
+        p = (points[i, 0], points[i, 1], points[i, 2])
+        n = (normals[i, 0], normals[i, 1], normals[i, 2])
+        v = view_vector(p, eye, view_dir, orthographic)
+        out[i, 0], out[i, 1], out[i, 2] = shade_with_scratch(
+            p, n, v, material, model, ambient, lights, shadows, output, terms
+        )
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -246,6 +226,22 @@ def _scratch(count: int, chunk: int) -> np.ndarray:
     return np.empty((max(1, -(-count // chunk)), 3, 3))
 
 
+def _shade_points(points: np.ndarray, normals: np.ndarray, lighting: Lighting) -> np.ndarray:
+    """``(k, 3)`` colours of :func:`shade_points` at ``(k, 3)`` points and unit normals."""
+    colors = np.empty((len(points), 3))
+    run_chunks(
+        shade_points,
+        len(points),
+        ITEM_CHUNK,
+        np.ascontiguousarray(points),
+        np.ascontiguousarray(normals),
+        *lighting.kernel_args(),
+        colors,
+        _scratch(len(points), ITEM_CHUNK),
+    )
+    return colors
+
+
 def shade_fragments(
     mode: str,
     fragments: Fragments,
@@ -266,34 +262,18 @@ def shade_fragments(
         visible_faces = np.zeros(len(faces), dtype=np.bool_)
         visible_faces[face_id[face_id >= 0]] = True
     if mode == "lambert":
+        ids = np.flatnonzero(visible_faces)
+        points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
+        run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
-        run_chunks(
-            shade_faces,
-            len(faces),
-            ITEM_CHUNK,
-            visible_faces,
-            vertices_world,
-            faces,
-            *lighting.kernel_args(),
-            face_color,
-            _scratch(len(faces), ITEM_CHUNK),
-        )
+        face_color[ids] = _shade_points(points, normals, lighting)
         run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
         visible_vertices[faces[visible_faces].ravel()] = True
+        ids = np.flatnonzero(visible_vertices)
         vertex_color = np.zeros((len(vertices_world), 3))
-        run_chunks(
-            shade_vertices,
-            len(vertices_world),
-            ITEM_CHUNK,
-            visible_vertices,
-            vertices_world,
-            normals_world,
-            *lighting.kernel_args(),
-            vertex_color,
-            _scratch(len(vertices_world), ITEM_CHUNK),
-        )
+        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], lighting)
         run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
     elif mode == "phong":
         run_chunks(
