@@ -80,7 +80,7 @@ def classify_faces(start, stop, faces, code_view, code_clip, out_class):
             out_class[f] = DRAW
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _clip_polygon(poly, count, plane, out):
     """One Sutherland–Hodgman pass of a polygon of ``count`` rows ``(x, y, z, w, b0, b1, b2)``
     against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.

@@ -262,7 +262,7 @@ def shade_fragments(
         visible_faces = np.zeros(len(faces), dtype=np.bool_)
         visible_faces[face_id[face_id >= 0]] = True
     if mode == "lambert":
-        ids = np.flatnonzero(visible_faces)
+        ids = np.flatnonzero(visible_faces).astype(np.int32)  # int32 like face_id: one compile
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
