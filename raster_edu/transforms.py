@@ -121,10 +121,20 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
     return np.linalg.inv(model[:3, :3]).T
 
 
+def _checked(array, shape: tuple, field: str) -> np.ndarray:
+    """``array`` as contiguous float64, after checking its shape (``-1``: any length): the
+    kernels below do not check bounds."""
+    array = np.ascontiguousarray(array, dtype=np.float64)
+    if array.ndim != len(shape) or any(want not in (-1, got) for want, got in zip(shape, array.shape)):
+        expected = "(" + ", ".join("n" if want == -1 else str(want) for want in shape) + ")"
+        raise ValueError(f"{field}: shape {array.shape} must be {expected}")
+    return array
+
+
 def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Apply a ``(4, 4)`` matrix to ``(n, 3)`` points; returns ``(n, 4)`` homogeneous coordinates."""
-    matrix = np.ascontiguousarray(matrix, dtype=np.float64)
-    points = np.ascontiguousarray(points, dtype=np.float64)
+    matrix = _checked(matrix, (4, 4), "matrix")
+    points = _checked(points, (-1, 3), "points")
     out = np.empty((len(points), 4))
     run_chunks(_transform_points, len(points), POINT_CHUNK, matrix, points, out)
     return out
@@ -132,8 +142,8 @@ def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 def transform_normals(normal_mat: np.ndarray, normals: np.ndarray) -> np.ndarray:
     """Apply a ``(3, 3)`` normal matrix to ``(n, 3)`` normals and renormalise (zero stays zero)."""
-    normal_mat = np.ascontiguousarray(normal_mat, dtype=np.float64)
-    normals = np.ascontiguousarray(normals, dtype=np.float64)
+    normal_mat = _checked(normal_mat, (3, 3), "normal_mat")
+    normals = _checked(normals, (-1, 3), "normals")
     out = np.empty((len(normals), 3))
     run_chunks(_transform_normals, len(normals), POINT_CHUNK, normal_mat, normals, out)
     return out
@@ -144,9 +154,9 @@ def world_and_clip(model: np.ndarray, clip_from_world: np.ndarray, points: np.nd
     pass: ``M · p`` and ``(P · V) · (M · p)``, the clip coordinates rounded to float32 (a GPU
     vertex stage's precision). ``model`` must be affine (last row 0, 0, 0, 1), as
     :func:`model_matrix` makes it."""
-    model = np.ascontiguousarray(model, dtype=np.float64)
-    clip_from_world = np.ascontiguousarray(clip_from_world, dtype=np.float64)
-    points = np.ascontiguousarray(points, dtype=np.float64)
+    model = _checked(model, (4, 4), "model")
+    clip_from_world = _checked(clip_from_world, (4, 4), "clip_from_world")
+    points = _checked(points, (-1, 3), "points")
     world, clip = np.empty((len(points), 3)), np.empty((len(points), 4))
     run_chunks(_world_and_clip, len(points), POINT_CHUNK, model, clip_from_world, points, world, clip)
     return world, clip

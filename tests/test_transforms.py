@@ -73,3 +73,36 @@ def test_normal_matrix_keeps_normals_perpendicular_under_non_uniform_scale():
 def test_bad_camera_and_model_values_name_the_field(call, field):
     with pytest.raises(ValueError, match=field.replace(".", r"\.")):
         call()
+
+
+def test_point_and_normal_kernels_match_the_matrix_products():
+    rng = np.random.default_rng(3)
+    points, normals = rng.normal(size=(1000, 3)), rng.normal(size=(1000, 3))
+    model = transforms.model_matrix([0.5, -1.0, 2.0], [10.0, 20.0, 30.0], [1.0, 2.0, 0.5])
+    clip_from_world = transforms.perspective(50.0, 1.5, 0.1, 10.0) @ transforms.look_at(
+        [1.0, 2.0, 5.0], [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]
+    )
+    homogeneous = np.concatenate([points, np.ones((1000, 1))], axis=1)
+    np.testing.assert_allclose(transforms.transform_points(model, points), homogeneous @ model.T, rtol=1e-12)
+    world, clip = transforms.world_and_clip(model, clip_from_world, points)
+    np.testing.assert_allclose(world, (homogeneous @ model.T)[:, :3], rtol=1e-12)
+    # Clip coordinates are float32 values, within float32 rounding of the float64 product.
+    assert np.array_equal(clip, clip.astype(np.float32).astype(np.float64))
+    expected = np.concatenate([world, np.ones((1000, 1))], axis=1) @ clip_from_world.T
+    np.testing.assert_allclose(clip, expected, rtol=1e-6, atol=1e-6)
+    unit = transforms.transform_normals(transforms.normal_matrix(model), normals)
+    reference = normals @ transforms.normal_matrix(model).T
+    np.testing.assert_allclose(unit, reference / np.linalg.norm(reference, axis=1, keepdims=True), rtol=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("call", "message"),
+    [
+        (lambda: transforms.transform_points(np.eye(3), np.ones((2, 3))), r"matrix: .*\(3, 3\).*\(4, 4\)"),
+        (lambda: transforms.transform_points(np.eye(4), np.ones((2, 4))), r"points: .*\(2, 4\).*\(n, 3\)"),
+        (lambda: transforms.transform_normals(np.eye(4), np.ones((2, 3))), r"normal_mat: shape"),
+    ],
+)
+def test_kernel_wrappers_reject_wrong_shapes(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
