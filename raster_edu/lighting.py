@@ -148,7 +148,7 @@ def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
     return np.concatenate([head, params]).astype(np.float64)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
@@ -159,7 +159,7 @@ def light_direction(light, p):
     return normalize(to_light), distance
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def attenuation(light, distance):
     """Distance falloff ``1 / (c + l·d + q·d²)`` of a positioned light; 1 for a directional light.
 
@@ -206,7 +206,7 @@ def spot_factor(light, l):
     return 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 
@@ -221,13 +221,18 @@ def light_sample(light, p, n, v, material, model):
     return l, distance, attenuation(light, distance), spot_factor(light, l), diffuse, specular
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_shadow(light, p, n, l, shadows):
-    """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup)."""
+    """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup).
+
+    A light without shadow maps is answered here, without the call: passing the seven shadow
+    arrays costs more than the rest of a light's share at a pixel."""
+    if light[L_SHADOW] < 0:
+        return 1.0
     return visibility(shadows, int(light[L_SHADOW]), int(light[L_SHADOW + 1]), p, n, l)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
@@ -250,21 +255,20 @@ def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
             out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
-@njit(cache=True)
-def shade(p, n, v, material, model, ambient, lights, shadows, output, terms=None):
+@njit(cache=True, inline="always")
+def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, output, terms):
     """What ``output`` asks for at one point (an ``OUT_*`` id), as ``(r, g, b)``:
 
     OUT_COLOR ambient + diffuse + specular clamped to [0, 1]; OUT_RADIANCE the same sum clamped
     below only (for tone mapping, which needs values above 1); OUT_AMBIENT, OUT_DIFFUSE,
     OUT_SPECULAR one unclamped term; OUT_NORMALS the normal mapped to colours, ``(N + 1)/2``.
 
-    ``terms`` is an optional ``(3, 3)`` scratch array for :func:`light_terms`; kernels pass one
-    per chunk of pixels so that no pixel allocates.
+    ``terms`` is a ``(3, 3)`` scratch array for :func:`light_terms`: the kernels pass one per
+    chunk of pixels, so that no pixel allocates (they run without reference counting, see
+    :mod:`raster_edu.workers`). From Python, :func:`shade` is the same without it.
     """
     if output == OUT_NORMALS:
         return ((n[0] + 1.0) * 0.5, (n[1] + 1.0) * 0.5, (n[2] + 1.0) * 0.5)
-    if terms is None:
-        terms = np.empty((3, 3))
     light_terms(p, n, v, material, model, ambient, lights, shadows, terms)
     if output == OUT_AMBIENT or output == OUT_DIFFUSE or output == OUT_SPECULAR:
         k = output - OUT_AMBIENT  # the row of that term
@@ -275,3 +279,11 @@ def shade(p, n, v, material, model, ambient, lights, shadows, output, terms=None
         min(max(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), high),
         min(max(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), high),
     )
+
+
+@njit(cache=True)
+def shade(p, n, v, material, model, ambient, lights, shadows, output, terms=None):
+    """:func:`shade_with_scratch`, allocating the scratch array when none is given."""
+    if terms is None:
+        terms = np.empty((3, 3))
+    return shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, output, terms)

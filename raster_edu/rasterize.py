@@ -48,7 +48,7 @@ class Fragments:
     bary: np.ndarray
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
     """Perspective divide and viewport transform of vertices ``[start, stop)``, to fixed-point
     x, y and float depth.
@@ -67,25 +67,25 @@ def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, o
         inv_w = 1.0 / w
         x_window = (vertices_clip[i, 0] * inv_w + 1.0) * (0.5 * width)
         y_window = (vertices_clip[i, 1] * inv_w + 1.0) * (0.5 * height)
-        out_x[i] = np.int64(np.round(x_window * SUBPIXEL))
-        out_y[i] = np.int64(np.round(y_window * SUBPIXEL))
+        out_x[i] = np.int64(np.rint(x_window * SUBPIXEL))
+        out_y[i] = np.int64(np.rint(y_window * SUBPIXEL))
         out_z[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
         out_inv_w[i] = inv_w
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _floor_div(a, b):
     """``floor(a / b)`` for integers with ``b > 0`` (exact, unlike float division)."""
     return a // b
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _ceil_div(a, b):
     """``ceil(a / b)`` for integers with ``b > 0``."""
     return -((-a) // b)
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False, inline="always")
 def triangle_setup(x, y, corners, cull_backfaces):
     """Fixed-point corners of one triangle, in counter-clockwise order, or None if not drawn.
 
@@ -103,7 +103,7 @@ def triangle_setup(x, y, corners, cull_backfaces):
     return x[a], y[a], x[b], y[b], x[c], y[c], area2, False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def edge_bias(xa, ya, xb, yb):
     """0 for a top or left edge, −1 otherwise: ``E + bias ≥ 0`` is the top-left inclusion test.
 
@@ -119,13 +119,13 @@ def edge_bias(xa, ya, xb, yb):
     return -1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def edge_value(xa, ya, xb, yb, px, py):
     """The edge function ``E_ab(p) = (b − a) × (p − a)``: > 0 left of a → b, 0 on the line."""
     return (xb - xa) * (py - ya) - (yb - ya) * (px - xa)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
     """Pixel columns and window rows whose centres can lie inside the triangle, clamped."""
     i0 = max(_ceil_div(min(x0, x1, x2) - HALF, SUBPIXEL), 0)
@@ -135,7 +135,7 @@ def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
     return i0, i1, j0, j1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
     beyond the far plane."""
@@ -146,7 +146,7 @@ def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
         tri_buf[row, i] = t
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _span(e_at_0, step, lo, hi):
     """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
     if step > 0:
@@ -158,7 +158,7 @@ def _span(e_at_0, step, lo, hi):
     return lo, hi
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf):
     """Rasterize the listed triangles into the rows of one band, in list order."""
     row_lo = band * BAND
@@ -218,7 +218,7 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                         _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backfaces, first, last, counts):
     """Binning, first pass over triangles ``[start, stop)``: the bands each one touches.
 
@@ -239,7 +239,7 @@ def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backf
             counts[k, b] += 1
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def fill_bands(start, stop, chunk, first, last, cursor, members):
     """Binning, second pass: write triangles ``[start, stop)`` into their bands' lists.
 
@@ -290,7 +290,7 @@ def bin_triangles(tri_corners, x, y, width, height, cull_backfaces):
     return offsets, members
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def resolve_rows(
     row_lo,
     row_hi,
@@ -346,7 +346,7 @@ def resolve_rows(
                     )
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def draw_bands(
     start,
     stop,
@@ -365,14 +365,22 @@ def draw_bands(
     cull_backfaces,
     scanline,
     perspective,
+    depth_clear,
     depth,
     tri_buf,
     out_face,
     out_bary,
 ):
-    """Bands ``[start, stop)``: rasterize each band's triangles in list order, then resolve its
-    rows. No two bands share a pixel, so the image is the same for any number of threads."""
+    """Bands ``[start, stop)``: clear, rasterize each band's triangles in list order, then resolve
+    its rows. No two bands share a pixel, so the image is the same for any number of threads.
+    (Clearing here rather than with np.ones/np.full keeps that work parallel and the rows hot
+    in cache.)"""
     for band in range(start, stop):
+        # Window rows [row_lo, row_hi) of the band are image rows [H - row_hi, H - row_lo).
+        row_lo = band * BAND
+        row_hi = min(row_lo + BAND, height)
+        depth[height - row_hi : height - row_lo] = depth_clear  # the far plane, 1.0
+        tri_buf[height - row_hi : height - row_lo] = -1
         rasterize_band(
             band,
             members[offsets[band] : offsets[band + 1]],
@@ -387,9 +395,6 @@ def draw_bands(
             depth,
             tri_buf,
         )
-        # Window rows [row_lo, row_hi] of the band are image rows [H-1-row_hi, H-1-row_lo].
-        row_lo = band * BAND
-        row_hi = min(row_lo + BAND, height)
         resolve_rows(
             height - row_hi,
             height - row_lo,
@@ -481,9 +486,12 @@ def rasterize(
     verdict = classify(vertices_clip, faces)
     drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
     cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
-    new_clip, new_weights, new_source = clipping.clip_faces(
-        vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
-    )
+    if len(cut):
+        new_clip, new_weights, new_source = clipping.clip_faces(
+            vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
+        )
+    else:  # nothing crosses the near plane or the guard band (the usual case)
+        new_clip, new_weights, new_source = np.empty((0, 4)), np.empty((0, 3)), np.empty(0, dtype=np.int32)
     all_clip = np.concatenate([vertices_clip, new_clip]) if len(new_clip) else vertices_clip
     new_corners = (n_original + np.arange(len(new_clip), dtype=np.int32)).reshape(-1, 3)
     if len(drawn) == len(faces):  # the common case: nothing to cut or drop, so no copy either
@@ -501,8 +509,8 @@ def rasterize(
 
     # Depth test LESS against a buffer cleared to the far plane; then the per-pixel record.
     offsets, members = bin_triangles(tri_corners, x, y, width, height, cull_backfaces)
-    depth = np.full((height, width), float(depth_clear))
-    tri_buf = np.full((height, width), -1, dtype=np.int32)
+    depth = np.empty((height, width))  # cleared to depth_clear band by band in draw_bands
+    tri_buf = np.empty((height, width), dtype=np.int32)
     face_id = np.empty((height, width), dtype=np.int32)
     bary = np.empty((height, width, 3))
     run_chunks(
@@ -524,6 +532,7 @@ def rasterize(
         cull_backfaces,
         rasterizer == "scanline",
         interpolation == "perspective",
+        float(depth_clear),
         depth,
         tri_buf,
         face_id,

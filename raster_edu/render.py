@@ -18,7 +18,7 @@ from raster_edu.reflection import MODELS, material_params, metallic_material
 from raster_edu.scene import Scene, light_output_index, load_scene
 from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
 from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
-from raster_edu.transforms import normal_matrix, transform_normals, transform_points
+from raster_edu.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.workers import run_chunks
 
 RENDER_OVERRIDES = (
@@ -110,13 +110,12 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     """
     mesh = scene.build_mesh()
     model = scene.model_matrix()
-    vertices_world = np.ascontiguousarray(transform_points(model, mesh.vertices)[:, :3])
+    clip_from_world = scene.projection_matrix() @ scene.view_matrix()
+    vertices_world, vertices_clip = world_and_clip(model, clip_from_world, mesh.vertices)
     if renormalize:
         normals_world = transform_normals(normal_matrix(model), mesh.normals)
     else:  # the unnormalized-normals mistake
         normals_world = mesh.normals @ normal_matrix(model).T
-    clip_from_world = scene.projection_matrix() @ scene.view_matrix()
-    vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 

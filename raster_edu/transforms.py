@@ -121,10 +121,20 @@ def normal_matrix(model: np.ndarray) -> np.ndarray:
     return np.linalg.inv(model[:3, :3]).T
 
 
+def _checked(array, shape: tuple, field: str) -> np.ndarray:
+    """``array`` as contiguous float64, after checking its shape (``-1``: any length): the
+    kernels below do not check bounds."""
+    array = np.ascontiguousarray(array, dtype=np.float64)
+    if array.ndim != len(shape) or any(want not in (-1, got) for want, got in zip(shape, array.shape)):
+        expected = "(" + ", ".join("n" if want == -1 else str(want) for want in shape) + ")"
+        raise ValueError(f"{field}: shape {array.shape} must be {expected}")
+    return array
+
+
 def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
     """Apply a ``(4, 4)`` matrix to ``(n, 3)`` points; returns ``(n, 4)`` homogeneous coordinates."""
-    matrix = np.ascontiguousarray(matrix, dtype=np.float64)
-    points = np.ascontiguousarray(points, dtype=np.float64)
+    matrix = _checked(matrix, (4, 4), "matrix")
+    points = _checked(points, (-1, 3), "points")
     out = np.empty((len(points), 4))
     run_chunks(_transform_points, len(points), POINT_CHUNK, matrix, points, out)
     return out
@@ -132,11 +142,24 @@ def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
 
 def transform_normals(normal_mat: np.ndarray, normals: np.ndarray) -> np.ndarray:
     """Apply a ``(3, 3)`` normal matrix to ``(n, 3)`` normals and renormalise (zero stays zero)."""
-    normal_mat = np.ascontiguousarray(normal_mat, dtype=np.float64)
-    normals = np.ascontiguousarray(normals, dtype=np.float64)
+    normal_mat = _checked(normal_mat, (3, 3), "normal_mat")
+    normals = _checked(normals, (-1, 3), "normals")
     out = np.empty((len(normals), 3))
     run_chunks(_transform_normals, len(normals), POINT_CHUNK, normal_mat, normals, out)
     return out
+
+
+def world_and_clip(model: np.ndarray, clip_from_world: np.ndarray, points: np.ndarray):
+    """``(vertices_world (n, 3), vertices_clip (n, 4))`` of ``(n, 3)`` object-space points, in one
+    pass: ``M · p`` and ``(P · V) · (M · p)``, the clip coordinates rounded to float32 (a GPU
+    vertex stage's precision). ``model`` must be affine (last row 0, 0, 0, 1), as
+    :func:`model_matrix` makes it."""
+    model = _checked(model, (4, 4), "model")
+    clip_from_world = _checked(clip_from_world, (4, 4), "clip_from_world")
+    points = _checked(points, (-1, 3), "points")
+    world, clip = np.empty((len(points), 3)), np.empty((len(points), 4))
+    run_chunks(_world_and_clip, len(points), POINT_CHUNK, model, clip_from_world, points, world, clip)
+    return world, clip
 
 
 # Written out as loops rather than ``points @ matrix.T``: for a tall (n, 3) array numpy hands the
@@ -173,3 +196,19 @@ def _transform_normals(start, stop, normal_mat, normals, out):
         length = np.sqrt(x * x + y * y + z * z)
         scale = 1.0 / length if length > 0.0 else 0.0
         out[i, 0], out[i, 1], out[i, 2] = x * scale, y * scale, z * scale
+
+
+@njit(cache=True, nogil=True)
+def _world_and_clip(start, stop, model, clip_from_world, points, out_world, out_clip):
+    for i in range(start, stop):
+        for r in range(3):
+            out_world[i, r] = (
+                model[r, 0] * points[i, 0] + model[r, 1] * points[i, 1] + model[r, 2] * points[i, 2]
+            ) + model[r, 3]
+        for r in range(4):
+            value = (
+                clip_from_world[r, 0] * out_world[i, 0]
+                + clip_from_world[r, 1] * out_world[i, 1]
+                + clip_from_world[r, 2] * out_world[i, 2]
+            ) + clip_from_world[r, 3]
+            out_clip[i, r] = np.float64(np.float32(value))
