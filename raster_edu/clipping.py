@@ -42,7 +42,7 @@ VIEW_VOLUME = np.array(
 )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _outside_bits(x, y, z, w, planes):
     """Bit ``p`` set where the point ``(x, y, z, w)`` is outside plane ``p``."""
     bits = 0
@@ -53,7 +53,7 @@ def _outside_bits(x, y, z, w, planes):
     return bits
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out_view, out_clip):
     """Cohen–Sutherland style outcodes of vertices ``[start, stop)``: one bit per plane that the
     vertex is outside of, for the view volume and for the near plane plus guard band.
@@ -65,7 +65,7 @@ def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out
         out_clip[i] = _outside_bits(x, y, z, w, near_and_guard)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def classify_faces(start, stop, faces, code_view, code_clip, out_class):
     """Mark faces ``[start, stop)`` REJECT (all corners outside one view-volume plane: the AND of
     their outcodes is not 0), CLIP (some corner outside the near plane or the guard band: the OR
@@ -80,29 +80,28 @@ def classify_faces(start, stop, faces, code_view, code_clip, out_class):
             out_class[f] = DRAW
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _clip_polygon(poly, count, plane, out):
     """One Sutherland–Hodgman pass of a polygon of ``count`` rows ``(x, y, z, w, b0, b1, b2)``
     against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.
 
     The crossing point is always interpolated from the inside vertex towards the outside one,
-    so two triangles sharing an edge compute bit-identical crossings and stay watertight."""
+    so two triangles sharing an edge compute bit-identical crossings and stay watertight.
+    (Rows are copied element by element: whole-row assignments would make Numba compile its
+    shape-mismatch error machinery, seconds of start-up for nothing.)"""
     kept = 0
     for i in range(count):
-        a = poly[i]
-        b = poly[(i + 1) % count]
-        da = a[0] * plane[0] + a[1] * plane[1] + a[2] * plane[2] + a[3] * plane[3]
-        db = b[0] * plane[0] + b[1] * plane[1] + b[2] * plane[2] + b[3] * plane[3]
+        a, b = i, (i + 1) % count
+        da = poly[a, 0] * plane[0] + poly[a, 1] * plane[1] + poly[a, 2] * plane[2] + poly[a, 3] * plane[3]
+        db = poly[b, 0] * plane[0] + poly[b, 1] * plane[1] + poly[b, 2] * plane[2] + poly[b, 3] * plane[3]
         if da >= 0.0:
-            out[kept] = a
+            for k in range(7):
+                out[kept, k] = poly[a, k]
             kept += 1
         if (da >= 0.0) != (db >= 0.0):
-            if da >= 0.0:
-                t = da / (da - db)
-                out[kept] = a + t * (b - a)
-            else:
-                t = db / (db - da)
-                out[kept] = b + t * (a - b)
+            inside, outside, t = (a, b, da / (da - db)) if da >= 0.0 else (b, a, db / (db - da))
+            for k in range(7):
+                out[kept, k] = poly[inside, k] + t * (poly[outside, k] - poly[inside, k])
             kept += 1
     return kept
 
@@ -123,9 +122,10 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
     written = 0
     for f in face_ids:
         for k in range(3):
-            poly[k, :4] = vertices_clip[faces[f, k]]
-            poly[k, 4:] = 0.0
-            poly[k, 4 + k] = 1.0
+            for c in range(4):
+                poly[k, c] = vertices_clip[faces[f, k], c]
+            for c in range(3):
+                poly[k, 4 + c] = 1.0 if c == k else 0.0
         count = 3
         for p in range(planes.shape[0]):
             count = _clip_polygon(poly, count, planes[p], scratch)
@@ -135,8 +135,10 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
         for k in range(1, count - 1):
             for corner in range(3):
                 row = 0 if corner == 0 else k + corner - 1
-                out_vertices[written + corner] = poly[row, :4]
-                out_weights[written + corner] = poly[row, 4:]
+                for c in range(4):
+                    out_vertices[written + corner, c] = poly[row, c]
+                for c in range(3):
+                    out_weights[written + corner, c] = poly[row, 4 + c]
             out_source[written // 3] = f
             written += 3
     return out_vertices[:written], out_weights[:written], out_source[: written // 3]

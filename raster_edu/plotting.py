@@ -9,20 +9,28 @@ themselves (:func:`raster_edu.reflection.reflection_factors`), never from a copy
 from __future__ import annotations
 
 import os
+import textwrap
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 from tqdm.auto import tqdm
 
+from raster_edu.energy import directional_albedo
 from raster_edu.images import atomic_path
 from raster_edu.lighting import M_KD, M_KS, M_PARAMS
+from raster_edu.matching import LOBES, model_lobe, switch_model
 from raster_edu.rasterize import SUBPIXEL, rasterize, window_coordinates
 from raster_edu.reflection import MODELS, reflection_factors
 from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene
 from raster_edu.validation import as_int
 
-DEFAULT_VALUES = {"shading": ["lambert", "gouraud", "phong"], "model": ["lambert", "phong", "blinn-phong"]}
+DEFAULT_VALUES = {
+    "shading": ["lambert", "gouraud", "phong"],
+    # One of each family: diffuse only, the empirical lobes, a microfacet model, rough diffuse.
+    "model": ["lambert", "phong", "blinn-phong", "gaussian", "cook-torrance", "oren-nayar"],
+}
 LUMINANCE = np.array([0.2126, 0.7152, 0.0722])
 # The terms of the lighting equation, each a render output of its own (raster_edu.views).
 COMPONENTS = ("ambient", "diffuse", "specular")
@@ -33,14 +41,18 @@ def _key(vary: str) -> str:
     return vary if "." in vary else f"render.{vary}"
 
 
-def compare(scene, vary: str = "shading", values=None, differences: bool = False, **overrides) -> Figure:
+def compare(
+    scene, vary: str = "shading", values=None, differences: bool = False, match: bool = False, **overrides
+) -> Figure:
     """Render the scene once per value of one key and draw the images side by side.
 
     ``vary`` is ``"shading"``, ``"model"`` or any dotted scene key (``"material.shininess"``,
     ``"lights.1.position"``); a bare render key such as ``"rasterizer"`` means ``render.<key>``.
     With ``differences=True`` a second row shows each image minus the first (signed, luminance),
-    titled with the largest and mean absolute difference. ``overrides`` are render's
-    (``width=128``).
+    titled with the largest and mean absolute difference. ``match=True`` (for ``vary="model"``)
+    gives every model the highlight parameter whose lobe is as wide as the scene's own
+    (:func:`raster_edu.matching.switch_model`); each panel names its value and the figure says how
+    they were matched. ``overrides`` are render's (``width=128``).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     if values is None:
@@ -50,13 +62,40 @@ def compare(scene, vary: str = "shading", values=None, differences: bool = False
     values = list(values)
     if not values:
         raise ValueError("compare.values: needs at least one value")
-    images = [render(scene.with_values({_key(vary): value})).color for value in values]
-    titles = [f"{vary} = {value}" for value in values]
+    if match and vary != "model":
+        raise ValueError(f"compare.match: matching is for vary='model', not {vary!r}")
+    variants, titles, note = _variants(scene, vary, values, match)
+    images = [render(variant).color for variant in variants]
     if not (differences and len(images) > 1):
-        return image_grid([images], [titles])
-    figure = image_grid([images, images], [titles, titles])
+        return image_grid([images], [titles], suptitle=note)
+    figure = image_grid([images, images], [titles, titles], suptitle=note)
     _difference_row(figure, figure.axes[len(images) :], images, values)
     return figure
+
+
+def _variants(scene, vary: str, values: list, match: bool) -> tuple[list, list, str | None]:
+    """The scenes to render, their panel titles, and (when matching) how they were matched."""
+    if not match:
+        return [scene.with_values({_key(vary): v}) for v in values], [f"{vary} = {v}" for v in values], None
+    source = model_lobe(scene.render["model"], scene.material)
+    if source is None:
+        raise ValueError(
+            f"compare.match: the scene's model {scene.render['model']!r} has no highlight lobe to match; "
+            f"use one of {', '.join(LOBES)} (or cook-torrance)"
+        )
+    variants, titles = [], []
+    for model in values:
+        variant, matched = switch_model(scene, model)
+        variants.append(variant)
+        lobe = model_lobe(model, variant.material)
+        detail = f"{LOBES[lobe]} = {variant.material[LOBES[lobe]]:.3g}" if lobe else "no highlight lobe"
+        titles.append(f"{model}\n{detail}" + ("" if matched or not lobe else " (default)"))
+    value = scene.material[LOBES[source]]
+    note = (
+        f"highlights matched to {source} {LOBES[source]} = {value:.3g}:\nequal half-width at half "
+        "maximum in the angle between N and H (raster_edu.matching)"
+    )
+    return variants, titles, note
 
 
 def _difference_row(figure: Figure, axes, images, values) -> None:
@@ -80,7 +119,11 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
     """Images in rows and columns: ``images[r][c]`` is an ``(H, W, 3)`` or ``(H, W)`` array
     (or None for an empty cell), ``titles[r][c]`` its title."""
     rows, cols = len(images), max(len(row) for row in images)
-    figure = Figure(figsize=(cell * cols, (cell + 0.4) * rows), layout="constrained")
+    wrapped = [[_wrapped(title, cell) for title in row] for row in titles] if titles else None
+    # Room for the tallest title of each row (about 0.2 inch a line) and for the suptitle.
+    lines = [max((t.count("\n") + 1 for t in row), default=0) for row in wrapped] if wrapped else [0] * rows
+    height = sum(cell + 0.2 + 0.2 * n for n in lines) + (0.25 * (suptitle.count("\n") + 1) if suptitle else 0)
+    figure = Figure(figsize=(cell * cols, height), layout="constrained")
     axes = figure.subplots(rows, cols, squeeze=False)
     for r, row in enumerate(images):
         for c in range(cols):
@@ -88,11 +131,18 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
             ax.set_axis_off()
             if c < len(row) and row[c] is not None:
                 ax.imshow(row[c], interpolation="nearest", cmap="gray" if np.ndim(row[c]) == 2 else None)
-                if titles:
-                    ax.set_title(titles[r][c])
+                if wrapped:
+                    ax.set_title(wrapped[r][c])
     if suptitle:
         figure.suptitle(suptitle)
     return figure
+
+
+def _wrapped(title: str, cell: float) -> str:
+    """A panel title broken into lines that fit a ``cell``-inch panel (about 9 characters an
+    inch at the default title size), so neighbouring titles never run into each other."""
+    width = max(int(cell * 9), 12)
+    return "\n".join(textwrap.fill(line, width, break_on_hyphens=False) for line in str(title).split("\n"))
 
 
 def render_component(scene, component: str) -> np.ndarray:
@@ -210,10 +260,35 @@ def brdf_figure(scene, models=("phong", "blinn-phong"), incidence_deg: float = 4
         polar.set_thetamin(-90)
         polar.set_thetamax(90)
         polar.set_title(f"{model}, light at {incidence_deg:g}°")
+        polar.yaxis.set_major_locator(MaxNLocator(3))  # few radial labels: they share one line
+        polar.tick_params(axis="y", labelsize="x-small")
         polar.legend(loc="lower left", fontsize="small")
         ax = figure.add_subplot(2, len(models), len(models) + k + 1)
         ax.imshow(render(scene.with_values({"render.model": model})).color, interpolation="nearest")
         ax.set_axis_off()
+    return figure
+
+
+def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figure:
+    """Directional albedo against the light's angle from the normal, one curve per entry.
+
+    ``entries`` is a sequence of ``(label, model, material)``; each curve is
+    :func:`raster_edu.energy.directional_albedo`'s ``total`` (``albedo_options`` go to it, e.g.
+    ``n_theta=64``). The dashed line at 1 is energy conservation: a curve above it reflects more
+    than arrives.
+    """
+    angles = [float(a) for a in angles_deg]
+    figure = Figure(figsize=(6.4, 5.2), layout="constrained")
+    ax = figure.subplots()
+    for label, model, material in tqdm(list(entries), desc="albedo", leave=False):
+        values = [directional_albedo(model, angle, material, **albedo_options).total for angle in angles]
+        ax.plot(angles, values, marker=".", label=label)
+    ax.axhline(1.0, color="black", linestyle="--", linewidth=1, label="energy in = energy out")
+    ax.set_xlabel("light's angle from the normal (degrees)")
+    ax.set_ylabel("directional albedo")
+    ax.set_title("How much of the arriving light is reflected")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small", loc="upper center", bbox_to_anchor=(0.5, -0.15), ncol=2)
     return figure
 
 

@@ -5,20 +5,20 @@ mesh → model/view/projection → clip → rasterize (z-buffer) → shade → f
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
 from raster_edu import views
-from raster_edu.lighting import M_KA, M_KD, M_KS, assign_shadow_maps, pack_lights, pack_material
+from raster_edu.lighting import assign_shadow_maps, pack_lights, pack_material
 from raster_edu.mistakes import check_mistakes
 from raster_edu.rasterize import Fragments, rasterize
 from raster_edu.reflection import MODELS, material_params, metallic_material
 from raster_edu.scene import Scene, light_output_index, load_scene
 from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
 from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
-from raster_edu.transforms import normal_matrix, transform_normals, transform_points
+from raster_edu.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.validation import did_you_mean
 from raster_edu.workers import run_chunks
 
@@ -80,16 +80,10 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     )
     if scene.render["output"] in views.BUFFER_OUTPUTS:
         return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
-    lighting = scene_lighting(scene, geometry)
-    if "no_clamp" in mistakes:
-        # Shaded one term at a time, each is clamped alone; their sum is never clamped.
-        color = sum(
-            shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), term)
-            for term in _terms_alone(lighting)
-        )
-    else:
-        color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
-    return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
+    clamp = "no_clamp" not in mistakes
+    lighting = scene_lighting(scene, geometry, clamp=clamp)
+    color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
+    return framebuffer(color, fragments, scene, clamp=clamp)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -118,14 +112,12 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     """
     mesh = scene.build_mesh()
     model = scene.model_matrix()
-    vertices_world = np.ascontiguousarray(transform_points(model, mesh.vertices)[:, :3])
+    clip_from_world = scene.projection_matrix() @ scene.view_matrix()
+    vertices_world, vertices_clip = world_and_clip(model, clip_from_world, mesh.vertices)
     if renormalize:
         normals_world = transform_normals(normal_matrix(model), mesh.normals)
     else:  # the unnormalized-normals mistake
         normals_world = mesh.normals @ normal_matrix(model).T
-    clip_from_world = scene.projection_matrix() @ scene.view_matrix()
-    with np.errstate(over="ignore"):
-        vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32)
     if not np.all(np.isfinite(vertices_clip)):
         # Scene values are bounded (raster_edu.validation.MAX_MAGNITUDE), so this takes an extreme
         # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
@@ -133,15 +125,15 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )
-    vertices_clip = vertices_clip.astype(np.float64)
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 
-def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
+def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool = True) -> Lighting:
     """The camera, material, lights and shadow maps packed for the shading kernels.
 
     For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
-    ``geometry`` saves transforming it again.
+    ``geometry`` saves transforming it again. ``clamp=False`` (the ``no_clamp`` mistake) has the
+    kernels return the colour unclamped (:func:`raster_edu.views.kernel_output`).
     """
     cam = scene.camera
     eye = np.asarray(cam["eye"], dtype=float)
@@ -162,7 +154,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None) -> Lighting:
         ambient,
         lights,
         shadows.kernel_args(),
-        views.kernel_output(scene.render),
+        views.kernel_output(scene.render, clamp),
     )
 
 
@@ -180,14 +172,6 @@ def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowM
         scene.render["shadow_bias"],
         scene.render["pcf"],
     )
-
-
-def _terms_alone(lighting: Lighting):
-    """Three copies of ``lighting`` keeping only the ambient, the diffuse or the specular term."""
-    for keep in (M_KA, M_KD, M_KS):
-        material = lighting.material.copy()
-        material[[k for k in (M_KA, M_KD, M_KS) if k != keep]] = 0.0
-        yield replace(lighting, material=material)
 
 
 def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:

@@ -6,7 +6,8 @@
 - ``phong``: at each pixel, with the position and normal interpolated from the vertices and
   the normal renormalised (interpolating unit vectors shortens them).
 
-All three call the same :func:`raster_edu.lighting.shade`; they differ only in its inputs.
+All three evaluate the same lighting (:func:`raster_edu.lighting.shade_with_scratch`); they differ
+only in its inputs: flat shading and Gouraud share one kernel, :func:`shade_points`.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from raster_edu.lighting import shade
+from raster_edu.lighting import shade_with_scratch
 from raster_edu.rasterize import Fragments
 from raster_edu.reflection import dot, normalize
 from raster_edu.workers import run_chunks
@@ -62,7 +63,7 @@ class Lighting:
         )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def view_vector(p, eye, view_dir, orthographic):
     """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
     if orthographic:
@@ -81,7 +82,7 @@ def centroid_and_normal(vertices, faces, f):
     return centroid, normalize(cross)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _blend(values, a, b, c, bary):
     """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
     return (
@@ -106,42 +107,25 @@ def interpolated_point(vertices, normals, faces, f, bary):
 
 
 # The kernels below each handle the items [start, stop) of a split made by
-# raster_edu.workers.run_chunks: faces, vertices, or image rows.
+# raster_edu.workers.run_chunks: faces, vertices, or image rows. They are compiled without
+# reference counting (_nrt=False, see raster_edu.workers), so they allocate nothing: the
+# lighting kernels take ``scratch``, one (3, 3) array per chunk for light_terms.
 
 
-@njit(cache=True, nogil=True)
-def shade_faces(
+@njit(cache=True, nogil=True, _nrt=False)
+def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals):
+    """Flat shading's inputs: centroid and unit geometric normal of faces ``face_ids[start:stop]``."""
+    for k in range(start, stop):
+        p, n = centroid_and_normal(vertices, faces, face_ids[k])
+        out_points[k, 0], out_points[k, 1], out_points[k, 2] = p
+        out_normals[k, 0], out_normals[k, 1], out_normals[k, 2] = n
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def shade_points(
     start,
     stop,
-    face_needed,
-    vertices,
-    faces,
-    eye,
-    view_dir,
-    orthographic,
-    material,
-    model,
-    ambient,
-    lights,
-    shadows,
-    output,
-    out,
-):
-    """Flat shading: one colour per needed face, at the centroid with the face normal."""
-    terms = np.empty((3, 3))
-    for f in range(start, stop):
-        if face_needed[f]:
-            p, n = centroid_and_normal(vertices, faces, f)
-            v = view_vector(p, eye, view_dir, orthographic)
-            out[f] = shade(p, n, v, material, model, ambient, lights, shadows, output, terms)
-
-
-@njit(cache=True, nogil=True)
-def shade_vertices(
-    start,
-    stop,
-    vertex_needed,
-    vertices,
+    points,
     normals,
     eye,
     view_dir,
@@ -153,37 +137,54 @@ def shade_vertices(
     shadows,
     output,
     out,
+    scratch,
 ):
-    """Gouraud's first half: one colour per needed vertex, with the vertex normal."""
-    terms = np.empty((3, 3))
+    """The lighting equation at points ``[start, stop)`` with their unit normals: face centroids
+    for flat shading, vertices for Gouraud (one kernel, so the lighting code compiles once for
+    both)."""
+    terms = scratch[start // ITEM_CHUNK]
     for i in range(start, stop):
-        if vertex_needed[i]:
-            p = vertices[i]
-            v = view_vector(p, eye, view_dir, orthographic)
-            out[i] = shade(p, normals[i], v, material, model, ambient, lights, shadows, output, terms)
+        # Tuples, as in shade_pixels: one compiled version of the lighting code for all.
+        p = (points[i, 0], points[i, 1], points[i, 2])
+        n = (normals[i, 0], normals[i, 1], normals[i, 2])
+        v = view_vector(p, eye, view_dir, orthographic)
+        out[i, 0], out[i, 1], out[i, 2] = shade_with_scratch(
+            p, n, v, material, model, ambient, lights, shadows, output, terms
+        )
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def fill_face_colors(start, stop, face_id, face_color, out):
     """Flat shading's second half: each pixel takes its face's colour."""
     for row in range(start, stop):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                out[row, col] = face_color[f]
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = (
+                    face_color[f, 0],
+                    face_color[f, 1],
+                    face_color[f, 2],
+                )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, out):
     """Gouraud's second half: each pixel blends its face's three vertex colours."""
     for row in range(start, stop):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                out[row, col] = _blend(vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], bary[row, col])
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = _blend(
+                    vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], w
+                )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def shade_pixels(
     start,
     stop,
@@ -202,16 +203,43 @@ def shade_pixels(
     shadows,
     output,
     out,
+    scratch,
 ):
     """Phong shading: the lighting equation at every covered pixel."""
-    terms = np.empty((3, 3))
+    terms = scratch[start // ROW_CHUNK]
     for row in range(start, stop):
         for col in range(face_id.shape[1]):
             f = face_id[row, col]
             if f >= 0:
-                p, n = interpolated_point(vertices, normals, faces, f, bary[row, col])
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                p, n = interpolated_point(vertices, normals, faces, f, w)
                 v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col] = shade(p, n, v, material, model, ambient, lights, shadows, output, terms)
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
+                    p, n, v, material, model, ambient, lights, shadows, output, terms
+                )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+
+
+def _scratch(count: int, chunk: int) -> np.ndarray:
+    """One (3, 3) light_terms scratch per chunk of ``count`` items (chunks never share one)."""
+    return np.empty((max(1, -(-count // chunk)), 3, 3))
+
+
+def _shade_points(points: np.ndarray, normals: np.ndarray, lighting: Lighting) -> np.ndarray:
+    """``(k, 3)`` colours of :func:`shade_points` at ``(k, 3)`` points and unit normals."""
+    colors = np.empty((len(points), 3))
+    run_chunks(
+        shade_points,
+        len(points),
+        ITEM_CHUNK,
+        np.ascontiguousarray(points),
+        np.ascontiguousarray(normals),
+        *lighting.kernel_args(),
+        colors,
+        _scratch(len(points), ITEM_CHUNK),
+    )
+    return colors
 
 
 def shade_fragments(
@@ -229,36 +257,23 @@ def shade_fragments(
     """
     face_id, bary = fragments.face_id, fragments.bary
     height = face_id.shape[0]
-    color = np.zeros(face_id.shape + (3,))
-    visible_faces = np.zeros(len(faces), dtype=np.bool_)
-    visible_faces[face_id[face_id >= 0]] = True
+    color = np.empty(face_id.shape + (3,))  # every kernel below writes every pixel
+    if mode in ("lambert", "gouraud"):
+        visible_faces = np.zeros(len(faces), dtype=np.bool_)
+        visible_faces[face_id[face_id >= 0]] = True
     if mode == "lambert":
+        ids = np.flatnonzero(visible_faces).astype(np.int32)  # int32 like face_id: one compile
+        points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
+        run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
-        run_chunks(
-            shade_faces,
-            len(faces),
-            ITEM_CHUNK,
-            visible_faces,
-            vertices_world,
-            faces,
-            *lighting.kernel_args(),
-            face_color,
-        )
+        face_color[ids] = _shade_points(points, normals, lighting)
         run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
         visible_vertices[faces[visible_faces].ravel()] = True
+        ids = np.flatnonzero(visible_vertices)
         vertex_color = np.zeros((len(vertices_world), 3))
-        run_chunks(
-            shade_vertices,
-            len(vertices_world),
-            ITEM_CHUNK,
-            visible_vertices,
-            vertices_world,
-            normals_world,
-            *lighting.kernel_args(),
-            vertex_color,
-        )
+        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], lighting)
         run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
     elif mode == "phong":
         run_chunks(
@@ -272,6 +287,7 @@ def shade_fragments(
             faces,
             *lighting.kernel_args(),
             color,
+            _scratch(height, ROW_CHUNK),
         )
     else:
         raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")

@@ -6,7 +6,10 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from raster_edu import render
+from raster_edu.energy import directional_albedo
+from raster_edu.matching import match_parameter
 from raster_edu.plotting import (
+    albedo_figure,
     brdf_figure,
     brdf_lobe,
     buffers_figure,
@@ -60,6 +63,33 @@ def test_compare_any_scene_key_and_bad_values():
         compare(SMALL, vary="material.ks")
     with pytest.raises(ValueError, match="shininess"):
         compare(SMALL, vary="material.shininess", values=[-1])
+
+
+def test_compare_models_default_and_matched():
+    figure = compare(SMALL, vary="model")
+    titles = [ax.get_title() for ax in figure.axes if ax.images]
+    assert titles == [
+        f"model = {m}" for m in ("lambert", "phong", "blinn-phong", "gaussian", "cook-torrance", "oren-nayar")
+    ]
+    # Matched to the default Blinn-Phong n = 32, each model gets the parameter of equal half-width.
+    scene = {**SMALL, "material": {"shininess": 32.0}}
+    figure = compare(scene, vary="model", values=["phong", "cook-torrance", "lambert"], match=True)
+    phong_n = match_parameter(32.0, "blinn-phong", "phong").value
+    roughness = match_parameter(32.0, "blinn-phong", "beckmann").value
+    titles = [ax.get_title() for ax in figure.axes if ax.images]
+    assert titles == [
+        f"phong\nshininess = {phong_n:.3g}",
+        f"cook-torrance\nroughness = {roughness:.3g}",
+        "lambert\nno highlight lobe",
+    ]
+    images = shown_images(figure)
+    matched_ct = {**SMALL, "material": {"roughness": roughness}, "render": {"model": "cook-torrance"}}
+    np.testing.assert_array_equal(images[1], render(matched_ct).color)
+    assert "half-width at half maximum" in figure.get_suptitle()
+    with pytest.raises(ValueError, match="compare.match"):
+        compare(SMALL, vary="shading", match=True)
+    with pytest.raises(ValueError, match="no highlight lobe"):
+        compare({**SMALL, "render": {"model": "lambert"}}, vary="model", match=True)
 
 
 def test_ambient_component_is_ka_times_ia_times_c():
@@ -138,3 +168,14 @@ def test_coverage_and_buffers_figures(tmp_path):
     save_figure(figure, path, dpi=50)
     with Image.open(path) as image:
         assert image.size == (500, 180)
+
+
+def test_albedo_figure_draws_the_energy_integrals():
+    entries = [("lambert", "lambert", {"kd": 0.7}), ("phong n = 0", "phong", {"shininess": 0.0, "kd": 0.0})]
+    figure = albedo_figure(entries, angles_deg=[0, 60], n_theta=32, n_phi=64)
+    lambert, phong, limit = figure.axes[0].lines
+    np.testing.assert_allclose(lambert.get_ydata(), [0.7, 0.7], atol=1e-12)  # albedo = kd
+    # ks = 0.5 (default) times 1/cos θi: 0.5 at normal incidence, 1.0 at 60°.
+    np.testing.assert_allclose(phong.get_ydata(), [0.5, 1.0], rtol=1e-6)
+    assert phong.get_ydata()[1] == directional_albedo("phong", 60, entries[1][2], n_theta=32, n_phi=64).total
+    assert list(limit.get_ydata()) == [1.0, 1.0]
