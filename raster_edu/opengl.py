@@ -1,7 +1,7 @@
 """An OpenGL reference renderer (moderngl on Mesa's EGL), for cross-checks and benchmarks.
 
 It draws the same scene from the same float32 clip-space vertices that raster_edu rasterizes,
-with GLSL shaders written here that implement the lighting equation of
+with GLSL shaders (in raster_edu/glsl/) that implement the lighting equation of
 :mod:`raster_edu.lighting` independently. moderngl is a test dependency (the ``dev`` extra),
 imported only when a reference is asked for.
 
@@ -13,6 +13,7 @@ so the reference renders upside down (and with clockwise front faces) and is rea
 from __future__ import annotations
 
 from functools import lru_cache
+from importlib import resources
 
 import numpy as np
 
@@ -25,256 +26,20 @@ from raster_edu.transforms import transform_points
 MAX_LIGHTS = 8
 GLSL_VERSION = "#version 330\n"
 
-VERTEX_SHADER = """
-in vec4 in_clip;
-in vec3 in_position;   // world space
-in vec3 in_normal;     // world space, unit
-out vec3 v_position;
-out vec3 v_normal;
-out vec3 v_color;
-flat out vec3 v_flat_color;
-noperspective out vec3 v_color_affine;
-noperspective out vec3 v_position_affine;
-noperspective out vec3 v_normal_affine;
-uniform int shading;   // 0 flat (attributes are the face centroid and normal), 1 gouraud, 2 phong
-void main() {
-    gl_Position = vec4(in_clip.x, -in_clip.y, in_clip.z, in_clip.w);   // y flipped: see module doc
-    v_position = in_position;
-    v_normal = in_normal;
-    v_position_affine = in_position;
-    v_normal_affine = in_normal;
-    vec3 c = shading == 2 ? vec3(0.0) : shade(in_position, in_normal);
-    v_color = c;
-    v_color_affine = c;
-    v_flat_color = c;
-}
-"""
 
-FRAGMENT_SHADER = """
-in vec3 v_position;
-in vec3 v_normal;
-in vec3 v_color;
-flat in vec3 v_flat_color;
-noperspective in vec3 v_color_affine;
-noperspective in vec3 v_position_affine;
-noperspective in vec3 v_normal_affine;
-out vec4 frag;
-uniform int shading;
-uniform bool affine;
-void main() {
-    vec3 c;
-    if (shading == 0) {
-        c = v_flat_color;
-    } else if (shading == 1) {
-        c = affine ? v_color_affine : v_color;
-    } else {
-        vec3 p = affine ? v_position_affine : v_position;
-        vec3 n = affine ? v_normal_affine : v_normal;
-        float len = length(n);
-        c = shade(p, len > 0.0 ? n / len : n);
-    }
-    frag = vec4(c, 1.0);
-}
-"""
-
-LIGHTING_GLSL = """
-uniform vec3 eye;
-uniform vec3 view_dir;
-uniform bool orthographic;
-uniform vec3 mat_color;
-uniform vec3 mat_specular;
-uniform float ka;
-uniform float kd;
-uniform float ks;
-uniform float shininess;
-uniform int model;            // raster_edu.reflection.MODELS: 0 lambert, 1 phong, 2 blinn-phong,
-                              // 3 gaussian, 4/5 normalized phong/blinn-phong, 6 cook-torrance,
-                              // 7 oren-nayar, 8 ward
-uniform float gauss_m;
-uniform float roughness;
-uniform float f0;             // after ior and metallic
-uniform int distribution;     // 0 beckmann, 1 ggx
-uniform int geometry;         // 0 cook-torrance, 1 smith-ggx
-uniform int denominator;      // 0 pi, 1 four
-uniform float sigma;
-uniform float alpha_x;
-uniform float alpha_y;
-uniform vec3 tangent_axis;
-uniform vec3 ambient;
-uniform int n_lights;
-uniform int light_type[8];    // 0 directional, 1 point
-uniform vec3 light_color[8];
-uniform vec3 light_position[8];
-uniform vec3 light_direction[8];
-uniform vec3 light_attenuation[8];
-uniform vec2 light_cone[8];   // cos(inner), cos(outer) of a spot light
-uniform int shadow_light;     // the light with a shadow map, or -1
-uniform sampler2D shadow_map; // window depth, rendered by this reference from the light
-uniform mat4 shadow_clip;     // world -> the light's clip space (not y-flipped)
-uniform vec4 shadow_axis;     // distance along the light = dot(shadow_axis, (p, 1))
-uniform vec4 shadow_proj_z;   // P22, P23, P32, P33 of the light's projection
-uniform vec2 shadow_texel;    // texel width = x + y * distance
-uniform vec3 shadow_bias;     // constant, slope, pcf radius
-
-float cone_falloff(float c, float c_inner, float c_outer) {
-    if (c >= c_inner) return 1.0;
-    if (c <= c_outer) return 0.0;
-    float t = (c - c_outer) / (c_inner - c_outer);
-    return t * t * (3.0 - 2.0 * t);
-}
-
-float shadow_factor(vec3 p, vec3 n, vec3 l) {
-    float cos_theta = dot(n, l);
-    if (cos_theta <= 0.0) return 1.0;
-    float tan_theta = min(sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, 10.0);
-    vec4 clip = shadow_clip * vec4(p, 1.0);
-    if (clip.w <= 0.0) return 1.0;
-    int size = textureSize(shadow_map, 0).x;
-    float x_window = clamp((clip.x / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
-    float y_window = clamp((clip.y / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
-    // The depth map was drawn y-flipped, so texel row r holds what raster_edu keeps in image row r.
-    int col = int(floor(x_window));
-    int row = size - 1 - int(floor(y_window));
-    float d = dot(shadow_axis, vec4(p, 1.0));
-    float bias = shadow_bias.x + shadow_bias.y * (shadow_texel.x + shadow_texel.y * d) * tan_theta;
-    int radius = int(shadow_bias.z);
-    float lit = 0.0;
-    for (int dr = -radius; dr <= radius; ++dr) {
-        for (int dc = -radius; dc <= radius; ++dc) {
-            ivec2 texel = clamp(ivec2(col + dc, row + dr), ivec2(0), ivec2(size - 1));
-            float depth = texelFetch(shadow_map, texel, 0).r;
-            float z_ndc = 2.0 * depth - 1.0;
-            vec4 k = shadow_proj_z;
-            float occluder = -(k.y - z_ndc * k.w) / (z_ndc * k.z - k.x);   // -z_view of the texel
-            if (depth >= 1.0 || d - bias <= occluder) lit += 1.0;
-        }
-    }
-    float side = float(2 * radius + 1);
-    return lit / (side * side);
-}
-
-const float PI = 3.14159265358979;
-
-// Microfacet specular, written from the papers (not from reflection.py): the BRDF
-// F D G / (k (N.V)(N.L)) times PI (N.L), i.e. PI F D G / (k N.V).
-float microfacet(float nl, float nv, float nh, float vh) {
-    if (nv <= 0.0 || nh <= 0.0) return 0.0;
-    float r2 = roughness * roughness;
-    float d;
-    if (distribution == 1) {
-        float t = 1.0 + nh * nh * (r2 - 1.0);
-        d = r2 / (PI * t * t);
-    } else {
-        float c2 = nh * nh;
-        d = exp((c2 - 1.0) / (c2 * r2)) / (PI * r2 * c2 * c2);
-    }
-    float g;
-    if (geometry == 1) {
-        float gl = 2.0 * nl / (nl + sqrt(r2 + (1.0 - r2) * nl * nl));
-        float gv = 2.0 * nv / (nv + sqrt(r2 + (1.0 - r2) * nv * nv));
-        g = gl * gv;
-    } else {
-        g = vh > 0.0 ? clamp(min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh), 0.0, 1.0) : 0.0;
-    }
-    float fresnel = f0 + (1.0 - f0) * pow(1.0 - clamp(vh, 0.0, 1.0), 5.0);
-    return PI * fresnel * d * g / ((denominator == 0 ? PI : 4.0) * nv);
-}
-
-// Oren-Nayar with the angles themselves (reflection.py uses their sines and cosines).
-float oren_nayar(vec3 n, vec3 l, vec3 v, float nl) {
-    float nv = dot(n, v);
-    float s2 = sigma * sigma;
-    float theta_i = acos(clamp(nl, -1.0, 1.0));
-    float theta_r = acos(clamp(nv, 0.0, 1.0));
-    vec3 lt = l - nl * n;
-    vec3 vt = v - nv * n;
-    float len = length(lt) * length(vt);
-    float cos_phi = len > 1e-6 ? dot(lt, vt) / len : 0.0;
-    float a = 1.0 - 0.5 * s2 / (s2 + 0.33);
-    float b = 0.45 * s2 / (s2 + 0.09);
-    return nl * (a + b * max(cos_phi, 0.0) * sin(max(theta_i, theta_r)) * tan(min(theta_i, theta_r)));
-}
-
-float ward(vec3 n, vec3 h, float nl, float nv, float nh) {
-    if (nv <= 0.0 || nh <= 0.0) return 0.0;
-    vec3 t = cross(tangent_axis, n);
-    if (dot(t, t) < 1e-12) {
-        vec3 an = abs(n);
-        vec3 e = an.y <= an.z ? vec3(0, 1, 0) : vec3(0, 0, 1);
-        if (an.x <= an.y && an.x <= an.z) e = vec3(1, 0, 0);
-        t = cross(e, n);
-    }
-    t = normalize(t);
-    vec3 b = cross(n, t);
-    float x = dot(h, t) / alpha_x;
-    float y = dot(h, b) / alpha_y;
-    return exp(-(x * x + y * y) / (nh * nh)) * sqrt(nl / nv) / (4.0 * alpha_x * alpha_y);
-}
-
-vec3 shade(vec3 p, vec3 n) {
-    vec3 v = orthographic ? -view_dir : normalize(eye - p);
-    vec3 c = ka * ambient * mat_color;
-    for (int i = 0; i < n_lights; ++i) {
-        vec3 l;
-        float att = 1.0;
-        if (light_type[i] == 0) {
-            l = -light_direction[i];
-        } else {
-            vec3 to_light = light_position[i] - p;
-            float d = length(to_light);
-            l = to_light / d;
-            vec3 k = light_attenuation[i];
-            att = 1.0 / (k.x + k.y * d + k.z * d * d);
-        }
-        if (light_type[i] == 2) {
-            att *= cone_falloff(dot(-l, light_direction[i]), light_cone[i].x, light_cone[i].y);
-        }
-        if (i == shadow_light) {
-            att *= shadow_factor(p, n, l);
-        }
-        float n_dot_l = dot(n, l);
-        float diff = max(n_dot_l, 0.0);
-        float spec = 0.0;
-        if (n_dot_l > 0.0) {
-            vec3 h = normalize(l + v);
-            float r_dot_v = dot(2.0 * n_dot_l * n - l, v);
-            float n_dot_h = dot(n, h);
-            float n_dot_v = dot(n, v);
-            if (model == 1) {
-                spec = pow(max(r_dot_v, 0.0), shininess);
-            } else if (model == 2) {
-                spec = pow(max(n_dot_h, 0.0), shininess);
-            } else if (model == 3) {
-                float angle = acos(clamp(n_dot_h, -1.0, 1.0)) / gauss_m;
-                spec = exp(-angle * angle);
-            } else if (model == 4) {
-                spec = (shininess + 2.0) / 2.0 * pow(max(r_dot_v, 0.0), shininess) * n_dot_l;
-            } else if (model == 5) {
-                spec = (shininess + 8.0) / 8.0 * pow(max(n_dot_h, 0.0), shininess) * n_dot_l;
-            } else if (model == 6) {
-                spec = microfacet(n_dot_l, n_dot_v, n_dot_h, dot(v, h));
-            } else if (model == 7) {
-                diff = oren_nayar(n, l, v, n_dot_l);
-            } else if (model == 8) {
-                spec = ward(n, h, n_dot_l, n_dot_v, n_dot_h);
-            }
-        }
-        c += att * light_color[i] * (kd * mat_color * diff + ks * mat_specular * spec);
-    }
-    return clamp(c, 0.0, 1.0);
-}
-"""
+def _glsl(name: str) -> str:
+    """The text of ``raster_edu/glsl/<name>`` (shipped as package data)."""
+    return resources.files("raster_edu").joinpath("glsl", name).read_text(encoding="utf-8")
 
 
-DEPTH_VERTEX_SHADER = """
-in vec4 in_light_clip;
-void main() {
-    gl_Position = vec4(in_light_clip.x, -in_light_clip.y, in_light_clip.z, in_light_clip.w);
-}
-"""
-DEPTH_FRAGMENT_SHADER = """
-void main() {}
-"""
+# The shaders live in raster_edu/glsl/ so they read (and highlight) as GLSL. The lighting library
+# defines shade(), which the vertex shader calls for flat/Gouraud and the fragment shader for Phong.
+LIGHTING_GLSL = _glsl("lighting.glsl")
+VERTEX_SHADER = _glsl("vertex.glsl")
+FRAGMENT_SHADER = _glsl("fragment.glsl")
+# The shadow pass: depth only, from the light.
+DEPTH_VERTEX_SHADER = _glsl("shadow_depth_vertex.glsl")
+DEPTH_FRAGMENT_SHADER = _glsl("shadow_depth_fragment.glsl")
 
 
 class OpenGLUnavailable(RuntimeError):
@@ -301,7 +66,7 @@ def renderer_name() -> str:
 class ReferenceRenderer:
     """A scene uploaded once to OpenGL; :meth:`draw` renders it (repeatable, for benchmarks).
 
-    Only the features the GLSL above implements are accepted: the reflection models of
+    Only the features the GLSL in raster_edu/glsl/ implements are accepted: the reflection models of
     :data:`raster_edu.reflection.MODELS`, ambient, directional, point and spot lights, and with
     ``shadows = true`` the shadow map of one directional light, which this reference renders
     itself (:meth:`_shadow_pass`).

@@ -1,0 +1,2 @@
+// Shadow pass: no colour output; OpenGL writes the depth.
+void main() {}
