@@ -6,7 +6,8 @@ are a ``ValueError`` naming the key (``material.shininess: -1.0 must be >= 0``).
 The ``[material]`` table holds the lighting equation's coefficients (``color``,
 ``specular_color``, ``ka``, ``kd``, ``ks``, read by every model) and the parameters of the chosen
 reflection model (:data:`raster_edu.reflection.MODEL_KEYS`); a parameter the model does not read
-is an error, and defaults (:data:`MATERIAL_PARAMETERS`) fill in only the ones it reads.
+is an error, and defaults (:data:`raster_edu.scene_materials.MATERIAL_PARAMETERS`) fill in only
+the ones it reads. Lights are checked in :mod:`raster_edu.scene_lights`.
 """
 
 from __future__ import annotations
@@ -23,13 +24,14 @@ import numpy as np
 
 from raster_edu import meshes, teapot, transforms
 from raster_edu.rasterize import RASTERIZERS
-from raster_edu.reflection import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
+from raster_edu.reflection import MODEL_KEYS, MODELS
+from raster_edu.scene_lights import validate_lights
+from raster_edu.scene_materials import MATERIAL_PARAMETERS, validate_material
 from raster_edu.shading import SHADING_MODES
 from raster_edu.validation import (
     as_bool,
     as_choice,
     as_color,
-    as_direction,
     as_int,
     as_number,
     as_vector,
@@ -103,43 +105,6 @@ DEFAULTS: dict = {
         "tone_mapping": "none",
     },
 }
-# Reflection-model parameters: default and how each is checked. ``ior`` has no default: it is the
-# alternative to ``f0`` (f0 = ((ior − 1)/(ior + 1))²).
-MATERIAL_PARAMETERS: dict = {
-    "shininess": (32.0, lambda v, f: as_number(v, f, minimum=0.0)),
-    "m": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0, exclusive_minimum=True)),
-    # Roughness, αx and αy stop at 0.01: below it D's peak 1/(π α²) grows without bound.
-    "roughness": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
-    "metallic": (0.0, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0)),
-    "f0": (0.04, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0)),
-    "ior": (None, lambda v, f: as_number(v, f, minimum=1.0)),
-    "distribution": ("beckmann", lambda v, f: as_choice(v, DISTRIBUTIONS, f)),
-    "geometry": ("cook-torrance", lambda v, f: as_choice(v, GEOMETRIES, f)),
-    "denominator": ("four", lambda v, f: as_choice(v, DENOMINATORS, f)),
-    "sigma": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=np.pi / 2)),
-    "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
-    "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
-    "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: as_direction(v, f)),
-}
-LIGHT_KEYS = {
-    "ambient": {"type", "color", "intensity"},
-    "directional": {"type", "color", "intensity", "direction"},
-    "point": {"type", "color", "intensity", "position", "attenuation"},
-    "spot": {"type", "color", "intensity", "position", "direction", "inner_deg", "outer_deg", "attenuation"},
-    "area": {"type", "color", "intensity", "position", "normal", "up", "size", "samples", "attenuation"},
-}
-LIGHT_DEFAULTS = {
-    "color": [1.0, 1.0, 1.0],
-    "intensity": 1.0,
-    "attenuation": [1.0, 0.0, 0.0],
-    "inner_deg": 20.0,
-    "outer_deg": 30.0,
-    "up": [0.0, 1.0, 0.0],
-    "size": [1.0, 1.0],
-    "samples": 16,
-}
-MAX_SPOT_DEG = 89.0  # a cone up to a hemisphere; the spot's shadow map needs a frustum below 180°
-MAX_AREA_SAMPLES = 1024
 OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
 TONE_MAPPINGS = ("none", "reinhard")
 
@@ -264,8 +229,8 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
         image=_image(source.get("image", {})),
         camera=_camera(source.get("camera", {})),
         mesh=_mesh(source.get("mesh", {})),
-        material=_material(source.get("material", {}), render["model"]),
-        lights=_lights(source.get("lights", DEFAULTS["lights"])),
+        material=validate_material(source.get("material", {}), render["model"], DEFAULTS["material"]),
+        lights=validate_lights(source.get("lights", DEFAULTS["lights"])),
         render=render,
         base_dir=os.fspath(base_dir) if base_dir is not None else ".",
     )
@@ -353,107 +318,6 @@ def _mesh(table) -> dict:
     t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()
     transforms.model_matrix(t["translate"], t["rotate_deg"], t["scale"])  # validates scale
     return t
-
-
-def _material(table, model: str) -> dict:
-    check_keys(table, [*DEFAULTS["material"], *MATERIAL_PARAMETERS], "material")
-    reads = MODEL_KEYS[model]
-    for key in table:
-        if key in MATERIAL_PARAMETERS and key not in reads:
-            used = ", ".join(reads) or "no parameters"
-            raise ValueError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
-    if "f0" in table and "ior" in table:
-        raise ValueError("material.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
-    t = {**copy.deepcopy(DEFAULTS["material"]), **table}
-    material = {
-        "color": as_color(t["color"], "material.color").tolist(),
-        "specular_color": as_color(t["specular_color"], "material.specular_color").tolist(),
-    }
-    for key in ("ka", "kd", "ks"):
-        material[key] = as_number(t[key], f"material.{key}", minimum=0.0)
-    for key in reads:
-        default, check = MATERIAL_PARAMETERS[key]
-        if key in t or default is not None:
-            value = check(t.get(key, default), f"material.{key}")
-            material[key] = value.tolist() if isinstance(value, np.ndarray) else value
-    if "ior" in material:
-        del material["f0"]
-    return material
-
-
-def _lights(value) -> list:
-    if not isinstance(value, list):
-        raise ValueError("lights: expected a list of [[lights]] tables")
-    lights = []
-    for index, table in enumerate(value):
-        field = f"lights[{index}]"
-        if not isinstance(table, Mapping) or "type" not in table:
-            raise ValueError(f"{field}.type: every light needs a type ({', '.join(LIGHT_KEYS)})")
-        kind = as_choice(table["type"], LIGHT_KEYS, f"{field}.type")
-        check_keys(table, sorted(LIGHT_KEYS[kind]), field)
-        t = {**{k: v for k, v in LIGHT_DEFAULTS.items() if k in LIGHT_KEYS[kind]}, **table}
-        light = {
-            "type": kind,
-            "color": as_color(t["color"], f"{field}.color").tolist(),
-            "intensity": as_number(t["intensity"], f"{field}.intensity", minimum=0.0),
-        }
-        for key, what in (("direction", "the direction it travels"), ("position", "a position")):
-            if key in LIGHT_KEYS[kind] and key not in t:
-                raise ValueError(f"{field}.{key}: a {kind} light needs {what}")
-        if "direction" in t:
-            light["direction"] = _direction(t["direction"], f"{field}.direction")
-        if "position" in t:
-            light["position"] = as_vector(t["position"], 3, f"{field}.position").tolist()
-        if "attenuation" in t:
-            light["attenuation"] = _attenuation(t["attenuation"], f"{field}.attenuation")
-        if kind == "spot":
-            light.update(_cone(t, field))
-        elif kind == "area":
-            light.update(_panel(t, field))
-        lights.append(light)
-    return lights
-
-
-def _direction(value, field: str) -> list:
-    return as_direction(value, field).tolist()
-
-
-def _attenuation(value, field: str):
-    """``"inverse-square"`` (1/d²) or ``[constant, linear, quadratic]`` of 1/(c + l·d + q·d²)."""
-    if isinstance(value, str):
-        return as_choice(value, ("inverse-square",), field)
-    att = as_vector(value, 3, field)
-    if np.any(att < 0) or not np.any(att > 0):
-        raise ValueError(f'{field}: {att.tolist()} must be >= 0 and not all zero (or "inverse-square")')
-    return att.tolist()
-
-
-def _cone(t: Mapping, field: str) -> dict:
-    inner = as_number(t["inner_deg"], f"{field}.inner_deg", minimum=0.0, maximum=MAX_SPOT_DEG)
-    outer = as_number(t["outer_deg"], f"{field}.outer_deg", minimum=0.0, maximum=MAX_SPOT_DEG)
-    if outer < inner:
-        raise ValueError(f"{field}.outer_deg: {outer} must be >= inner_deg ({inner})")
-    return {"inner_deg": inner, "outer_deg": outer}
-
-
-def _panel(t: Mapping, field: str) -> dict:
-    """An area light's rectangle: normal, up (not parallel to it), size and a square sample count."""
-    if "normal" not in t:
-        raise ValueError(f"{field}.normal: an area light needs the normal of its emitting side")
-    normal = np.asarray(_direction(t["normal"], f"{field}.normal"))
-    up = np.asarray(_direction(t["up"], f"{field}.up"))
-    if np.linalg.norm(np.cross(normal, up)) < 1e-9 * np.linalg.norm(normal) * np.linalg.norm(up):
-        raise ValueError(f"{field}.up: {up.tolist()} must not be parallel to normal {normal.tolist()}")
-    size = as_vector(t["size"], 2, f"{field}.size")
-    if np.any(size <= 0):
-        raise ValueError(f"{field}.size: {size.tolist()} must be two positive numbers [width, height]")
-    samples = as_int(t["samples"], f"{field}.samples", 1, MAX_AREA_SAMPLES)
-    if round(np.sqrt(samples)) ** 2 != samples:
-        raise ValueError(
-            f"{field}.samples: {samples} must be a square number (1, 4, 9, 16, ...): "
-            "the samples are the cells of a k x k grid"
-        )
-    return {"normal": normal.tolist(), "up": up.tolist(), "size": size.tolist(), "samples": samples}
 
 
 def _render(table) -> dict:
