@@ -31,9 +31,9 @@ import numpy as np
 
 from raster_edu import render
 from raster_edu.course import setup
+from raster_edu.edges import edge_bias, edge_value
 from raster_edu.explain import explain
 from raster_edu.plotting import coverage_figure
-from raster_edu.rasterize import edge_bias, edge_value
 
 lesson = setup("01")
 

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from raster_edu import clipping, views
+from raster_edu.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
 from raster_edu.lighting import (
     AREA_SAMPLE,
     L_COLOR,
@@ -31,16 +32,7 @@ from raster_edu.lighting import (
     light_terms,
     shade,
 )
-from raster_edu.rasterize import (
-    HALF,
-    SUBPIXEL,
-    classify,
-    edge_bias,
-    edge_value,
-    rasterize,
-    triangle_setup,
-    window_coordinates,
-)
+from raster_edu.rasterize import classify, rasterize
 from raster_edu.reflection import dot, halfway, reflect
 from raster_edu.render import apply_overrides, encode_gamma, scene_lighting, transform_mesh
 from raster_edu.scene import Scene, load_scene

@@ -16,11 +16,12 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from tqdm.auto import tqdm
 
+from raster_edu.edges import SUBPIXEL, window_coordinates
 from raster_edu.energy import directional_albedo
 from raster_edu.images import atomic_path
 from raster_edu.lighting import M_KD, M_KS, M_PARAMS
 from raster_edu.matching import LOBES, model_lobe, switch_model
-from raster_edu.rasterize import SUBPIXEL, rasterize, window_coordinates
+from raster_edu.rasterize import rasterize
 from raster_edu.reflection import MODELS, reflection_factors
 from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene

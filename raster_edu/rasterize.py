@@ -1,8 +1,9 @@
 """Rasterization: which pixels each triangle covers, and which triangle is nearest at each pixel.
 
-Window coordinates are snapped to a fixed-point grid of 1/256 pixel (as GPUs do), so every
-edge function is an exact 64-bit integer: a pixel centre that lies exactly on an edge shared
-by two triangles is decided by the *top-left rule* and drawn by exactly one of them.
+The stages, each in its own module: clipping (:mod:`raster_edu.clipping`), window coordinates
+in 1/256-pixel fixed point and the edge functions with the top-left rule
+(:mod:`raster_edu.edges`), sorting triangles into bands of rows (:mod:`raster_edu.binning`);
+here, the two ways of walking a triangle, the z-buffer, and the barycentric weights per pixel.
 
 Two rasterizers give identical coverage:
 
@@ -22,15 +23,23 @@ import numpy as np
 from numba import njit
 
 from raster_edu import clipping
+from raster_edu.binning import BAND, TRIANGLE_CHUNK, bin_triangles
 from raster_edu.clipping import classify_faces, vertex_outcodes
+from raster_edu.edges import (
+    HALF,
+    SUBPIXEL,
+    VERTEX_CHUNK,
+    bounding_box,
+    ceil_div,
+    edge_bias,
+    edge_value,
+    floor_div,
+    triangle_setup,
+    window_coordinates,
+)
 from raster_edu.workers import run_chunks
 
-SUBPIXEL = 256  # fixed-point steps per pixel
-HALF = SUBPIXEL // 2  # a pixel centre's offset
-BAND = 8  # rows per band; bands are the unit of parallel work
 RASTERIZERS = ("barycentric", "scanline")
-VERTEX_CHUNK = 32768  # vertices per unit of parallel work
-TRIANGLE_CHUNK = 32768  # triangles per unit of parallel work in binning
 BAND_CHUNK = 2  # bands per unit of parallel work in drawing
 
 
@@ -48,93 +57,6 @@ class Fragments:
     bary: np.ndarray
 
 
-@njit(cache=True, nogil=True, _nrt=False)
-def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
-    """Perspective divide and viewport transform of vertices ``[start, stop)``, to fixed-point
-    x, y and float depth.
-
-    ``x_window = (x/w + 1)·W/2``, ``y_window = (y/w + 1)·H/2`` (y up) and ``z = (z/w + 1)/2``.
-    Vertices with ``w ≤ 0`` are only ever used after clipping has replaced them, so they get zeros.
-    """
-    for i in range(start, stop):
-        w = vertices_clip[i, 3]
-        if w <= 0.0:
-            out_x[i] = 0
-            out_y[i] = 0
-            out_z[i] = 0.0
-            out_inv_w[i] = 0.0
-            continue
-        inv_w = 1.0 / w
-        x_window = (vertices_clip[i, 0] * inv_w + 1.0) * (0.5 * width)
-        y_window = (vertices_clip[i, 1] * inv_w + 1.0) * (0.5 * height)
-        out_x[i] = np.int64(np.rint(x_window * SUBPIXEL))
-        out_y[i] = np.int64(np.rint(y_window * SUBPIXEL))
-        out_z[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
-        out_inv_w[i] = inv_w
-
-
-@njit(cache=True, inline="always")
-def _floor_div(a, b):
-    """``floor(a / b)`` for integers with ``b > 0`` (exact, unlike float division)."""
-    return a // b
-
-
-@njit(cache=True, inline="always")
-def _ceil_div(a, b):
-    """``ceil(a / b)`` for integers with ``b > 0``."""
-    return -((-a) // b)
-
-
-@njit(cache=True, _nrt=False, inline="always")
-def triangle_setup(x, y, corners, cull_backfaces):
-    """Fixed-point corners of one triangle, in counter-clockwise order, or None if not drawn.
-
-    Returns ``(x0, y0, x1, y1, x2, y2, area2, swapped)`` where ``area2`` is twice the area in
-    fixed-point units (0 when the triangle is not drawn: zero area, or a culled back face) and
-    ``swapped`` says corners 1 and 2 were exchanged to make the order counter-clockwise.
-    """
-    a, b, c = corners[0], corners[1], corners[2]
-    area2 = (x[b] - x[a]) * (y[c] - y[a]) - (x[c] - x[a]) * (y[b] - y[a])
-    if area2 < 0:
-        # Clockwise on screen: a back face (OpenGL's front faces are counter-clockwise).
-        if cull_backfaces:
-            area2 = 0
-        return x[a], y[a], x[c], y[c], x[b], y[b], -area2, True
-    return x[a], y[a], x[b], y[b], x[c], y[c], area2, False
-
-
-@njit(cache=True, inline="always")
-def edge_bias(xa, ya, xb, yb):
-    """0 for a top or left edge, −1 otherwise: ``E + bias ≥ 0`` is the top-left inclusion test.
-
-    With y up and counter-clockwise corners the interior lies left of each edge a → b. A *left*
-    edge runs downwards (dy < 0); a *top* edge is horizontal and runs towards −x. A pixel centre
-    exactly on an edge belongs to the triangle only if that edge is top or left, so a centre on
-    an edge shared by two triangles is drawn once: by the triangle for which the edge is top-left.
-    """
-    dx = xb - xa
-    dy = yb - ya
-    if dy < 0 or (dy == 0 and dx < 0):
-        return 0
-    return -1
-
-
-@njit(cache=True, inline="always")
-def edge_value(xa, ya, xb, yb, px, py):
-    """The edge function ``E_ab(p) = (b − a) × (p − a)``: > 0 left of a → b, 0 on the line."""
-    return (xb - xa) * (py - ya) - (yb - ya) * (px - xa)
-
-
-@njit(cache=True, inline="always")
-def _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
-    """Pixel columns and window rows whose centres can lie inside the triangle, clamped."""
-    i0 = max(_ceil_div(min(x0, x1, x2) - HALF, SUBPIXEL), 0)
-    i1 = min(_floor_div(max(x0, x1, x2) - HALF, SUBPIXEL), width - 1)
-    j0 = max(_ceil_div(min(y0, y1, y2) - HALF, SUBPIXEL), row_lo)
-    j1 = min(_floor_div(max(y0, y1, y2) - HALF, SUBPIXEL), row_hi)
-    return i0, i1, j0, j1
-
-
 @njit(cache=True, inline="always")
 def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
@@ -150,9 +72,9 @@ def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
 def _span(e_at_0, step, lo, hi):
     """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
     if step > 0:
-        lo = max(lo, _ceil_div(-e_at_0, step))
+        lo = max(lo, ceil_div(-e_at_0, step))
     elif step < 0:
-        hi = min(hi, _floor_div(e_at_0, -step))
+        hi = min(hi, floor_div(e_at_0, -step))
     elif e_at_0 < 0:
         return lo, lo - 1
     return lo, hi
@@ -171,7 +93,7 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
         z0, z1, z2 = z[c[0]], z[c[1]], z[c[2]]
         if swapped:
             z1, z2 = z2, z1
-        i0, i1, j0, j1 = _bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi)
+        i0, i1, j0, j1 = bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi)
         if i0 > i1 or j0 > j1:
             continue
         # w_k is the edge opposite corner k; stepping one pixel right adds step_k.
@@ -216,78 +138,6 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                     w2 = e2 + step2 * i
                     if w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0:
                         _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
-
-
-@njit(cache=True, nogil=True, _nrt=False)
-def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backfaces, first, last, counts):
-    """Binning, first pass over triangles ``[start, stop)``: the bands each one touches.
-
-    A triangle that draws nothing (zero area, culled, or no pixel centre in its bounding box)
-    gets an empty range. ``counts[k, b]`` is how many triangles of chunk ``k`` touch band ``b``.
-    """
-    k = start // chunk
-    for t in range(start, stop):
-        first[t], last[t] = 0, -1
-        x0, y0, x1, y1, x2, y2, area2, _ = triangle_setup(x, y, tri_corners[t], cull_backfaces)
-        if area2 == 0:
-            continue
-        i0, i1, j0, j1 = _bounding_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
-        if i0 > i1 or j0 > j1:
-            continue
-        first[t], last[t] = j0 // BAND, j1 // BAND
-        for b in range(first[t], last[t] + 1):
-            counts[k, b] += 1
-
-
-@njit(cache=True, nogil=True, _nrt=False)
-def fill_bands(start, stop, chunk, first, last, cursor, members):
-    """Binning, second pass: write triangles ``[start, stop)`` into their bands' lists.
-
-    ``cursor[k, b]`` is where chunk ``k``'s part of band ``b``'s list begins; chunks follow each
-    other in triangle order, so every band lists its triangles in the mesh's order."""
-    k = start // chunk
-    for t in range(start, stop):
-        for b in range(first[t], last[t] + 1):
-            members[cursor[k, b]] = t
-            cursor[k, b] += 1
-
-
-def bin_triangles(tri_corners, x, y, width, height, cull_backfaces):
-    """Sort triangles into bands of BAND rows, keeping their order within each band.
-
-    Returns ``(offsets, members)``: band b's triangles are ``members[offsets[b]:offsets[b+1]]``.
-    Both passes run in parallel over chunks of triangles; the merge is a prefix sum in
-    (band, chunk) order, so the lists do not depend on the thread count.
-    """
-    count = len(tri_corners)
-    bands = (height + BAND - 1) // BAND
-    chunks = max(1, -(-count // TRIANGLE_CHUNK))
-    first = np.empty(count, dtype=np.int32)
-    last = np.empty(count, dtype=np.int32)
-    counts = np.zeros((chunks, bands), dtype=np.int64)
-    run_chunks(
-        count_bands,
-        count,
-        TRIANGLE_CHUNK,
-        TRIANGLE_CHUNK,
-        tri_corners,
-        x,
-        y,
-        width,
-        height,
-        cull_backfaces,
-        first,
-        last,
-        counts,
-    )
-    per_band = counts.sum(axis=0)
-    offsets = np.zeros(bands + 1, dtype=np.int64)
-    np.cumsum(per_band, out=offsets[1:])
-    # Chunk k's part of band b starts after the earlier bands and after chunks 0..k-1 of band b.
-    cursor = offsets[:-1][None, :] + np.cumsum(counts, axis=0) - counts
-    members = np.empty(offsets[-1], dtype=np.int32)
-    run_chunks(fill_bands, count, TRIANGLE_CHUNK, TRIANGLE_CHUNK, first, last, cursor, members)
-    return offsets, members
 
 
 @njit(cache=True, _nrt=False)
@@ -410,17 +260,6 @@ def draw_bands(
             out_face,
             out_bary,
         )
-
-
-def window_coordinates(vertices_clip: np.ndarray, width: int, height: int):
-    """``(x, y, z, inv_w)`` of ``(n, 4)`` clip-space points: fixed-point window x and y (int64,
-    1/256 pixel), window depth and 1/w, exactly as the rasterizer computes them."""
-    vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
-    count = len(vertices_clip)
-    x, y = np.empty(count, dtype=np.int64), np.empty(count, dtype=np.int64)
-    z, inv_w = np.empty(count), np.empty(count)
-    run_chunks(project_to_window, count, VERTEX_CHUNK, vertices_clip, width, height, x, y, z, inv_w)
-    return x, y, z, inv_w
 
 
 def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:

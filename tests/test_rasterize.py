@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from raster_edu import meshes, reference, transforms
-from raster_edu.rasterize import edge_bias, edge_value, rasterize
+from raster_edu.edges import edge_bias, edge_value
+from raster_edu.rasterize import rasterize
 
 
 def window_to_clip(xy, width, height, z=0.0):

@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from raster_edu.edges import SUBPIXEL, window_coordinates
 from raster_edu.lighting import OUT_COLOR, light_sample, light_terms, shade
-from raster_edu.rasterize import SUBPIXEL, window_coordinates
 from raster_edu.reflection import dot, halfway, reflect
 from raster_edu.render import Frame, Geometry, scene_lighting, transform_mesh
 from raster_edu.scene import Scene, load_scene
@@ -152,7 +152,7 @@ def window_positions(scene: Scene, points_world) -> np.ndarray:
     """``(k, 3)`` window ``x, y`` (pixels, y up, as the rasterizer snaps them to 1/256) and depth.
 
     The points go through the scene's view and projection and the rasterizer's own viewport
-    transform (:func:`raster_edu.rasterize.window_coordinates`).
+    transform (:func:`raster_edu.edges.window_coordinates`).
     """
     points_world = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
     clip = transform_points(scene.projection_matrix() @ scene.view_matrix(), points_world)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.rasterize import SUBPIXEL, triangle_setup
+from raster_edu.edges import SUBPIXEL, triangle_setup
 from raster_edu.reflection import dot
 from raster_edu.shading import centroid_and_normal
 from raster_edu.transforms import transform_points
