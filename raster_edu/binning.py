@@ -18,7 +18,7 @@ BAND = 8  # rows per band; bands are the unit of parallel work
 TRIANGLE_CHUNK = 32768  # triangles per unit of parallel work in binning
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backfaces, first, last, counts):
     """Binning, first pass over triangles ``[start, stop)``: the bands each one touches.
 
@@ -39,7 +39,7 @@ def count_bands(start, stop, chunk, tri_corners, x, y, width, height, cull_backf
             counts[k, b] += 1
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def fill_bands(start, stop, chunk, first, last, cursor, members):
     """Binning, second pass: write triangles ``[start, stop)`` into their bands' lists.
 

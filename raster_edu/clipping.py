@@ -42,7 +42,7 @@ VIEW_VOLUME = np.array(
 )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _outside_bits(x, y, z, w, planes):
     """Bit ``p`` set where the point ``(x, y, z, w)`` is outside plane ``p``."""
     bits = 0
@@ -53,7 +53,7 @@ def _outside_bits(x, y, z, w, planes):
     return bits
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out_view, out_clip):
     """Cohen–Sutherland style outcodes of vertices ``[start, stop)``: one bit per plane that the
     vertex is outside of, for the view volume and for the near plane plus guard band.
@@ -65,7 +65,7 @@ def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out
         out_clip[i] = _outside_bits(x, y, z, w, near_and_guard)
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def classify_faces(start, stop, faces, code_view, code_clip, out_class):
     """Mark faces ``[start, stop)`` REJECT (all corners outside one view-volume plane: the AND of
     their outcodes is not 0), CLIP (some corner outside the near plane or the guard band: the OR
@@ -80,7 +80,7 @@ def classify_faces(start, stop, faces, code_view, code_clip, out_class):
             out_class[f] = DRAW
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _clip_polygon(poly, count, plane, out):
     """One Sutherland–Hodgman pass of a polygon of ``count`` rows ``(x, y, z, w, b0, b1, b2)``
     against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.
@@ -106,7 +106,7 @@ def _clip_polygon(poly, count, plane, out):
     return kept
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def clip_faces(vertices_clip, faces, face_ids, planes):
     """Clip each listed face against every plane and fan-triangulate what is left.
 

@@ -18,7 +18,7 @@ HALF = SUBPIXEL // 2  # a pixel centre's offset
 VERTEX_CHUNK = 32768  # vertices per unit of parallel work
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, out_z, out_inv_w):
     """Perspective divide and viewport transform of vertices ``[start, stop)``, to fixed-point
     x, y and float depth.
@@ -54,19 +54,19 @@ def window_coordinates(vertices_clip: np.ndarray, width: int, height: int):
     return x, y, z, inv_w
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def floor_div(a, b):
     """``floor(a / b)`` for integers with ``b > 0`` (exact, unlike float division)."""
     return a // b
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def ceil_div(a, b):
     """``ceil(a / b)`` for integers with ``b > 0``."""
     return -((-a) // b)
 
 
-@njit(cache=True, _nrt=False, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, _nrt=False, inline="always")
 def triangle_setup(x, y, corners, cull_backfaces):
     """Fixed-point corners of one triangle, in counter-clockwise order, or None if not drawn.
 
@@ -84,7 +84,7 @@ def triangle_setup(x, y, corners, cull_backfaces):
     return x[a], y[a], x[b], y[b], x[c], y[c], area2, False
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def edge_bias(xa, ya, xb, yb):
     """0 for a top or left edge, −1 otherwise: ``E + bias ≥ 0`` is the top-left inclusion test.
 
@@ -100,13 +100,13 @@ def edge_bias(xa, ya, xb, yb):
     return -1
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def edge_value(xa, ya, xb, yb, px, py):
     """The edge function ``E_ab(p) = (b − a) × (p − a)``: > 0 left of a → b, 0 on the line."""
     return (xb - xa) * (py - ya) - (yb - ya) * (px - xa)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def bounding_box(x0, y0, x1, y1, x2, y2, width, row_lo, row_hi):
     """Pixel columns and window rows whose centres can lie inside the triangle, clamped."""
     i0 = max(ceil_div(min(x0, x1, x2) - HALF, SUBPIXEL), 0)

@@ -47,7 +47,7 @@ class Albedo:
     total: float
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def _albedo_kernel(model, params, theta_i, mu, weights, n_phi):
     """``(diffuse, specular)`` albedo integrals for light at ``theta_i`` radians (see module doc)."""
     n = np.array([0.0, 0.0, 1.0])

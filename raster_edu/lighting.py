@@ -148,7 +148,7 @@ def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
     return np.concatenate([head, params]).astype(np.float64)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
@@ -159,7 +159,7 @@ def light_direction(light, p):
     return normalize(to_light), distance
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def attenuation(light, distance):
     """Distance falloff ``1 / (c + l·d + q·d²)`` of a positioned light; 1 for a directional light.
 
@@ -174,7 +174,7 @@ def attenuation(light, distance):
     return 1.0 / max(c + lin * distance + quad * distance * distance, 1e-12)
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def cone_falloff(cos_angle, cos_inner, cos_outer):
     """A spot light's cone: 1 for ``cos θ ≥ cos(inner)``, 0 for ``cos θ ≤ cos(outer)``, and between
     them the smoothstep ``t²(3 − 2t)`` of ``t = (cos θ − cos outer) / (cos inner − cos outer)``,
@@ -187,13 +187,13 @@ def cone_falloff(cos_angle, cos_inner, cos_outer):
     return t * t * (3.0 - 2.0 * t)
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def axis_dot(light, l):
     """``direction · l``: the light's axis (spot) or panel normal (area sample) against ``l``."""
     return light[L_DIRECTION] * l[0] + light[L_DIRECTION + 1] * l[1] + light[L_DIRECTION + 2] * l[2]
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def spot_factor(light, l):
     """How strongly a light emits towards the point that sees it in direction ``l``: the cone
     falloff of a spot, the emission cosine ``max(n_panel · −L, 0)`` of an area-light sample, 1
@@ -206,7 +206,7 @@ def spot_factor(light, l):
     return 1.0
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, _nrt=False)
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 
@@ -221,7 +221,7 @@ def light_sample(light, p, n, v, material, model):
     return l, distance, attenuation(light, distance), spot_factor(light, l), diffuse, specular
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def light_shadow(light, p, n, l, shadows):
     """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup).
 
@@ -232,7 +232,7 @@ def light_shadow(light, p, n, l, shadows):
     return visibility(shadows, int(light[L_SHADOW]), int(light[L_SHADOW + 1]), p, n, l)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
@@ -255,7 +255,7 @@ def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
             out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, output, terms):
     """What ``output`` asks for at one point (an ``OUT_*`` id), as ``(r, g, b)``:
 
@@ -281,7 +281,7 @@ def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, outpu
     )
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def shade(p, n, v, material, model, ambient, lights, shadows, output, terms=None):
     """:func:`shade_with_scratch`, allocating the scratch array when none is given."""
     if terms is None:

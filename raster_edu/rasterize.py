@@ -57,7 +57,7 @@ class Fragments:
     bary: np.ndarray
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
     beyond the far plane."""
@@ -68,7 +68,7 @@ def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
         tri_buf[row, i] = t
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _span(e_at_0, step, lo, hi):
     """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
     if step > 0:
@@ -80,7 +80,7 @@ def _span(e_at_0, step, lo, hi):
     return lo, hi
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, _nrt=False)
 def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf):
     """Rasterize the listed triangles into the rows of one band, in list order."""
     row_lo = band * BAND
@@ -140,7 +140,7 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                         _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, _nrt=False)
 def resolve_rows(
     row_lo,
     row_hi,
@@ -196,7 +196,7 @@ def resolve_rows(
                     )
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def draw_bands(
     start,
     stop,

@@ -63,7 +63,7 @@ class Lighting:
         )
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def view_vector(p, eye, view_dir, orthographic):
     """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
     if orthographic:
@@ -71,7 +71,7 @@ def view_vector(p, eye, view_dir, orthographic):
     return normalize((eye[0] - p[0], eye[1] - p[1], eye[2] - p[2]))
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def centroid_and_normal(vertices, faces, f):
     """Centroid of face ``f`` and its unit geometric normal ``(b − a) × (c − a)`` (3-tuples)."""
     a, b, c = vertices[faces[f, 0]], vertices[faces[f, 1]], vertices[faces[f, 2]]
@@ -82,7 +82,7 @@ def centroid_and_normal(vertices, faces, f):
     return centroid, normalize(cross)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _blend(values, a, b, c, bary):
     """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
     return (
@@ -92,7 +92,7 @@ def _blend(values, a, b, c, bary):
     )
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def interpolated_point(vertices, normals, faces, f, bary):
     """Position and renormalised normal at barycentric ``bary`` of face ``f`` (the Phong inputs).
 
@@ -112,7 +112,7 @@ def interpolated_point(vertices, normals, faces, f, bary):
 # lighting kernels take ``scratch``, one (3, 3) array per chunk for light_terms.
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals):
     """Flat shading's inputs: centroid and unit geometric normal of faces ``face_ids[start:stop]``."""
     for k in range(start, stop):
@@ -121,7 +121,7 @@ def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals)
         out_normals[k, 0], out_normals[k, 1], out_normals[k, 2] = n
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def shade_points(
     start,
     stop,
@@ -153,7 +153,7 @@ def shade_points(
         )
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def fill_face_colors(start, stop, face_id, face_color, out):
     """Flat shading's second half: each pixel takes its face's colour."""
     for row in range(start, stop):
@@ -169,7 +169,7 @@ def fill_face_colors(start, stop, face_id, face_color, out):
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, out):
     """Gouraud's second half: each pixel blends its face's three vertex colours."""
     for row in range(start, stop):
@@ -184,7 +184,7 @@ def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, o
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def shade_pixels(
     start,
     stop,

@@ -217,7 +217,7 @@ def stack_shadow_maps(
     )
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)
 def cube_face(d):
     """Index of the cube face (order of :data:`CUBE_FACES`) that direction ``d`` passes through."""
     ax = 0
@@ -228,7 +228,7 @@ def cube_face(d):
     return 2 * ax + (1 if d[ax] < 0.0 else 0)
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def map_visibility(shadows, m, p, tan_theta):
     """Fraction of the PCF block of map ``m`` that sees ``p`` (1 lit, 0 shadowed).
 
@@ -267,7 +267,7 @@ def map_visibility(shadows, m, p, tan_theta):
     return lit / (side * side)
 
 
-@njit(cache=True)
+@njit(cache=True, no_cfunc_wrapper=True)
 def visibility(shadows, first, count, p, n, l):
     """How much of one light reaches ``p`` past the mesh: 1 lit, 0 in full shadow.
 
