@@ -13,6 +13,12 @@ reference counting. Each array view a kernel makes (``lights[i]``, a corner row)
 otherwise cost an atomic increment and decrement, on a counter that both threads share — about
 half the time of Phong shading. Such a kernel may not allocate; it gets scratch space passed in.
 
+Every kernel is also compiled with ``no_cfunc_wrapper=True``. Numba would otherwise build, for
+each compiled function, a second C-callable entry point that only serves to pass the function
+as a value to other compiled code — which the package never does; leaving it out takes about a
+tenth off the first compile. Helpers that only other kernels call (never Python code, tests or
+lessons) likewise skip the Python-callable wrapper (``no_cpython_wrapper=True``).
+
 The thread count is Numba's (``NUMBA_NUM_THREADS``, by default the number of cores).
 With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply take turns.
 """

@@ -39,3 +39,43 @@ def test_a_kernel_error_reaches_the_caller(monkeypatch):
 
     with pytest.raises(ValueError, match="chunk failed"):
         workers.run_chunks(failing, 30, 10)
+
+
+def _njit_decorators():
+    """``(module, function, keyword names)`` of every ``@njit(...)`` in the package's sources."""
+    import ast
+    from pathlib import Path
+
+    for path in sorted(Path(workers.__file__).parent.glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef):
+                for decorator in node.decorator_list:
+                    if isinstance(decorator, ast.Call) and getattr(decorator.func, "id", "") == "njit":
+                        yield path.stem, node.name, {keyword.arg for keyword in decorator.keywords}
+
+
+def test_every_kernel_is_cached_and_has_no_cfunc_wrapper():
+    found = list(_njit_decorators())
+    assert len(found) > 40  # the walk really saw the kernels
+    missing = [
+        f"{module}.{name}" for module, name, keys in found if not {"cache", "no_cfunc_wrapper"} <= keys
+    ]
+    assert missing == []
+
+
+def test_helpers_without_a_python_wrapper_are_only_called_from_kernels():
+    # Such a helper cannot be called from Python, so no test, lesson, worked example or
+    # benchmark may call it (inside the package, the renders in the other tests exercise them).
+    from pathlib import Path
+
+    root = Path(workers.__file__).parent.parent
+    helpers = [name for _, name, keys in _njit_decorators() if "no_cpython_wrapper" in keys]
+    assert helpers
+    outside = [
+        p
+        for folder in ("tests", "lessons", "worked_examples", "benchmarks")
+        for p in (root / folder).rglob("*.py")
+    ]
+    for path in outside:
+        text = path.read_text()
+        assert not [name for name in helpers if f"{name}(" in text], path
