@@ -2,6 +2,7 @@
 
     python benchmarks/bench_vs_opengl.py            # everything (a few minutes)
     python benchmarks/bench_vs_opengl.py --quick    # fewer repeats, no 2048² sweep
+    python benchmarks/bench_vs_opengl.py --startup  # only the compile and warm start-up probes
 
 The scene: an icosphere (subdivisions 5 / 7 / 8 = 20 480 / 327 680 / 1 310 720 triangles) seen
 from 3 units away, Blinn-Phong, an ambient light and one point light, no back-face culling.
@@ -20,7 +21,8 @@ alternating so that both see the same machine load):
 Ratio = llvmpipe ms / raster_edu ms (above 1: raster_edu is faster).
 The other figures are measured in fresh subprocesses (``--probe``): compile time with an empty
 kernel cache, the first render with a warm cache (import included), peak RSS, and whether the
-image is bit-identical with 1 and 2 threads.
+image is bit-identical with 1 and 2 threads. The two start-up figures are the median of
+``--startup-runs`` pairs of fresh processes (each pair: one empty cache, compiled, then loaded).
 """
 
 from __future__ import annotations
@@ -162,6 +164,36 @@ def run_probe(kind: str, **env: str) -> dict:
 # ------------------------------------------------------------------------------------------
 
 
+def load_average() -> str:
+    return " ".join(f"{value:.2f}" for value in os.getloadavg())
+
+
+def startup(runs: int) -> None:
+    """Print the compile and warm-start figures: each run, then the medians."""
+    cold, warm = [], []
+    for run in range(runs):
+        with tempfile.TemporaryDirectory() as cache:
+            cold.append(run_probe("compile", NUMBA_CACHE_DIR=cache))
+            warm.append(run_probe("warm", NUMBA_CACHE_DIR=cache))
+        print(
+            f"  start-up run {run + 1}: compile {cold[-1]['total_s']:.2f} s, warm first render "
+            f"{warm[-1]['total_s']:.2f} s (import {warm[-1]['import_s']:.2f} s); "
+            f"load average {load_average()}",
+            flush=True,
+        )
+    median = {key: float(np.median([probe[key] for probe in warm])) for key in warm[0]}
+    print(
+        f"first compile of all kernels (fresh process, empty cache): "
+        f"{np.median([probe['total_s'] for probe in cold]):.1f} s "
+        f"(import {np.median([probe['import_s'] for probe in cold]):.2f} s), median of {runs}"
+    )
+    print(
+        f"first render in a new process with a warm cache (20k phong at 1024², import included): "
+        f"{median['total_s']:.2f} s (import {median['import_s']:.2f} s, of which hashing the package sources "
+        f"for the cache folder {1000 * median['hash_s']:.1f} ms), median of {runs}"
+    )
+
+
 def table(rows: list[tuple]) -> str:
     lines = [
         "| mode | triangles | resolution | raster_edu ms | llvmpipe ms | ratio |",
@@ -176,20 +208,25 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5, help="timed frames per case (median)")
     parser.add_argument("--quick", action="store_true", help="3 repeats and no 2048² sweep")
+    parser.add_argument("--startup", action="store_true", help="only the start-up probes")
+    parser.add_argument("--startup-runs", type=int, default=3, help="fresh-process pairs (median)")
     parser.add_argument("--probe", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.probe:
         print(json.dumps(probe(args.probe)))
         return
     repeats = 3 if args.quick else args.repeats
+    if args.startup:
+        print(f"load average at start: {load_average()}")
+        startup(args.startup_runs)
+        return
 
     import raster_edu
     from raster_edu.opengl import renderer_name
     from raster_edu.workers import thread_count
 
     print(f"raster_edu threads: {thread_count()}, OpenGL: {renderer_name()}, cores: {os.cpu_count()}")
-    load = " ".join(f"{value:.2f}" for value in os.getloadavg())
-    print(f"load average at start (other work on this machine slows both renderers): {load}")
+    print(f"load average at start (other work on this machine slows both renderers): {load_average()}")
     print(f"median of {repeats} frames after a warm-up; the two renderers alternate\n")
     raster_edu.render(bench_scene(1, 64))  # compile (or load) the kernels before timing
 
@@ -218,25 +255,14 @@ def main() -> None:
             f"{compiled:.1f} ms vs {numpy_ms:.0f} ms = {numpy_ms / compiled:.0f}×"
         )
 
-    with tempfile.TemporaryDirectory() as cache:
-        cold = run_probe("compile", NUMBA_CACHE_DIR=cache)
-        warm = run_probe("warm", NUMBA_CACHE_DIR=cache)
-    print(
-        f"first compile of all kernels (fresh process, empty cache): {cold['total_s']:.1f} s "
-        f"(import {cold['import_s']:.2f} s)"
-    )
-    print(
-        f"first render in a new process with a warm cache (20k phong at 1024², import included): "
-        f"{warm['total_s']:.2f} s (import {warm['import_s']:.2f} s, of which hashing the package sources "
-        f"for the cache folder {1000 * warm['hash_s']:.1f} ms)"
-    )
+    startup(args.startup_runs)
     rss = run_probe("rss")
     print(f"peak RSS, 1.3M-triangle phong render at 1024² (fresh process): {rss['peak_rss_mb']:.0f} MB")
     one = run_probe("image-hash", NUMBA_NUM_THREADS="1")["sha256"]
     two = run_probe("image-hash", NUMBA_NUM_THREADS="2")["sha256"]
     verdict = "bit-identical" if one == two else "DIFFERENT"
     print(f"320k at 512², all modes, NUMBA_NUM_THREADS=1 vs 2: {one} vs {two}: {verdict}")
-    print("load average at the end: " + " ".join(f"{value:.2f}" for value in os.getloadavg()))
+    print(f"load average at the end: {load_average()}")
 
 
 if __name__ == "__main__":

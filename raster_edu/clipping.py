@@ -117,8 +117,10 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
     out_vertices = np.empty((capacity, 4))
     out_weights = np.empty((capacity, 3))
     out_source = np.empty(capacity // 3, dtype=np.int32)
-    poly = np.zeros((max_corners + 1, 7))
-    scratch = np.zeros((max_corners + 1, 7))
+    # Only rows below the current vertex count are ever read, and each is written first. (np.empty
+    # as for the outputs above: np.zeros would cost Numba three more compilations at start-up.)
+    poly = np.empty((max_corners + 1, 7))
+    scratch = np.empty((max_corners + 1, 7))
     written = 0
     for f in face_ids:
         for k in range(3):
