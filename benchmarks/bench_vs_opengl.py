@@ -31,6 +31,7 @@ import argparse
 import hashlib
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -113,6 +114,13 @@ def time_numpy_reference(subdivisions: int, size: int, repeats: int) -> tuple[fl
 # Probes: each runs in a fresh interpreter and prints one JSON line
 
 
+def cpu_seconds() -> float:
+    """User + system CPU time of this process so far: less sensitive than wall time to other work
+    on the machine (the start-up probes are mostly single-threaded)."""
+    usage = resource.getrusage(resource.RUSAGE_SELF)
+    return usage.ru_utime + usage.ru_stime
+
+
 def probe(kind: str) -> dict:
     start = time.perf_counter()
     import raster_edu
@@ -130,13 +138,18 @@ def probe(kind: str) -> dict:
         clipped = bench_scene(1, 64)
         clipped["camera"].update(eye=[0.0, 0.0, 1.05], near=0.2, projection="orthographic")
         raster_edu.render(clipped, gamma="srgb")
-        return {"import_s": imported - start, "total_s": time.perf_counter() - start}
+        return {"import_s": imported - start, "total_s": time.perf_counter() - start, "cpu_s": cpu_seconds()}
     if kind == "warm":
         raster_edu.render(bench_scene(5, 1024, "phong"))
         total = time.perf_counter() - start
         hashing = time.perf_counter()
         raster_edu.jit_cache.source_hash()
-        return {"import_s": imported - start, "total_s": total, "hash_s": time.perf_counter() - hashing}
+        return {
+            "import_s": imported - start,
+            "total_s": total,
+            "hash_s": time.perf_counter() - hashing,
+            "cpu_s": cpu_seconds(),
+        }
     if kind == "rss":
         raster_edu.render(bench_scene(8, 1024, "phong"))
         # VmHWM, not getrusage: ru_maxrss survives exec and would report the parent's peak.
@@ -176,8 +189,9 @@ def startup(runs: int) -> None:
             cold.append(run_probe("compile", NUMBA_CACHE_DIR=cache))
             warm.append(run_probe("warm", NUMBA_CACHE_DIR=cache))
         print(
-            f"  start-up run {run + 1}: compile {cold[-1]['total_s']:.2f} s, warm first render "
-            f"{warm[-1]['total_s']:.2f} s (import {warm[-1]['import_s']:.2f} s); "
+            f"  start-up run {run + 1}: compile {cold[-1]['total_s']:.2f} s (CPU {cold[-1]['cpu_s']:.2f} s), "
+            f"warm first render {warm[-1]['total_s']:.2f} s (CPU {warm[-1]['cpu_s']:.2f} s, "
+            f"import {warm[-1]['import_s']:.2f} s); "
             f"load average {load_average()}",
             flush=True,
         )
@@ -185,11 +199,13 @@ def startup(runs: int) -> None:
     print(
         f"first compile of all kernels (fresh process, empty cache): "
         f"{np.median([probe['total_s'] for probe in cold]):.1f} s "
-        f"(import {np.median([probe['import_s'] for probe in cold]):.2f} s), median of {runs}"
+        f"(CPU {np.median([probe['cpu_s'] for probe in cold]):.1f} s, "
+        f"import {np.median([probe['import_s'] for probe in cold]):.2f} s), median of {runs}"
     )
     print(
         f"first render in a new process with a warm cache (20k phong at 1024², import included): "
-        f"{median['total_s']:.2f} s (import {median['import_s']:.2f} s, of which hashing the package sources "
+        f"{median['total_s']:.2f} s (CPU {median['cpu_s']:.2f} s, import {median['import_s']:.2f} s, "
+        f"of which hashing the package sources "
         f"for the cache folder {1000 * median['hash_s']:.1f} ms), median of {runs}"
     )
 
