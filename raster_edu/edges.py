@@ -16,6 +16,9 @@ from raster_edu.workers import run_chunks
 SUBPIXEL = 256  # fixed-point steps per pixel
 HALF = SUBPIXEL // 2  # a pixel centre's offset
 VERTEX_CHUNK = 32768  # vertices per unit of parallel work
+# Fixed-point window coordinates are clamped to ±2^29 (2 million pixels, far beyond the guard
+# band): edge functions multiply two coordinate differences, and 2·(2^30)² stays inside int64.
+FIXED_LIMIT = 2**29
 
 
 @njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
@@ -25,6 +28,8 @@ def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, o
 
     ``x_window = (x/w + 1)·W/2``, ``y_window = (y/w + 1)·H/2`` (y up) and ``z = (z/w + 1)/2``.
     Vertices with ``w ≤ 0`` are only ever used after clipping has replaced them, so they get zeros.
+    Clipping keeps drawn vertices inside the guard band; the clamp to ±FIXED_LIMIT only makes
+    overflow impossible should rounding in the clipper ever leave one far outside it.
     """
     for i in range(start, stop):
         w = vertices_clip[i, 3]
@@ -37,8 +42,8 @@ def project_to_window(start, stop, vertices_clip, width, height, out_x, out_y, o
         inv_w = 1.0 / w
         x_window = (vertices_clip[i, 0] * inv_w + 1.0) * (0.5 * width)
         y_window = (vertices_clip[i, 1] * inv_w + 1.0) * (0.5 * height)
-        out_x[i] = np.int64(np.rint(x_window * SUBPIXEL))
-        out_y[i] = np.int64(np.rint(y_window * SUBPIXEL))
+        out_x[i] = np.int64(np.rint(min(max(x_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
+        out_y[i] = np.int64(np.rint(min(max(y_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
         out_z[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
         out_inv_w[i] = inv_w
 

@@ -46,6 +46,8 @@ L_CONE = 13  # 2 values: cos(inner half-angle), cos(outer half-angle)
 L_SOURCE = 15  # index of the scene light this row comes from (an area light gives several rows)
 L_SHADOW = 16  # 2 values: first shadow map, number of maps (−1, 0: no shadow)
 L_WIDTH = 18
+# Smallest falloff denominator (see attenuation): a point on the light is bright, not 1/0.
+MIN_FALLOFF = 1e-12
 
 # Layout of a packed material.
 M_COLOR = 0  # 3 values: C
@@ -163,7 +165,7 @@ def light_direction(light, p):
 def attenuation(light, distance):
     """Distance falloff ``1 / (c + l·d + q·d²)`` of a positioned light; 1 for a directional light.
 
-    ``[0, 0, 1]`` is the inverse-square law. The denominator is kept above 1e-12 so that a
+    ``[0, 0, 1]`` is the inverse-square law. The denominator is kept above MIN_FALLOFF so that a
     point sitting on the light itself is very bright rather than a division by zero.
     """
     if light[L_TYPE] == DIRECTIONAL:
@@ -171,7 +173,7 @@ def attenuation(light, distance):
     c = light[L_ATTENUATION]
     lin = light[L_ATTENUATION + 1]
     quad = light[L_ATTENUATION + 2]
-    return 1.0 / max(c + lin * distance + quad * distance * distance, 1e-12)
+    return 1.0 / max(c + lin * distance + quad * distance * distance, MIN_FALLOFF)
 
 
 @njit(cache=True, no_cfunc_wrapper=True)

@@ -37,10 +37,13 @@ from raster_edu.edges import (
     triangle_setup,
     window_coordinates,
 )
+from raster_edu.validation import as_number, check_image_size
 from raster_edu.workers import run_chunks
 
 RASTERIZERS = ("barycentric", "scanline")
 BAND_CHUNK = 2  # bands per unit of parallel work in drawing
+# The largest clip coordinate accepted: float32's range, the precision of a GPU vertex stage.
+MAX_CLIP = float(np.finfo(np.float32).max)
 
 
 @dataclass(frozen=True)
@@ -60,8 +63,12 @@ class Fragments:
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
-    beyond the far plane."""
-    z = (w0 * z0 + w1 * z1 + w2 * z2) / area2
+    beyond the far plane.
+
+    Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
+    computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
+    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
+    z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
     row = height - 1 - j
     if z < depth[row, i] and z <= 1.0:
         depth[row, i] = z
@@ -306,15 +313,20 @@ def rasterize(
         for teaching (:mod:`raster_edu.mistakes`)
     """
     vertices_clip = np.ascontiguousarray(vertices_clip, dtype=np.float64)
-    faces = np.ascontiguousarray(faces, dtype=np.int32)
+    faces = np.asarray(faces)
     if vertices_clip.ndim != 2 or vertices_clip.shape[1] != 4:
         raise ValueError(f"vertices_clip: shape {vertices_clip.shape} must be (n, 4)")
     if not np.all(np.isfinite(vertices_clip)):
         raise ValueError("vertices_clip: contains NaN or infinite values")
-    if faces.ndim != 2 or faces.shape[1] != 3:
-        raise ValueError(f"faces: shape {faces.shape} must be (m, 3)")
+    if np.any(np.abs(vertices_clip) > MAX_CLIP):
+        raise ValueError(f"vertices_clip: values must be within float32's range (±{MAX_CLIP:.3g})")
+    if faces.ndim != 2 or faces.shape[1] != 3 or (faces.size and faces.dtype.kind not in "iu"):
+        raise ValueError(f"faces: shape {faces.shape} of {faces.dtype} must be (m, 3) integers")
     if faces.size and (faces.min() < 0 or faces.max() >= len(vertices_clip)):
         raise ValueError("faces: index out of range of vertices_clip")
+    faces = np.ascontiguousarray(faces, dtype=np.int32)
+    width, height = check_image_size(width, height, "rasterize")
+    depth_clear = as_number(depth_clear, "rasterize.depth_clear")
     if rasterizer not in RASTERIZERS:
         raise ValueError(f"render.rasterizer: {rasterizer!r} is not one of {', '.join(RASTERIZERS)}")
     if interpolation not in ("perspective", "affine"):
@@ -345,6 +357,11 @@ def rasterize(
         all_clip = all_clip.copy()
         all_clip[:, :2] *= all_clip[:, 3:4]
     x, y, z, inv_w = window_coordinates(all_clip, width, height)
+    # A corner with w <= 0 left after clipping (possible only for hand-made clip coordinates such
+    # as w = 0 at the origin, which no plane cuts away) has no place on screen: skip its triangle.
+    if np.any(inv_w <= 0.0):
+        on_screen = np.all(inv_w[tri_corners] > 0.0, axis=1)
+        tri_corners, tri_source = tri_corners[on_screen], tri_source[on_screen]
 
     # Depth test LESS against a buffer cleared to the far plane; then the per-pixel record.
     offsets, members = bin_triangles(tri_corners, x, y, width, height, cull_backfaces)

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.clipping import GUARD
-from raster_edu.lighting import attenuation_coefficients
+from raster_edu.lighting import MIN_FALLOFF, attenuation_coefficients
 from raster_edu.render import Frame, apply_overrides, encode_gamma, transform_mesh
 from raster_edu.scene import load_scene
 
@@ -102,7 +102,7 @@ def _draw(f, clip, weights, width, height, interpolation, cull_backfaces, face_i
         edges.append((value, value >= 0 if top_left else value > 0))
     inside = edges[0][1] & edges[1][1] & edges[2][1]
     lam = np.stack([e[0] for e in edges], axis=-1) / area
-    frag_z = lam @ z
+    frag_z = np.maximum(lam @ z, 0.0)  # clamped like the kernel's depth test
     window_rows = rows[:, None].repeat(len(cols), 1)
     image_rows = height - 1 - window_rows
     image_cols = np.broadcast_to(cols, inside.shape)
@@ -144,9 +144,9 @@ def lighting(points, normals, scene) -> np.ndarray:
         else:
             to_light = np.array(light["position"]) - points
             d = np.linalg.norm(to_light, axis=1)
-            l = to_light / d[:, None]
+            l = _unit(to_light)  # zero at the light itself, which has no direction there
             c, lin, quad = attenuation_coefficients(light["attenuation"])
-            att = 1 / (c + lin * d + quad * d * d)
+            att = 1 / np.maximum(c + lin * d + quad * d * d, MIN_FALLOFF)
         n_dot_l = np.sum(normals * l, axis=1)
         model = scene.render["model"]
         if model == "phong":

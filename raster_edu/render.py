@@ -19,6 +19,7 @@ from raster_edu.scene import Scene, light_output_index, load_scene
 from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
 from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 from raster_edu.transforms import normal_matrix, transform_normals, world_and_clip
+from raster_edu.validation import did_you_mean
 from raster_edu.workers import run_chunks
 
 RENDER_OVERRIDES = (
@@ -94,8 +95,9 @@ def apply_overrides(scene: Scene, overrides: dict) -> Scene:
         elif key in IMAGE_OVERRIDES:
             changes[f"image.{key}"] = value
         else:
-            allowed = ", ".join(RENDER_OVERRIDES + IMAGE_OVERRIDES)
-            raise ValueError(f"render: unknown override {key!r}; allowed: {allowed}")
+            allowed = RENDER_OVERRIDES + IMAGE_OVERRIDES
+            hint = did_you_mean(key, allowed)
+            raise ValueError(f"render: unknown override {key!r}{hint}; allowed: {', '.join(allowed)}")
     return scene.with_values(changes) if changes else scene
 
 
@@ -116,6 +118,13 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
         normals_world = transform_normals(normal_matrix(model), mesh.normals)
     else:  # the unnormalized-normals mistake
         normals_world = mesh.normals @ normal_matrix(model).T
+    if not np.all(np.isfinite(vertices_clip)):
+        # Scene values are bounded (raster_edu.validation.MAX_MAGNITUDE), so this takes an extreme
+        # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
+        raise ValueError(
+            "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
+            "coordinates and camera.fov_y/height nearer to ordinary values"
+        )
     return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
 
 

@@ -26,13 +26,14 @@ from raster_edu.rasterize import RASTERIZERS
 from raster_edu.reflection import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
 from raster_edu.shading import SHADING_MODES
 from raster_edu.validation import (
-    MAX_IMAGE_SIDE,
     as_bool,
     as_choice,
     as_color,
+    as_direction,
     as_int,
     as_number,
     as_vector,
+    check_image_size,
     check_keys,
 )
 
@@ -118,7 +119,7 @@ MATERIAL_PARAMETERS: dict = {
     "sigma": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=np.pi / 2)),
     "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
     "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
-    "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: _nonzero_vector(v, f)),
+    "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: as_direction(v, f)),
 }
 LIGHT_KEYS = {
     "ambient": {"type", "color", "intensity"},
@@ -224,9 +225,10 @@ def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
     does not read (a comparison across models keeps the colours and the shared parameters);
     parameters set in the same ``changes`` stay, and are validated against the new model."""
     material = data.get("material")
-    if not isinstance(material, dict):
-        return
-    reads = set(MODEL_KEYS.get(data["render"].get("model"), ()))
+    model = data["render"].get("model") if isinstance(data.get("render"), dict) else None
+    if not isinstance(material, dict) or not isinstance(model, str):
+        return  # a bad model (say, a list) is reported by load_scene, naming render.model
+    reads = set(MODEL_KEYS.get(model, ()))
     for key in list(material):
         if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
             del material[key]
@@ -251,14 +253,9 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     if isinstance(source, Scene):
         return source
     if isinstance(source, (str, os.PathLike)):
-        path = Path(source)
-        if not path.is_file():
-            raise ValueError(f"scene: file {str(path)!r} does not exist")
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-            raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
-        return load_scene(data, base_dir=path.parent if base_dir is None else base_dir)
+        return load_scene(
+            _read_toml(Path(source)), base_dir=Path(source).parent if base_dir is None else base_dir
+        )
     if not isinstance(source, Mapping):
         raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
     check_keys(source, DEFAULTS, "scene")
@@ -283,6 +280,23 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     return scene
 
 
+def _read_toml(path: Path) -> dict:
+    """The tables of a scene file; a missing, mis-named, unreadable or empty file is a ValueError."""
+    if not path.is_file():
+        raise ValueError(f"scene: file {str(path)!r} does not exist")
+    if path.suffix.lower() != ".toml":
+        raise ValueError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
+    if not data:
+        # load_scene({}) is the default scene, but an empty *file* is almost always a mistake
+        # (a truncated save, the wrong file), so it is not silently rendered as a sphere.
+        raise ValueError(f"scene: {str(path)!r} is empty (expected tables such as [mesh] or [camera])")
+    return data
+
+
 def _section(table, name: str) -> dict:
     check_keys(table, DEFAULTS[name], name)
     return {**copy.deepcopy(DEFAULTS[name]), **table}
@@ -290,9 +304,10 @@ def _section(table, name: str) -> dict:
 
 def _image(table) -> dict:
     t = _section(table, "image")
+    width, height = check_image_size(t["width"], t["height"])
     return {
-        "width": as_int(t["width"], "image.width", 1, MAX_IMAGE_SIDE),
-        "height": as_int(t["height"], "image.height", 1, MAX_IMAGE_SIDE),
+        "width": width,
+        "height": height,
         "background": as_color(t["background"], "image.background").tolist(),
     }
 
@@ -301,8 +316,12 @@ def _camera(table) -> dict:
     t = _section(table, "camera")
     cam = {key: as_vector(t[key], 3, f"camera.{key}").tolist() for key in ("eye", "target", "up")}
     cam["projection"] = as_choice(t["projection"], ("perspective", "orthographic"), "camera.projection")
-    for key in ("fov_y", "near", "far", "height"):
-        cam[key] = as_number(t[key], f"camera.{key}")
+    # A field of view under a thousandth of a degree or a view narrower than 1e-6 would scale
+    # clip coordinates past float32's range.
+    cam["fov_y"] = as_number(t["fov_y"], "camera.fov_y", minimum=1e-3, maximum=180.0)
+    cam["near"] = as_number(t["near"], "camera.near")
+    cam["far"] = as_number(t["far"], "camera.far")
+    cam["height"] = as_number(t["height"], "camera.height", minimum=1e-6)
     return cam
 
 
@@ -323,7 +342,12 @@ def _mesh(table) -> dict:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
     else:
         name = as_choice(t["primitive"], PRIMITIVES, "mesh.primitive")
-        allowed = {"primitive", *MESH_PLACEMENT, *inspect.signature(PRIMITIVES[name]).parameters}
+        parameters = inspect.signature(PRIMITIVES[name]).parameters
+        allowed = {"primitive", *MESH_PLACEMENT, *parameters}
+        for key in parameters:
+            # Every primitive parameter is one number; the primitive itself checks its range.
+            if key in t and isinstance(t[key], (list, tuple, Mapping)):
+                raise ValueError(f"mesh.{key}: {t[key]!r} must be a single number")
     check_keys(t, sorted(allowed), "mesh")
     t["translate"] = as_vector(t["translate"], 3, "mesh.translate").tolist()
     t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()
@@ -355,13 +379,6 @@ def _material(table, model: str) -> dict:
     if "ior" in material:
         del material["f0"]
     return material
-
-
-def _nonzero_vector(value, field: str) -> np.ndarray:
-    vector = as_vector(value, 3, field)
-    if not np.any(vector):
-        raise ValueError(f"{field}: must not be the zero vector")
-    return vector
 
 
 def _lights(value) -> list:
@@ -398,10 +415,7 @@ def _lights(value) -> list:
 
 
 def _direction(value, field: str) -> list:
-    direction = as_vector(value, 3, field)
-    if not np.any(direction):
-        raise ValueError(f"{field}: must not be the zero vector")
-    return direction.tolist()
+    return as_direction(value, field).tolist()
 
 
 def _attenuation(value, field: str):

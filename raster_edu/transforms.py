@@ -10,9 +10,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from raster_edu.validation import as_vector
+from raster_edu.validation import as_number, as_vector
 from raster_edu.workers import run_chunks
 
+MIN_SCALE = 1e-6
 POINT_CHUNK = 65536  # points per unit of parallel work
 
 
@@ -32,7 +33,9 @@ def look_at(eye, target, up) -> np.ndarray:
     eye = as_vector(eye, 3, "camera.eye")
     target = as_vector(target, 3, "camera.target")
     up = as_vector(up, 3, "camera.up")
-    forward = _unit(target - eye, "camera.target (must differ from camera.eye)")
+    if np.array_equal(target, eye):
+        raise ValueError(f"camera.target: {target.tolist()} must differ from camera.eye")
+    forward = _unit(target - eye, "camera.target")
     side = np.cross(forward, up)
     if np.linalg.norm(side) < 1e-12 * max(1.0, float(np.linalg.norm(up))):
         raise ValueError("camera.up: must not be parallel to the viewing direction")
@@ -99,13 +102,17 @@ def rotation(rotate_deg) -> np.ndarray:
 def model_matrix(translate=(0.0, 0.0, 0.0), rotate_deg=(0.0, 0.0, 0.0), scale=1.0) -> np.ndarray:
     """Object → world matrix ``T @ R @ S``: scale first, then rotate, then translate.
 
-    ``scale`` is one number or three (per axis); every factor must be non-zero.
+    ``scale`` is one number or three (per axis); every factor's size must be in
+    ``[1e-6, 1e6]`` (a negative factor mirrors), which keeps the normal matrix well conditioned.
     """
-    scale_xyz = np.broadcast_to(np.asarray(scale, dtype=float), (3,)) if np.ndim(scale) == 0 else None
-    if scale_xyz is None:
+    if isinstance(scale, np.ndarray) and scale.ndim == 0:
+        scale = scale.item()
+    if isinstance(scale, (list, tuple, np.ndarray)):
         scale_xyz = as_vector(scale, 3, "mesh.scale")
-    if not np.all(np.isfinite(scale_xyz)) or np.any(scale_xyz == 0.0):
-        raise ValueError(f"mesh.scale: {list(scale_xyz)} must be finite and non-zero")
+    else:
+        scale_xyz = np.full(3, as_number(scale, "mesh.scale"))
+    if np.any(np.abs(scale_xyz) < MIN_SCALE) or np.any(np.abs(scale_xyz) > 1.0 / MIN_SCALE):
+        raise ValueError(f"mesh.scale: {scale!r} must have every factor's size within [1e-06, 1e+06]")
     model = np.eye(4)
     model[:3, :3] = rotation(rotate_deg) @ np.diag(scale_xyz)
     model[:3, 3] = as_vector(translate, 3, "mesh.translate")

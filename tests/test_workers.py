@@ -64,7 +64,7 @@ def test_every_kernel_is_cached_and_has_no_cfunc_wrapper():
 
 
 def test_helpers_without_a_python_wrapper_are_only_called_from_kernels():
-    # Such a helper cannot be called from Python, so no test, lesson, worked example or
+    # Such a helper cannot be called from Python, so no test, lesson, worked example, tool or
     # benchmark may call it (inside the package, the renders in the other tests exercise them).
     from pathlib import Path
 
@@ -73,7 +73,7 @@ def test_helpers_without_a_python_wrapper_are_only_called_from_kernels():
     assert helpers
     outside = [
         p
-        for folder in ("tests", "lessons", "worked_examples", "benchmarks")
+        for folder in ("tests", "lessons", "worked_examples", "benchmarks", "tools")
         for p in (root / folder).rglob("*.py")
     ]
     for path in outside:
