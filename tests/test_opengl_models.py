@@ -1,5 +1,5 @@
 """OpenGL cross-check of the physically based models: raster_edu against moderngl/llvmpipe
-running GLSL written separately from the papers (raster_edu/opengl.py), same float32 clip
+running GLSL written separately from the papers (raster_edu/glsl/lighting.glsl), same float32 clip
 vertices. No coverage differences; under 0.1 % of pixels off by more than 2/255."""
 
 import numpy as np
