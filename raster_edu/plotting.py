@@ -123,7 +123,12 @@ def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = No
     wrapped = [[_wrapped(title, cell) for title in row] for row in titles] if titles else None
     # Room for the tallest title of each row (about 0.2 inch a line) and for the suptitle.
     lines = [max((t.count("\n") + 1 for t in row), default=0) for row in wrapped] if wrapped else [0] * rows
-    height = sum(cell + 0.2 + 0.2 * n for n in lines) + (0.25 * (suptitle.count("\n") + 1) if suptitle else 0)
+    # Cells as tall as the images' aspect ratio asks, so a wide scene leaves no empty bands.
+    shapes = [np.shape(image) for row in images for image in row if image is not None]
+    aspect = max((shape[0] / shape[1] for shape in shapes), default=1.0)
+    cell_height = cell * min(aspect, 1.5)
+    title_room = 0.25 * (suptitle.count("\n") + 1) if suptitle else 0.0
+    height = sum(cell_height + 0.2 + 0.2 * n for n in lines) + title_room
     figure = Figure(figsize=(cell * cols, height), layout="constrained")
     axes = figure.subplots(rows, cols, squeeze=False)
     for r, row in enumerate(images):
