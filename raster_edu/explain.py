@@ -33,9 +33,9 @@ from raster_edu.lighting import (
     light_terms,
     shade,
 )
-from raster_edu.rasterize import classify, rasterize
+from raster_edu.rasterize import Fragments, classify, rasterize
 from raster_edu.reflection import dot, halfway, reflect
-from raster_edu.render import apply_overrides, encode_gamma, scene_lighting, transform_mesh
+from raster_edu.render import apply_overrides, framebuffer, scene_lighting, transform_mesh
 from raster_edu.scene import Scene, load_scene
 from raster_edu.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.validation import as_int
@@ -119,7 +119,7 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
         data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (tone mapping follows)"
     if face < 0:
         data["background"] = scene.image["background"]
-        data["color"] = _final(np.asarray(scene.image["background"], dtype=float), scene, background=True)
+        data["color"] = _final(np.zeros(3), -1, scene)
         return Explanation(_plain(data))
     data["corners"] = geometry.faces[face].tolist()
     data["depth"] = float(fragments.depth[row, col])
@@ -128,7 +128,7 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["barycentric_used"] = bary
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
     linear = _shade_pixel(scene, geometry, face, bary, data)
-    data["color"] = _final(linear, scene)
+    data["color"] = _final(linear, face, scene)
     return Explanation(_plain(data))
 
 
@@ -317,17 +317,12 @@ def _shadow_test(light_row: np.ndarray, p, n, l, shadows) -> str:
     return f"partly lit: {factor:.3f} of the PCF block sees the point (soft edge)"
 
 
-def _final(linear: np.ndarray, scene: Scene, background: bool = False) -> list:
-    """The framebuffer's last steps, in its order (as render.framebuffer): tone mapping (not
-    for the background), clamp to [0, 1] as float32, then gamma — the last two only for views
-    of light, not for the data views (normals, face_id)."""
-    is_light = scene.render["output"] not in views.DATA_OUTPUTS
-    if is_light and not background:
-        linear = views.tone_map(linear, scene.render["tone_mapping"])
-    value = np.clip(linear, 0.0, 1.0).astype(np.float32)
-    if is_light:
-        value = encode_gamma(value, scene.render["gamma"])
-    return np.asarray(value, dtype=np.float32).tolist()
+def _final(linear: np.ndarray, face: int, scene: Scene) -> list:
+    """The pixel as the framebuffer finishes it: :func:`raster_edu.render.framebuffer` itself,
+    run on a one-pixel frame (tone mapping, background where ``face`` is −1, clamp, gamma)."""
+    one_pixel = Fragments(np.full((1, 1), face, dtype=np.int32), np.ones((1, 1)), np.zeros((1, 1, 3)))
+    color = np.asarray(linear, dtype=np.float64).reshape(1, 1, 3)
+    return framebuffer(color, one_pixel, scene).color[0, 0].tolist()
 
 
 def _framebuffer_steps(scene: Scene) -> str:
