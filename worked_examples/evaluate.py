@@ -8,13 +8,12 @@ worked value and the rendered pixel are the same computation.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from raster_edu.edges import SUBPIXEL, window_coordinates
-from raster_edu.lighting import OUT_COLOR, light_sample, light_terms, shade
-from raster_edu.reflection import dot, halfway, reflect
+from raster_edu.explain import evaluate_point
 from raster_edu.render import Frame, Geometry, scene_lighting, transform_mesh
 from raster_edu.scene import Scene, load_scene
 from raster_edu.shading import (
@@ -22,7 +21,6 @@ from raster_edu.shading import (
     centroid_and_normal,
     interpolate_vertex_colors,
     interpolated_point,
-    view_vector,
 )
 from raster_edu.transforms import transform_points
 
@@ -52,62 +50,46 @@ class View:
     labels: list
 
 
-def point_terms(lighting: Lighting, p: np.ndarray, n: np.ndarray, model: int | None = None) -> dict:
+def point_terms(setup: Setup, p: np.ndarray, n: np.ndarray, model: int | None = None) -> dict:
     """Every intermediate value of the lighting equation at point ``p`` with unit normal ``n``.
 
     The scene must have exactly one non-ambient light (an exercise's "the light"). ``model``
     overrides the scene's reflection model id (:data:`raster_edu.reflection.MODELS`).
     Returns the vectors ``L, V, R, H``, their dot products, the light's distance and
     attenuation, the reflection model's two factors, the unclamped ambient, diffuse and
-    specular RGB terms and the clamped colour.
+    specular RGB terms and the clamped colour — read off the explain-a-pixel trace of the same
+    point (:func:`raster_edu.explain.evaluate_point`), renamed to the exercises' vocabulary.
     """
+    lighting = setup.lighting
     if lighting.lights.shape[0] != 1:
         raise ValueError(
             f"lights: a worked example needs exactly one non-ambient light, got {len(lighting.lights)}"
         )
-    model = lighting.model if model is None else model
+    if model is not None:
+        lighting = replace(lighting, model=model)
     p = np.asarray(p, dtype=np.float64)
     n = np.asarray(n, dtype=np.float64)
+    traced = evaluate_point("point", p, n, lighting, setup.scene)
+    light = traced["lights"][0]
     # The library's vector helpers return 3-tuples (cheap inside kernels); arrays print better.
-    v = np.asarray(view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic))
-    l, distance, att, _, diffuse_factor, specular_factor = light_sample(
-        lighting.lights[0], p, n, v, lighting.material, model
-    )
-    l = np.asarray(l)
-    r = np.asarray(reflect(l, n))
-    h = np.asarray(halfway(l, v))
-    terms = np.empty((3, 3))
-    light_terms(p, n, v, lighting.material, model, lighting.ambient, lighting.lights, lighting.shadows, terms)
     return {
         "point": p,
         "N": n,
-        "L": l,
-        "V": v,
-        "R": r,
-        "H": h,
-        "N_dot_L": dot(n, l),
-        "R_dot_V": dot(r, v),
-        "N_dot_H": dot(n, h),
-        "distance": distance,
-        "attenuation": att,
-        "diffuse_factor": diffuse_factor,
-        "specular_factor": specular_factor,
-        "ambient": terms[0].copy(),
-        "diffuse": terms[1].copy(),
-        "specular": terms[2].copy(),
-        "color": np.asarray(
-            shade(
-                p,
-                n,
-                v,
-                lighting.material,
-                model,
-                lighting.ambient,
-                lighting.lights,
-                lighting.shadows,
-                OUT_COLOR,
-            )
-        ),
+        "L": np.asarray(light["L"]),
+        "V": np.asarray(traced["V"]),
+        "R": np.asarray(light["R"]),
+        "H": np.asarray(light["H"]),
+        "N_dot_L": light["N.L"],
+        "R_dot_V": light["R.V"],
+        "N_dot_H": light["N.H"],
+        "distance": np.inf if light["distance"] == "infinite" else light["distance"],
+        "attenuation": light["attenuation"],
+        "diffuse_factor": light["diffuse_factor"],
+        "specular_factor": light["specular_factor"],
+        "ambient": traced["ambient_term"],
+        "diffuse": traced["diffuse_sum"],
+        "specular": traced["specular_sum"],
+        "color": np.asarray(traced["shaded"]),
     }
 
 
@@ -115,7 +97,7 @@ def vertex_colors(setup: Setup, model: int | None = None) -> np.ndarray:
     """``(n, 3)`` lit colour at every vertex with its vertex normal (Gouraud's first half)."""
     g = setup.geometry
     return np.array(
-        [point_terms(setup.lighting, p, n, model)["color"] for p, n in zip(g.vertices_world, g.normals_world)]
+        [point_terms(setup, p, n, model)["color"] for p, n in zip(g.vertices_world, g.normals_world)]
     )
 
 
@@ -126,7 +108,7 @@ def face_modes(setup: Setup, f: int, bary) -> dict:
     matter), ``gouraud`` blends the clamped vertex colours with ``bary``, ``phong`` evaluates
     at the interpolated position with the interpolated, renormalised normal.
     """
-    g, lighting = setup.geometry, setup.lighting
+    g = setup.geometry
     bary = np.asarray(bary, dtype=np.float64)
     centroid, face_normal = (np.asarray(x) for x in centroid_and_normal(g.vertices_world, g.faces, f))
     blended = np.zeros((1, 1, 3))
@@ -142,9 +124,9 @@ def face_modes(setup: Setup, f: int, bary) -> dict:
     p, n = (np.asarray(x) for x in interpolated_point(g.vertices_world, g.normals_world, g.faces, f, bary))
     return {
         "point": p,
-        "flat": point_terms(lighting, centroid, face_normal)["color"],
+        "flat": point_terms(setup, centroid, face_normal)["color"],
         "gouraud": blended[0, 0],
-        "phong": point_terms(lighting, p, n)["color"],
+        "phong": point_terms(setup, p, n)["color"],
     }
 
 

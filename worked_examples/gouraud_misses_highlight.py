@@ -52,7 +52,7 @@ def solve() -> dict:
     g = setup.geometry
     vertices = []
     for label, p, n in zip(("P1", "P2", "P3"), g.vertices_world, g.normals_world):
-        terms = point_terms(setup.lighting, p, n)
+        terms = point_terms(setup, p, n)
         vertices.append(
             {
                 "label": label,
@@ -64,7 +64,7 @@ def solve() -> dict:
             }
         )
     centre = face_modes(setup, 0, np.full(3, 1.0 / 3.0))
-    at_centre = point_terms(setup.lighting, centre["point"], g.normals_world[0])
+    at_centre = point_terms(setup, centre["point"], g.normals_world[0])
     return {
         "name": NAME,
         "vertices": vertices,

@@ -56,9 +56,9 @@ def scene(kind: str) -> dict:
 
 
 def _material(kind: str) -> dict:
-    lighting = Setup.of(scene(kind)).lighting
-    pole = point_terms(lighting, POLE, POLE)
-    side = point_terms(lighting, SIDE, SIDE)
+    setup = Setup.of(scene(kind))
+    pole = point_terms(setup, POLE, POLE)
+    side = point_terms(setup, SIDE, SIDE)
     return {
         # Both factors are 1 at the pole and the light's intensity is 1: the diffuse and
         # specular terms there *are* kd and ks as the lighting equation applies them.

@@ -70,8 +70,8 @@ def solve() -> dict:
     normal = setup.geometry.normals_world[0]
     vertices = []
     for label, p in zip(("P1", "P2", "P3"), setup.geometry.vertices_world):
-        terms = point_terms(setup.lighting, p, normal)
-        blinn = point_terms(setup.lighting, p, normal, MODELS["blinn-phong"])
+        terms = point_terms(setup, p, normal)
+        blinn = point_terms(setup, p, normal, MODELS["blinn-phong"])
         vertices.append(
             {
                 "label": label,

@@ -106,8 +106,8 @@ def _part_b() -> dict:
 
 
 def solve() -> dict:
-    lighting = Setup.of(scene("A", "phong", N_PHONG_A)).lighting
-    terms = point_terms(lighting, np.zeros(3), NORMAL)
+    setup = Setup.of(scene("A", "phong", N_PHONG_A))
+    terms = point_terms(setup, np.zeros(3), NORMAL)
     r_dot_v, n_dot_h = terms["R_dot_V"], terms["N_dot_H"]
     n_matched = matched_exponent(N_PHONG_A, r_dot_v, n_dot_h)
     return {
