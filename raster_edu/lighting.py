@@ -238,7 +238,7 @@ def light_shadow(light, p, n, l, shadows):
 def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
-    ``out`` is a ``(3, 3)`` array that receives the ambient, diffuse and specular RGB sums.
+    ``out`` (at least ``(3, 3)``) receives the ambient, diffuse and specular RGB sums in its rows.
     The sums run channel by channel on scalars: no temporary arrays in a per-pixel kernel.
     """
     for c in range(3):

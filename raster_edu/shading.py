@@ -24,6 +24,7 @@ from raster_edu.workers import run_chunks
 
 ROW_CHUNK = 16  # image rows per unit of parallel work
 ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
+SCRATCH_ROW = 16  # doubles per row of a chunk's scratch (see _scratch)
 SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", "phong": "phong"}
 
 
@@ -109,7 +110,7 @@ def interpolated_point(vertices, normals, faces, f, bary):
 # The kernels below each handle the items [start, stop) of a split made by
 # raster_edu.workers.run_chunks: faces, vertices, or image rows. They are compiled without
 # reference counting (_nrt=False, see raster_edu.workers), so they allocate nothing: the
-# lighting kernels take ``scratch``, one (3, 3) array per chunk for light_terms.
+# lighting kernels take ``scratch``, one array per chunk for light_terms (see _scratch).
 
 
 @njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
@@ -222,8 +223,14 @@ def shade_pixels(
 
 
 def _scratch(count: int, chunk: int) -> np.ndarray:
-    """One (3, 3) light_terms scratch per chunk of ``count`` items (chunks never share one)."""
-    return np.empty((max(1, -(-count // chunk)), 3, 3))
+    """One light_terms scratch per chunk of ``count`` items (chunks never share one).
+
+    light_terms uses a (3, 3) corner of each; the rows are SCRATCH_ROW long so that two chunks'
+    scratch never share a 64-byte cache line. Neighbouring chunks run on different threads, and
+    both write their scratch at every pixel: in one line, each write would take the line away
+    from the other core (false sharing), which made Phong shading on two threads slower than
+    on one."""
+    return np.empty((max(1, -(-count // chunk)), 3, SCRATCH_ROW))
 
 
 def _shade_points(points: np.ndarray, normals: np.ndarray, lighting: Lighting) -> np.ndarray:
