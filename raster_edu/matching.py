@@ -30,7 +30,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
 
 # Which model parameter each lobe's value is (the key in the scene's [material] table).
 LOBES = {
@@ -76,11 +75,32 @@ def half_width(lobe: str, value: float) -> float:
             raise ValueError(f"ggx.roughness: {value!r} must be < {GGX_MAX_ALPHA:.4f} to have a half maximum")
         a2 = value * value
         return np.arccos(np.sqrt((1.0 - np.sqrt(2.0) * a2) / (1.0 - a2)))
-    # Beckmann: D(δ)/D(0) = exp(−tan²δ/m²)/cos⁴δ = ½. The left side minus ln 2 starts at −ln 2 and
-    # tends to +∞ at the horizon, crossing zero once.
-    return brentq(
-        lambda d: np.tan(d) ** 2 / value**2 + 4.0 * np.log(np.cos(d)) - np.log(2.0), 0.0, np.pi / 2 - 1e-9
-    )
+    return _beckmann_half_width(value)
+
+
+def _beckmann_half_width(m: float) -> float:
+    """δ where Beckmann's ``D(δ)/D(0) = exp(−tan²δ/m²)/cos⁴δ`` is ½.
+
+    In ``t = tan²δ`` (and ``1/cos²δ = 1 + t``) the condition is
+    ``f(t) = t/m² − 2 ln(1 + t) − ln 2 = 0``. ``f(0) = −ln 2``, f is convex and grows without
+    bound, so it has exactly one root ``t > 0``, and f is increasing wherever it is positive.
+    Newton's method started at a point where ``f > 0`` therefore steps down to the root
+    monotonically, never overshooting it; it stops when a step no longer makes progress.
+    """
+    m2 = m * m
+
+    def f(t):
+        return t / m2 - 2.0 * np.log1p(t) - np.log(2.0)
+
+    t = 1.0
+    while f(t) <= 0.0:
+        t *= 2.0
+    for _ in range(200):
+        step = f(t) / (1.0 / m2 - 2.0 / (1.0 + t))
+        if not step > 0.0:  # converged: rounding leaves f(t) at 0 or a hair below it
+            break
+        t -= step
+    return float(np.arctan(np.sqrt(t)))
 
 
 def from_half_width(lobe: str, delta: float) -> float:

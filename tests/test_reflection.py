@@ -3,7 +3,6 @@ per-model material keys."""
 
 import numpy as np
 import pytest
-from scipy import integrate
 
 from raster_edu import reflection as r
 from raster_edu.lighting import M_KD, M_SPECULAR
@@ -52,12 +51,11 @@ def test_ggx_peak_and_alpha_one_is_uniform():
 @pytest.mark.parametrize("roughness", [0.2, 0.5, 1.0])
 def test_distributions_project_to_unit_area(distribution, roughness):
     # ∫ D(α) cos α dω = 1: the microfacets' projected area is the macro-surface's
-    area, _ = integrate.quad(
-        lambda a: distribution(np.cos(a), roughness) * np.cos(a) * np.sin(a) * 2 * np.pi,
-        0,
-        np.pi / 2,
-        limit=200,
-    )
+    # Gauss–Legendre quadrature in the polar angle a over [0, π/2], dω = 2π sin a da.
+    nodes, weights = np.polynomial.legendre.leggauss(400)
+    angles = (nodes + 1.0) * np.pi / 4
+    integrand = [distribution(np.cos(a), roughness) * np.cos(a) * np.sin(a) * 2 * np.pi for a in angles]
+    area = np.pi / 4 * np.dot(weights, integrand)
     assert area == pytest.approx(1.0, rel=1e-6)
 
 
