@@ -106,21 +106,29 @@ def _clip_polygon(poly, count, plane, out):
     return kept
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
 def clip_faces(vertices_clip, faces, face_ids, planes):
     """Clip each listed face against every plane and fan-triangulate what is left.
 
     Returns ``(vertices, weights, source)``: ``(k, 4)`` clip-space corners, ``(k, 3)`` their
     barycentric weights in the source face, and the ``(k // 3,)`` source face of each triangle."""
-    max_corners = 3 + planes.shape[0]
-    capacity = face_ids.shape[0] * (max_corners - 2) * 3
+    max_corners = 3 + len(planes)  # each plane can add one corner
+    capacity = len(face_ids) * (max_corners - 2) * 3
     out_vertices = np.empty((capacity, 4))
     out_weights = np.empty((capacity, 3))
     out_source = np.empty(capacity // 3, dtype=np.int32)
-    # Only rows below the current vertex count are ever read, and each is written first. (np.empty
-    # as for the outputs above: np.zeros would cost Numba three more compilations at start-up.)
-    poly = np.empty((max_corners + 1, 7))
-    scratch = np.empty((max_corners + 1, 7))
+    # Two polygons of up to max_corners rows of (x, y, z, w, three weights): one is cut into the
+    # other, plane by plane. Only rows below the current corner count are ever read.
+    polygons = np.empty((2, max_corners + 1, 7))
+    written = _clip_and_fan(
+        vertices_clip, faces, face_ids, planes, polygons, out_vertices, out_weights, out_source
+    )
+    return out_vertices[:written], out_weights[:written], out_source[: written // 3]
+
+
+@njit(cache=True, no_cfunc_wrapper=True, _nrt=False)
+def _clip_and_fan(vertices_clip, faces, face_ids, planes, polygons, out_vertices, out_weights, out_source):
+    """:func:`clip_faces` with its arrays given; returns how many output corners it wrote."""
+    poly, scratch = polygons[0], polygons[1]
     written = 0
     for f in face_ids:
         for k in range(3):
@@ -143,4 +151,4 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
                     out_weights[written + corner, c] = poly[row, 4 + c]
             out_source[written // 3] = f
             written += 3
-    return out_vertices[:written], out_weights[:written], out_source[: written // 3]
+    return written

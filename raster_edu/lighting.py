@@ -30,6 +30,7 @@ from numba import njit
 
 from raster_edu.reflection import dot, normalize, reflection_factors
 from raster_edu.shadows import light_views, visibility
+from raster_edu.workers import helper
 
 # Light types (ambient lights are summed into one I_a before kernels run).
 DIRECTIONAL, POINT, SPOT, AREA_SAMPLE = 0, 1, 2, 3
@@ -176,7 +177,7 @@ def attenuation(light, distance):
     return 1.0 / max(c + lin * distance + quad * distance * distance, MIN_FALLOFF)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def cone_falloff(cos_angle, cos_inner, cos_outer):
     """A spot light's cone: 1 for ``cos θ ≥ cos(inner)``, 0 for ``cos θ ≤ cos(outer)``, and between
     them the smoothstep ``t²(3 − 2t)`` of ``t = (cos θ − cos outer) / (cos inner − cos outer)``,
@@ -189,13 +190,13 @@ def cone_falloff(cos_angle, cos_inner, cos_outer):
     return t * t * (3.0 - 2.0 * t)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def axis_dot(light, l):
     """``direction · l``: the light's axis (spot) or panel normal (area sample) against ``l``."""
     return light[L_DIRECTION] * l[0] + light[L_DIRECTION + 1] * l[1] + light[L_DIRECTION + 2] * l[2]
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def spot_factor(light, l):
     """How strongly a light emits towards the point that sees it in direction ``l``: the cone
     falloff of a spot, the emission cosine ``max(n_panel · −L, 0)`` of an area-light sample, 1
@@ -208,7 +209,7 @@ def spot_factor(light, l):
     return 1.0
 
 
-@njit(cache=True, no_cfunc_wrapper=True, _nrt=False)
+@helper(_nrt=False)
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 

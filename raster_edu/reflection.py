@@ -30,6 +30,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from raster_edu.workers import helper
+
 # Model identifiers passed into the kernels (strings stay in the Python layer).
 LAMBERT, PHONG, BLINN_PHONG, GAUSSIAN = 0, 1, 2, 3
 PHONG_NORMALIZED, BLINN_PHONG_NORMALIZED, COOK_TORRANCE, OREN_NAYAR, WARD = 4, 5, 6, 7, 8
@@ -83,13 +85,13 @@ GEOMETRIES = {"cook-torrance": G_COOK_TORRANCE, "smith-ggx": G_SMITH_GGX}
 DENOMINATORS = {"pi": DENOM_PI, "four": DENOM_FOUR}
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def dot(a, b):
     """``a · b`` of two ``(3,)`` vectors."""
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def normalize(a):
     """``a / |a|`` as a 3-tuple; the zero vector stays zero (a degenerate input has no direction)."""
     length = np.sqrt(dot(a, a))
@@ -98,26 +100,26 @@ def normalize(a):
     return (a[0] / length, a[1] / length, a[2] / length)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def cross(a, b):
     """``a × b`` as a 3-tuple."""
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def reflect(l, n):
     """Mirror direction of ``l`` about ``n``, as a 3-tuple: ``R = 2 (N·L) N − L``."""
     twice = 2.0 * dot(n, l)
     return (twice * n[0] - l[0], twice * n[1] - l[1], twice * n[2] - l[2])
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def halfway(l, v):
     """Blinn's half vector ``H = normalize(L + V)`` (a 3-tuple), midway between light and viewer."""
     return normalize((l[0] + v[0], l[1] + v[1], l[2] + v[2]))
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def lambert(n, l):
     """Lambert's cosine law, the diffuse factor of every model here: ``max(N·L, 0)``.
 
@@ -127,7 +129,7 @@ def lambert(n, l):
     return max(dot(n, l), 0.0)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def phong(n, l, v, shininess):
     """Phong's specular factor (Bui Tuong Phong, 1975): ``max(R·V, 0)^n``, ``R = 2(N·L)N − L``.
 
@@ -139,7 +141,7 @@ def phong(n, l, v, shininess):
     return max(dot(reflect(l, n), v), 0.0) ** shininess
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def blinn_phong(n, l, v, shininess):
     """Blinn's specular factor (Jim Blinn, 1977): ``max(N·H, 0)^n``, ``H = normalize(L + V)``.
 
@@ -151,7 +153,7 @@ def blinn_phong(n, l, v, shininess):
     return max(dot(n, halfway(l, v)), 0.0) ** shininess
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def beckmann(n_dot_h, m):
     """Beckmann's microfacet distribution ``D = exp(−tan²α / m²) / (π m² cos⁴α)``.
 
@@ -166,7 +168,7 @@ def beckmann(n_dot_h, m):
     return np.exp(-tan2 / (m * m)) / (np.pi * m * m * cos2 * cos2)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def ggx(n_dot_h, alpha):
     """GGX / Trowbridge-Reitz distribution ``D = α² / (π ((N·H)²(α² − 1) + 1)²)``.
 
@@ -180,7 +182,7 @@ def ggx(n_dot_h, alpha):
     return a2 / (np.pi * t * t)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def schlick_fresnel(cos_theta, f0):
     """Schlick's Fresnel approximation ``F = f0 + (1 − f0)(1 − cos θ)^5``.
 
@@ -191,7 +193,7 @@ def schlick_fresnel(cos_theta, f0):
     return f0 + (1.0 - f0) * (1.0 - c) ** 5
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h):
     """Cook-Torrance masking/shadowing ``G = min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))``.
 
@@ -215,14 +217,14 @@ def smith_ggx_g1(n_dot_x, alpha):
     return 2.0 * n_dot_x / (n_dot_x + np.sqrt(a2 + (1.0 - a2) * n_dot_x * n_dot_x))
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def smith_ggx_geometry(n_dot_l, n_dot_v, alpha):
     """Separable Smith masking-shadowing for GGX: ``G = G1(N·L) · G1(N·V)``
     (Walter et al. 2007, eqs. 23 and 34), see :func:`smith_ggx_g1`."""
     return smith_ggx_g1(n_dot_l, alpha) * smith_ggx_g1(n_dot_v, alpha)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominator):
     """The Cook-Torrance specular BRDF ``ρs = F · D · G / (k (N·V)(N·L))``.
 
@@ -261,7 +263,7 @@ def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominat
     return schlick_fresnel(v_dot_h, f0) * d * g / (k * n_dot_v * n_dot_l)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def gaussian(n, l, v, m):
     """Gaussian specular factor ``exp(−(∠(N, H) / m)²)``, ``m`` in (0, 1] (radians).
 
@@ -275,7 +277,7 @@ def gaussian(n, l, v, m):
     return np.exp(-((angle / m) ** 2))
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def phong_normalized(n, l, v, shininess):
     """Energy-conserving Phong: BRDF ``(n + 2)/(2π) · max(R·V, 0)^n``, factor ``π f (N·L)``
     ``= (n + 2)/2 · max(R·V, 0)^n · (N·L)``.
@@ -289,7 +291,7 @@ def phong_normalized(n, l, v, shininess):
     return 0.5 * (shininess + 2.0) * max(dot(reflect(l, n), v), 0.0) ** shininess * n_dot_l
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def blinn_phong_normalized(n, l, v, shininess):
     """Energy-conserving Blinn-Phong: BRDF ``(n + 8)/(8π) · max(N·H, 0)^n``, factor
     ``(n + 8)/8 · max(N·H, 0)^n · (N·L)``.
@@ -304,7 +306,7 @@ def blinn_phong_normalized(n, l, v, shininess):
     return 0.125 * (shininess + 8.0) * max(dot(n, halfway(l, v)), 0.0) ** shininess * n_dot_l
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def oren_nayar(n, l, v, sigma):
     """Oren-Nayar rough diffuse factor ``(N·L) · (A + B · max(0, cos(φi − φr)) · sin α · tan β)``.
 
@@ -334,7 +336,7 @@ def oren_nayar(n, l, v, sigma):
     return n_dot_l * (a + b * max(cos_phi, 0.0) * sin_alpha * tan_beta)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def ward_tangent(n, axis):
     """The tangent frame ``(T, B)`` of a mesh without UVs: ``T = normalize(axis × N)``,
     ``B = N × T``.
@@ -357,7 +359,7 @@ def ward_tangent(n, axis):
     return t, cross(n, t)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def ward(n, l, v, alpha_x, alpha_y, axis):
     """Ward's anisotropic specular factor (Ward 1992, "Measuring and Modeling Anisotropic
     Reflection", eq. 5), BRDF ``exp(−((H·T/αx)² + (H·B/αy)²) / (H·N)²) / (4π αx αy √((N·L)(N·V)))``.
@@ -385,7 +387,7 @@ def ward(n, l, v, alpha_x, alpha_y, axis):
     )
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def cook_torrance(n, l, v, params):
     """Cook-Torrance specular factor ``π · ρs · max(N·L, 0)`` with ``ρs`` from
     :func:`cook_torrance_brdf` and the selectors in ``params``."""

@@ -20,7 +20,7 @@ from numba import njit
 from raster_edu.lighting import shade_with_scratch
 from raster_edu.rasterize import Fragments
 from raster_edu.reflection import dot, normalize
-from raster_edu.workers import run_chunks
+from raster_edu.workers import helper, run_chunks
 
 ROW_CHUNK = 16  # image rows per unit of parallel work
 ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
@@ -72,7 +72,7 @@ def view_vector(p, eye, view_dir, orthographic):
     return normalize((eye[0] - p[0], eye[1] - p[1], eye[2] - p[2]))
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def centroid_and_normal(vertices, faces, f):
     """Centroid of face ``f`` and its unit geometric normal ``(b − a) × (c − a)`` (3-tuples)."""
     a, b, c = vertices[faces[f, 0]], vertices[faces[f, 1]], vertices[faces[f, 2]]
@@ -93,7 +93,7 @@ def _blend(values, a, b, c, bary):
     )
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def interpolated_point(vertices, normals, faces, f, bary):
     """Position and renormalised normal at barycentric ``bary`` of face ``f`` (the Phong inputs).
 

@@ -38,6 +38,7 @@ from numba import njit
 from raster_edu.rasterize import rasterize
 from raster_edu.reflection import dot
 from raster_edu.transforms import look_at, orthographic, perspective, transform_points
+from raster_edu.workers import helper
 
 MAX_SLOPE = 10.0  # tan θ is capped here: at grazing light the slope bias would grow without bound
 FOV_MARGIN_DEG = 1.0  # a spot map is this much wider than the cone, so the cone's rim is inside it
@@ -228,7 +229,7 @@ def cube_face(d):
     return 2 * ax + (1 if d[ax] < 0.0 else 0)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def map_visibility(shadows, m, p, tan_theta):
     """Fraction of the PCF block of map ``m`` that sees ``p`` (1 lit, 0 shadowed).
 
@@ -267,7 +268,7 @@ def map_visibility(shadows, m, p, tan_theta):
     return lit / (side * side)
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def visibility(shadows, first, count, p, n, l):
     """How much of one light reaches ``p`` past the mesh: 1 lit, 0 in full shadow.
 

@@ -17,7 +17,9 @@ Every kernel is also compiled with ``no_cfunc_wrapper=True``. Numba would otherw
 each compiled function, a second C-callable entry point that only serves to pass the function
 as a value to other compiled code — which the package never does; leaving it out takes about a
 tenth off the first compile. Helpers that only other kernels call (never Python code, tests or
-lessons) likewise skip the Python-callable wrapper (``no_cpython_wrapper=True``).
+lessons) likewise skip the Python-callable wrapper (``no_cpython_wrapper=True``); helpers that
+both kernels and Python call are decorated with :func:`helper`, which gives each caller its own
+build.
 
 The thread count is Numba's (``NUMBA_NUM_THREADS``, by default the number of cores).
 With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply take turns.
@@ -25,11 +27,14 @@ With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from functools import lru_cache
 
 import numba
+from numba import njit
+from numba.extending import overload
 
 
 def thread_count() -> int:
@@ -62,3 +67,35 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
     futures = [_pool(threads).submit(kernel, start, stop, *args) for start, stop in bounds]
     for future in futures:
         future.result()  # re-raises a kernel's exception here
+
+
+def helper(function: Callable | None = None, *, inline: str = "never", **options) -> Callable:
+    """``@helper``: a function that kernels call and that Python code may call too.
+
+    Numba gives every compiled function a wrapper that converts Python objects to machine
+    values and back; compiled callers never use it, yet building it is up to half the compile
+    time of a small function, and the lighting code has dozens. So the two kinds of caller get
+    two builds of the same source:
+
+    - inside a kernel the name resolves to a Numba *overload* whose build has no wrappers
+      (``inline="always"`` inlines it there, as ``njit(inline="always")`` does);
+    - from Python it is an ordinary function that calls a second, fully wrapped ``njit`` build,
+      compiled (and cached) the first time Python calls it with those argument types.
+
+    ``options`` (such as ``_nrt=False``) apply to both builds. Without JIT
+    (``NUMBA_DISABLE_JIT=1``) the Python build is the plain function.
+    """
+    if function is None:
+        return functools.partial(helper, inline=inline, **options)
+    python_build = njit(cache=True, no_cfunc_wrapper=True, **options)(function)
+
+    @functools.wraps(function)
+    def call(*args):
+        return python_build(*args)
+
+    @functools.wraps(function)  # the same signature, which Numba matches against the function's
+    def kernel_build(*args):
+        return function
+
+    overload(call, inline=inline, jit_options={"no_cfunc_wrapper": True, **options})(kernel_build)
+    return call

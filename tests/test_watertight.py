@@ -11,7 +11,6 @@ of them so that these counts come out exactly."""
 
 import numpy as np
 import pytest
-import trimesh
 
 from raster_edu import load_scene, meshes, reference
 from raster_edu.rasterize import rasterize
@@ -56,9 +55,20 @@ def clip_of(mesh_spec, rng, projection="perspective"):
     return geometry.vertices_clip, geometry.faces
 
 
-def random_convex_mesh(rng, n=40):
-    hull = trimesh.convex.convex_hull(rng.normal(size=(n, 3)))
-    return {"vertices": hull.vertices.tolist(), "faces": hull.faces.tolist()}
+def random_convex_mesh(rng):
+    """A closed convex surface of irregular triangles: an icosphere under a random linear map
+    (a linear map takes a convex solid to a convex solid, and keeps the mesh closed), its
+    triangles stretched and sheared differently in each direction."""
+    sphere = meshes.icosphere(int(rng.integers(0, 3)))
+    while True:
+        matrix = rng.normal(size=(3, 3))
+        if np.linalg.cond(matrix) < 6.0:  # not so flat that it is seen edge-on
+            break
+    if np.linalg.det(matrix) < 0:  # keep the faces counter-clockwise seen from outside
+        matrix[:, 0] *= -1.0
+    vertices = sphere.vertices @ matrix.T
+    vertices /= np.linalg.norm(vertices, axis=1).mean()
+    return {"vertices": vertices.tolist(), "faces": sphere.faces.tolist()}
 
 
 def random_star_mesh(rng):

@@ -41,8 +41,9 @@ def test_a_kernel_error_reaches_the_caller(monkeypatch):
         workers.run_chunks(failing, 30, 10)
 
 
-def _njit_decorators():
-    """``(module, function, keyword names)`` of every ``@njit(...)`` in the package's sources."""
+def _njit_decorators(names=("njit",)):
+    """``(module, function, keyword names)`` of every ``@njit(...)`` (or other decorator among
+    ``names``, called or not) in the package's sources."""
     import ast
     from pathlib import Path
 
@@ -50,13 +51,19 @@ def _njit_decorators():
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef):
                 for decorator in node.decorator_list:
-                    if isinstance(decorator, ast.Call) and getattr(decorator.func, "id", "") == "njit":
-                        yield path.stem, node.name, {keyword.arg for keyword in decorator.keywords}
+                    call = decorator if isinstance(decorator, ast.Call) else None
+                    if getattr(call.func if call else decorator, "id", "") in names:
+                        yield (
+                            path.stem,
+                            node.name,
+                            {keyword.arg for keyword in call.keywords} if call else set(),
+                        )
 
 
 def test_every_kernel_is_cached_and_has_no_cfunc_wrapper():
     found = list(_njit_decorators())
-    assert len(found) > 40  # the walk really saw the kernels
+    assert len(found) > 30  # the walk really saw the kernels
+    assert len(list(_njit_decorators(("helper",)))) > 20  # and the helpers (cached by helper itself)
     missing = [
         f"{module}.{name}" for module, name, keys in found if not {"cache", "no_cfunc_wrapper"} <= keys
     ]
@@ -79,3 +86,26 @@ def test_helpers_without_a_python_wrapper_are_only_called_from_kernels():
     for path in outside:
         text = path.read_text()
         assert not [name for name in helpers if f"{name}(" in text], path
+
+
+@workers.helper
+def _scaled(x, factor):
+    """A helper for the test below."""
+    return x * factor
+
+
+@njit(cache=True, no_cfunc_wrapper=True)
+def _sum_scaled(values, factor):
+    total = 0.0
+    for value in values:
+        total += _scaled(value, factor)
+    return total
+
+
+def test_a_helper_answers_from_python_and_from_kernels():
+    # From a kernel it is the wrapper-less overload; from Python the wrapped build (a Python
+    # call of a wrapper-less build would crash the interpreter instead of answering).
+    assert _sum_scaled(np.array([1.0, 2.0, 4.0]), 3.0) == 21.0
+    assert _scaled(5.0, 3.0) == 15.0
+    assert _scaled(np.array([1.0, 2.0]), 2.0).tolist() == [2.0, 4.0]  # any types Numba takes
+    assert _scaled.__name__ == "_scaled" and _scaled.__doc__ == "A helper for the test below."
