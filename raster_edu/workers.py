@@ -57,6 +57,11 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
 
     ``kernel`` must write only outputs that belong to its own items (that is what makes the
     result independent of the thread count) and must be compiled with ``nogil=True``.
+
+    The calling thread works too: it and ``threads − 1`` pool threads each take the next chunk
+    from one shared list until none is left. (Taking an item from a list iterator cannot be
+    interrupted by another thread.) One task per thread rather than one per chunk: a render has
+    a few hundred chunks, and handing each to the pool on its own costs milliseconds.
     """
     bounds = chunk_bounds(count, max(1, chunk))
     threads = min(thread_count(), len(bounds))
@@ -64,9 +69,18 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
         for start, stop in bounds:
             kernel(start, stop, *args)
         return
-    futures = [_pool(threads).submit(kernel, start, stop, *args) for start, stop in bounds]
-    for future in futures:
-        future.result()  # re-raises a kernel's exception here
+    remaining = iter(bounds)
+
+    def work():
+        for start, stop in remaining:
+            kernel(start, stop, *args)
+
+    others = [_pool(threads - 1).submit(work) for _ in range(threads - 1)]
+    try:
+        work()
+    finally:
+        for future in others:
+            future.result()  # waits, and re-raises a kernel's exception here
 
 
 def helper(function: Callable | None = None, *, inline: str = "never", **options) -> Callable:
