@@ -83,7 +83,7 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
             future.result()  # waits, and re-raises a kernel's exception here
 
 
-def helper(function: Callable | None = None, *, inline: str = "never", **options) -> Callable:
+def helper(function: Callable | None = None, **options) -> Callable:
     """``@helper``: a function that kernels call and that Python code may call too.
 
     Numba gives every compiled function a wrapper that converts Python objects to machine
@@ -91,8 +91,7 @@ def helper(function: Callable | None = None, *, inline: str = "never", **options
     time of a small function, and the lighting code has dozens. So the two kinds of caller get
     two builds of the same source:
 
-    - inside a kernel the name resolves to a Numba *overload* whose build has no wrappers
-      (``inline="always"`` inlines it there, as ``njit(inline="always")`` does);
+    - inside a kernel the name resolves to a Numba *overload* whose build has no wrappers;
     - from Python it is an ordinary function that calls a second, fully wrapped ``njit`` build,
       compiled (and cached) the first time Python calls it with those argument types.
 
@@ -100,16 +99,16 @@ def helper(function: Callable | None = None, *, inline: str = "never", **options
     (``NUMBA_DISABLE_JIT=1``) the Python build is the plain function.
     """
     if function is None:
-        return functools.partial(helper, inline=inline, **options)
+        return functools.partial(helper, **options)
     python_build = njit(cache=True, no_cfunc_wrapper=True, **options)(function)
 
     @functools.wraps(function)
-    def call(*args):
-        return python_build(*args)
+    def call(*args, **kwargs):
+        return python_build(*args, **kwargs)
 
     @functools.wraps(function)  # the same signature, which Numba matches against the function's
-    def kernel_build(*args):
+    def kernel_build(*args, **kwargs):
         return function
 
-    overload(call, inline=inline, jit_options={"no_cfunc_wrapper": True, **options})(kernel_build)
+    overload(call, jit_options={"no_cfunc_wrapper": True, **options})(kernel_build)
     return call
