@@ -97,6 +97,17 @@ def test_normals_stored_in_an_obj_file_are_used(tmp_path):
     np.testing.assert_allclose(mesh.normals, [[0, 0.6, 0.8]] * 3)
 
 
+def test_an_obj_file_that_is_not_utf8_loads(tmp_path):
+    # Exporters on Windows often write comments and names in Latin-1 ("é" is the byte 0xE9).
+    path = tmp_path / "latin1.obj"
+    path.write_bytes(
+        "# modelé par un étudiant\no pièce\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".encode("latin-1")
+    )
+    mesh = meshes.load_mesh(path)
+    assert len(mesh.faces) == 1
+    np.testing.assert_allclose(mesh.vertices[1], [1.0, 0.0, 0.0])
+
+
 @pytest.mark.parametrize(
     "content, ext, message",
     [
