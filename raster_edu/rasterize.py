@@ -316,9 +316,9 @@ def rasterize(
     faces = np.asarray(faces)
     if vertices_clip.ndim != 2 or vertices_clip.shape[1] != 4:
         raise ValueError(f"vertices_clip: shape {vertices_clip.shape} must be (n, 4)")
-    if not np.all(np.isfinite(vertices_clip)):
-        raise ValueError("vertices_clip: contains NaN or infinite values")
-    if np.any(np.abs(vertices_clip) > MAX_CLIP):
+    if not np.all(np.abs(vertices_clip) <= MAX_CLIP):  # one pass: NaN fails the comparison too
+        if not np.all(np.isfinite(vertices_clip)):
+            raise ValueError("vertices_clip: contains NaN or infinite values")
         raise ValueError(f"vertices_clip: values must be within float32's range (±{MAX_CLIP:.3g})")
     if faces.ndim != 2 or faces.shape[1] != 3 or (faces.size and faces.dtype.kind not in "iu"):
         raise ValueError(f"faces: shape {faces.shape} of {faces.dtype} must be (m, 3) integers")
@@ -335,8 +335,11 @@ def rasterize(
     # Clip: keep faces that need nothing, drop invisible ones, cut the rest into new triangles.
     n_original = len(vertices_clip)
     verdict = classify(vertices_clip, faces)
-    drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
-    cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
+    if clipping.DRAW == 0 and not verdict.any():  # all DRAW, the usual case: no index lists
+        drawn, cut = np.arange(len(faces), dtype=np.int32), np.empty(0, dtype=np.int32)
+    else:
+        drawn = np.flatnonzero(verdict == clipping.DRAW).astype(np.int32)
+        cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
     if len(cut):
         new_clip, new_weights, new_source = clipping.clip_faces(
             vertices_clip, faces, cut, clipping.NEAR_AND_GUARD
