@@ -38,9 +38,10 @@ from numba import njit
 from raster_edu.rasterize import rasterize
 from raster_edu.reflection import dot
 from raster_edu.transforms import look_at, orthographic, perspective, transform_points
-from raster_edu.workers import helper
+from raster_edu.workers import helper, run_chunks
 
 MAX_SLOPE = 10.0  # tan θ is capped here: at grazing light the slope bias would grow without bound
+ROW_CHUNK = 32  # map rows per unit of parallel work
 FOV_MARGIN_DEG = 1.0  # a spot map is this much wider than the cone, so the cone's rim is inside it
 
 # Cube faces in OpenGL's order (+x, −x, +y, −y, +z, −z): viewing direction and up vector.
@@ -127,7 +128,7 @@ class ShadowMaps:
 
     distance : (M, S, S) float64 distance from the light (along its direction, for an orthographic
         map) to the nearest surface (``inf`` where the light sees nothing), row 0 = top
-    window_depth : (M, S, S) float64 the rasterizer's window depth (1 where nothing): the image
+    window_depth : (M, S, S) float32 the rasterizer's window depth (1 where nothing): the image
         a GPU keeps, shown by :func:`raster_edu.shadows.shadow_map_image`
     clip_from_world : (M, 4, 4); axis_row : (M, 4), orthographic ``distance = axis_row · (p, 1)``
     texel : (M, 2) (see :class:`LightView`); centre : (M, 3) the light's position
@@ -163,27 +164,47 @@ def no_shadow_maps() -> ShadowMaps:
 
 
 def render_light_view(
-    light_view: LightView, vertices_world, faces, size: int
+    light_view: LightView, vertices_world, faces, size: int, out_distance=None
 ) -> tuple[np.ndarray, np.ndarray]:
     """``(distance (S, S), window_depth (S, S))`` of the mesh seen from one light view.
 
     The same float32 clip coordinates and rasterizer as the camera image: a shadow map is just a
-    depth-only render.
+    depth-only render. ``out_distance``, if given, is an ``(S, S)`` float64 array to fill.
     """
     clip_from_world = light_view.projection @ light_view.view
     vertices_clip = transform_points(clip_from_world, vertices_world).astype(np.float32).astype(np.float64)
     window_depth = rasterize(vertices_clip, faces, size, size).depth
-    # Invert z_ndc = (P22·z + P23) / (P32·z + P33) for the view-space z (the axis distance is −z).
-    p = light_view.projection
-    z_ndc = 2.0 * window_depth - 1.0
-    z_view = (p[2, 3] - z_ndc * p[3, 3]) / (z_ndc * p[3, 2] - p[2, 2])
-    distance = -z_view
-    if is_perspective(light_view):
-        # The texel centre's ray, scaled to that depth: x_view = x_ndc · (−z) / P00, likewise y.
-        centres = (np.arange(size) + 0.5) / size * 2.0 - 1.0
-        x_ndc, y_ndc = np.meshgrid(centres, centres[::-1])  # row 0 = top = +y
-        distance = -z_view * np.sqrt((x_ndc / p[0, 0]) ** 2 + (y_ndc / p[1, 1]) ** 2 + 1.0)
-    return np.where(window_depth < 1.0, distance, np.inf), window_depth
+    distance = np.empty((size, size)) if out_distance is None else out_distance
+    projection = np.ascontiguousarray(light_view.projection, dtype=np.float64)
+    run_chunks(
+        _texel_distances, size, ROW_CHUNK, window_depth, projection, is_perspective(light_view), distance
+    )
+    return distance, window_depth
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+def _texel_distances(start, stop, window_depth, p, perspective, out):
+    """Rows ``[start, stop)`` of a map's distances from its window depths; ``inf`` where nothing
+    was drawn (depth 1, the far plane).
+
+    Inverting ``z_ndc = (P22·z + P23) / (P32·z + P33)`` gives the view-space z, and the distance
+    along the light's axis is −z. A perspective map stores the distance from the light instead:
+    the texel centre's ray scaled to that depth, ``x_view = x_ndc · (−z) / P00``, likewise y.
+    """
+    size = window_depth.shape[1]
+    for row in range(start, stop):
+        y_ndc = ((size - 1 - row) + 0.5) / size * 2.0 - 1.0  # row 0 = top = +y
+        for col in range(size):
+            depth = window_depth[row, col]
+            if depth >= 1.0:
+                out[row, col] = np.inf
+                continue
+            z_ndc = 2.0 * depth - 1.0
+            distance = -((p[2, 3] - z_ndc * p[3, 3]) / (z_ndc * p[3, 2] - p[2, 2]))
+            if perspective:
+                x_ndc = (col + 0.5) / size * 2.0 - 1.0
+                distance *= np.sqrt((x_ndc / p[0, 0]) ** 2 + (y_ndc / p[1, 1]) ** 2 + 1.0)
+            out[row, col] = distance
 
 
 def is_perspective(light_view: LightView) -> bool:
@@ -203,9 +224,11 @@ def stack_shadow_maps(
     """
     count = len(light_views_list)
     distance = np.empty((count, size, size))
-    window_depth = np.empty((count, size, size))
+    window_depth = np.empty((count, size, size), dtype=np.float32)  # for viewing only, like Frame.depth
     for m, light_view in enumerate(light_views_list):
-        distance[m], window_depth[m] = render_light_view(light_view, vertices_world, faces, size)
+        _, window_depth[m] = render_light_view(
+            light_view, vertices_world, faces, size, out_distance=distance[m]
+        )
     return ShadowMaps(
         distance,
         window_depth,
