@@ -128,7 +128,8 @@ def probe(kind: str) -> dict:
     imported = time.perf_counter()
     if kind == "compile":
         # Every kernel and flag combination the renderer has: all three modes, both rasterizers,
-        # both interpolations, culling, orthographic, and a near-plane cut (eye inside the mesh).
+        # both interpolations, culling, orthographic, a near-plane cut (eye inside the mesh),
+        # and shadow maps.
         for shading in MODES:
             for extra in (
                 {},
@@ -138,6 +139,7 @@ def probe(kind: str) -> dict:
         clipped = bench_scene(1, 64)
         clipped["camera"].update(eye=[0.0, 0.0, 1.05], near=0.2, projection="orthographic")
         raster_edu.render(clipped, gamma="srgb")
+        raster_edu.render(bench_scene(1, 64), shadows=True)
         return {"import_s": imported - start, "total_s": time.perf_counter() - start, "cpu_s": cpu_seconds()}
     if kind == "warm":
         raster_edu.render(bench_scene(5, 1024, "phong"))
