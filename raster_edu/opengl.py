@@ -17,10 +17,10 @@ from importlib import resources
 
 import numpy as np
 
-from raster_edu.lighting import AREA_SAMPLE, DIRECTIONAL, L_CONE, L_DIRECTION, L_TYPE
+from raster_edu.lighting import AREA_SAMPLE, L_CONE, L_DIRECTION, L_TYPE, assign_shadow_maps
 from raster_edu.render import RENDER_OVERRIDES, apply_overrides, encode_gamma, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene
-from raster_edu.shadows import bounding_sphere, light_views
+from raster_edu.shadows import bounding_sphere, is_perspective
 from raster_edu.transforms import transform_points
 
 MAX_LIGHTS = 8
@@ -68,8 +68,10 @@ class ReferenceRenderer:
 
     Only the features the GLSL in raster_edu/glsl/ implements are accepted: the reflection models of
     :data:`raster_edu.reflection.MODELS`, ambient, directional, point and spot lights, and with
-    ``shadows = true`` the shadow map of one directional light, which this reference renders
-    itself (:meth:`_shadow_pass`).
+    ``shadows = true`` the shadow maps of one light (besides ambient): a directional light's
+    orthographic map, a spot light's perspective map or a point light's six cube faces, which
+    this reference renders itself (:meth:`_shadow_pass`). ``shadow_depth`` keeps their window
+    depths, ``(M, S, S)`` float32 (``None`` without shadows).
     """
 
     def __init__(self, scene, **overrides):
@@ -88,7 +90,9 @@ class ReferenceRenderer:
             fragment_shader=GLSL_VERSION + LIGHTING_GLSL + FRAGMENT_SHADER,
         )
         self._set_uniforms(lighting)
-        self.shadow = self._shadow_pass(lighting) if self.scene.render["shadows"] else None
+        self.shadow_depth, self.shadow_texture = (
+            self._shadow_pass(lighting) if self.scene.render["shadows"] else (None, None)
+        )
         width, height = self.scene.size
         self.fbo = ctx.framebuffer(
             color_attachments=[ctx.renderbuffer((width, height), 4, dtype="f4")],
@@ -120,36 +124,42 @@ class ReferenceRenderer:
         return np.concatenate([clip, position, normals], axis=1).astype("f4").tobytes()
 
     def _shadow_pass(self, lighting):
-        """Draw the directional light's depth map with OpenGL: the mesh from the light, depth only.
+        """Draw the shadowed light's depth map(s) with OpenGL: the mesh from the light, depth only.
 
-        The light's camera is framed as raster_edu frames it (the same
-        :func:`raster_edu.shadows.light_views` on the same bounding sphere) and gets the same
-        float32 clip vertices, y-flipped like the main pass. Returns ``(texture, fbo, vao,
-        program)``; the lighting shader reads the texture with ``texelFetch`` and does its own
-        depth test, bias and PCF.
+        One map for a directional light (orthographic) or a spot light (perspective), six for a
+        point light (the 90° cube faces, OpenGL's order +x −x +y −y +z −z). The light's cameras
+        are framed as raster_edu frames them (:func:`raster_edu.lighting.assign_shadow_maps` on
+        the same bounding sphere) and get the same float32 clip vertices, y-flipped like the main
+        pass. Each map is drawn into a depth texture and its window depths become one layer of a
+        float texture array, which the lighting shader reads with ``texelFetch`` and turns back
+        into distances itself (with its own bias, PCF and cube-face choice).
+
+        Returns ``(depths (M, S, S) float32, texture array)``; texel row r of every layer holds
+        what raster_edu keeps in image row r.
         """
         import moderngl
 
-        rows = lighting.lights
-        if len(rows) != 1 or rows[0, L_TYPE] != DIRECTIONAL:
+        rows = lighting.lights.copy()
+        if len(rows) != 1:
             raise ValueError(
-                "render.shadows: the OpenGL reference draws the shadow map of one directional light"
+                f"render.shadows: the OpenGL reference draws the shadow map(s) of one light "
+                f"(directional, spot or point), not {len(rows)}; raster_edu would shadow every light"
             )
         render = self.scene.render
         size = render["shadow_map_size"]
         geometry = transform_mesh(self.scene)
         centre, radius = bounding_sphere(geometry.vertices_world)
-        direction = rows[0, L_DIRECTION : L_DIRECTION + 3]
-        (light_view,) = light_views("directional", np.zeros(3), direction, 0.0, centre, radius, size)
-        clip_from_world = light_view.projection @ light_view.view
-        light_clip = transform_points(clip_from_world, geometry.vertices_world)[geometry.faces.reshape(-1)]
+        views = assign_shadow_maps(rows, centre, radius, size)
+        clip_from_world = np.array([v.projection @ v.view for v in views])
+        corners = geometry.vertices_world[geometry.faces.reshape(-1)]
+        light_clip = np.concatenate([transform_points(c, corners) for c in clip_from_world])
         ctx = self.ctx
         program = ctx.program(
             vertex_shader=GLSL_VERSION + DEPTH_VERTEX_SHADER,
             fragment_shader=GLSL_VERSION + DEPTH_FRAGMENT_SHADER,
         )
-        texture = ctx.depth_texture((size, size))
-        fbo = ctx.framebuffer(depth_attachment=texture)
+        target = ctx.depth_texture((size, size))
+        fbo = ctx.framebuffer(depth_attachment=target)
         vao = ctx.vertex_array(
             program,
             [(ctx.buffer(light_clip.astype("f4").tobytes()), "4f", "in_light_clip")],
@@ -159,22 +169,35 @@ class ReferenceRenderer:
         ctx.enable(moderngl.DEPTH_TEST)
         ctx.disable(moderngl.CULL_FACE)
         ctx.depth_func = "<"
-        fbo.clear(depth=1.0)
-        vao.render()
-        p = light_view.projection
+        depths = np.empty((len(views), size, size), dtype=np.float32)
+        for m in range(len(views)):
+            fbo.clear(depth=1.0)
+            vao.render(first=m * len(corners), vertices=len(corners))
+            depths[m] = np.frombuffer(target.read(), dtype=np.float32).reshape(size, size)
+        for resource in (vao, fbo, target, program):
+            resource.release()
+        layers = ctx.texture_array((size, size, len(views)), 1, depths.tobytes(), dtype="f4")
+        layers.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        view = views[0]
+        # The uniform arrays hold six maps; a light with one map leaves the rest unused.
+        padded = np.concatenate([clip_from_world, np.repeat(np.eye(4)[None], 6 - len(views), axis=0)])
         values = {
             "shadow_light": 0,
-            "shadow_map": 0,
-            "shadow_clip": tuple(clip_from_world.T.ravel()),  # GLSL matrices are column-major
-            "shadow_axis": tuple(-light_view.view[2]),
-            "shadow_proj_z": (p[2, 2], p[2, 3], p[3, 2], p[3, 3]),
-            "shadow_texel": tuple(light_view.texel),
+            "shadow_maps": 0,
+            "shadow_count": len(views),
+            "shadow_radial": bool(is_perspective(view)),
+            # GLSL matrices are column-major, hence the transposes.
+            "shadow_clip": [tuple(c.T.ravel()) for c in padded],
+            "shadow_unproject": [tuple(np.linalg.inv(c).T.ravel()) for c in padded],
+            "shadow_centre": tuple(view.centre),
+            "shadow_axis": tuple(-view.view[2]),
+            "shadow_texel": tuple(view.texel),
             "shadow_bias": (*render["shadow_bias"], (render["pcf"] - 1) // 2),
         }
         for name, value in values.items():
             if name in self.program:
                 self.program[name].value = value
-        return texture, fbo, vao, program
+        return depths, layers
 
     def _set_uniforms(self, lighting) -> None:
         from raster_edu.lighting import (
@@ -265,8 +288,8 @@ class ReferenceRenderer:
             self.ctx.disable(moderngl.CULL_FACE)
         background = self.scene.image["background"]
         self.fbo.clear(*background, 0.0, depth=1.0)
-        if self.shadow is not None:
-            self.shadow[0].use(location=0)
+        if self.shadow_texture is not None:
+            self.shadow_texture.use(location=0)
         self.vao.render()
         rgba = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(
             height, width, 4
@@ -276,8 +299,9 @@ class ReferenceRenderer:
         return color.astype(np.float32), covered
 
     def release(self) -> None:
-        for resource in (self.vao, self.fbo, self.program, *(self.shadow or ())):
-            resource.release()
+        for resource in (self.vao, self.fbo, self.program, self.shadow_texture):
+            if resource is not None:
+                resource.release()
 
 
 def render_reference(scene, **overrides) -> tuple[np.ndarray, np.ndarray]:

@@ -1,32 +1,35 @@
-"""OpenGL cross-check of a spot light and of a directional light's shadow map.
+"""OpenGL cross-check of spot lights and of the shadow maps of directional, spot and point lights.
 
 raster_edu.opengl draws the same float32 clip vertices with GLSL written independently of
-raster_edu's kernels (cone smoothstep, and a shadow map that OpenGL rasterizes itself from the
-light at the same resolution, looked up with the same bias and PCF). Both must cover the same
-pixels, and fewer than 0.1 % of pixels may differ by more than 2/255.
+raster_edu's kernels (cone smoothstep, and shadow maps that OpenGL rasterizes itself from the
+light at the same resolution: one orthographic map, one perspective map, or the six faces of a
+point light's cube, turned back into distances by unprojecting each texel centre and looked up
+with the same bias, PCF and choice of cube face). Both must cover the same pixels, and fewer
+than 0.1 % of pixels may differ by more than 2/255.
 
 Shadow-map edges. Beyond the 0.1 % bound, every pixel off by more than 2/255 must be explained
 by one of two stated effects at the edge of a shadow, each of which flips one PCF tap
-(1/pcf² of the light):
+(1/pcf² of the light), at one of the points whose lookups coloured the pixel (the pixel's point
+for Phong, the face's corners for Gouraud, its centroid for flat):
 
-1. A tap decides lit or not by which texel a point falls in, and the point is computed in
-   float64 here but in float32 (interpolated) by OpenGL. A point within a rounding error of a
-   texel boundary may land in neighbouring texels. Test: raster_edu's visibility changes when
-   the evaluation point moves by ε = 1e-4 world units (about 1/200 of a texel here, some 500
-   times float32 rounding at these coordinates).
+1. A tap decides lit or not by which texel a point falls in (and, for a cube, which face), and
+   the point is computed in float64 here but in float32 (interpolated) by OpenGL. A point within
+   a rounding error of a texel boundary (or of a cube edge) may land in neighbouring texels.
+   Test: raster_edu's visibility changes when the evaluation point moves by ε = 1e-4 world units
+   (a few hundredths of a texel here, some 500 times float32 rounding at these coordinates).
 2. OpenGL's viewport transform is float32, ours float64. A light-space vertex within float32
    rounding of a half 1/256-pixel step snaps to neighbouring fixed-point positions, moving an
    edge by 1/256 texel; a texel centre closer than that to the edge is covered by one map and
-   not the other (found here: a corner of the lid at y = 27333.499 subpixels). Test: the PCF
-   block touches a texel where the two depth maps differ, and such texels are at most 0.01 %
-   of the map.
+   not the other (found here: a corner of the lid at y = 27333.499 subpixels in the
+   directional map). Test: the PCF block touches a texel where the two depth maps differ, and
+   such texels are at most 0.01 % of the maps.
 """
 
 import numpy as np
 import pytest
 from test_shadows import stage_mesh  # tests/ is on sys.path (pytest rootdir imports)
 
-from raster_edu.lighting import L_SHADOW, pack_lights
+from raster_edu.lighting import L_SHADOW, light_direction, pack_lights
 from raster_edu.opengl import OpenGLUnavailable, ReferenceRenderer, render_reference
 from raster_edu.rasterize import rasterize
 from raster_edu.render import render, shadow_pass, transform_mesh
@@ -58,13 +61,33 @@ SPOT_SCENE = {
     ],
 }
 
-SHADOW_SCENE = {
-    "image": {"width": 128, "height": 128},
-    "camera": {"eye": [0.5, -4.0, 3.5], "target": [0, 0, 0.3], "up": [0, 0, 1], "fov_y": 50},
-    "mesh": stage_mesh(),
-    "lights": [{"type": "ambient", "intensity": 0.3}, {"type": "directional", "direction": [1, 0.4, -1]}],
-    "render": {"shadows": True, "shadow_map_size": 256, "pcf": 3},
+# A sun from the side; a spot light whose cone ends on the ground, so that the lid's shadow and
+# the cone's rim are both in the picture; and a point light low over the stage, whose cube faces
+# +x, −y and −z see the mesh, with the lid and its shadow across the edge between +x and −z.
+SHADOW_LIGHTS = {
+    "directional": {"type": "directional", "direction": [1, 0.4, -1]},
+    "spot": {
+        "type": "spot",
+        "position": [-2.0, 0.8, 3.0],
+        "direction": [2.3, -0.8, -3.0],
+        "inner_deg": 30,
+        "outer_deg": 45,
+    },
+    "point": {"type": "point", "position": [-1.2, 0.7, 2.2], "attenuation": [0.6, 0.1, 0.05]},
 }
+
+
+def shadow_scene(kind):
+    """The stage of tests/test_shadows.py seen at a slant, lit by ambient and one shadowing light."""
+    return load_scene(
+        {
+            "image": {"width": 128, "height": 128},
+            "camera": {"eye": [0.5, -4.0, 3.5], "target": [0, 0, 0.3], "up": [0, 0, 1], "fov_y": 50},
+            "mesh": stage_mesh(),
+            "lights": [{"type": "ambient", "intensity": 0.3}, SHADOW_LIGHTS[kind]],
+            "render": {"shadows": True, "shadow_map_size": 256, "pcf": 3},
+        }
+    )
 
 
 def reference(scene, **overrides):
@@ -101,59 +124,113 @@ def evaluation_point(geometry, fragments, shading, row, col):
     )
 
 
-def opengl_with_shadow_map(scene, shading):
-    """OpenGL's ``(color, covered, depth map (S, S))``; texel row r = our image row r (y-flipped)."""
+def opengl_with_shadow_maps(scene, shading):
+    """OpenGL's ``(color, covered, depth maps (M, S, S))``; texel row r = our image row r."""
     try:
         renderer = ReferenceRenderer(scene, shading=shading)
     except OpenGLUnavailable as error:
         pytest.skip(str(error))
     try:
         color, covered = renderer.draw()
-        size = scene.render["shadow_map_size"]
-        depth = np.frombuffer(renderer.shadow[0].read(), dtype=np.float32).reshape(size, size)
     finally:
         renderer.release()
-    return color, covered, depth
+    return color, covered, renderer.shadow_depth
+
+
+def cube_face_of(d) -> int:
+    """The cube face (+x −x +y −y +z −z) a direction leaves by: its largest |component|, the first
+    of equals (np.argmax), on the positive or negative side."""
+    axis = int(np.argmax(np.abs(d)))
+    return 2 * axis + int(d[axis] < 0)
+
+
+def vertices_of(geometry, fragments, shading, row, col):
+    """The points whose shadow lookups give pixel (row, col) its colour, with their normals:
+    the pixel's own point (Phong), its face's three corners (Gouraud) or its centroid (flat)."""
+    if shading != "gouraud":
+        return [evaluation_point(geometry, fragments, shading, row, col)]
+    face = geometry.faces[fragments.face_id[row, col]]
+    return list(zip(geometry.vertices_world[face], geometry.normals_world[face]))
 
 
 def explained(scene, shading, pixels, maps_differ) -> list[bool]:
-    """For each (row, col): is it effect 1 or 2 of the module docstring?"""
+    """For each (row, col): is it effect 1 or 2 of the module docstring, at one of the points
+    whose lookups lit it?"""
     geometry = transform_mesh(scene)
     fragments = rasterize(geometry.vertices_clip, geometry.faces, *scene.size)
     _, lights = pack_lights(scene.lights)
     maps = shadow_pass(scene, geometry, lights)
     shadows = maps.kernel_args()
     first, count = int(lights[0, L_SHADOW]), int(lights[0, L_SHADOW + 1])
-    l = -np.asarray(scene.lights[1]["direction"]) / np.linalg.norm(scene.lights[1]["direction"])
     nudges = EPSILON * np.concatenate([np.eye(3), -np.eye(3)])
     size, radius = maps.distance.shape[1], (scene.render["pcf"] - 1) // 2
     answers = []
     for row, col in pixels:
-        p, n = evaluation_point(geometry, fragments, shading, row, col)
-        values = {visibility(shadows, first, count, p + d, n, l) for d in [np.zeros(3), *nudges]}
-        clip = maps.clip_from_world[first] @ np.append(p, 1.0)
-        texel_col = int(np.floor((clip[0] / clip[3] + 1) * size / 2))
-        texel_row = size - 1 - int(np.floor((clip[1] / clip[3] + 1) * size / 2))
-        block = maps_differ[
-            max(texel_row - radius, 0) : texel_row + radius + 1,
-            max(texel_col - radius, 0) : texel_col + radius + 1,
-        ]
-        answers.append(len(values) > 1 or bool(block.any()))
+        answer = False
+        for p, n in vertices_of(geometry, fragments, shading, row, col):
+            l = light_direction(lights[0], p)[0]
+            values = {visibility(shadows, first, count, p + d, n, l) for d in [np.zeros(3), *nudges]}
+            m = first + (cube_face_of(p - maps.centre[first]) if count == 6 else 0)
+            clip = maps.clip_from_world[m] @ np.append(p, 1.0)
+            texel_col = int(np.floor((clip[0] / clip[3] + 1) * size / 2))
+            texel_row = size - 1 - int(np.floor((clip[1] / clip[3] + 1) * size / 2))
+            block = maps_differ[
+                m,
+                max(texel_row - radius, 0) : texel_row + radius + 1,
+                max(texel_col - radius, 0) : texel_col + radius + 1,
+            ]
+            answer |= len(values) > 1 or bool(block.any())
+        answers.append(answer)
     return answers
 
 
 @pytest.mark.parametrize("shading", MODES)
-def test_a_directional_shadow_map_matches_opengl(shading):
-    scene = load_scene(SHADOW_SCENE)
+@pytest.mark.parametrize("kind", SHADOW_LIGHTS)
+def test_shadow_maps_match_opengl(kind, shading):
+    scene = shadow_scene(kind)
     ours = render(scene, shading=shading)
-    theirs, covered, gl_depth = opengl_with_shadow_map(scene, shading)
+    theirs, covered, gl_depth = opengl_with_shadow_maps(scene, shading)
     np.testing.assert_array_equal(covered, ours.face_id >= 0)  # no coverage differences
     off = np.abs(ours.color.astype(np.float64) - theirs).max(axis=-1) > TOLERANCE
-    # The premise: the lid throws a real shadow into the picture.
-    unshadowed = render(scene, shading=shading, shadows=False).color
-    assert np.mean(np.abs(unshadowed - ours.color).max(axis=-1) > TOLERANCE) > 0.01
     assert off.mean() < 0.001
     # The two depth maps agree to 1e-4 in window depth except at rare snapping ties (effect 2).
-    maps_differ = np.abs(gl_depth - light_shadow_maps(scene, 1).window_depth[0]) > 1e-4
+    maps_differ = np.abs(gl_depth - light_shadow_maps(scene, 1).window_depth) > 1e-4
+    assert gl_depth.shape[0] == {"point": 6}.get(kind, 1)
     assert maps_differ.mean() <= 1e-4
     assert all(explained(scene, shading, np.argwhere(off), maps_differ))
+
+
+@pytest.mark.parametrize("kind", SHADOW_LIGHTS)
+def test_both_renderers_really_draw_the_shadow(kind):
+    """The comparison is not vacuous: the lid darkens the same part of the ground in both."""
+    scene = shadow_scene(kind)
+    ours = render(scene).color
+    ours_dark = np.abs(render(scene, shadows=False).color - ours).max(axis=-1) > TOLERANCE
+    theirs = reference(scene)[0]
+    theirs_dark = np.abs(reference(scene, shadows=False)[0] - theirs).max(axis=-1) > TOLERANCE
+    assert np.mean(ours_dark & theirs_dark) > 0.02
+    assert np.mean(ours_dark != theirs_dark) < 0.001
+    # And the bar is sharp: OpenGL without PCF softening (one tap instead of 3 × 3) is caught.
+    hard = reference(scene, pcf=1)[0]
+    assert np.mean(np.abs(hard - ours).max(axis=-1) > TOLERANCE) > 0.005
+
+
+def test_the_point_lights_shadow_spans_two_cube_faces():
+    """The face choice is checked too: the shadowed pixels look up more than one cube face."""
+    scene = shadow_scene("point")
+    geometry = transform_mesh(scene)
+    fragments = rasterize(geometry.vertices_clip, geometry.faces, *scene.size)
+    dark = np.abs(render(scene, shadows=False).color - render(scene).color).max(axis=-1) > 0.1
+    light = np.asarray(SHADOW_LIGHTS["point"]["position"])
+    faces = {
+        cube_face_of(evaluation_point(geometry, fragments, "phong", row, col)[0] - light)
+        for row, col in np.argwhere(dark)
+    }
+    assert faces == {0, 5}  # +x and −z
+
+
+def test_the_reference_shadows_one_light_only():
+    scene = shadow_scene("spot")
+    two = scene.with_values({"lights": [*scene.lights, SHADOW_LIGHTS["point"]]})
+    with pytest.raises(ValueError, match=r"render\.shadows: .* one light .*not 2"):
+        reference(two)

@@ -29,11 +29,14 @@ uniform vec3 light_position[8];
 uniform vec3 light_direction[8];
 uniform vec3 light_attenuation[8];
 uniform vec2 light_cone[8];   // cos(inner), cos(outer) of a spot light
-uniform int shadow_light;     // the light with a shadow map, or -1
-uniform sampler2D shadow_map; // window depth, rendered by this reference from the light
-uniform mat4 shadow_clip;     // world -> the light's clip space (not y-flipped)
-uniform vec4 shadow_axis;     // distance along the light = dot(shadow_axis, (p, 1))
-uniform vec4 shadow_proj_z;   // P22, P23, P32, P33 of the light's projection
+uniform int shadow_light;     // the light with shadow maps, or -1
+uniform int shadow_count;     // its maps: 1 (directional, spot) or 6 (point: cube faces +x -x +y -y +z -z)
+uniform sampler2DArray shadow_maps; // window depths, rendered by this reference from the light
+uniform mat4 shadow_clip[6];  // world -> each map's clip space (not y-flipped)
+uniform mat4 shadow_unproject[6]; // the inverse: clip space -> world
+uniform bool shadow_radial;   // perspective maps: distance from the light; else along its axis
+uniform vec3 shadow_centre;   // the light's position (cube faces are picked around it)
+uniform vec4 shadow_axis;     // orthographic: distance along the light = dot(shadow_axis, (p, 1))
 uniform vec2 shadow_texel;    // texel width = x + y * distance
 uniform vec3 shadow_bias;     // constant, slope, pcf radius
 
@@ -44,30 +47,55 @@ float cone_falloff(float c, float c_inner, float c_outer) {
     return t * t * (3.0 - 2.0 * t);
 }
 
+// How far from the light a point is, in the measure its maps store.
+float light_distance(vec3 q) {
+    return shadow_radial ? distance(q, shadow_centre) : dot(shadow_axis, vec4(q, 1.0));
+}
+
+// The cube face that the ray from the light through p leaves by: its largest coordinate
+// (the first of equals), on the positive or negative side.
+int cube_face(vec3 d) {
+    vec3 a = abs(d);
+    int axis = 0;
+    float largest = a.x;
+    if (a.y > largest) { axis = 1; largest = a.y; }
+    if (a.z > largest) axis = 2;
+    return 2 * axis + (d[axis] < 0.0 ? 1 : 0);
+}
+
+// The distance stored by texel (col, row) of map m: the surface point its centre saw, found by
+// taking the texel centre and its depth back through the light's projection.
+float texel_distance(int m, ivec2 texel, int size) {
+    float depth = texelFetch(shadow_maps, ivec3(texel, m), 0).r;
+    if (depth >= 1.0) return 1e30;   // the light sees nothing there
+    // The maps were drawn y-flipped: texel row r spans NDC y from 1 - 2r/S down to 1 - 2(r+1)/S.
+    vec2 ndc = vec2(2.0 * (float(texel.x) + 0.5) / float(size) - 1.0,
+                    1.0 - 2.0 * (float(texel.y) + 0.5) / float(size));
+    vec4 q = shadow_unproject[m] * vec4(ndc, 2.0 * depth - 1.0, 1.0);
+    return light_distance(q.xyz / q.w);
+}
+
 float shadow_factor(vec3 p, vec3 n, vec3 l) {
     float cos_theta = dot(n, l);
     if (cos_theta <= 0.0) return 1.0;
     float tan_theta = min(sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, 10.0);
-    vec4 clip = shadow_clip * vec4(p, 1.0);
+    int m = shadow_count == 6 ? cube_face(p - shadow_centre) : 0;
+    vec4 clip = shadow_clip[m] * vec4(p, 1.0);
     if (clip.w <= 0.0) return 1.0;
-    int size = textureSize(shadow_map, 0).x;
-    float x_window = clamp((clip.x / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
-    float y_window = clamp((clip.y / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
-    // The depth map was drawn y-flipped, so texel row r holds what raster_edu keeps in image row r.
-    int col = int(floor(x_window));
-    int row = size - 1 - int(floor(y_window));
-    float d = dot(shadow_axis, vec4(p, 1.0));
+    int size = textureSize(shadow_maps, 0).x;
+    // Window coordinates, clamped a texel beyond the map so that the int conversion stays small.
+    vec2 window = clamp((clip.xy / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
+    int col = int(floor(window.x));
+    int row = size - 1 - int(floor(window.y));
+    float d = light_distance(p);
     float bias = shadow_bias.x + shadow_bias.y * (shadow_texel.x + shadow_texel.y * d) * tan_theta;
     int radius = int(shadow_bias.z);
     float lit = 0.0;
     for (int dr = -radius; dr <= radius; ++dr) {
         for (int dc = -radius; dc <= radius; ++dc) {
+            // Taps off the map read its edge texel, as raster_edu's lookup does.
             ivec2 texel = clamp(ivec2(col + dc, row + dr), ivec2(0), ivec2(size - 1));
-            float depth = texelFetch(shadow_map, texel, 0).r;
-            float z_ndc = 2.0 * depth - 1.0;
-            vec4 k = shadow_proj_z;
-            float occluder = -(k.y - z_ndc * k.w) / (z_ndc * k.z - k.x);   // -z_view of the texel
-            if (depth >= 1.0 || d - bias <= occluder) lit += 1.0;
+            if (d - bias <= texel_distance(m, texel, size)) lit += 1.0;
         }
     }
     float side = float(2 * radius + 1);
