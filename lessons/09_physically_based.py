@@ -39,17 +39,17 @@ from raster_edu import render
 from raster_edu.course import scene_path, setup
 from raster_edu.energy import directional_albedo
 from raster_edu.matching import match_parameter
-from raster_edu.plotting import albedo_figure, brdf_figure, compare
-from raster_edu.reflection import (
+from raster_edu.microfacet import (
     D_BECKMANN,
     D_GGX,
     DENOM_FOUR,
     DENOM_PI,
     G_COOK_TORRANCE,
-    cook_torrance_brdf,
     f0_from_ior,
     schlick_fresnel,
 )
+from raster_edu.plotting import albedo_figure, brdf_figure, compare
+from raster_edu.reflection import cook_torrance_brdf
 from raster_edu.scene import load_scene
 
 lesson = setup("09")

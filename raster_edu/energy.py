@@ -29,7 +29,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from raster_edu.reflection import MODELS, material_params, metallic_material, reflection_factors
+from raster_edu.microfacet import metallic_material
+from raster_edu.reflection import MODELS, material_params, reflection_factors
 from raster_edu.scene import load_scene
 from raster_edu.validation import as_int, as_number
 

@@ -12,9 +12,10 @@ from numba import njit
 
 from raster_edu import views
 from raster_edu.lighting import assign_shadow_maps, pack_lights, pack_material
+from raster_edu.microfacet import metallic_material
 from raster_edu.mistakes import check_mistakes
 from raster_edu.rasterize import Fragments, rasterize
-from raster_edu.reflection import MODELS, material_params, metallic_material
+from raster_edu.reflection import MODELS, material_params
 from raster_edu.scene import Scene, light_output_index, load_scene
 from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
 from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps

@@ -13,7 +13,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from raster_edu.reflection import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS
+from raster_edu.microfacet import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES
+from raster_edu.reflection import MODEL_KEYS
 from raster_edu.validation import as_choice, as_color, as_direction, as_number, check_keys
 
 # Reflection-model parameters: default and how each is checked. ``ior`` has no default: it is the

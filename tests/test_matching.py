@@ -4,6 +4,7 @@ same angle, measured with the renderer's own reflection functions."""
 import numpy as np
 import pytest
 
+from raster_edu import microfacet as mf
 from raster_edu import reflection as r
 from raster_edu.matching import GGX_MAX_ALPHA, half_width, match_parameter
 
@@ -23,7 +24,7 @@ def lobe_ratio(lobe, value, delta):
         return r.blinn_phong(Z, tilted(2 * delta), Z, value)
     if lobe == "gaussian":
         return r.gaussian(Z, tilted(2 * delta), Z, value)
-    distribution = r.ggx if lobe == "ggx" else r.beckmann
+    distribution = mf.ggx if lobe == "ggx" else mf.beckmann
     return distribution(np.cos(delta), value) / distribution(1.0, value)
 
 

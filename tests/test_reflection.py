@@ -4,6 +4,7 @@ per-model material keys."""
 import numpy as np
 import pytest
 
+from raster_edu import microfacet as mf
 from raster_edu import reflection as r
 from raster_edu.lighting import M_KD, M_SPECULAR
 from raster_edu.render import render, scene_lighting
@@ -25,7 +26,7 @@ def tilted(degrees, azimuth_deg=0.0):
 
 def params_for(model, **material):
     scene = load_scene({"material": material, "render": {"model": model}})
-    return r.material_params(model, r.metallic_material(scene.material))
+    return r.material_params(model, mf.metallic_material(scene.material))
 
 
 # --- microfacet pieces ---------------------------------------------------------------------------
@@ -33,21 +34,21 @@ def params_for(model, **material):
 
 @pytest.mark.parametrize("m", [0.1, 0.3, 0.7])
 def test_beckmann_peak_and_one_slope_out(m):
-    assert r.beckmann(1.0, m) == pytest.approx(1.0 / (np.pi * m * m))
+    assert mf.beckmann(1.0, m) == pytest.approx(1.0 / (np.pi * m * m))
     # where tan α = m the exponent is −1
     alpha = np.arctan(m)
     expected = np.exp(-1.0) / (np.pi * m * m * np.cos(alpha) ** 4)
-    assert r.beckmann(np.cos(alpha), m) == pytest.approx(expected)
-    assert r.beckmann(0.0, m) == 0.0 and r.beckmann(-0.5, m) == 0.0
+    assert mf.beckmann(np.cos(alpha), m) == pytest.approx(expected)
+    assert mf.beckmann(0.0, m) == 0.0 and mf.beckmann(-0.5, m) == 0.0
 
 
 def test_ggx_peak_and_alpha_one_is_uniform():
-    assert r.ggx(1.0, 0.25) == pytest.approx(1.0 / (np.pi * 0.0625))
+    assert mf.ggx(1.0, 0.25) == pytest.approx(1.0 / (np.pi * 0.0625))
     for c in (0.1, 0.5, 0.9):
-        assert r.ggx(c, 1.0) == pytest.approx(1.0 / np.pi)
+        assert mf.ggx(c, 1.0) == pytest.approx(1.0 / np.pi)
 
 
-@pytest.mark.parametrize("distribution", [r.beckmann, r.ggx])
+@pytest.mark.parametrize("distribution", [mf.beckmann, mf.ggx])
 @pytest.mark.parametrize("roughness", [0.2, 0.5, 1.0])
 def test_distributions_project_to_unit_area(distribution, roughness):
     # ∫ D(α) cos α dω = 1: the microfacets' projected area is the macro-surface's
@@ -60,34 +61,34 @@ def test_distributions_project_to_unit_area(distribution, roughness):
 
 
 def test_schlick_fresnel_ends_and_middle():
-    assert r.schlick_fresnel(1.0, 0.04) == pytest.approx(0.04)
-    assert r.schlick_fresnel(0.0, 0.04) == pytest.approx(1.0)
-    assert r.schlick_fresnel(0.5, 0.04) == pytest.approx(0.04 + 0.96 / 32)
+    assert mf.schlick_fresnel(1.0, 0.04) == pytest.approx(0.04)
+    assert mf.schlick_fresnel(0.0, 0.04) == pytest.approx(1.0)
+    assert mf.schlick_fresnel(0.5, 0.04) == pytest.approx(0.04 + 0.96 / 32)
 
 
 def test_cook_torrance_geometry_cases():
-    assert r.cook_torrance_geometry(1.0, 1.0, 1.0, 1.0) == 1.0
+    assert mf.cook_torrance_geometry(1.0, 1.0, 1.0, 1.0) == 1.0
     # grazing view: masking 2·0.9·0.1/0.5 = 0.36 is the smallest term
-    assert r.cook_torrance_geometry(0.8, 0.1, 0.9, 0.5) == pytest.approx(0.36)
-    assert r.cook_torrance_geometry(0.1, 0.8, 0.9, 0.5) == pytest.approx(0.36)
-    assert r.cook_torrance_geometry(0.5, 0.5, 0.9, -0.1) == 0.0
+    assert mf.cook_torrance_geometry(0.8, 0.1, 0.9, 0.5) == pytest.approx(0.36)
+    assert mf.cook_torrance_geometry(0.1, 0.8, 0.9, 0.5) == pytest.approx(0.36)
+    assert mf.cook_torrance_geometry(0.5, 0.5, 0.9, -0.1) == 0.0
 
 
 def test_smith_ggx_geometry_cases():
-    assert r.smith_ggx_geometry(1.0, 1.0, 0.5) == pytest.approx(1.0)
+    assert mf.smith_ggx_geometry(1.0, 1.0, 0.5) == pytest.approx(1.0)
     # α = 1 makes G1(x) = 2x / (x + 1)
-    assert r.smith_ggx_geometry(0.5, 0.25, 1.0) == pytest.approx((1 / 1.5) * (0.5 / 1.25))
-    assert r.smith_ggx_geometry(0.0, 0.5, 0.3) == 0.0
+    assert mf.smith_ggx_geometry(0.5, 0.25, 1.0) == pytest.approx((1 / 1.5) * (0.5 / 1.25))
+    assert mf.smith_ggx_geometry(0.0, 0.5, 0.3) == 0.0
 
 
 @pytest.mark.parametrize("roughness", [0.1, 0.3, 0.8])
 def test_cook_torrance_at_normal_incidence_is_its_closed_form(roughness):
     # N = L = V: H = N, D = 1/(π m²) for both distributions, G = 1, F = f0
     f0 = 0.04
-    for dist in (r.D_BECKMANN, r.D_GGX):
-        for geom in (r.G_COOK_TORRANCE, r.G_SMITH_GGX):
-            four = r.cook_torrance_brdf(Z, Z, Z, roughness, f0, dist, geom, r.DENOM_FOUR)
-            pi = r.cook_torrance_brdf(Z, Z, Z, roughness, f0, dist, geom, r.DENOM_PI)
+    for dist in (mf.D_BECKMANN, mf.D_GGX):
+        for geom in (mf.G_COOK_TORRANCE, mf.G_SMITH_GGX):
+            four = r.cook_torrance_brdf(Z, Z, Z, roughness, f0, dist, geom, mf.DENOM_FOUR)
+            pi = r.cook_torrance_brdf(Z, Z, Z, roughness, f0, dist, geom, mf.DENOM_PI)
             assert four == pytest.approx(f0 / (4 * np.pi * roughness**2))
             assert pi == pytest.approx(f0 / (np.pi**2 * roughness**2))
     # and the renderer's factor is π ρs (N·L)
@@ -103,8 +104,8 @@ def test_cook_torrance_zero_below_the_horizon():
 
 
 def test_ior_and_metallic():
-    assert r.f0_from_ior(1.5) == pytest.approx(0.04)
-    assert r.f0_from_ior(1.0) == 0.0
+    assert mf.f0_from_ior(1.5) == pytest.approx(0.04)
+    assert mf.f0_from_ior(1.0) == 0.0
     by_ior = params_for("cook-torrance", ior=1.5)
     by_f0 = params_for("cook-torrance", f0=0.04)
     assert by_ior[r.P_F0] == pytest.approx(by_f0[r.P_F0])

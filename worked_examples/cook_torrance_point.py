@@ -5,18 +5,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.reflection import (
+from raster_edu.microfacet import (
     D_BECKMANN,
     DENOM_FOUR,
     DENOM_PI,
     G_COOK_TORRANCE,
     beckmann,
-    cook_torrance_brdf,
     cook_torrance_geometry,
-    dot,
-    halfway,
     schlick_fresnel,
 )
+from raster_edu.reflection import cook_torrance_brdf, dot, halfway
 
 NAME = "cook-torrance-point"
 TITLE = "Cook-Torrance at one point: the document's π against the modern 4"
