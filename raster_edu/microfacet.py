@@ -15,7 +15,6 @@ cosines between N, L, V and the halfway vector H:
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from raster_edu.workers import helper
 
@@ -82,7 +81,7 @@ def cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h):
     return max(min(1.0, masking, shadowing), 0.0)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)
+@helper
 def smith_ggx_g1(n_dot_x, alpha):
     """Smith's one-direction GGX term ``G1 = 2 (N·X) / ((N·X) + sqrt(α² + (1 − α²)(N·X)²))``
     (Walter et al. 2007, eq. 34); zero for ``N·X ≤ 0``."""

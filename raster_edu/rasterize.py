@@ -38,7 +38,7 @@ from raster_edu.edges import (
     window_coordinates,
 )
 from raster_edu.validation import as_number, check_image_size
-from raster_edu.workers import run_chunks
+from raster_edu.workers import helper, run_chunks
 
 RASTERIZERS = ("barycentric", "scanline")
 BAND_CHUNK = 2  # bands per unit of parallel work in drawing
@@ -87,7 +87,7 @@ def _span(e_at_0, step, lo, hi):
     return lo, hi
 
 
-@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, _nrt=False)
+@helper(_nrt=False)
 def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfaces, scanline, depth, tri_buf):
     """Rasterize the listed triangles into the rows of one band, in list order."""
     row_lo = band * BAND
@@ -147,7 +147,7 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
                         _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True, _nrt=False)
+@helper(_nrt=False)
 def resolve_rows(
     row_lo,
     row_hi,

@@ -241,7 +241,7 @@ def stack_shadow_maps(
     )
 
 
-@njit(cache=True, no_cfunc_wrapper=True, no_cpython_wrapper=True)
+@helper
 def cube_face(d):
     """Index of the cube face (order of :data:`CUBE_FACES`) that direction ``d`` passes through."""
     ax = 0

@@ -16,10 +16,10 @@ half the time of Phong shading. Such a kernel may not allocate; it gets scratch 
 Every kernel is also compiled with ``no_cfunc_wrapper=True``. Numba would otherwise build, for
 each compiled function, a second C-callable entry point that only serves to pass the function
 as a value to other compiled code — which the package never does; leaving it out takes about a
-tenth off the first compile. Helpers that only other kernels call (never Python code, tests or
-lessons) likewise skip the Python-callable wrapper (``no_cpython_wrapper=True``); helpers that
-both kernels and Python call are decorated with :func:`helper`, which gives each caller its own
-build.
+tenth off the first compile. Functions that kernels call are decorated with :func:`helper`:
+inside kernels they are built without the Python-callable wrapper too, while Python callers
+get a separate, wrapped build (``njit(no_cpython_wrapper=True)`` alone would crash the
+interpreter if Python ever called it).
 
 The thread count is Numba's (``NUMBA_NUM_THREADS``, by default the number of cores).
 With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply take turns.

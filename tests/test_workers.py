@@ -70,22 +70,21 @@ def test_every_kernel_is_cached_and_has_no_cfunc_wrapper():
     assert missing == []
 
 
-def test_helpers_without_a_python_wrapper_are_only_called_from_kernels():
-    # Such a helper cannot be called from Python, so no test, lesson, worked example, tool or
-    # benchmark may call it (inside the package, the renders in the other tests exercise them).
-    from pathlib import Path
+def test_no_compiled_function_lacks_its_python_wrapper():
+    # A build without the Python-callable wrapper crashes the interpreter when Python calls it,
+    # so the package never exposes one: kernel-only builds come from workers.helper, whose
+    # module-level name is safe to call from Python.
+    assert [
+        f"{module}.{name}" for module, name, keys in _njit_decorators() if "no_cpython_wrapper" in keys
+    ] == []
 
-    root = Path(workers.__file__).parent.parent
-    helpers = [name for _, name, keys in _njit_decorators() if "no_cpython_wrapper" in keys]
-    assert helpers
-    outside = [
-        p
-        for folder in ("tests", "lessons", "worked_examples", "benchmarks", "tools")
-        for p in (root / folder).rglob("*.py")
-    ]
-    for path in outside:
-        text = path.read_text()
-        assert not [name for name in helpers if f"{name}(" in text], path
+
+def test_kernel_helpers_answer_from_python():
+    from raster_edu.microfacet import smith_ggx_g1
+    from raster_edu.shadows import cube_face
+
+    assert [cube_face(d) for d in ((2.0, 1.0, 0.0), (0.0, -3.0, 1.0), (0.5, 0.5, -1.0))] == [0, 3, 5]
+    assert smith_ggx_g1(1.0, 0.5) == pytest.approx(1.0)  # 2·1 / (1 + √(α² + (1 − α²)))
 
 
 @workers.helper
