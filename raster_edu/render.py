@@ -202,7 +202,7 @@ def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene, clamp: bo
     return Frame(color.astype(np.float32, copy=False), fragments.depth.astype(np.float32), fragments.face_id)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
 def _background_and_clamp(start, stop, color, face_id, background, clamp, out):
     """Rows ``[start, stop)`` of the linear frame: the background where ``face_id`` is −1, else the
     colour clamped to [0, 1] (unless ``clamp`` is off), as float32 — one pass instead of numpy's

@@ -110,5 +110,6 @@ def helper(function: Callable | None = None, **options) -> Callable:
     def kernel_build(*args, **kwargs):
         return function
 
-    overload(call, jit_options={"no_cfunc_wrapper": True, **options})(kernel_build)
+    # Kernels run without reference counting (see above), so the builds they call do too.
+    overload(call, jit_options={"no_cfunc_wrapper": True, "_nrt": False, **options})(kernel_build)
     return call
