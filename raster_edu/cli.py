@@ -16,6 +16,7 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
+from raster_edu import jit_cache
 from raster_edu.images import save_npy, save_png
 from raster_edu.render import render
 from raster_edu.scene import load_scene
@@ -222,12 +223,27 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _renders(args: argparse.Namespace) -> bool:
+    """Whether the command runs compiled code (listing lessons or examples does not)."""
+    if args.command == "lesson":
+        return args.action == "run"
+    if args.command == "example":
+        return args.name is not None
+    return True
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # argparse already printed its one-line usage error
         return int(exit_.code or 0)
+    if _renders(args) and not jit_cache.is_warm():
+        print(
+            "raster-edu: first run of this version: compiling the kernels (about 10 s, once; "
+            "later runs start in well under a second)",
+            file=sys.stderr,
+        )
     try:
         args.run(args)
     except BrokenPipeError:  # output piped into `head` and closed early: not an error

@@ -87,3 +87,24 @@ def test_bad_scene_value_keeps_an_existing_output(tmp_path):
 def test_missing_output_folder(scene_file, tmp_path, capsys):
     assert main(["render", str(scene_file), "-o", str(tmp_path / "no" / "such" / "dir.png")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_a_cold_kernel_cache_is_announced_before_rendering(scene_file, tmp_path, capsys, monkeypatch):
+    from raster_edu import jit_cache
+
+    monkeypatch.setattr(jit_cache, "is_warm", lambda: False)
+    assert main(["lesson", "list"]) == 0
+    assert "compiling" not in capsys.readouterr().err  # nothing compiled to list lessons
+    assert main(["render", str(scene_file), "-o", str(tmp_path / "out.png")]) == 0
+    assert "compiling the kernels" in capsys.readouterr().err
+
+
+def test_an_empty_cache_folder_is_not_warm(tmp_path, monkeypatch):
+    import numba
+
+    from raster_edu import jit_cache
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "empty"))
+    assert not jit_cache.is_warm()
+    (tmp_path / "empty").mkdir()
+    assert not jit_cache.is_warm()
