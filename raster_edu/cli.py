@@ -11,12 +11,13 @@ import argparse
 import os
 import sys
 
+from numba.core import event
+
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from raster_edu import jit_cache
 from raster_edu.images import save_npy, save_png
 from raster_edu.render import render
 from raster_edu.scene import load_scene
@@ -223,13 +224,26 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _renders(args: argparse.Namespace) -> bool:
-    """Whether the command runs compiled code (listing lessons or examples does not)."""
-    if args.command == "lesson":
-        return args.action == "run"
-    if args.command == "example":
-        return args.name is not None
-    return True
+class CompileNotice(event.Listener):
+    """Says once, on stderr, that Numba has started compiling: the first run of a version (or
+    after an edit) compiles the kernels for about ten seconds, which should not look like a hang.
+    Numba reports no compile when it loads a kernel from its cache."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.said = False
+
+    def on_start(self, _event) -> None:
+        if not self.said:
+            self.said = True
+            print(
+                "raster-edu: compiling the kernels (about 10 s the first time; they are cached)",
+                file=sys.stderr,
+                flush=True,
+            )
+
+    def on_end(self, _event) -> None:
+        pass
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -238,12 +252,8 @@ def main(argv: list[str] | None = None) -> int:
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # argparse already printed its one-line usage error
         return int(exit_.code or 0)
-    if _renders(args) and not jit_cache.is_warm():
-        print(
-            "raster-edu: first run of this version: compiling the kernels (about 10 s, once; "
-            "later runs start in well under a second)",
-            file=sys.stderr,
-        )
+    notice = CompileNotice()
+    event.register("numba:compile", notice)
     try:
         args.run(args)
     except BrokenPipeError:  # output piped into `head` and closed early: not an error
@@ -252,6 +262,8 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, OSError) as error:
         print(f"raster-edu: error: {error}", file=sys.stderr)
         return 2
+    finally:
+        event.unregister("numba:compile", notice)
     return 0
 
 

@@ -40,13 +40,6 @@ def cache_folder() -> Path:
     return cache_root() / f"numba-{source_hash()}"
 
 
-def is_warm() -> bool:
-    """Whether the cache folder in use holds kernels compiled from the current sources (after
-    :func:`configure`); False in a fresh install or after any edit of the package."""
-    folder = Path(numba.config.CACHE_DIR)
-    return folder.is_dir() and next(folder.rglob("*.nbi"), None) is not None
-
-
 def configure() -> Path:
     """Point Numba's cache at the folder for the current sources and return it."""
     folder = cache_folder()

@@ -1,8 +1,10 @@
 """The raster-edu command line: outputs, and one-line errors with exit code 2 and no file."""
 
+import os
 import subprocess
 import sys
 
+import numba
 import numpy as np
 import pytest
 from PIL import Image
@@ -89,22 +91,28 @@ def test_missing_output_folder(scene_file, tmp_path, capsys):
     assert "does not exist" in capsys.readouterr().err
 
 
-def test_a_cold_kernel_cache_is_announced_before_rendering(scene_file, tmp_path, capsys, monkeypatch):
-    from raster_edu import jit_cache
+@pytest.mark.skipif(numba.config.DISABLE_JIT, reason="nothing is compiled without the JIT")
+def test_a_compile_is_announced_once_and_a_cached_run_says_nothing(tmp_path):
+    # A fresh, empty kernel cache: the worked example compiles the helpers it calls.
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    command = [sys.executable, "-m", "raster_edu.cli", "example", "phong-triangle"]
+    first = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
+    assert first.stderr.count("compiling the kernels") == 1
+    second = subprocess.run(command, env=env, capture_output=True, text=True, check=True)
+    assert second.stderr == "" and second.stdout == first.stdout
 
-    monkeypatch.setattr(jit_cache, "is_warm", lambda: False)
-    assert main(["lesson", "list"]) == 0
-    assert "compiling" not in capsys.readouterr().err  # nothing compiled to list lessons
-    assert main(["render", str(scene_file), "-o", str(tmp_path / "out.png")]) == 0
-    assert "compiling the kernels" in capsys.readouterr().err
 
-
-def test_an_empty_cache_folder_is_not_warm(tmp_path, monkeypatch):
-    import numba
-
-    from raster_edu import jit_cache
-
-    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path / "empty"))
-    assert not jit_cache.is_warm()
-    (tmp_path / "empty").mkdir()
-    assert not jit_cache.is_warm()
+def test_bad_input_with_a_cold_cache_is_still_one_line(tmp_path):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    command = [
+        sys.executable,
+        "-m",
+        "raster_edu.cli",
+        "render",
+        "missing.toml",
+        "-o",
+        str(tmp_path / "x.png"),
+    ]
+    result = subprocess.run(command, env=env, capture_output=True, text=True)
+    assert result.returncode == 2
+    assert result.stderr.count("\n") == 1 and result.stderr.startswith("raster-edu: error:")
