@@ -6,8 +6,9 @@
 - ``phong``: at each pixel, with the position and normal interpolated from the vertices and
   the normal renormalised (interpolating unit vectors shortens them).
 
-All three evaluate the same lighting (:func:`raster_edu.lighting.shade_with_scratch`); they differ
-only in its inputs: flat shading and Gouraud share one kernel, :func:`shade_points`.
+All three evaluate the same lighting (:func:`raster_edu.lighting.shade_with_scratch`) in one
+kernel, :func:`shade_rows`; they differ only in its inputs: face centroids, vertices, or the
+point interpolated at each pixel.
 """
 
 from __future__ import annotations
@@ -123,11 +124,15 @@ def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals)
 
 
 @njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def shade_points(
+def shade_rows(
     start,
     stop,
+    per_pixel,
+    face_id,
+    bary,
     points,
     normals,
+    faces,
     eye,
     view_dir,
     orthographic,
@@ -139,19 +144,40 @@ def shade_points(
     output,
     out,
     scratch,
+    chunk,
 ):
-    """The lighting equation at points ``[start, stop)`` with their unit normals: face centroids
-    for flat shading, vertices for Gouraud (one kernel, so the lighting code compiles once for
-    both)."""
-    terms = scratch[start // ITEM_CHUNK]
-    for i in range(start, stop):
-        # Tuples, as in shade_pixels: one compiled version of the lighting code for all.
-        p = (points[i, 0], points[i, 1], points[i, 2])
-        n = (normals[i, 0], normals[i, 1], normals[i, 2])
-        v = view_vector(p, eye, view_dir, orthographic)
-        out[i, 0], out[i, 1], out[i, 2] = shade_with_scratch(
-            p, n, v, material, model, ambient, lights, shadows, output, terms
-        )
+    """The lighting equation for rows ``[start, stop)`` of ``out``, an ``(rows, columns, 3)`` array.
+
+    - ``per_pixel`` (Phong): ``out`` is the image. At a covered pixel the surface point and
+      normal are interpolated from the corners of face ``face_id[row, col]`` (rows of ``faces``
+      index ``points`` and ``normals``, the mesh's vertices) with weights ``bary[row, col]``;
+      uncovered pixels get 0.
+    - otherwise (flat shading, Gouraud): ``out`` has one column and row ``i`` is the point
+      ``points[i]`` with unit normal ``normals[i]`` (face centroids with face normals, or the
+      mesh's vertices); ``face_id``, ``bary`` and ``faces`` are not read.
+
+    One kernel for all three modes: the lighting code is inlined into the kernel that calls it,
+    and compiling it into a second kernel took a tenth of the first compile. ``scratch`` has
+    one slot per ``chunk`` rows (see :func:`_scratch`).
+    """
+    terms = scratch[start // chunk]
+    for row in range(start, stop):
+        for col in range(out.shape[1]):
+            if per_pixel:
+                f = face_id[row, col]
+                if f < 0:
+                    out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+                    continue
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                p, n = interpolated_point(points, normals, faces, f, w)
+            else:
+                # Tuples either way: one compiled version of the lighting code.
+                p = (points[row, 0], points[row, 1], points[row, 2])
+                n = (normals[row, 0], normals[row, 1], normals[row, 2])
+            v = view_vector(p, eye, view_dir, orthographic)
+            out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
+                p, n, v, material, model, ambient, lights, shadows, output, terms
+            )
 
 
 @njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
@@ -185,43 +211,6 @@ def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, o
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def shade_pixels(
-    start,
-    stop,
-    face_id,
-    bary,
-    vertices,
-    normals,
-    faces,
-    eye,
-    view_dir,
-    orthographic,
-    material,
-    model,
-    ambient,
-    lights,
-    shadows,
-    output,
-    out,
-    scratch,
-):
-    """Phong shading: the lighting equation at every covered pixel."""
-    terms = scratch[start // ROW_CHUNK]
-    for row in range(start, stop):
-        for col in range(face_id.shape[1]):
-            f = face_id[row, col]
-            if f >= 0:
-                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
-                p, n = interpolated_point(vertices, normals, faces, f, w)
-                v = view_vector(p, eye, view_dir, orthographic)
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
-                    p, n, v, material, model, ambient, lights, shadows, output, terms
-                )
-            else:
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
-
-
 def _scratch(count: int, chunk: int) -> np.ndarray:
     """One light_terms scratch per chunk of ``count`` items (chunks never share one).
 
@@ -233,20 +222,31 @@ def _scratch(count: int, chunk: int) -> np.ndarray:
     return np.empty((max(1, -(-count // chunk)), 3, SCRATCH_ROW))
 
 
-def _shade_points(points: np.ndarray, normals: np.ndarray, lighting: Lighting) -> np.ndarray:
-    """``(k, 3)`` colours of :func:`shade_points` at ``(k, 3)`` points and unit normals."""
+def _shade_points(points, normals, fragments: Fragments, faces, lighting: Lighting) -> np.ndarray:
+    """``(k, 3)`` colours of the lighting equation at ``(k, 3)`` points with unit normals."""
     colors = np.empty((len(points), 3))
-    run_chunks(
-        shade_points,
-        len(points),
-        ITEM_CHUNK,
-        np.ascontiguousarray(points),
-        np.ascontiguousarray(normals),
-        *lighting.kernel_args(),
-        colors,
-        _scratch(len(points), ITEM_CHUNK),
-    )
+    points, normals = np.ascontiguousarray(points), np.ascontiguousarray(normals)
+    _shade_rows(False, fragments, points, normals, faces, lighting, colors.reshape(-1, 1, 3), ITEM_CHUNK)
     return colors
+
+
+def _shade_rows(per_pixel, fragments, points, normals, faces, lighting, out, chunk) -> None:
+    """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
+    run_chunks(
+        shade_rows,
+        len(out),
+        chunk,
+        per_pixel,
+        fragments.face_id,
+        fragments.bary,
+        points,
+        normals,
+        faces,
+        *lighting.kernel_args(),
+        out,
+        _scratch(len(out), chunk),
+        chunk,
+    )
 
 
 def shade_fragments(
@@ -273,29 +273,17 @@ def shade_fragments(
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
-        face_color[ids] = _shade_points(points, normals, lighting)
+        face_color[ids] = _shade_points(points, normals, fragments, faces, lighting)
         run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
         visible_vertices[faces[visible_faces].ravel()] = True
         ids = np.flatnonzero(visible_vertices)
         vertex_color = np.zeros((len(vertices_world), 3))
-        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], lighting)
+        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], fragments, faces, lighting)
         run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
     elif mode == "phong":
-        run_chunks(
-            shade_pixels,
-            height,
-            ROW_CHUNK,
-            face_id,
-            bary,
-            vertices_world,
-            normals_world,
-            faces,
-            *lighting.kernel_args(),
-            color,
-            _scratch(height, ROW_CHUNK),
-        )
+        _shade_rows(True, fragments, vertices_world, normals_world, faces, lighting, color, ROW_CHUNK)
     else:
         raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
     return color
