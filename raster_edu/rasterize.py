@@ -118,33 +118,16 @@ def rasterize_band(band, tris, tri_corners, x, y, z, width, height, cull_backfac
             e2 = edge_value(x0, y0, x1, y1, px, py)
             lo, hi = i0, i1
             if scanline:
-                # The span is where all three edge tests pass along this row.
+                # The span is where all three edge tests pass along this row: no test per pixel.
                 lo, hi = _span(e0 + bias0, step0, lo, hi)
                 lo, hi = _span(e1 + bias1, step1, lo, hi)
                 lo, hi = _span(e2 + bias2, step2, lo, hi)
-                for i in range(lo, hi + 1):
-                    _depth_test(
-                        t,
-                        e0 + step0 * i,
-                        e1 + step1 * i,
-                        e2 + step2 * i,
-                        area2,
-                        z0,
-                        z1,
-                        z2,
-                        j,
-                        i,
-                        height,
-                        depth,
-                        tri_buf,
-                    )
-            else:
-                for i in range(lo, hi + 1):
-                    w0 = e0 + step0 * i
-                    w1 = e1 + step1 * i
-                    w2 = e2 + step2 * i
-                    if w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0:
-                        _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
+            for i in range(lo, hi + 1):
+                w0 = e0 + step0 * i
+                w1 = e1 + step1 * i
+                w2 = e2 + step2 * i
+                if scanline or (w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0):
+                    _depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, tri_buf)
 
 
 @helper(_nrt=False)
