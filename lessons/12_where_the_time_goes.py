@@ -1,0 +1,178 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+# ---
+
+# %% [markdown]
+# # Lesson 12: where the time goes — deferred shading, binning and threads
+#
+# A frame costs something per vertex (the transforms), per triangle (clipping, setup, finding
+# the pixels it covers) and per pixel (the depth test, interpolation, the lighting equation).
+# A million-triangle mesh on a million-pixel image has both in plenty, so how a rasterizer
+# organises its work decides how fast it is. raster_edu does three things:
+#
+# - **Deferred shading.** It rasterizes first, keeping only the nearest face and its weights at
+#   each pixel, and lights afterwards. A *forward* renderer lights every fragment that passes
+#   the depth test at the moment it is drawn, including the ones a nearer triangle later
+#   covers; here every visible pixel is lit exactly once.
+# - **Binning.** The image is cut into bands of rows, and each band gets the list of triangles
+#   that reach into it, in the mesh's order. Bands share no pixel, so they can be drawn at the
+#   same time, each by one thread.
+# - **Threads that cannot change the answer.** Every stage is cut into chunks (vertices,
+#   triangles, bands, rows) that write only their own part of the output; which thread takes
+#   which chunk then makes no difference to the image, bit for bit.
+
+# %%
+import time
+
+import numpy as np
+
+from raster_edu import render, shading, workers
+from raster_edu.binning import BAND, bin_triangles
+from raster_edu.course import setup
+from raster_edu.edges import window_coordinates
+from raster_edu.plotting import compare, image_grid
+from raster_edu.rasterize import rasterize
+from raster_edu.render import framebuffer, scene_lighting, transform_mesh
+from raster_edu.scene import load_scene
+
+lesson = setup("12")
+sphere = {
+    "image": {"width": lesson.size, "height": lesson.size},
+    "mesh": {"primitive": "icosphere", "subdivisions": 3},
+    "render": {"shading": "phong", "model": "blinn-phong"},
+}
+
+
+def with_subdivisions(scene: dict, subdivisions: int) -> dict:
+    return {**scene, "mesh": {"primitive": "icosphere", "subdivisions": subdivisions}}
+
+
+# %% [markdown]
+# ## Exercise 1: how often the lighting equation runs
+# Deferred shading lights each mode's points once: flat shading the faces some pixel shows,
+# Gouraud the vertices of those faces, Phong every covered pixel. Count them for a sphere of 80
+# to 327 680 triangles. The Phong count follows the pixels, not the triangles: the sphere covers
+# about the same pixels however finely it is cut. Once triangles are smaller than pixels, flat
+# shading lights one face per pixel, and Gouraud can light *more* points than Phong (each
+# visible face brings three vertices): per-vertex lighting is cheap only for large triangles.
+
+# %%
+counts = []
+for subdivisions in (1, 3, 5, 7):
+    scene = with_subdivisions(sphere, subdivisions)
+    frame = render(scene)
+    faces = transform_mesh(load_scene(scene)).faces
+    visible = np.unique(frame.face_id[frame.face_id >= 0])
+    counts.append(
+        {
+            "triangles": len(faces),
+            "flat": len(visible),
+            "gouraud": len(np.unique(faces[visible])),
+            "phong": int(np.count_nonzero(frame.face_id >= 0)),
+        }
+    )
+print(f"{'triangles':>10} {'flat':>8} {'gouraud':>8} {'phong':>8}   (lighting evaluations)")
+for row in counts:
+    print(f"{row['triangles']:>10} {row['flat']:>8} {row['gouraud']:>8} {row['phong']:>8}")
+phong = [row["phong"] for row in counts]
+assert max(phong) - min(phong) < 0.1 * max(phong)  # ~the same pixels for 1000× the triangles
+assert all(row["flat"] <= min(row["triangles"], row["phong"]) for row in counts)
+lesson.save(compare(sphere, vary="mesh.subdivisions", values=[1, 3, 5, 7]), "same_pixels")
+
+# %% [markdown]
+# ## Exercise 2: the band lists
+# Bin a 20 480-triangle sphere into bands of 8 rows. Every band lists its triangles in the
+# mesh's order: when two triangles are equally near at a pixel the depth test keeps the first,
+# so the order must not depend on who draws the band. A small triangle lands in one band; a
+# triangle crossing a band boundary lands in two. The bars show each band's share of the work
+# (the image's rows, top to bottom).
+
+# %%
+scene = load_scene(with_subdivisions(sphere, 5))
+geometry = transform_mesh(scene)
+width, height = scene.size
+x, y, _, _ = window_coordinates(geometry.vertices_clip, width, height)
+offsets, members = bin_triangles(geometry.faces, x, y, width, height, False)
+per_band = np.diff(offsets)
+assert all(np.all(np.diff(members[offsets[b] : offsets[b + 1]]) > 0) for b in range(len(per_band)))
+print(
+    f"{len(members)} band entries for {len(geometry.faces)} triangles in {len(per_band)} bands of {BAND} rows"
+)
+# Band 0 holds window rows 0..7, which are the *bottom* rows of the image (window y is up).
+rows_work = np.repeat(per_band, BAND)[:height][::-1]
+bars = (np.arange(width)[None, :] < (width * rows_work / rows_work.max())[:, None]).astype(float)
+lesson.save(
+    image_grid([[render(scene).color, bars]], [["the frame", "triangles per band (bar length)"]]),
+    "band_work",
+)
+
+# %% [markdown]
+# ## Exercise 3: the thread count does not change the image
+# Render with every chunk run on the calling thread alone, then with all threads, and compare
+# the bytes.
+
+# %%
+together = render(scene)
+all_threads = workers.thread_count
+workers.thread_count = lambda: 1  # run_chunks asks this on every call
+try:
+    alone = render(scene)
+finally:
+    workers.thread_count = all_threads
+for name in ("color", "depth", "face_id"):
+    assert np.array_equal(getattr(alone, name), getattr(together, name)), name
+print(f"1 thread and {workers.thread_count()} threads: the same image, bit for bit")
+
+# %% [markdown]
+# ## Exercise 4: two threads, one cache line
+# Each chunk of the shading kernel keeps its light sums in a small scratch array, written at
+# every pixel. Processors move memory between cores in 64-byte *cache lines*: if two threads'
+# scratch shared a line, every write by one would take the line away from the other (*false
+# sharing*), and two threads would shade more slowly than one. So each chunk's scratch rows are
+# `SCRATCH_ROW` doubles long: the part one chunk uses ends far enough before the next chunk's
+# that no 64-byte line can hold both.
+
+# %%
+scratch = shading._scratch(4 * shading.ROW_CHUNK, shading.ROW_CHUNK)  # four chunks of rows
+starts = [slot.ctypes.data for slot in scratch]
+last_used = [start + (2 * shading.SCRATCH_ROW + 2) * 8 for start in starts]  # row 2, column 2
+gaps = [following - used - 8 for used, following in zip(last_used, starts[1:])]
+print("bytes between one chunk's last used double and the next chunk's first:", gaps)
+assert min(gaps) >= 64
+
+# %% [markdown]
+# ## Exercise 5: time the stages
+# The calls `render` makes, one at a time, on the 20 480-triangle sphere at this lesson's
+# size. The figures depend on your machine; compare the stages with each other, and try a
+# larger `--size` or more subdivisions to see which stage grows with what.
+
+
+# %%
+def milliseconds(call, repeats: int = 5) -> float:
+    call()  # the first call may load or compile kernels
+    start = time.perf_counter()
+    for _ in range(repeats):
+        call()
+    return 1000 * (time.perf_counter() - start) / repeats
+
+
+fragments = rasterize(geometry.vertices_clip, geometry.faces, width, height)
+lighting = scene_lighting(scene, geometry)
+color = shading.shade_fragments("phong", fragments, *geometry.shading_args(), lighting)
+stages = {
+    "transforms (per vertex)": lambda: transform_mesh(scene),
+    "rasterize (per triangle and pixel)": lambda: rasterize(
+        geometry.vertices_clip, geometry.faces, width, height
+    ),
+    "shade (per covered pixel)": lambda: shading.shade_fragments(
+        "phong", fragments, *geometry.shading_args(), lighting
+    ),
+    "framebuffer (per pixel)": lambda: framebuffer(color, fragments, scene),
+}
+for name, call in stages.items():
+    print(f"{name:>36}: {milliseconds(call):7.2f} ms")
