@@ -167,12 +167,14 @@ def resolve_rows(
             w0 = edge_value(x[c[1]], y[c[1]], x[c[2]], y[c[2]], px, py)
             w1 = edge_value(x[c[2]], y[c[2]], x[c[0]], y[c[0]], px, py)
             w2 = edge_value(x[c[0]], y[c[0]], x[c[1]], y[c[1]], px, py)
-            area2 = w0 + w1 + w2
-            b0, b1, b2 = w0 / area2, w1 / area2, w2 / area2
+            # Reciprocals, then products: one division instead of three (each is several times
+            # the cost of a product), at the price of the last bit.
+            inverse = 1.0 / (w0 + w1 + w2)
+            b0, b1, b2 = w0 * inverse, w1 * inverse, w2 * inverse
             if perspective:
                 b0, b1, b2 = b0 * inv_w[c[0]], b1 * inv_w[c[1]], b2 * inv_w[c[2]]
-                total = b0 + b1 + b2
-                b0, b1, b2 = b0 / total, b1 / total, b2 / total
+                inverse = 1.0 / (b0 + b1 + b2)
+                b0, b1, b2 = b0 * inverse, b1 * inverse, b2 * inverse
             out_face[row, i] = tri_source[t]
             if c[0] < n_original:
                 out_bary[row, i, 0], out_bary[row, i, 1], out_bary[row, i, 2] = b0, b1, b2

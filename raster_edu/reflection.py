@@ -103,7 +103,11 @@ def normalize(a):
     length = np.sqrt(dot(a, a))
     if length == 0.0:
         return (0.0, 0.0, 0.0)
-    return (a[0] / length, a[1] / length, a[2] / length)
+    # One division and three products: a division takes several times as long as a product,
+    # and a Phong pixel normalises four vectors. (The result can differ from a / |a| in the
+    # last bit.)
+    inverse = 1.0 / length
+    return (a[0] * inverse, a[1] * inverse, a[2] * inverse)
 
 
 @helper
