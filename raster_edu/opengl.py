@@ -17,14 +17,15 @@ from importlib import resources
 
 import numpy as np
 
-from raster_edu.lighting import AREA_SAMPLE, L_CONE, L_DIRECTION, L_TYPE, assign_shadow_maps
+from raster_edu.lighting import L_CONE, L_DIRECTION, L_SHADOW, L_TYPE, assign_shadow_maps
 from raster_edu.render import RENDER_OVERRIDES, apply_overrides, encode_gamma, scene_lighting, transform_mesh
 from raster_edu.scene import load_scene
 from raster_edu.shadows import bounding_sphere, is_perspective
 from raster_edu.transforms import transform_points
 
-MAX_LIGHTS = 8
-GLSL_VERSION = "#version 330\n"
+# Light rows the GLSL arrays hold: an area light is one row per sample (16 for 4 × 4).
+MAX_LIGHTS = 64
+GLSL_VERSION = f"#version 330\n#define MAX_LIGHTS {MAX_LIGHTS}\n"
 
 
 def _glsl(name: str) -> str:
@@ -67,11 +68,13 @@ class ReferenceRenderer:
     """A scene uploaded once to OpenGL; :meth:`draw` renders it (repeatable, for benchmarks).
 
     Only the features the GLSL in raster_edu/glsl/ implements are accepted: the reflection models of
-    :data:`raster_edu.reflection.MODELS`, ambient, directional, point and spot lights, and with
-    ``shadows = true`` the shadow maps of one light (besides ambient): a directional light's
-    orthographic map, a spot light's perspective map or a point light's six cube faces, which
-    this reference renders itself (:meth:`_shadow_pass`). ``shadow_depth`` keeps their window
-    depths, ``(M, S, S)`` float32 (``None`` without shadows).
+    :data:`raster_edu.reflection.MODELS` and ambient, directional, point, spot and area lights
+    (at most MAX_LIGHTS packed rows; an area light is one row per sample, as
+    :func:`raster_edu.lighting.pack_lights` makes it). With ``shadows = true`` every light casts
+    shadows, as in raster_edu: a directional light's orthographic map, a spot light's
+    perspective map, or six cube faces for a point light and for each area-light sample, all
+    rendered by this reference itself (:meth:`_shadow_pass`). ``shadow_depth`` keeps their
+    window depths, ``(M, S, S)`` float32 in raster_edu's map order (``None`` without shadows).
     """
 
     def __init__(self, scene, **overrides):
@@ -82,16 +85,16 @@ class ReferenceRenderer:
         lighting = scene_lighting(self.scene.with_values({"render.shadows": False}))
         if len(lighting.lights) > MAX_LIGHTS:
             raise ValueError(f"lights: the OpenGL reference takes at most {MAX_LIGHTS} lights")
-        if np.any(lighting.lights[:, L_TYPE] == AREA_SAMPLE):
-            raise ValueError("lights: the OpenGL reference has no area lights")
         ctx = self.ctx = context()
         self.program = ctx.program(
             vertex_shader=GLSL_VERSION + LIGHTING_GLSL + VERTEX_SHADER,
             fragment_shader=GLSL_VERSION + LIGHTING_GLSL + FRAGMENT_SHADER,
         )
         self._set_uniforms(lighting)
-        self.shadow_depth, self.shadow_texture = (
-            self._shadow_pass(lighting) if self.scene.render["shadows"] else (None, None)
+        self.shadow_depth, self.shadow_textures = (
+            self._shadow_pass(lighting)
+            if self.scene.render["shadows"] and len(lighting.lights)
+            else (None, ())
         )
         width, height = self.scene.size
         self.fbo = ctx.framebuffer(
@@ -124,27 +127,25 @@ class ReferenceRenderer:
         return np.concatenate([clip, position, normals], axis=1).astype("f4").tobytes()
 
     def _shadow_pass(self, lighting):
-        """Draw the shadowed light's depth map(s) with OpenGL: the mesh from the light, depth only.
+        """Draw every light's depth map(s) with OpenGL: the mesh from the light, depth only.
 
         One map for a directional light (orthographic) or a spot light (perspective), six for a
-        point light (the 90° cube faces, OpenGL's order +x −x +y −y +z −z). The light's cameras
-        are framed as raster_edu frames them (:func:`raster_edu.lighting.assign_shadow_maps` on
-        the same bounding sphere) and get the same float32 clip vertices, y-flipped like the main
-        pass. Each map is drawn into a depth texture and its window depths become one layer of a
-        float texture array, which the lighting shader reads with ``texelFetch`` and turns back
-        into distances itself (with its own bias, PCF and cube-face choice).
+        point light and for each area-light sample (the 90° cube faces, OpenGL's order +x −x +y
+        −y +z −z). The cameras are framed as raster_edu frames them
+        (:func:`raster_edu.lighting.assign_shadow_maps` on the same packed rows and bounding
+        sphere, so map m here is raster_edu's map m) and get the same float32 clip vertices,
+        y-flipped like the main pass. Each map is drawn into a depth texture and its window
+        depths become one layer of a float texture array; a second float texture holds each
+        layer's matrices. Per light, uniform arrays give its first layer, layer count and how
+        its maps measure distance. The lighting shader reads depths with ``texelFetch`` and turns
+        them back into distances itself (with its own bias, PCF and cube-face choice).
 
-        Returns ``(depths (M, S, S) float32, texture array)``; texel row r of every layer holds
-        what raster_edu keeps in image row r.
+        Returns ``(depths (M, S, S) float32, (texture array, matrix texture))``; texel row r of
+        every layer holds what raster_edu keeps in image row r.
         """
         import moderngl
 
         rows = lighting.lights.copy()
-        if len(rows) != 1:
-            raise ValueError(
-                f"render.shadows: the OpenGL reference draws the shadow map(s) of one light "
-                f"(directional, spot or point), not {len(rows)}; raster_edu would shadow every light"
-            )
         render = self.scene.render
         size = render["shadow_map_size"]
         geometry = transform_mesh(self.scene)
@@ -178,26 +179,40 @@ class ReferenceRenderer:
             resource.release()
         layers = ctx.texture_array((size, size, len(views)), 1, depths.tobytes(), dtype="f4")
         layers.filter = (moderngl.NEAREST, moderngl.NEAREST)
-        view = views[0]
-        # The uniform arrays hold six maps; a light with one map leaves the rest unused.
-        padded = np.concatenate([clip_from_world, np.repeat(np.eye(4)[None], 6 - len(views), axis=0)])
+        # Row m: the 4 columns of layer m's world -> clip matrix, then the 4 of its inverse (a
+        # C-ordered transpose lists a matrix column by column).
+        matrices = np.concatenate(
+            [clip_from_world.transpose(0, 2, 1), np.linalg.inv(clip_from_world).transpose(0, 2, 1)], axis=1
+        )
+        matrix_texture = ctx.texture((8, len(views)), 4, matrices.astype("f4").tobytes(), dtype="f4")
+        matrix_texture.filter = (moderngl.NEAREST, moderngl.NEAREST)
+        shadow = np.full((MAX_LIGHTS, 2), (-1, 0), dtype=int)
+        radial = np.zeros(MAX_LIGHTS, dtype=bool)
+        light_centre, axis, texel = (
+            np.zeros((MAX_LIGHTS, 3)),
+            np.zeros((MAX_LIGHTS, 4)),
+            np.zeros((MAX_LIGHTS, 2)),
+        )
+        for i, row in enumerate(rows):
+            first, count = int(row[L_SHADOW]), int(row[L_SHADOW + 1])
+            view = views[first]  # the maps of one light share these
+            shadow[i] = first, count
+            radial[i] = is_perspective(view)
+            light_centre[i], axis[i], texel[i] = view.centre, -view.view[2], view.texel
         values = {
-            "shadow_light": 0,
             "shadow_maps": 0,
-            "shadow_count": len(views),
-            "shadow_radial": bool(is_perspective(view)),
-            # GLSL matrices are column-major, hence the transposes.
-            "shadow_clip": [tuple(c.T.ravel()) for c in padded],
-            "shadow_unproject": [tuple(np.linalg.inv(c).T.ravel()) for c in padded],
-            "shadow_centre": tuple(view.centre),
-            "shadow_axis": tuple(-view.view[2]),
-            "shadow_texel": tuple(view.texel),
+            "shadow_matrices": 1,
+            "light_shadow": [tuple(int(v) for v in pair) for pair in shadow],
+            "shadow_radial": [bool(r) for r in radial],
+            "shadow_centre": [tuple(c) for c in light_centre],
+            "shadow_axis": [tuple(a) for a in axis],
+            "shadow_texel": [tuple(t) for t in texel],
             "shadow_bias": (*render["shadow_bias"], (render["pcf"] - 1) // 2),
         }
         for name, value in values.items():
             if name in self.program:
                 self.program[name].value = value
-        return depths, layers
+        return depths, (layers, matrix_texture)
 
     def _set_uniforms(self, lighting) -> None:
         from raster_edu.lighting import (
@@ -268,7 +283,9 @@ class ReferenceRenderer:
         ):
             values[name] = [tuple(row) for row in lights[:, column : column + 3]]
         values["light_cone"] = [tuple(row) for row in lights[:, L_CONE : L_CONE + 2]]
-        values["shadow_light"] = -1
+        values["light_shadow"] = [(-1, 0)] * MAX_LIGHTS
+        # Distinct units for the two sampler types, even when no shadow texture is bound.
+        values["shadow_maps"], values["shadow_matrices"] = 0, 1
         for name, value in values.items():
             if name in self.program:
                 self.program[name].value = value
@@ -288,8 +305,8 @@ class ReferenceRenderer:
             self.ctx.disable(moderngl.CULL_FACE)
         background = self.scene.image["background"]
         self.fbo.clear(*background, 0.0, depth=1.0)
-        if self.shadow_texture is not None:
-            self.shadow_texture.use(location=0)
+        for location, texture in enumerate(self.shadow_textures):
+            texture.use(location=location)
         self.vao.render()
         rgba = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(
             height, width, 4
@@ -299,9 +316,8 @@ class ReferenceRenderer:
         return color.astype(np.float32), covered
 
     def release(self) -> None:
-        for resource in (self.vao, self.fbo, self.program, self.shadow_texture):
-            if resource is not None:
-                resource.release()
+        for resource in (self.vao, self.fbo, self.program, *self.shadow_textures):
+            resource.release()
 
 
 def render_reference(scene, **overrides) -> tuple[np.ndarray, np.ndarray]:

@@ -23,22 +23,24 @@ uniform float alpha_y;
 uniform vec3 tangent_axis;
 uniform vec3 ambient;
 uniform int n_lights;
-uniform int light_type[8];    // 0 directional, 1 point
-uniform vec3 light_color[8];
-uniform vec3 light_position[8];
-uniform vec3 light_direction[8];
-uniform vec3 light_attenuation[8];
-uniform vec2 light_cone[8];   // cos(inner), cos(outer) of a spot light
-uniform int shadow_light;     // the light with shadow maps, or -1
-uniform int shadow_count;     // its maps: 1 (directional, spot) or 6 (point: cube faces +x -x +y -y +z -z)
-uniform sampler2DArray shadow_maps; // window depths, rendered by this reference from the light
-uniform mat4 shadow_clip[6];  // world -> each map's clip space (not y-flipped)
-uniform mat4 shadow_unproject[6]; // the inverse: clip space -> world
-uniform bool shadow_radial;   // perspective maps: distance from the light; else along its axis
-uniform vec3 shadow_centre;   // the light's position (cube faces are picked around it)
-uniform vec4 shadow_axis;     // orthographic: distance along the light = dot(shadow_axis, (p, 1))
-uniform vec2 shadow_texel;    // texel width = x + y * distance
-uniform vec3 shadow_bias;     // constant, slope, pcf radius
+// MAX_LIGHTS is defined by raster_edu/opengl.py, which prepends it to this file.
+uniform int light_type[MAX_LIGHTS];    // 0 directional, 1 point, 2 spot, 3 area-light sample
+uniform vec3 light_color[MAX_LIGHTS];  // colour times intensity (an area sample's share of it)
+uniform vec3 light_position[MAX_LIGHTS];
+uniform vec3 light_direction[MAX_LIGHTS]; // where the light travels: spot axis, panel normal
+uniform vec3 light_attenuation[MAX_LIGHTS];
+uniform vec2 light_cone[MAX_LIGHTS];   // cos(inner), cos(outer) of a spot light
+// Shadows, per light: its first layer in shadow_maps and how many it has, 1 (directional, spot)
+// or 6 (point light or area sample: cube faces +x -x +y -y +z -z); first < 0 casts no shadow.
+uniform ivec2 light_shadow[MAX_LIGHTS];
+uniform bool shadow_radial[MAX_LIGHTS];   // perspective maps: distance from the light; else along its axis
+uniform vec3 shadow_centre[MAX_LIGHTS];   // the light's position (cube faces are picked around it)
+uniform vec4 shadow_axis[MAX_LIGHTS];     // orthographic: distance along the light = dot(axis, (p, 1))
+uniform vec2 shadow_texel[MAX_LIGHTS];    // texel width = x + y * distance
+uniform vec3 shadow_bias;                 // constant, slope, pcf radius (the same for every light)
+uniform sampler2DArray shadow_maps;       // window depths, rendered by this reference from the lights
+// Row m holds layer m's matrices as columns: texels 0-3 world -> clip (not y-flipped), 4-7 the inverse.
+uniform sampler2D shadow_matrices;
 
 float cone_falloff(float c, float c_inner, float c_outer) {
     if (c >= c_inner) return 1.0;
@@ -47,9 +49,9 @@ float cone_falloff(float c, float c_inner, float c_outer) {
     return t * t * (3.0 - 2.0 * t);
 }
 
-// How far from the light a point is, in the measure its maps store.
-float light_distance(vec3 q) {
-    return shadow_radial ? distance(q, shadow_centre) : dot(shadow_axis, vec4(q, 1.0));
+// How far from light i a point is, in the measure its maps store.
+float light_distance(int i, vec3 q) {
+    return shadow_radial[i] ? distance(q, shadow_centre[i]) : dot(shadow_axis[i], vec4(q, 1.0));
 }
 
 // The cube face that the ray from the light through p leaves by: its largest coordinate
@@ -63,39 +65,49 @@ int cube_face(vec3 d) {
     return 2 * axis + (d[axis] < 0.0 ? 1 : 0);
 }
 
-// The distance stored by texel (col, row) of map m: the surface point its centre saw, found by
-// taking the texel centre and its depth back through the light's projection.
-float texel_distance(int m, ivec2 texel, int size) {
+// Layer m's world -> clip matrix (first = 0) or its inverse (first = 4).
+mat4 layer_matrix(int m, int first) {
+    return mat4(texelFetch(shadow_matrices, ivec2(first, m), 0),
+                texelFetch(shadow_matrices, ivec2(first + 1, m), 0),
+                texelFetch(shadow_matrices, ivec2(first + 2, m), 0),
+                texelFetch(shadow_matrices, ivec2(first + 3, m), 0));
+}
+
+// The distance stored by texel (col, row) of layer m (a map of light i): the surface point its
+// centre saw, found by taking the texel centre and its depth back through the light's projection.
+float texel_distance(int i, int m, ivec2 texel, int size, mat4 unproject) {
     float depth = texelFetch(shadow_maps, ivec3(texel, m), 0).r;
     if (depth >= 1.0) return 1e30;   // the light sees nothing there
     // The maps were drawn y-flipped: texel row r spans NDC y from 1 - 2r/S down to 1 - 2(r+1)/S.
     vec2 ndc = vec2(2.0 * (float(texel.x) + 0.5) / float(size) - 1.0,
                     1.0 - 2.0 * (float(texel.y) + 0.5) / float(size));
-    vec4 q = shadow_unproject[m] * vec4(ndc, 2.0 * depth - 1.0, 1.0);
-    return light_distance(q.xyz / q.w);
+    vec4 q = unproject * vec4(ndc, 2.0 * depth - 1.0, 1.0);
+    return light_distance(i, q.xyz / q.w);
 }
 
-float shadow_factor(vec3 p, vec3 n, vec3 l) {
+// The fraction of light i (reaching p from direction l) that its shadow maps let through.
+float shadow_factor(int i, vec3 p, vec3 n, vec3 l) {
     float cos_theta = dot(n, l);
     if (cos_theta <= 0.0) return 1.0;
     float tan_theta = min(sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, 10.0);
-    int m = shadow_count == 6 ? cube_face(p - shadow_centre) : 0;
-    vec4 clip = shadow_clip[m] * vec4(p, 1.0);
+    int m = light_shadow[i].x + (light_shadow[i].y == 6 ? cube_face(p - shadow_centre[i]) : 0);
+    vec4 clip = layer_matrix(m, 0) * vec4(p, 1.0);
     if (clip.w <= 0.0) return 1.0;
+    mat4 unproject = layer_matrix(m, 4);
     int size = textureSize(shadow_maps, 0).x;
     // Window coordinates, clamped a texel beyond the map so that the int conversion stays small.
     vec2 window = clamp((clip.xy / clip.w + 1.0) * 0.5 * float(size), -1.0, float(size) + 1.0);
     int col = int(floor(window.x));
     int row = size - 1 - int(floor(window.y));
-    float d = light_distance(p);
-    float bias = shadow_bias.x + shadow_bias.y * (shadow_texel.x + shadow_texel.y * d) * tan_theta;
+    float d = light_distance(i, p);
+    float bias = shadow_bias.x + shadow_bias.y * (shadow_texel[i].x + shadow_texel[i].y * d) * tan_theta;
     int radius = int(shadow_bias.z);
     float lit = 0.0;
     for (int dr = -radius; dr <= radius; ++dr) {
         for (int dc = -radius; dc <= radius; ++dc) {
             // Taps off the map read its edge texel, as raster_edu's lookup does.
             ivec2 texel = clamp(ivec2(col + dc, row + dr), ivec2(0), ivec2(size - 1));
-            if (d - bias <= texel_distance(m, texel, size)) lit += 1.0;
+            if (d - bias <= texel_distance(i, m, texel, size, unproject)) lit += 1.0;
         }
     }
     float side = float(2 * radius + 1);
@@ -177,9 +189,13 @@ vec3 shade(vec3 p, vec3 n) {
         }
         if (light_type[i] == 2) {
             att *= cone_falloff(dot(-l, light_direction[i]), light_cone[i].x, light_cone[i].y);
+        } else if (light_type[i] == 3) {
+            // A patch of a Lambertian panel: it emits with the cosine between its normal and the
+            // way to p, and nothing from its back.
+            att *= max(dot(light_direction[i], -l), 0.0);
         }
-        if (i == shadow_light) {
-            att *= shadow_factor(p, n, l);
+        if (light_shadow[i].x >= 0) {
+            att *= shadow_factor(i, p, n, l);
         }
         float n_dot_l = dot(n, l);
         float diff = max(n_dot_l, 0.0);
