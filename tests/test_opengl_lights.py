@@ -1,16 +1,18 @@
-"""OpenGL cross-check of spot lights and of the shadow maps of directional, spot and point lights.
+"""OpenGL cross-check of spot and area lights and of shadow maps, one light's or several at once.
 
 raster_edu.opengl draws the same float32 clip vertices with GLSL written independently of
-raster_edu's kernels (cone smoothstep, and shadow maps that OpenGL rasterizes itself from the
-light at the same resolution: one orthographic map, one perspective map, or the six faces of a
-point light's cube, turned back into distances by unprojecting each texel centre and looked up
-with the same bias, PCF and choice of cube face). Both must cover the same pixels, and fewer
-than 0.1 % of pixels may differ by more than 2/255.
+raster_edu's kernels (cone smoothstep, area-light samples with their emission cosine, and shadow
+maps that OpenGL rasterizes itself from each light at the same resolution: one orthographic
+map, one perspective map, or the six faces of a cube for a point light and for every area-light
+sample, turned back into distances by unprojecting each texel centre and looked up with the same
+bias, PCF and choice of cube face). Both must cover the same pixels, and fewer than 0.1 % of
+pixels may differ by more than 2/255.
 
 Shadow-map edges. Beyond the 0.1 % bound, every pixel off by more than 2/255 must be explained
 by one of two stated effects at the edge of a shadow, each of which flips one PCF tap
-(1/pcf² of the light), at one of the points whose lookups coloured the pixel (the pixel's point
-for Phong, the face's corners for Gouraud, its centroid for flat):
+(1/pcf² of one light row), for one of the shadowed lights (or area samples) at one of the
+points whose lookups coloured the pixel (the pixel's point for Phong, the face's corners for
+Gouraud, its centroid for flat):
 
 1. A tap decides lit or not by which texel a point falls in (and, for a cube, which face), and
    the point is computed in float64 here but in float32 (interpolated) by OpenGL. A point within
@@ -30,12 +32,11 @@ import pytest
 from test_shadows import stage_mesh  # tests/ is on sys.path (pytest rootdir imports)
 
 from raster_edu.lighting import L_SHADOW, light_direction, pack_lights
-from raster_edu.opengl import OpenGLUnavailable, ReferenceRenderer, render_reference
+from raster_edu.opengl import MAX_LIGHTS, OpenGLUnavailable, ReferenceRenderer, render_reference
 from raster_edu.rasterize import rasterize
 from raster_edu.render import render, shadow_pass, transform_mesh
 from raster_edu.scene import load_scene
 from raster_edu.shading import centroid_and_normal, interpolated_point
-from raster_edu.shadow_views import light_shadow_maps
 from raster_edu.shadows import visibility
 
 TOLERANCE = 2.0 / 255.0
@@ -75,19 +76,42 @@ SHADOW_LIGHTS = {
     },
     "point": {"type": "point", "position": [-1.2, 0.7, 2.2], "attenuation": [0.6, 0.1, 0.05]},
 }
+# A 2 × 2-sample panel up to the left, facing the lid: four offset copies of the lid's shadow,
+# whose overlaps make the penumbra's steps.
+AREA = {
+    "type": "area",
+    "position": [-1.6, 0.6, 2.6],
+    "normal": [1.6, -0.6, -2.3],
+    "size": [1.5, 1.5],
+    "samples": 4,
+    "intensity": 1.2,
+}
+# The shadowed scenes: the light(s) besides ambient, and the side of their maps.
+SHADOW_SCENES = {
+    **{kind: ([light], 256) for kind, light in SHADOW_LIGHTS.items()},
+    "area": ([AREA], 128),
+    "directional+spot": ([SHADOW_LIGHTS["directional"], SHADOW_LIGHTS["spot"]], 128),
+}
+MAP_COUNTS = {"directional": 1, "spot": 1, "point": 6, "area": 4 * 6, "directional+spot": 2}
 
 
-def shadow_scene(kind):
-    """The stage of tests/test_shadows.py seen at a slant, lit by ambient and one shadowing light."""
+def stage_scene(lights, **render_keys):
+    """The stage of tests/test_shadows.py seen at a slant, lit by ambient and ``lights``."""
     return load_scene(
         {
             "image": {"width": 128, "height": 128},
             "camera": {"eye": [0.5, -4.0, 3.5], "target": [0, 0, 0.3], "up": [0, 0, 1], "fov_y": 50},
             "mesh": stage_mesh(),
-            "lights": [{"type": "ambient", "intensity": 0.3}, SHADOW_LIGHTS[kind]],
-            "render": {"shadows": True, "shadow_map_size": 256, "pcf": 3},
+            "lights": [{"type": "ambient", "intensity": 0.3}, *lights],
+            "render": {"shadows": True, "pcf": 3, **render_keys},
         }
     )
+
+
+def shadow_scene(kind):
+    """The stage lit by ambient and the shadowing light(s) of SHADOW_SCENES[kind]."""
+    lights, size = SHADOW_SCENES[kind]
+    return stage_scene(lights, shadow_map_size=size)
 
 
 def reference(scene, **overrides):
@@ -153,39 +177,46 @@ def vertices_of(geometry, fragments, shading, row, col):
     return list(zip(geometry.vertices_world[face], geometry.normals_world[face]))
 
 
+def our_shadow_maps(scene):
+    """``(packed lights with their L_SHADOW columns, ShadowMaps)`` as raster_edu renders them."""
+    geometry = transform_mesh(scene)
+    _, lights = pack_lights(scene.lights)
+    return lights, shadow_pass(scene, geometry, lights)
+
+
 def explained(scene, shading, pixels, maps_differ) -> list[bool]:
-    """For each (row, col): is it effect 1 or 2 of the module docstring, at one of the points
-    whose lookups lit it?"""
+    """For each (row, col): is it effect 1 or 2 of the module docstring, for one of the light
+    rows at one of the points whose lookups lit it?"""
     geometry = transform_mesh(scene)
     fragments = rasterize(geometry.vertices_clip, geometry.faces, *scene.size)
-    _, lights = pack_lights(scene.lights)
-    maps = shadow_pass(scene, geometry, lights)
+    lights, maps = our_shadow_maps(scene)
     shadows = maps.kernel_args()
-    first, count = int(lights[0, L_SHADOW]), int(lights[0, L_SHADOW + 1])
     nudges = EPSILON * np.concatenate([np.eye(3), -np.eye(3)])
     size, radius = maps.distance.shape[1], (scene.render["pcf"] - 1) // 2
     answers = []
     for row, col in pixels:
         answer = False
         for p, n in vertices_of(geometry, fragments, shading, row, col):
-            l = light_direction(lights[0], p)[0]
-            values = {visibility(shadows, first, count, p + d, n, l) for d in [np.zeros(3), *nudges]}
-            m = first + (cube_face_of(p - maps.centre[first]) if count == 6 else 0)
-            clip = maps.clip_from_world[m] @ np.append(p, 1.0)
-            texel_col = int(np.floor((clip[0] / clip[3] + 1) * size / 2))
-            texel_row = size - 1 - int(np.floor((clip[1] / clip[3] + 1) * size / 2))
-            block = maps_differ[
-                m,
-                max(texel_row - radius, 0) : texel_row + radius + 1,
-                max(texel_col - radius, 0) : texel_col + radius + 1,
-            ]
-            answer |= len(values) > 1 or bool(block.any())
+            for light in lights:
+                first, count = int(light[L_SHADOW]), int(light[L_SHADOW + 1])
+                l = light_direction(light, p)[0]
+                values = {visibility(shadows, first, count, p + d, n, l) for d in [np.zeros(3), *nudges]}
+                m = first + (cube_face_of(p - maps.centre[first]) if count == 6 else 0)
+                clip = maps.clip_from_world[m] @ np.append(p, 1.0)
+                texel_col = int(np.floor((clip[0] / clip[3] + 1) * size / 2))
+                texel_row = size - 1 - int(np.floor((clip[1] / clip[3] + 1) * size / 2))
+                block = maps_differ[
+                    m,
+                    max(texel_row - radius, 0) : texel_row + radius + 1,
+                    max(texel_col - radius, 0) : texel_col + radius + 1,
+                ]
+                answer |= len(values) > 1 or bool(block.any())
         answers.append(answer)
     return answers
 
 
 @pytest.mark.parametrize("shading", MODES)
-@pytest.mark.parametrize("kind", SHADOW_LIGHTS)
+@pytest.mark.parametrize("kind", SHADOW_SCENES)
 def test_shadow_maps_match_opengl(kind, shading):
     scene = shadow_scene(kind)
     ours = render(scene, shading=shading)
@@ -194,13 +225,13 @@ def test_shadow_maps_match_opengl(kind, shading):
     off = np.abs(ours.color.astype(np.float64) - theirs).max(axis=-1) > TOLERANCE
     assert off.mean() < 0.001
     # The two depth maps agree to 1e-4 in window depth except at rare snapping ties (effect 2).
-    maps_differ = np.abs(gl_depth - light_shadow_maps(scene, 1).window_depth) > 1e-4
-    assert gl_depth.shape[0] == {"point": 6}.get(kind, 1)
+    maps_differ = np.abs(gl_depth - our_shadow_maps(scene)[1].window_depth) > 1e-4
+    assert gl_depth.shape[0] == MAP_COUNTS[kind]
     assert maps_differ.mean() <= 1e-4
     assert all(explained(scene, shading, np.argwhere(off), maps_differ))
 
 
-@pytest.mark.parametrize("kind", SHADOW_LIGHTS)
+@pytest.mark.parametrize("kind", SHADOW_SCENES)
 def test_both_renderers_really_draw_the_shadow(kind):
     """The comparison is not vacuous: the lid darkens the same part of the ground in both."""
     scene = shadow_scene(kind)
@@ -229,8 +260,71 @@ def test_the_point_lights_shadow_spans_two_cube_faces():
     assert faces == {0, 5}  # +x and −z
 
 
-def test_the_reference_shadows_one_light_only():
-    scene = shadow_scene("spot")
-    two = scene.with_values({"lights": [*scene.lights, SHADOW_LIGHTS["point"]]})
-    with pytest.raises(ValueError, match=r"render\.shadows: .* one light .*not 2"):
-        reference(two)
+def test_an_area_lights_penumbra_is_there_in_both():
+    """Between the lid's full shadow and the fully lit ground lie pixels that see some of the
+    four samples: strictly between the ground lit by ambient only and the unshadowed ground."""
+    scene = shadow_scene("area")
+    ours = render(scene)
+    covered = ours.face_id >= 0
+    unlit = render(scene.with_values({"lights": scene.lights[:1]})).color
+    lit = render(scene, shadows=False).color
+    between = {}
+    for name, image in (("ours", ours.color), ("opengl", reference(scene)[0])):
+        below = (image < lit - TOLERANCE).any(axis=-1)
+        above = (image > unlit + TOLERANCE).any(axis=-1)
+        between[name] = covered & below & above
+    assert np.mean(between["ours"] & between["opengl"]) > 0.03
+    assert np.mean(between["ours"] != between["opengl"]) < 0.001
+
+
+def test_two_shadowed_lights_each_use_their_own_maps():
+    """Both lights' shadows are in the image: removing either light's shadow changes other pixels."""
+    scene = shadow_scene("directional+spot")
+    directional, spot = SHADOW_SCENES["directional+spot"][0]
+    both = reference(scene)[0]
+    unshadowed = reference(scene, shadows=False)[0]
+    dark = np.abs(both - unshadowed).max(axis=-1) > TOLERANCE
+    for alone in (directional, spot):
+        single = stage_scene([alone], shadow_map_size=128)
+        one = np.abs(reference(single)[0] - reference(single, shadows=False)[0]).max(axis=-1) > TOLERANCE
+        assert np.mean(one & dark) > 0.01  # this light's shadow is among the two lights' shadows
+        assert np.mean(dark & ~one) > 0.01  # and the other light shadows elsewhere
+
+
+# Close to the ground and tilted, so that the samples' directions spread and the ground left of
+# the panel's plane (x < −1.4 at z = 0) lies behind it and gets no light from it.
+LOW_PANEL = {
+    "type": "area",
+    "position": [-1.0, 0.0, 0.8],
+    "normal": [1.0, 0.0, -0.5],
+    "size": [1.2, 0.8],
+    "samples": 16,
+    "intensity": 2.0,
+    "attenuation": "inverse-square",
+}
+
+
+@pytest.mark.parametrize("shading", ["phong", "gouraud"])
+def test_area_light_matches_opengl(shading):
+    scene = stage_scene([LOW_PANEL], shadows=False)
+    ours = render(scene, shading=shading)
+    theirs, covered = reference(scene, shading=shading)
+    np.testing.assert_array_equal(covered, ours.face_id >= 0)
+    assert np.abs(ours.color - theirs).max() < 1e-3
+    # The premises: the 16 samples matter (one sample at the centre gives another image) and the
+    # panel's back half-space is dark in both renderers (ambient only, as without the light).
+    one = render(
+        scene.with_values({"lights": [scene.lights[0], {**LOW_PANEL, "samples": 1}]}), shading=shading
+    )
+    assert np.mean(np.abs(one.color - ours.color).max(axis=-1) > 0.02) > 0.1
+    ambient = render(scene.with_values({"lights": scene.lights[:1]}), shading=shading).color
+    behind = (ours.face_id >= 0) & (np.abs(theirs - ambient).max(axis=-1) < 1e-6)
+    assert np.mean(behind) > 0.02
+    assert np.mean((ours.face_id >= 0) & ~behind) > 0.3
+
+
+def test_the_reference_takes_at_most_max_lights_rows():
+    big = {**AREA, "samples": 81}  # 81 sample rows
+    assert MAX_LIGHTS < 81 and MAX_LIGHTS >= 16 + 2
+    with pytest.raises(ValueError, match=f"at most {MAX_LIGHTS} lights"):
+        reference(shadow_scene("spot").with_values({"lights": [{"type": "ambient"}, big]}))
