@@ -84,7 +84,10 @@ class ReferenceRenderer:
         # raster_edu's own shadow pass is not wanted here: the reference draws its own map.
         lighting = scene_lighting(self.scene.with_values({"render.shadows": False}))
         if len(lighting.lights) > MAX_LIGHTS:
-            raise ValueError(f"lights: the OpenGL reference takes at most {MAX_LIGHTS} lights")
+            raise ValueError(
+                f"lights: the OpenGL reference takes at most {MAX_LIGHTS} lights (an area light "
+                f"counts once per sample), not {len(lighting.lights)}"
+            )
         ctx = self.ctx = context()
         self.program = ctx.program(
             vertex_shader=GLSL_VERSION + LIGHTING_GLSL + VERTEX_SHADER,

@@ -326,5 +326,5 @@ def test_area_light_matches_opengl(shading):
 def test_the_reference_takes_at_most_max_lights_rows():
     big = {**AREA, "samples": 81}  # 81 sample rows
     assert MAX_LIGHTS < 81 and MAX_LIGHTS >= 16 + 2
-    with pytest.raises(ValueError, match=f"at most {MAX_LIGHTS} lights"):
+    with pytest.raises(ValueError, match=rf"at most {MAX_LIGHTS} lights .*not 81"):
         reference(shadow_scene("spot").with_values({"lights": [{"type": "ambient"}, big]}))
