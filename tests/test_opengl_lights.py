@@ -93,7 +93,14 @@ SHADOW_SCENES = {
     "area 4x4": ([{**AREA, "samples": 16}], 128),  # 16 samples: 96 maps, the default sampling
     "directional+spot": ([SHADOW_LIGHTS["directional"], SHADOW_LIGHTS["spot"]], 128),
 }
-MAP_COUNTS = {"directional": 1, "spot": 1, "point": 6, "area": 4 * 6, "area 4x4": 16 * 6, "directional+spot": 2}
+MAP_COUNTS = {
+    "directional": 1,
+    "spot": 1,
+    "point": 6,
+    "area": 4 * 6,
+    "area 4x4": 16 * 6,
+    "directional+spot": 2,
+}
 
 
 def stage_scene(lights, **render_keys):
