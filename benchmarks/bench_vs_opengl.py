@@ -70,7 +70,7 @@ def triangles(subdivisions: int) -> int:
 def time_pair(subdivisions: int, size: int, shading: str, repeats: int) -> tuple[float, float]:
     """Median ms/frame of raster_edu and of llvmpipe, alternating, after one warm-up each."""
     import raster_edu
-    from raster_edu.opengl import ReferenceRenderer
+    from raster_edu.checks.opengl import ReferenceRenderer
 
     scene = raster_edu.load_scene(bench_scene(subdivisions, size, shading))
     reference = ReferenceRenderer(scene)
@@ -91,7 +91,7 @@ def time_pair(subdivisions: int, size: int, shading: str, repeats: int) -> tuple
 
 
 def time_numpy_reference(subdivisions: int, size: int, repeats: int) -> tuple[float, float | None]:
-    """ms of the compiled render and of raster_edu.reference.render (one run: it is slow)."""
+    """ms of the compiled render and of raster_edu.checks.reference.render (one run: it is slow)."""
     import raster_edu
 
     scene = raster_edu.load_scene(bench_scene(subdivisions, size, "phong"))
@@ -102,7 +102,7 @@ def time_numpy_reference(subdivisions: int, size: int, repeats: int) -> tuple[fl
         raster_edu.render(scene)
         compiled.append(time.perf_counter() - start)
     try:
-        from raster_edu import reference
+        from raster_edu.checks import reference
     except ImportError:
         return 1000 * float(np.median(compiled)), None
     start = time.perf_counter()
@@ -145,7 +145,7 @@ def probe(kind: str) -> dict:
         raster_edu.render(bench_scene(5, 1024, "phong"))
         total = time.perf_counter() - start
         hashing = time.perf_counter()
-        raster_edu.jit_cache.source_hash()
+        raster_edu.core.jit_cache.source_hash()
         return {
             "import_s": imported - start,
             "total_s": total,
@@ -240,8 +240,8 @@ def main() -> None:
         return
 
     import raster_edu
-    from raster_edu.opengl import renderer_name
-    from raster_edu.workers import thread_count
+    from raster_edu.checks.opengl import renderer_name
+    from raster_edu.core.workers import thread_count
 
     print(f"raster_edu threads: {thread_count()}, OpenGL: {renderer_name()}, cores: {os.cpu_count()}")
     print(f"load average at start (other work on this machine slows both renderers): {load_average()}")
@@ -266,10 +266,12 @@ def main() -> None:
 
     compiled, numpy_ms = time_numpy_reference(5, 1024, repeats)
     if numpy_ms is None:
-        print(f"\ncompiled 20k phong at 1024²: {compiled:.1f} ms; raster_edu.reference is not available")
+        print(
+            f"\ncompiled 20k phong at 1024²: {compiled:.1f} ms; raster_edu.checks.reference is not available"
+        )
     else:
         print(
-            f"\ncompiled vs numpy reference (raster_edu.reference.render), 20k phong at 1024²: "
+            f"\ncompiled vs numpy reference (raster_edu.checks.reference.render), 20k phong at 1024²: "
             f"{compiled:.1f} ms vs {numpy_ms:.0f} ms = {numpy_ms / compiled:.0f}×"
         )
 

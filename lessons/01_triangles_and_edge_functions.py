@@ -30,10 +30,10 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import setup
-from raster_edu.edges import edge_bias, edge_value
-from raster_edu.explain import explain
-from raster_edu.plotting import coverage_figure
+from raster_edu.raster.edges import edge_bias, edge_value
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.explain import explain
+from raster_edu.teaching.plotting import coverage_figure
 
 lesson = setup("01")
 
@@ -45,7 +45,10 @@ lesson = setup("01")
 quad = {
     "image": {"width": 16, "height": 12},
     "camera": {"projection": "orthographic", "height": 2.0},
-    "mesh": {"vertices": [[-0.8, -0.7, 0], [0.9, -0.3, 0], [0.1, 0.8, 0], [-0.9, 0.6, 0]], "faces": [[0, 1, 2], [0, 2, 3]]},
+    "mesh": {
+        "vertices": [[-0.8, -0.7, 0], [0.9, -0.3, 0], [0.1, 0.8, 0], [-0.9, 0.6, 0]],
+        "faces": [[0, 1, 2], [0, 2, 3]],
+    },
 }
 lesson.save(coverage_figure(quad), "coverage")
 
@@ -79,7 +82,11 @@ assert edge_bias(0, 0, 0, 10) == -1  # upwards: a right edge
 # pixel must be covered.
 
 # %%
-square = {"image": {"width": 8, "height": 8}, "camera": {"projection": "orthographic"}, "mesh": {"primitive": "plane"}}
+square = {
+    "image": {"width": 8, "height": 8},
+    "camera": {"projection": "orthographic"},
+    "mesh": {"primitive": "plane"},
+}
 face_id = render(square).face_id
 counts = sorted(np.bincount(face_id.ravel(), minlength=2).tolist())
 assert counts == [28, 36], counts

@@ -28,9 +28,9 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import scene_path, setup
-from raster_edu.explain import explain
-from raster_edu.plotting import buffers_figure, compare
+from raster_edu.teaching.course import scene_path, setup
+from raster_edu.teaching.explain import explain
+from raster_edu.teaching.plotting import buffers_figure, compare
 
 lesson = setup("02")
 size = {"width": lesson.size, "height": lesson.size}
@@ -67,10 +67,15 @@ floor = {
     "image": size,
     "camera": {"eye": [0.0, 0.6, 2.5], "target": [0.0, 0.0, -2.0]},
     "mesh": {"primitive": "plane", "size": 6.0, "subdivisions": 2, "rotate_deg": [-90.0, 0.0, 0.0]},
-    "lights": [{"type": "ambient", "intensity": 0.3}, {"type": "point", "position": [0.0, 0.4, 0.0], "attenuation": [0.2, 0.0, 1.0]}],
+    "lights": [
+        {"type": "ambient", "intensity": 0.3},
+        {"type": "point", "position": [0.0, 0.4, 0.0], "attenuation": [0.2, 0.0, 1.0]},
+    ],
     "material": {"shininess": 64.0},
 }
-lesson.save(compare(floor, vary="interpolation", values=["perspective", "affine"], differences=True), "affine")
+lesson.save(
+    compare(floor, vary="interpolation", values=["perspective", "affine"], differences=True), "affine"
+)
 
 # %% [markdown]
 # Each corner's screen-space weight λ_k is divided by its w_k and the three renormalised.
@@ -79,7 +84,9 @@ lesson.save(compare(floor, vary="interpolation", values=["perspective", "affine"
 # %%
 covered = np.argwhere(render(floor).face_id >= 0)
 # Faces cut by the near plane are reported as clipped; take the first pixel of an uncut face.
-cov = next(c for c in (explain(floor, col, row).data["coverage"] for row, col in covered[::-7]) if not c["clipped"])
+cov = next(
+    c for c in (explain(floor, col, row).data["coverage"] for row, col in covered[::-7]) if not c["clipped"]
+)
 affine, w = np.array(cov["barycentric_affine"]), np.array(cov["w"])
 by_hand = (affine / w) / (affine / w).sum()
 assert np.allclose(by_hand, cov["barycentric_perspective"])

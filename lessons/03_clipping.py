@@ -26,12 +26,13 @@
 # %%
 import numpy as np
 
-from raster_edu import clipping, render
-from raster_edu.course import setup
-from raster_edu.plotting import buffers_figure
-from raster_edu.rasterize import classify
+from raster_edu import render
+from raster_edu.raster import clipping
+from raster_edu.raster.rasterize import classify
 from raster_edu.render import transform_mesh
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.plotting import buffers_figure
 
 lesson = setup("03")
 
@@ -44,7 +45,10 @@ floor = load_scene(
         "image": {"width": lesson.size, "height": lesson.size},
         "camera": {"eye": [0.0, 0.5, 0.0], "target": [0.0, 0.3, -3.0], "near": 0.1},
         "mesh": {"primitive": "plane", "size": 20.0, "subdivisions": 4, "rotate_deg": [-90.0, 0.0, 0.0]},
-        "lights": [{"type": "ambient", "intensity": 0.2}, {"type": "point", "position": [0.0, 2.0, -3.0], "attenuation": [0.5, 0.0, 0.1]}],
+        "lights": [
+            {"type": "ambient", "intensity": 0.2},
+            {"type": "point", "position": [0.0, 2.0, -3.0], "attenuation": [0.5, 0.0, 0.1]},
+        ],
     }
 )
 geometry = transform_mesh(floor)
@@ -76,7 +80,9 @@ assert np.isclose(crossing[2], -crossing[3])  # on the near plane
 
 # %%
 triangle = np.array([[-1.0, -1.0, 1.0, 2.0], [1.0, -1.0, 1.0, 2.0], [0.0, 1.0, -2.0, 1.0]])
-vertices, weights, source = clipping.clip_faces(triangle, np.array([[0, 1, 2]], dtype=np.int32), np.array([0], dtype=np.int32), clipping.NEAR_AND_GUARD)
+vertices, weights, source = clipping.clip_faces(
+    triangle, np.array([[0, 1, 2]], dtype=np.int32), np.array([0], dtype=np.int32), clipping.NEAR_AND_GUARD
+)
 assert len(source) == 2
 assert np.all(vertices @ clipping.NEAR_AND_GUARD.T >= -1e-12)
 on_near = np.isclose(vertices[:, 2], -vertices[:, 3])

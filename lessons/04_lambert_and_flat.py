@@ -27,8 +27,8 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import setup
-from raster_edu.plotting import compare, component_grid
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.plotting import compare, component_grid
 
 lesson = setup("04")
 sphere = {"image": {"width": lesson.size, "height": lesson.size}, "render": {"shading": "lambert"}}
@@ -50,7 +50,10 @@ square = {
     "camera": {"projection": "orthographic"},
     "mesh": {"primitive": "plane"},
     "material": {"color": [0.2, 0.9, 0.3], "ka": 0.2, "kd": 0.6, "ks": 0.0},
-    "lights": [{"type": "ambient", "intensity": 0.5}, {"type": "directional", "direction": [np.sin(angle), 0.0, -np.cos(angle)]}],
+    "lights": [
+        {"type": "ambient", "intensity": 0.5},
+        {"type": "directional", "direction": [np.sin(angle), 0.0, -np.cos(angle)]},
+    ],
     "render": {"shading": "lambert"},
 }
 answer = (0.2 * 0.5 + 0.6 * 0.5) * np.array([0.2, 0.9, 0.3])
@@ -74,5 +77,8 @@ print(f"{len(faces)} visible faces, each a single colour")
 # Turn the light round (travelling towards −z becomes +z): only the ambient term is left.
 
 # %%
-behind = {**square, "lights": [{"type": "ambient", "intensity": 0.5}, {"type": "directional", "direction": [0.0, 0.0, 1.0]}]}
+behind = {
+    **square,
+    "lights": [{"type": "ambient", "intensity": 0.5}, {"type": "directional", "direction": [0.0, 0.0, 1.0]}],
+}
 assert np.allclose(render(behind).color, 0.2 * 0.5 * np.array([0.2, 0.9, 0.3]), atol=1e-6)

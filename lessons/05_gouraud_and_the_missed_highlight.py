@@ -23,9 +23,9 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import setup
-from raster_edu.explain import explain
-from raster_edu.plotting import compare, tessellation_sweep
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.explain import explain
+from raster_edu.teaching.plotting import compare, tessellation_sweep
 
 lesson = setup("05")
 
@@ -42,7 +42,9 @@ square = {
     "lights": [{"type": "ambient", "intensity": 0.5}, {"type": "point", "position": [0.0, 0.0, 2.0]}],
     "render": {"model": "phong"},
 }
-lesson.save(compare(square, vary="shading", values=["gouraud", "phong"], differences=True), "missed_highlight")
+lesson.save(
+    compare(square, vary="shading", values=["gouraud", "phong"], differences=True), "missed_highlight"
+)
 
 # %% [markdown]
 # ## Exercise 1: the specular term at a corner, by hand
@@ -60,7 +62,10 @@ by_hand = max(r @ v, 0.0) ** 64
 centre = lesson.size // 2
 data = explain(square, centre, centre, shading="gouraud").data
 corner = next(point for point in data["points"] if np.allclose(point["position"], p))
-print(f"specular factor at the corner: by hand {by_hand:.3g}, renderer {corner['lights'][0]['specular_factor']:.3g}")
+print(
+    f"specular factor at the corner: by hand {by_hand:.3g}, "
+    f"renderer {corner['lights'][0]['specular_factor']:.3g}"
+)
 assert np.isclose(corner["lights"][0]["specular_factor"], by_hand)
 assert by_hand < 1e-3  # practically no highlight at any corner
 
@@ -82,7 +87,9 @@ assert np.allclose(gouraud, explain(square, centre, centre, shading="gouraud").c
 # falls faster, since it interpolates instead of using one value per face.
 
 # %%
-figure = tessellation_sweep({"image": {"width": lesson.size, "height": lesson.size}}, subdivisions=range(0, 5))
+figure = tessellation_sweep(
+    {"image": {"width": lesson.size, "height": lesson.size}}, subdivisions=range(0, 5)
+)
 lesson.save(figure, "tessellation")
 gouraud_line, flat_line = figure.axes[0].lines[1], figure.axes[0].lines[0]
 assert np.all(np.diff(gouraud_line.get_ydata()) < 0)

@@ -22,11 +22,11 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import setup
-from raster_edu.explain import explain
-from raster_edu.plotting import compare, image_grid
-from raster_edu.viewer import normals_image
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.explain import explain
+from raster_edu.teaching.plotting import compare, image_grid
+from raster_edu.teaching.viewer import normals_image
 
 lesson = setup("06")
 size = {"width": lesson.size, "height": lesson.size}

@@ -23,21 +23,25 @@
 # %%
 import numpy as np
 
-from raster_edu.course import setup
-from raster_edu.plotting import brdf_figure, brdf_lobe, sweep_grid
-from raster_edu.reflection import blinn_phong, phong
+from raster_edu.shade.reflection import blinn_phong, phong
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.plotting import brdf_figure, brdf_lobe, sweep_grid
 
 lesson = setup("07")
 sphere = {"image": {"width": lesson.size, "height": lesson.size}}
 
 # %%
-lesson.save(sweep_grid(sphere, "material.shininess", [1, 8, 32, 128], row_values=["phong", "blinn-phong"]), "shininess")
+lesson.save(
+    sweep_grid(sphere, "material.shininess", [1, 8, 32, 128], row_values=["phong", "blinn-phong"]),
+    "shininess",
+)
 lesson.save(brdf_figure(sphere, models=("phong", "blinn-phong"), incidence_deg=45.0), "lobes")
 
 # %% [markdown]
 # ## Exercise 1: the exponent rule
 # Measure the width of each lobe at half its peak (specular part only, light at 30°). Phong with
 # n = 20 and Blinn-Phong with n = 80 should be within about 15 % of each other.
+
 
 # %%
 def half_width(model, shininess):
@@ -47,8 +51,15 @@ def half_width(model, shininess):
     return np.degrees(wide.max() - wide.min())
 
 
-phong_width, blinn_width, blinn_same_n = half_width("phong", 20), half_width("blinn-phong", 80), half_width("blinn-phong", 20)
-print(f"half-maximum widths: phong n=20 {phong_width:.1f}°, blinn n=80 {blinn_width:.1f}°, blinn n=20 {blinn_same_n:.1f}°")
+phong_width, blinn_width, blinn_same_n = (
+    half_width("phong", 20),
+    half_width("blinn-phong", 80),
+    half_width("blinn-phong", 20),
+)
+print(
+    f"half-maximum widths: phong n=20 {phong_width:.1f}°, blinn n=80 {blinn_width:.1f}°, "
+    f"blinn n=20 {blinn_same_n:.1f}°"
+)
 assert abs(blinn_width - phong_width) < 0.15 * phong_width
 assert blinn_same_n > 1.5 * phong_width
 

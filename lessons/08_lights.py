@@ -24,18 +24,18 @@
 #   sample casts its own shadow, and where only some samples are hidden the shadow is *soft*.
 #
 # Lights add: each contributes its own diffuse and specular terms. All of this is one function
-# per idea in `raster_edu/lighting.py` (`attenuation`, `cone_falloff`, `spot_factor`,
+# per idea in `raster_edu/shade/lighting.py` (`attenuation`, `cone_falloff`, `spot_factor`,
 # `area_samples`).
 
 # %%
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import scene_path, setup
-from raster_edu.explain import explain
-from raster_edu.lighting import area_samples, attenuation, cone_falloff, pack_lights
-from raster_edu.plotting import compare, light_grid
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade.lighting import area_samples, attenuation, cone_falloff, pack_lights
+from raster_edu.teaching.course import scene_path, setup
+from raster_edu.teaching.explain import explain
+from raster_edu.teaching.plotting import compare, light_grid
 
 lesson = setup("08")
 size = {"width": lesson.size, "height": lesson.size}

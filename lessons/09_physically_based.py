@@ -36,10 +36,8 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import scene_path, setup
-from raster_edu.energy import directional_albedo
-from raster_edu.matching import match_parameter
-from raster_edu.microfacet import (
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade.microfacet import (
     D_BECKMANN,
     D_GGX,
     DENOM_FOUR,
@@ -48,9 +46,11 @@ from raster_edu.microfacet import (
     f0_from_ior,
     schlick_fresnel,
 )
-from raster_edu.plotting import albedo_figure, brdf_figure, compare
-from raster_edu.reflection import cook_torrance_brdf
-from raster_edu.scene import load_scene
+from raster_edu.shade.reflection import cook_torrance_brdf
+from raster_edu.teaching.course import scene_path, setup
+from raster_edu.teaching.energy import directional_albedo
+from raster_edu.teaching.matching import match_parameter
+from raster_edu.teaching.plotting import albedo_figure, brdf_figure, compare
 
 lesson = setup("09")
 size = {"width": lesson.size, "height": lesson.size}
@@ -149,7 +149,7 @@ assert rim_to_centre(rough_clay) > rim_to_centre(smooth_clay) + 0.1
 # %% [markdown]
 # ## Energy conservation: the directional albedo
 # Shine light on a surface from one direction and catch everything it reflects, over the whole
-# hemisphere: the fraction is the **directional albedo** (`raster_edu.energy.directional_albedo`,
+# hemisphere: the fraction is the **directional albedo** (`raster_edu.teaching.energy.directional_albedo`,
 # a deterministic quadrature over the hemisphere with the renderer's own reflection functions).
 # It must never exceed 1. In this renderer's convention (a light's intensity is π × the
 # irradiance it delivers head-on) the Lambert term's albedo is exactly `kd`.
@@ -234,7 +234,7 @@ for angle in (0.0, 45.0, 80.0):
 # %% [markdown]
 # ## Parameter matching: a fair comparison
 # A Phong exponent, a Blinn-Phong exponent and a Cook-Torrance roughness all set how wide the
-# highlight is, each on its own scale. `raster_edu.matching` converts between them: by the rules
+# highlight is, each on its own scale. `raster_edu.teaching.matching` converts between them: by the rules
 # of thumb (`n_blinn ≈ 4 n_phong`, `m ≈ √(2/(n_blinn + 2))`), or by making the lobes equally
 # wide where they fall to half their peak. Here every model gets the parameter matched to
 # Blinn-Phong n = 32, so the figure compares the *shapes* of the models, not arbitrary numbers.

@@ -15,18 +15,18 @@
 # left. The lighting equation produces it by itself. A **cast** shadow falls on a surface because
 # *another* surface blocks the light; to draw it the renderer must ask, for every point, whether
 # the light can see it — with a *shadow map*, a depth image rendered from the light by the same
-# rasterizer (`[render] shadows = true`, `raster_edu/shadows.py`). The first half of this lesson
+# rasterizer (`[render] shadows = true`, `raster_edu/shade/shadows.py`). The first half of this lesson
 # is about attached shadows, the second about cast shadows, their bias and shadow acne.
 
 # %%
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import setup
-from raster_edu.explain import explain
-from raster_edu.meshes import plane
-from raster_edu.plotting import compare, component_grid, image_grid, render_component
-from raster_edu.shadow_views import shadow_acne, shadow_map_image
+from raster_edu.scene.meshes import plane
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.explain import explain
+from raster_edu.teaching.plotting import compare, component_grid, image_grid, render_component
+from raster_edu.teaching.shadow_views import shadow_acne, shadow_map_image
 
 lesson = setup("10")
 side_lit = {

@@ -11,7 +11,7 @@
 # # Lesson 11: common mistakes, rendered
 #
 # Four classic bugs, each switched on in the real renderer with `render(scene, mistakes=(...))`
-# (see `raster_edu/mistakes.py`). Seeing the wrong picture once makes the bug easy to recognise.
+# (see `raster_edu/core/mistakes.py`). Seeing the wrong picture once makes the bug easy to recognise.
 #
 # 1. **Unnormalized normals** — the normal matrix of a scaled model scales the normals too; lit
 #    with them, N·L is wrong.
@@ -27,14 +27,19 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.course import setup
-from raster_edu.plotting import image_grid
-from raster_edu.scene import load_scene
-from raster_edu.viewer import normals_image
+from raster_edu.scene.schema import load_scene
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.plotting import image_grid
+from raster_edu.teaching.viewer import normals_image
 
 lesson = setup("11")
 size = {"width": lesson.size, "height": lesson.size}
-small_sphere = {"image": size, "mesh": {"scale": 0.5}, "material": {"ks": 0.2}, "render": {"shading": "gouraud"}}
+small_sphere = {
+    "image": size,
+    "mesh": {"scale": 0.5},
+    "material": {"ks": 0.2},
+    "render": {"shading": "gouraud"},
+}
 bright = {"image": size, "material": {"ks": 0.9, "kd": 0.8}}
 cube = {"image": size, "mesh": {"primitive": "cube", "size": 1.0, "rotate_deg": [30.0, 40.0, 0.0]}}
 
@@ -51,8 +56,18 @@ renders = {
     "divide": (render(cube), render(cube, mistakes=("no_divide_by_w",))),
 }
 images = [
-    [renders["normals"][0].color, renders["clamp"][0].color, renders["depth"][0].color, renders["divide"][0].color],
-    [renders["normals"][1].color, wrapped_bytes(renders["clamp"][1].color), renders["depth"][1].color, renders["divide"][1].color],
+    [
+        renders["normals"][0].color,
+        renders["clamp"][0].color,
+        renders["depth"][0].color,
+        renders["divide"][0].color,
+    ],
+    [
+        renders["normals"][1].color,
+        wrapped_bytes(renders["clamp"][1].color),
+        renders["depth"][1].color,
+        renders["divide"][1].color,
+    ],
 ]
 titles = [
     ["normals renormalised", "sum clamped", "depth cleared to 1", "x/w, y/w"],

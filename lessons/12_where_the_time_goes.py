@@ -31,14 +31,16 @@ import time
 
 import numpy as np
 
-from raster_edu import render, shading, workers
-from raster_edu.binning import BAND, bin_triangles
-from raster_edu.course import setup
-from raster_edu.edges import window_coordinates
-from raster_edu.plotting import compare, image_grid
-from raster_edu.rasterize import rasterize
+from raster_edu import render
+from raster_edu.core import workers
+from raster_edu.raster.binning import BAND, bin_triangles
+from raster_edu.raster.edges import window_coordinates
+from raster_edu.raster.rasterize import rasterize
 from raster_edu.render import framebuffer, scene_lighting, transform_mesh
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade import shading
+from raster_edu.teaching.course import setup
+from raster_edu.teaching.plotting import compare, image_grid
 
 lesson = setup("12")
 sphere = {

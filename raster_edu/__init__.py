@@ -5,13 +5,13 @@ frame = raster_edu.render(raster_edu.load_scene("scene.toml"), shading="gouraud"
 frame.color  # (H, W, 3) float32, row 0 = top
 """
 
-from raster_edu import jit_cache
+from raster_edu.core import jit_cache
 
 jit_cache.configure()
 
-from raster_edu.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (after the cache is set up)
 from raster_edu.render import Frame, render  # noqa: E402
-from raster_edu.scene import Scene, load_scene  # noqa: E402
+from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (after the cache is set up)
+from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
 __all__ = ["Frame", "Mesh", "Scene", "load_mesh", "load_scene", "make_mesh", "render"]
 __version__ = "0.1.0"

@@ -18,10 +18,10 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from raster_edu.images import save_npy, save_png
+from raster_edu.core.images import save_npy, save_png
 from raster_edu.render import render
-from raster_edu.scene import load_scene
-from raster_edu.shading import SHADING_MODES
+from raster_edu.scene.choices import SHADING_MODES
+from raster_edu.scene.schema import load_scene
 
 
 class UsageError(ValueError):
@@ -81,7 +81,7 @@ def cmd_render(args) -> None:
 
 
 def cmd_compare(args) -> None:
-    from raster_edu.plotting import compare, save_figure
+    from raster_edu.teaching.plotting import compare, save_figure
 
     check_output(args.out, "-o")
     scene = load_scene(args.scene)
@@ -97,20 +97,20 @@ def cmd_compare(args) -> None:
 
 
 def cmd_explain(args) -> None:
-    from raster_edu.explain import explain
+    from raster_edu.teaching.explain import explain
 
     explanation = explain(load_scene(args.scene), *args.pixel, **render_overrides(args))
     print(explanation.to_json() if args.json else explanation)
 
 
 def cmd_view(args) -> None:
-    from raster_edu.viewer import open_viewer
+    from raster_edu.teaching.viewer import open_viewer
 
     open_viewer(args.scene, size=args.size)
 
 
 def cmd_lesson(args) -> None:
-    from raster_edu import course
+    from raster_edu.teaching import course
 
     if args.action == "list":
         for lesson in course.lessons():
@@ -132,7 +132,7 @@ def cmd_lesson(args) -> None:
 
 
 def cmd_turntable(args) -> None:
-    from raster_edu.animation import turntable
+    from raster_edu.teaching.animation import turntable
 
     overrides = render_overrides(args)
     turntable(load_scene(args.scene), args.out, frames=args.frames, fps=args.fps, **overrides)

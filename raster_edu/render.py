@@ -10,18 +10,18 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from raster_edu import views
-from raster_edu.lighting import assign_shadow_maps, pack_lights, pack_material
-from raster_edu.microfacet import metallic_material
-from raster_edu.mistakes import check_mistakes
-from raster_edu.rasterize import Fragments, rasterize
-from raster_edu.reflection import MODELS, material_params
-from raster_edu.scene import Scene, light_output_index, load_scene
-from raster_edu.shading import ROW_CHUNK, Lighting, shade_fragments
-from raster_edu.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
-from raster_edu.transforms import normal_matrix, transform_normals, world_and_clip
-from raster_edu.validation import did_you_mean
-from raster_edu.workers import run_chunks
+from raster_edu.core.mistakes import check_mistakes
+from raster_edu.core.workers import run_chunks
+from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.scene.schema import Scene, light_output_index, load_scene
+from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
+from raster_edu.scene.validation import did_you_mean
+from raster_edu.shade import views
+from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
+from raster_edu.shade.microfacet import metallic_material
+from raster_edu.shade.reflection import MODELS, material_params
+from raster_edu.shade.shading import ROW_CHUNK, Lighting, shade_fragments
+from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
@@ -63,8 +63,8 @@ def render(scene, mistakes=(), **overrides) -> Frame:
 
     ``overrides`` replace ``[render]`` keys (``shading="gouraud"``, ``output="diffuse"``) or
     ``[image]`` keys (``width=256``) for this render only. ``Frame.color`` holds the view that
-    ``output`` names (:mod:`raster_edu.views`). ``mistakes`` switches on deliberate bugs for
-    teaching (:mod:`raster_edu.mistakes`); leave it empty for a correct image.
+    ``output`` names (:mod:`raster_edu.shade.views`). ``mistakes`` switches on deliberate bugs for
+    teaching (:mod:`raster_edu.core.mistakes`); leave it empty for a correct image.
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
@@ -120,7 +120,7 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     else:  # the unnormalized-normals mistake
         normals_world = mesh.normals @ normal_matrix(model).T
     if not np.all(np.isfinite(vertices_clip)):
-        # Scene values are bounded (raster_edu.validation.MAX_MAGNITUDE), so this takes an extreme
+        # Scene values are bounded (raster_edu.scene.validation.MAX_MAGNITUDE), so this takes an extreme
         # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
         raise ValueError(
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
@@ -134,7 +134,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
 
     For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
     ``geometry`` saves transforming it again. ``clamp=False`` (the ``no_clamp`` mistake) has the
-    kernels return the colour unclamped (:func:`raster_edu.views.kernel_output`).
+    kernels return the colour unclamped (:func:`raster_edu.shade.views.kernel_output`).
     """
     cam = scene.camera
     eye = np.asarray(cam["eye"], dtype=float)

@@ -2,14 +2,15 @@
 zero-length normals, vertices at or behind the eye, triangles through the near plane, huge
 coordinates, an empty view and a camera inside an object all give a correct image.
 
-"Correct" is checked against the plain numpy renderer (:mod:`raster_edu.reference`) where it
+"Correct" is checked against the plain numpy renderer (:mod:`raster_edu.checks.reference`) where it
 applies, and against what the geometry makes obvious (all background, every pixel covered)."""
 
 import numpy as np
 import pytest
 
-from raster_edu import load_scene, reference, render
-from raster_edu.rasterize import rasterize
+from raster_edu import load_scene, render
+from raster_edu.checks import reference
+from raster_edu.raster.rasterize import rasterize
 
 SIZE = {"width": 32, "height": 24}
 LIGHTS = [

@@ -4,7 +4,7 @@ models conserve energy (document 000 on Phong: "does not even conserve energy").
 import numpy as np
 import pytest
 
-from raster_edu.energy import directional_albedo
+from raster_edu.teaching.energy import directional_albedo
 
 ANGLES = (0.0, 30.0, 60.0, 85.0)
 # A coarser grid than the default where the lobes are wide: the closed forms below check it.

@@ -7,9 +7,9 @@ import pytest
 
 from raster_edu import render
 from raster_edu.cli import main
-from raster_edu.explain import coverage, explain
 from raster_edu.render import transform_mesh
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
+from raster_edu.teaching.explain import coverage, explain
 
 SPHERE = {"image": {"width": 48, "height": 40}}
 TEAPOT_TWO_LIGHTS = {

@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from raster_edu import course, render
-from raster_edu.animation import turntable, turntable_frames
+from raster_edu import render
 from raster_edu.cli import main
-from raster_edu.mistakes import check_mistakes
+from raster_edu.core.mistakes import check_mistakes
+from raster_edu.teaching import course
+from raster_edu.teaching.animation import turntable, turntable_frames
 
 LESSONS = course.lessons()
 

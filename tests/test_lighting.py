@@ -3,8 +3,10 @@
 import numpy as np
 import pytest
 
-from raster_edu import reference
-from raster_edu.lighting import (
+from raster_edu.checks import reference
+from raster_edu.render import render
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade.lighting import (
     L_COLOR,
     L_POSITION,
     L_SOURCE,
@@ -15,10 +17,8 @@ from raster_edu.lighting import (
     pack_lights,
     pack_material,
 )
-from raster_edu.reflection import LAMBERT, N_PARAMS
-from raster_edu.render import render
-from raster_edu.scene import load_scene
-from raster_edu.shadows import no_shadow_maps
+from raster_edu.shade.reflection import LAMBERT, N_PARAMS
+from raster_edu.shade.shadows import no_shadow_maps
 
 WHITE = {"color": [1.0, 1.0, 1.0], "specular_color": [1.0, 1.0, 1.0], "ka": 0.0, "kd": 1.0, "ks": 0.0}
 MATERIAL = pack_material(WHITE, np.zeros(N_PARAMS))

@@ -4,9 +4,9 @@ same angle, measured with the renderer's own reflection functions."""
 import numpy as np
 import pytest
 
-from raster_edu import microfacet as mf
-from raster_edu import reflection as r
-from raster_edu.matching import GGX_MAX_ALPHA, half_width, match_parameter
+from raster_edu.shade import microfacet as mf
+from raster_edu.shade import reflection as r
+from raster_edu.teaching.matching import GGX_MAX_ALPHA, half_width, match_parameter
 
 Z = np.array([0.0, 0.0, 1.0])
 
@@ -16,7 +16,7 @@ def tilted(radians):
 
 
 def lobe_ratio(lobe, value, delta):
-    """The lobe at δ = ∠(N, H) over its peak, from raster_edu.reflection (V = N, L at 2δ, so
+    """The lobe at δ = ∠(N, H) over its peak, from raster_edu.shade.reflection (V = N, L at 2δ, so
     H is δ from N; for Phong, L = N and V at ψ = 2δ)."""
     if lobe == "phong":
         return r.phong(Z, Z, tilted(2 * delta), value)

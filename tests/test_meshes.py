@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 
-from raster_edu import meshes, teapot
+from raster_edu.scene import meshes, teapot
 
 
 def outward_fraction(mesh):

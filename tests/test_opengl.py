@@ -1,6 +1,6 @@
 """raster_edu against OpenGL (moderngl on Mesa's EGL, llvmpipe where there is no GPU).
 
-Both renderers draw the same float32 clip-space vertices (see :mod:`raster_edu.opengl`), so the
+Both renderers draw the same float32 clip-space vertices (see :mod:`raster_edu.checks.opengl`), so the
 coverage must agree exactly — same fixed-point snap, same top-left rule — and the colours may
 differ only by float32 versus float64 rounding in the lighting equation. The bar, per scene:
 no pixel differs in coverage, and fewer than 0.05 % of pixels differ by more than 2/255.
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import raster_edu
-from raster_edu.opengl import OpenGLUnavailable, render_reference
+from raster_edu.checks.opengl import OpenGLUnavailable, render_reference
 
 WIDTH, HEIGHT = 160, 120
 TOLERANCE = 2.0 / 255.0
@@ -20,7 +20,7 @@ MAX_OFF_FRACTION = 0.0005  # 0.05 % of the pixels
 
 
 def _opengl_or_skip():
-    from raster_edu.opengl import context
+    from raster_edu.checks.opengl import context
 
     try:
         context()

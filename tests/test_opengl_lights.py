@@ -1,6 +1,6 @@
 """OpenGL cross-check of spot and area lights and of shadow maps, one light's or several at once.
 
-raster_edu.opengl draws the same float32 clip vertices with GLSL written independently of
+raster_edu.checks.opengl draws the same float32 clip vertices with GLSL written independently of
 raster_edu's kernels (cone smoothstep, area-light samples with their emission cosine, and shadow
 maps that OpenGL rasterizes itself from each light at the same resolution: one orthographic
 map, one perspective map, or the six faces of a cube for a point light and for every area-light
@@ -31,13 +31,13 @@ import numpy as np
 import pytest
 from test_shadows import stage_mesh  # tests/ is on sys.path (pytest rootdir imports)
 
-from raster_edu.lighting import L_SHADOW, light_direction, pack_lights
-from raster_edu.opengl import MAX_LIGHTS, OpenGLUnavailable, ReferenceRenderer, render_reference
-from raster_edu.rasterize import rasterize
+from raster_edu.checks.opengl import MAX_LIGHTS, OpenGLUnavailable, ReferenceRenderer, render_reference
+from raster_edu.raster.rasterize import rasterize
 from raster_edu.render import render, shadow_pass, transform_mesh
-from raster_edu.scene import load_scene
-from raster_edu.shading import centroid_and_normal, interpolated_point
-from raster_edu.shadows import visibility
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade.lighting import L_SHADOW, light_direction, pack_lights
+from raster_edu.shade.shading import centroid_and_normal, interpolated_point
+from raster_edu.shade.shadows import visibility
 
 TOLERANCE = 2.0 / 255.0
 EPSILON = 1e-4

@@ -1,11 +1,11 @@
 """OpenGL cross-check of the physically based models: raster_edu against moderngl/llvmpipe
-running GLSL written separately from the papers (raster_edu/glsl/lighting.glsl), same float32 clip
+running GLSL written separately from the papers (raster_edu/checks/glsl/lighting.glsl), same float32 clip
 vertices. No coverage differences; under 0.1 % of pixels off by more than 2/255."""
 
 import numpy as np
 import pytest
 
-from raster_edu.opengl import OpenGLUnavailable, render_reference
+from raster_edu.checks.opengl import OpenGLUnavailable, render_reference
 from raster_edu.render import render
 
 SCENE = {

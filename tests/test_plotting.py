@@ -6,9 +6,9 @@ from matplotlib.figure import Figure
 from PIL import Image
 
 from raster_edu import render
-from raster_edu.energy import directional_albedo
-from raster_edu.matching import match_parameter
-from raster_edu.plotting import (
+from raster_edu.teaching.energy import directional_albedo
+from raster_edu.teaching.matching import match_parameter
+from raster_edu.teaching.plotting import (
     albedo_figure,
     brdf_figure,
     brdf_lobe,

@@ -15,9 +15,10 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from raster_edu import load_scene, reflection, render
-from raster_edu.rasterize import RASTERIZERS, rasterize
-from raster_edu.shading import SHADING_MODES
+from raster_edu import load_scene, render
+from raster_edu.raster.rasterize import RASTERIZERS, rasterize
+from raster_edu.shade import reflection
+from raster_edu.shade.shading import SHADING_MODES
 
 SETTINGS = settings(
     max_examples=60,

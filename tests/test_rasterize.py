@@ -3,9 +3,10 @@
 import numpy as np
 import pytest
 
-from raster_edu import meshes, reference, transforms
-from raster_edu.edges import edge_bias, edge_value
-from raster_edu.rasterize import rasterize
+from raster_edu.checks import reference
+from raster_edu.raster.edges import edge_bias, edge_value
+from raster_edu.raster.rasterize import rasterize
+from raster_edu.scene import meshes, transforms
 
 
 def window_to_clip(xy, width, height, z=0.0):

@@ -4,11 +4,11 @@ per-model material keys."""
 import numpy as np
 import pytest
 
-from raster_edu import microfacet as mf
-from raster_edu import reflection as r
-from raster_edu.lighting import M_KD, M_SPECULAR
 from raster_edu.render import render, scene_lighting
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade import microfacet as mf
+from raster_edu.shade import reflection as r
+from raster_edu.shade.lighting import M_KD, M_SPECULAR
 
 Z = np.array([0.0, 0.0, 1.0])
 

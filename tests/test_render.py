@@ -9,7 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from raster_edu import load_scene, reference, render
+from raster_edu import load_scene, render
+from raster_edu.checks import reference
 
 
 def lit_plane(light, shading="phong", **material):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from raster_edu import load_scene, render
-from raster_edu.course import SCENE_DIR
+from raster_edu.teaching.course import SCENE_DIR
 
 SCENES = sorted(SCENE_DIR.glob("*.toml"))
 SMALL = {"width": 48, "height": 40}

@@ -4,12 +4,12 @@ import numba
 import numpy as np
 import pytest
 
-from raster_edu import meshes
-from raster_edu.lighting import pack_lights
 from raster_edu.render import render, shadow_pass, transform_mesh
-from raster_edu.scene import load_scene
-from raster_edu.shadow_views import light_shadow_maps, shadow_acne, shadow_map_image
-from raster_edu.shadows import map_visibility
+from raster_edu.scene import meshes
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade.lighting import pack_lights
+from raster_edu.shade.shadows import map_visibility
+from raster_edu.teaching.shadow_views import light_shadow_maps, shadow_acne, shadow_map_image
 
 SIZE = 64
 HALF = 2.0  # the ground spans [−2, 2]²; the camera looks straight down at it
@@ -163,7 +163,7 @@ def test_an_area_light_casts_a_penumbra_a_point_light_does_not():
 
 
 def test_shadows_are_the_same_bit_for_bit_on_any_number_of_threads(monkeypatch):
-    # raster_edu.workers reads the thread count on every call.
+    # raster_edu.core.workers reads the thread count on every call.
     scene = stage(POINT, pcf=3)
     images = []
     for threads in (1, 2, 3):

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from raster_edu import transforms
+from raster_edu.scene import transforms
 
 
 def apply(matrix, point):

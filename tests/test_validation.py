@@ -11,10 +11,10 @@ import pytest
 
 from raster_edu import load_mesh, load_scene, make_mesh, render
 from raster_edu.cli import main
-from raster_edu.images import save_npy, save_png
-from raster_edu.meshes import plane, torus_knot, uv_sphere
-from raster_edu.rasterize import rasterize
-from raster_edu.validation import (
+from raster_edu.core.images import save_npy, save_png
+from raster_edu.raster.rasterize import rasterize
+from raster_edu.scene.meshes import plane, torus_knot, uv_sphere
+from raster_edu.scene.validation import (
     MAX_FACES,
     MAX_PIXELS,
     as_bool,
@@ -352,7 +352,7 @@ def test_render_mistakes_are_checked(mistakes, message):
 
 
 def test_explain_pixel_is_inside_the_image():
-    from raster_edu.explain import explain
+    from raster_edu.teaching.explain import explain
 
     for x, y, message in (
         (8, 0, r"pixel x.*: 8 must be between 0 and 7"),
@@ -365,7 +365,7 @@ def test_explain_pixel_is_inside_the_image():
 
 
 def test_turntable_checks_frames_fps_and_writes_atomically(tmp_path):
-    from raster_edu.animation import turntable
+    from raster_edu.teaching.animation import turntable
 
     path = tmp_path / "spin.gif"
     path.write_bytes(b"precious")
@@ -650,7 +650,7 @@ def test_written_files_have_ordinary_permissions(tmp_path):
 
 
 def test_figures_are_written_atomically(tmp_path):
-    from raster_edu.plotting import compare, save_figure
+    from raster_edu.teaching.plotting import compare, save_figure
 
     path = tmp_path / "figure.png"
     path.write_bytes(b"precious")

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 from raster_edu import render
-from raster_edu.matching import match_parameter
-from raster_edu.reflection import MODELS
-from raster_edu.viewer import MESHES, MODEL_PARAMETER, OUTPUTS, Viewer
+from raster_edu.shade.reflection import MODELS
+from raster_edu.teaching.matching import match_parameter
+from raster_edu.teaching.viewer import MESHES, MODEL_PARAMETER, OUTPUTS, Viewer
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 

@@ -5,10 +5,10 @@ import pytest
 from PIL import Image
 
 from raster_edu.cli import main
-from raster_edu.images import to_uint8
+from raster_edu.core.images import to_uint8
 from raster_edu.render import render
-from raster_edu.scene import load_scene
-from raster_edu.views import face_colors
+from raster_edu.scene.schema import load_scene
+from raster_edu.shade.views import face_colors
 
 # Dim lights so that no evaluation point reaches 1: nothing clamps anywhere.
 DIM = {

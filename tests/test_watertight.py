@@ -12,9 +12,11 @@ of them so that these counts come out exactly."""
 import numpy as np
 import pytest
 
-from raster_edu import load_scene, meshes, reference
-from raster_edu.rasterize import rasterize
+from raster_edu import load_scene
+from raster_edu.checks import reference
+from raster_edu.raster.rasterize import rasterize
 from raster_edu.render import transform_mesh
+from raster_edu.scene import meshes
 
 W, H = 64, 48
 

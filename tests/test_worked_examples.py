@@ -10,8 +10,9 @@ import sys
 import numpy as np
 import pytest
 
-from raster_edu import load_scene, reflection, render
+from raster_edu import load_scene, render
 from raster_edu.cli import main
+from raster_edu.shade import reflection
 from worked_examples import (
     EXAMPLES,
     ambient_diffuse,

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from numba import njit
 
-from raster_edu import workers
+from raster_edu.core import workers
 
 
 @njit(nogil=True)
@@ -47,7 +47,7 @@ def _njit_decorators(names=("njit",)):
     import ast
     from pathlib import Path
 
-    for path in sorted(Path(workers.__file__).parent.glob("*.py")):
+    for path in sorted(Path(workers.__file__).parent.parent.rglob("*.py")):
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.FunctionDef):
                 for decorator in node.decorator_list:
@@ -80,8 +80,8 @@ def test_no_compiled_function_lacks_its_python_wrapper():
 
 
 def test_kernel_helpers_answer_from_python():
-    from raster_edu.microfacet import smith_ggx_g1
-    from raster_edu.shadows import cube_face
+    from raster_edu.shade.microfacet import smith_ggx_g1
+    from raster_edu.shade.shadows import cube_face
 
     assert [cube_face(d) for d in ((2.0, 1.0, 0.0), (0.0, -3.0, 1.0), (0.5, 0.5, -1.0))] == [0, 3, 5]
     assert smith_ggx_g1(1.0, 0.5) == pytest.approx(1.0)  # 2·1 / (1 + √(α² + (1 − α²)))

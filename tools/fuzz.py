@@ -32,7 +32,7 @@ from collections import Counter
 
 import numpy as np
 
-from raster_edu import reflection
+from raster_edu.shade import reflection
 
 FIELD = re.compile(r"^-*[a-z_]+(\[\d+\])?(\.[a-z_0-9]+(\[\d+\])?)*: ")
 SECTIONS = ("image", "camera", "mesh", "material", "lights", "render")

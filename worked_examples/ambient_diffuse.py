@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.lighting import OUT_COLOR, light_terms, pack_lights, pack_material, shade
-from raster_edu.reflection import LAMBERT, N_PARAMS, lambert, normalize
-from raster_edu.shadows import no_shadow_maps
+from raster_edu.shade.lighting import OUT_COLOR, light_terms, pack_lights, pack_material, shade
+from raster_edu.shade.reflection import LAMBERT, N_PARAMS, lambert, normalize
+from raster_edu.shade.shadows import no_shadow_maps
 
 NAME = "ambient-diffuse"
 TITLE = "Ambient and diffuse light, as printed and corrected"

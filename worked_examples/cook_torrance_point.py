@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.microfacet import (
+from raster_edu.shade.microfacet import (
     D_BECKMANN,
     DENOM_FOUR,
     DENOM_PI,
@@ -14,7 +14,7 @@ from raster_edu.microfacet import (
     cook_torrance_geometry,
     schlick_fresnel,
 )
-from raster_edu.reflection import cook_torrance_brdf, dot, halfway
+from raster_edu.shade.reflection import cook_torrance_brdf, dot, halfway
 
 NAME = "cook-torrance-point"
 TITLE = "Cook-Torrance at one point: the document's π against the modern 4"

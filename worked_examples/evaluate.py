@@ -1,7 +1,7 @@
 """The renderer's own functions, applied to the points of an exercise.
 
-Nothing here computes light: every number comes from :mod:`raster_edu.lighting`,
-:mod:`raster_edu.reflection` and :mod:`raster_edu.shading`, fed exactly the packed arrays that
+Nothing here computes light: every number comes from :mod:`raster_edu.shade.lighting`,
+:mod:`raster_edu.shade.reflection` and :mod:`raster_edu.shade.shading`, fed exactly the packed arrays that
 :func:`raster_edu.render.render` feeds them (:func:`raster_edu.render.scene_lighting`), so a
 worked value and the rendered pixel are the same computation.
 """
@@ -12,17 +12,17 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from raster_edu.edges import SUBPIXEL, window_coordinates
-from raster_edu.explain import evaluate_point
+from raster_edu.raster.edges import SUBPIXEL, window_coordinates
 from raster_edu.render import Frame, Geometry, scene_lighting, transform_mesh
-from raster_edu.scene import Scene, load_scene
-from raster_edu.shading import (
+from raster_edu.scene.schema import Scene, load_scene
+from raster_edu.scene.transforms import transform_points
+from raster_edu.shade.shading import (
     Lighting,
     centroid_and_normal,
     interpolate_vertex_colors,
     interpolated_point,
 )
-from raster_edu.transforms import transform_points
+from raster_edu.teaching.explain import evaluate_point
 
 
 @dataclass(frozen=True)
@@ -54,11 +54,11 @@ def point_terms(setup: Setup, p: np.ndarray, n: np.ndarray, model: int | None = 
     """Every intermediate value of the lighting equation at point ``p`` with unit normal ``n``.
 
     The scene must have exactly one non-ambient light (an exercise's "the light"). ``model``
-    overrides the scene's reflection model id (:data:`raster_edu.reflection.MODELS`).
+    overrides the scene's reflection model id (:data:`raster_edu.shade.reflection.MODELS`).
     Returns the vectors ``L, V, R, H``, their dot products, the light's distance and
     attenuation, the reflection model's two factors, the unclamped ambient, diffuse and
     specular RGB terms and the clamped colour — read off the explain-a-pixel trace of the same
-    point (:func:`raster_edu.explain.evaluate_point`), renamed to the exercises' vocabulary.
+    point (:func:`raster_edu.teaching.explain.evaluate_point`), renamed to the exercises' vocabulary.
     """
     lighting = setup.lighting
     if lighting.lights.shape[0] != 1:
@@ -134,7 +134,7 @@ def window_positions(scene: Scene, points_world) -> np.ndarray:
     """``(k, 3)`` window ``x, y`` (pixels, y up, as the rasterizer snaps them to 1/256) and depth.
 
     The points go through the scene's view and projection and the rasterizer's own viewport
-    transform (:func:`raster_edu.edges.window_coordinates`).
+    transform (:func:`raster_edu.raster.edges.window_coordinates`).
     """
     points_world = np.asarray(points_world, dtype=np.float64).reshape(-1, 3)
     clip = transform_points(scene.projection_matrix() @ scene.view_matrix(), points_world)

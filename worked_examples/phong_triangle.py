@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.reflection import MODELS
+from raster_edu.shade.reflection import MODELS
 from worked_examples.evaluate import Setup, View, face_modes, point_terms
 
 NAME = "phong-triangle"

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.reflection import blinn_phong, dot, halfway, normalize, phong, reflect
+from raster_edu.shade.reflection import blinn_phong, dot, halfway, normalize, phong, reflect
 from worked_examples.evaluate import Setup, View, point_terms
 
 NAME = "phong-vs-blinn"

@@ -6,7 +6,7 @@ import json
 import os
 
 from raster_edu.render import render
-from raster_edu.scene import load_scene
+from raster_edu.scene.schema import load_scene
 from worked_examples import EXAMPLES, get, report
 from worked_examples.evaluate import image_xy, window_positions
 
@@ -20,7 +20,7 @@ def listing(as_json: bool) -> str:
 
 def figure(name: str, path: str | os.PathLike) -> None:
     """Render the example's views and save them side by side with the points annotated."""
-    from raster_edu.plotting import annotated_render, save_figure  # matplotlib only when drawing
+    from raster_edu.teaching.plotting import annotated_render, save_figure  # matplotlib only when drawing
 
     module = get(name)
     if not hasattr(module, "views"):

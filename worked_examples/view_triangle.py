@@ -6,10 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.edges import SUBPIXEL, triangle_setup
-from raster_edu.reflection import dot
-from raster_edu.shading import centroid_and_normal
-from raster_edu.transforms import transform_points
+from raster_edu.raster.edges import SUBPIXEL, triangle_setup
+from raster_edu.scene.transforms import transform_points
+from raster_edu.shade.reflection import dot
+from raster_edu.shade.shading import centroid_and_normal
 from worked_examples.evaluate import Setup, View, face_modes, window_positions
 
 NAME = "view-triangle"

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from raster_edu.meshes import icosphere, plane
+from raster_edu.scene.meshes import icosphere, plane
 
 sphere = icosphere(subdivisions=3, radius=0.5)
 floor = plane(size=6.0, subdivisions=12)

@@ -1,0 +1,48 @@
+"""Every word a scene file may choose from, in one place that imports no kernel module.
+
+The scene schema checks a value against these lists; the kernel modules read the ids they map to
+(a reflection model's id is a number inside the kernels). A new model, mode or option is added
+here first, then to the module that implements it.
+"""
+
+from __future__ import annotations
+
+# Shading modes: the accepted spelling -> the mode. "flat" is the name a person reads; "lambert"
+# (the name of the first releases) stays accepted.
+SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", "phong": "phong"}
+
+RASTERIZERS = ("barycentric", "scanline")
+INTERPOLATIONS = ("perspective", "affine")
+TONE_MAPPINGS = ("none", "reinhard")
+
+# Reflection models: name -> the id the kernels switch on (raster_edu.shade.reflection).
+MODELS = {
+    "lambert": 0,
+    "phong": 1,
+    "blinn-phong": 2,
+    "gaussian": 3,
+    "phong-normalized": 4,
+    "blinn-phong-normalized": 5,
+    "cook-torrance": 6,
+    "oren-nayar": 7,
+    "ward": 8,
+}
+
+# The material keys each model reads (besides color, specular_color, ka, kd, ks, which belong to
+# the lighting equation and every model accepts). The scene schema rejects any other key.
+MODEL_KEYS = {
+    "lambert": (),
+    "phong": ("shininess",),
+    "blinn-phong": ("shininess",),
+    "gaussian": ("m",),
+    "phong-normalized": ("shininess",),
+    "blinn-phong-normalized": ("shininess",),
+    "cook-torrance": ("roughness", "metallic", "f0", "ior", "distribution", "geometry", "denominator"),
+    "oren-nayar": ("sigma",),
+    "ward": ("alpha_x", "alpha_y", "tangent_axis"),
+}
+
+# Selectors of the Cook-Torrance terms (raster_edu.shade.microfacet): name -> id.
+DISTRIBUTIONS = {"beckmann": 0, "ggx": 1}
+GEOMETRIES = {"cook-torrance": 0, "smith-ggx": 1}
+DENOMINATORS = {"pi": 0, "four": 1}

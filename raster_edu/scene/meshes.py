@@ -1,0 +1,368 @@
+"""Triangle meshes: the :class:`Mesh` record, loading files with trimesh, and the primitives.
+
+A mesh is three arrays: ``vertices (n, 3) float64``, ``faces (m, 3) int32`` (counter-clockwise
+seen from outside) and ``normals (n, 3) float64`` (unit vertex normals).
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from raster_edu.scene.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size
+
+
+@dataclass(frozen=True)
+class Mesh:
+    """A triangle mesh in object space.
+
+    Attributes
+    ----------
+    vertices : (n, 3) float64
+    faces : (m, 3) int32, indices into ``vertices``, counter-clockwise seen from the outside
+    normals : (n, 3) float64, unit vertex normals (zero where a vertex has no defined normal)
+    """
+
+    vertices: np.ndarray
+    faces: np.ndarray
+    normals: np.ndarray
+
+    @property
+    def face_normals(self) -> np.ndarray:
+        """``(m, 3)`` unit geometric normals (zero for zero-area faces)."""
+        return _normalize_rows(_face_cross(self.vertices, self.faces))
+
+
+def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
+    """Validate arrays and build a :class:`Mesh`.
+
+    Missing normals become area-weighted ones; so do given normals of zero length, which have no
+    direction to shade with.
+    """
+    vertices = _number_array(vertices, f"{field}.vertices")
+    if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) == 0:
+        raise ValueError(f"{field}.vertices: shape {vertices.shape} must be (n, 3) with n >= 1")
+    if not np.all(np.isfinite(vertices)):
+        raise ValueError(f"{field}.vertices: contains NaN or infinite coordinates")
+    if np.any(np.abs(vertices) > MAX_MAGNITUDE):
+        raise ValueError(f"{field}.vertices: coordinates must be within ±{MAX_MAGNITUDE:g}")
+    try:
+        faces_raw = np.array(faces)
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}.faces: not an array of indices") from None
+    if faces_raw.dtype.kind not in "iuf" and faces_raw.size:
+        raise ValueError(f"{field}.faces: indices must be whole numbers")
+    if faces_raw.size == 0:
+        faces_raw = faces_raw.reshape(0, 3)
+    if faces_raw.ndim != 2 or faces_raw.shape[1] != 3:
+        raise ValueError(f"{field}.faces: shape {faces_raw.shape} must be (m, 3)")
+    if faces_raw.dtype.kind not in "iu" and faces_raw.size:
+        if faces_raw.dtype.kind != "f" or np.any(faces_raw != np.round(faces_raw)):
+            raise ValueError(f"{field}.faces: indices must be whole numbers")
+    faces = faces_raw.astype(np.int64)
+    if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
+        raise ValueError(
+            f"{field}.faces: index out of range (found {faces.min()}..{faces.max()}, "
+            f"{len(vertices)} vertices)"
+        )
+    check_mesh_size(len(vertices), len(faces), field)
+    faces = faces.astype(np.int32)
+    if normals is None:
+        normals = area_weighted_normals(vertices, faces)
+    else:
+        normals = _number_array(normals, f"{field}.normals")
+        if normals.shape != vertices.shape:
+            raise ValueError(f"{field}.normals: shape {normals.shape} must match vertices {vertices.shape}")
+        if not np.all(np.isfinite(normals)):
+            raise ValueError(f"{field}.normals: contains NaN or infinite values")
+        # Scale by the largest component first, so tiny or huge normals do not under/overflow.
+        largest = np.max(np.abs(normals), axis=1, keepdims=True)
+        normals = _normalize_rows(np.divide(normals, largest, out=np.zeros_like(normals), where=largest > 0))
+        missing = ~np.any(normals, axis=1)
+        if np.any(missing):
+            normals[missing] = area_weighted_normals(vertices, faces)[missing]
+    return Mesh(vertices, faces, normals)
+
+
+def _number_array(values, field: str) -> np.ndarray:
+    """``values`` as a float64 array; booleans and strings are not numbers."""
+    try:
+        array = np.array(values, dtype=np.float64)
+        kind = np.asarray(values).dtype.kind
+    except (TypeError, ValueError):
+        raise ValueError(f"{field}: not an array of numbers") from None
+    if kind not in "iuf":
+        raise ValueError(f"{field}: not an array of numbers")
+    return array
+
+
+def _face_cross(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    a, b, c = (vertices[faces[:, i]] for i in range(3))
+    return np.cross(b - a, c - a)
+
+
+def _normalize_rows(v: np.ndarray) -> np.ndarray:
+    length = np.linalg.norm(v, axis=1, keepdims=True)
+    return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
+
+
+def area_weighted_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Vertex normals as the sum of adjacent face normals weighted by face area.
+
+    The cross product of two edges is twice the face's area times its unit normal, so summing
+    raw cross products weights each face by its area without a separate multiply.
+    """
+    summed = np.zeros_like(vertices)
+    cross = _face_cross(vertices, faces)
+    for corner in range(3):
+        np.add.at(summed, faces[:, corner], cross)
+    return _normalize_rows(summed)
+
+
+# ---------------------------------------------------------------------------------------------
+# Files
+
+
+def load_mesh(path: str | os.PathLike) -> Mesh:
+    """Read any mesh file trimesh understands (OBJ, PLY, STL, OFF, GLB, ...).
+
+    Normals come from the file when it stores one per vertex, otherwise they are area-weighted.
+    """
+    import trimesh  # imported on first use: it takes most of a second
+
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        what = "is a folder, not a file" if os.path.isdir(path) else "does not exist"
+        raise ValueError(f"mesh.file: {path!r} {what}")
+    ext = os.path.splitext(path)[1].lstrip(".").lower()
+    if ext not in trimesh.available_formats():
+        raise ValueError(f"mesh.file: {path!r} has an extension trimesh cannot read ({ext or 'none'})")
+    try:
+        loaded = trimesh.load(path, force="mesh", process=False)
+    except Exception as error:  # trimesh raises many kinds for malformed files
+        raise ValueError(f"mesh.file: {path!r} could not be read as {ext.upper()}: {error}") from None
+    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
+        raise ValueError(f"mesh.file: {path!r} holds no triangles")
+    return make_mesh(
+        loaded.vertices, loaded.faces, _file_normals(path, ext, len(loaded.vertices)), field="mesh.file"
+    )
+
+
+def _file_normals(path: str, ext: str, vertex_count: int) -> np.ndarray | None:
+    """Per-vertex normals stored in the file, if any.
+
+    ``trimesh.load`` recomputes normals when it builds the mesh, so the format loader's own
+    output is read for them; they are used only when they line up with the loaded vertices.
+    """
+    import trimesh
+
+    loader = trimesh.exchange.load.mesh_loaders.get(ext)
+    if loader is None or ext not in ("obj", "ply", "off"):
+        return None
+    try:
+        with open(path, "rb") as handle:
+            kwargs = loader(handle, file_type=ext)
+    except Exception:
+        return None
+    geometries = list(kwargs.get("geometry", {}).values()) if "geometry" in kwargs else [kwargs]
+    if len(geometries) != 1:
+        return None
+    normals = geometries[0].get("vertex_normals")
+    if normals is None or np.shape(normals) != (vertex_count, 3):
+        return None
+    return np.asarray(normals, dtype=np.float64)
+
+
+# ---------------------------------------------------------------------------------------------
+# Primitives
+
+
+# The regular icosahedron: its 12 corners are the cyclic permutations of (0, ±1, ±φ).
+_PHI = (1.0 + 5.0**0.5) / 2.0
+_ICOSAHEDRON_VERTICES = np.array(
+    [
+        [-1, _PHI, 0], [1, _PHI, 0], [-1, -_PHI, 0], [1, -_PHI, 0],
+        [0, -1, _PHI], [0, 1, _PHI], [0, -1, -_PHI], [0, 1, -_PHI],
+        [_PHI, 0, -1], [_PHI, 0, 1], [-_PHI, 0, -1], [-_PHI, 0, 1],
+    ]
+)  # fmt: skip
+_ICOSAHEDRON_FACES = np.array(
+    [
+        [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
+        [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
+        [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
+        [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
+    ]
+)  # fmt: skip
+
+
+def icosphere(subdivisions: int = 3, radius: float = 1.0) -> Mesh:
+    """A subdivided icosahedron: ``20 · 4^subdivisions`` triangles, normals exactly radial.
+
+    Each step cuts every triangle into four at its edge midpoints and pushes the new vertices
+    out onto the sphere. An edge shared by two triangles gets one midpoint vertex (found by
+    sorting the edges), so the mesh stays closed. Built here rather than with trimesh: at
+    subdivision 8 (1.3 M triangles) this is several times faster and needs far less memory.
+    """
+    subdivisions = as_int(subdivisions, "mesh.subdivisions", 0, 9)
+    radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    vertices = _normalize_rows(_ICOSAHEDRON_VERTICES.astype(np.float64))
+    faces = _ICOSAHEDRON_FACES.astype(np.int64)
+    for _ in range(subdivisions):
+        vertices, faces = _split_in_four(vertices, faces)
+    vertices, faces = _in_first_use_order(vertices, faces)
+    return make_mesh(vertices * radius, faces, vertices)
+
+
+def _in_first_use_order(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The same mesh with its vertices renumbered in the order the faces first use them.
+
+    Subdivision appends each step's midpoints after all the older vertices, so the corners of
+    one small triangle lie far apart in memory. Every stage after the transforms reads faces'
+    corners (binning, rasterizing, shading): renumbered, neighbouring faces (which subdivision
+    lists together) find their corners close together, which makes a million-triangle render
+    about a tenth faster. The image does not change: only the numbering does.
+    """
+    used = faces.ravel()
+    first_use = np.full(len(vertices), len(used))  # a vertex no face uses goes last
+    ids, first = np.unique(used, return_index=True)
+    first_use[ids] = first
+    old_of_new = np.argsort(first_use, kind="stable")
+    new_of_old = np.empty_like(old_of_new)
+    new_of_old[old_of_new] = np.arange(len(vertices))
+    return vertices[old_of_new], new_of_old[faces]
+
+
+def _split_in_four(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """One subdivision step of a closed mesh on the unit sphere (counter-clockwise kept)."""
+    edges = np.sort(faces[:, [0, 1, 1, 2, 2, 0]].reshape(-1, 2), axis=1)
+    keys = edges[:, 0] * len(vertices) + edges[:, 1]
+    _, first, midpoint_of = np.unique(keys, return_index=True, return_inverse=True)
+    a, b = edges[first, 0], edges[first, 1]
+    midpoints = _normalize_rows(vertices[a] + vertices[b])
+    m = (midpoint_of.reshape(-1, 3) + len(vertices)).astype(np.int64)
+    ab, bc, ca = m[:, 0], m[:, 1], m[:, 2]
+    x, y, z = faces[:, 0], faces[:, 1], faces[:, 2]
+    new_faces = np.stack([x, ab, ca, ab, y, bc, ca, bc, z, ab, bc, ca], axis=1).reshape(-1, 3)
+    return np.concatenate([vertices, midpoints]), new_faces
+
+
+def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
+    """A latitude/longitude sphere with ``rows`` bands and ``columns`` segments."""
+    rows = as_int(rows, "mesh.rows", 3, 4096)
+    columns = as_int(columns, "mesh.columns", 3, 4096)
+    check_mesh_size(rows * columns, 2 * rows * columns)
+    radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    import trimesh
+
+    sphere = trimesh.creation.uv_sphere(radius=radius, count=[rows, columns])
+    return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius)
+
+
+def cube(size: float = 2.0) -> Mesh:
+    """An axis-aligned cube centred on the origin, with separate vertices per face (sharp edges)."""
+    size = as_number(size, "mesh.size", 0.0, exclusive_minimum=True)
+    import trimesh
+
+    box = trimesh.creation.box(extents=(size, size, size))
+    vertices = box.vertices[box.faces].reshape(-1, 3)
+    faces = np.arange(len(vertices)).reshape(-1, 3)
+    normals = np.repeat(box.face_normals, 3, axis=0)
+    return make_mesh(vertices, faces, normals)
+
+
+def plane(size: float = 2.0, subdivisions: int = 1) -> Mesh:
+    """A square in the z = 0 plane facing +z, cut into ``subdivisions²`` quads (two triangles each)."""
+    size = as_number(size, "mesh.size", 0.0, exclusive_minimum=True)
+    n = as_int(subdivisions, "mesh.subdivisions", 1, 2048)
+    check_mesh_size((n + 1) ** 2, 2 * n * n)
+    ticks = np.linspace(-size / 2, size / 2, n + 1)
+    x, y = np.meshgrid(ticks, ticks)
+    vertices = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
+    return make_mesh(
+        vertices, _grid_faces(n, n, wrap_columns=False), np.tile([0.0, 0.0, 1.0], (len(vertices), 1))
+    )
+
+
+def _grid_faces(rows: int, columns: int, wrap_columns: bool) -> np.ndarray:
+    """Two counter-clockwise triangles per cell of a ``(rows+1) × (columns[+1])`` vertex grid."""
+    stride = columns if wrap_columns else columns + 1
+    r, c = np.meshgrid(np.arange(rows), np.arange(columns), indexing="ij")
+    a = r * stride + c
+    b = r * stride + (c + 1) % stride if wrap_columns else a + 1
+    d, e = a + stride, b + stride
+    quads = np.stack([a, b, e, a, e, d], axis=-1).reshape(-1, 3)
+    return quads
+
+
+def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
+    """A closed-loop tube of ``radius`` around the ``(k, 3)`` points of ``centre_line``.
+
+    Each ring is built in the curve's rotation-minimising frame (parallel transport), so the
+    surface does not twist. Transport around a closed loop need not return to the starting frame;
+    that leftover angle is spread evenly over the rings, so the last ring meets the first.
+    """
+    k = len(centre_line)
+    tangents = np.roll(centre_line, -1, axis=0) - np.roll(centre_line, 1, axis=0)
+    tangents /= np.linalg.norm(tangents, axis=1, keepdims=True)
+    seed = np.array([0.0, 0.0, 1.0]) if abs(tangents[0, 2]) < 0.9 else np.array([1.0, 0.0, 0.0])
+    normal = np.cross(tangents[0], seed)
+    normals = np.empty((k + 1, 3))
+    for i in range(k + 1):
+        t = tangents[i % k]
+        normal = normal - t * (normal @ t)
+        normal /= np.linalg.norm(normal)
+        normals[i] = normal
+    t0 = tangents[0]
+    leftover = np.arctan2(np.cross(normals[0], normals[k]) @ t0, normals[0] @ normals[k])
+    twist = -leftover * np.arange(k) / k
+    binormals = np.cross(tangents, normals[:k])
+    frames = np.empty((k, 2, 3))
+    frames[:, 0] = np.cos(twist)[:, None] * normals[:k] + np.sin(twist)[:, None] * binormals
+    frames[:, 1] = np.cross(tangents, frames[:, 0])
+    angles = np.linspace(0.0, 2.0 * np.pi, sides, endpoint=False)
+    ring = (
+        np.cos(angles)[None, :, None] * frames[:, None, 0]
+        + np.sin(angles)[None, :, None] * frames[:, None, 1]
+    )
+    vertices = (centre_line[:, None, :] + radius * ring).reshape(-1, 3)
+    faces = _grid_faces(k, sides, wrap_columns=True) % (k * sides)
+    return make_mesh(vertices, faces, ring.reshape(-1, 3))
+
+
+def torus_knot(p: int = 2, q: int = 3, segments: int = 256, sides: int = 24, radius: float = 0.15) -> Mesh:
+    """A (p, q) torus knot tube: the curve winds p times around the axis and q times through the hole."""
+    p = as_int(p, "mesh.p", 1, 64)
+    q = as_int(q, "mesh.q", 1, 64)
+    segments = as_int(segments, "mesh.segments", 8, 100_000)
+    sides = as_int(sides, "mesh.sides", 3, 1024)
+    radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    check_mesh_size(segments * sides, 2 * segments * sides)
+    t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
+    r = 0.6 + 0.3 * np.cos(q * t)
+    curve = np.stack([r * np.cos(p * t), r * np.sin(p * t), 0.3 * np.sin(q * t)], axis=1)
+    return tube(curve, radius, sides)
+
+
+def hose(segments: int = 128, sides: int = 24, radius: float = 0.2) -> Mesh:
+    """A bent garden hose: a closed tube whose centre line swings up and down as it loops.
+
+    The tightest bend of the centre line has a radius of about 0.3, so any ``radius`` below that
+    gives a tube that does not fold through itself.
+    """
+    segments = as_int(segments, "mesh.segments", 8, 100_000)
+    sides = as_int(sides, "mesh.sides", 3, 1024)
+    radius = as_number(radius, "mesh.radius", 0.0, exclusive_minimum=True)
+    check_mesh_size(segments * sides, 2 * segments * sides)
+    t = np.linspace(0.0, 2.0 * np.pi, segments, endpoint=False)
+    curve = np.stack([np.cos(t) * (0.8 + 0.08 * np.cos(3 * t)), 0.3 * np.sin(2 * t), np.sin(t) * 0.8], axis=1)
+    return tube(curve, radius, sides)
+
+
+def triangle(vertices, faces=None, normals=None) -> Mesh:
+    """An inline mesh: given vertices and faces (default: one triangle over the first three)."""
+    if faces is None:
+        faces = [[0, 1, 2]]
+    return make_mesh(vertices, faces, normals, field="mesh")

@@ -1,0 +1,376 @@
+"""Scenes: a TOML file (or a dict of the same shape), validated into a :class:`Scene`.
+
+Every key has a default, so ``load_scene({})`` is a lit icosphere. Unknown keys and bad values
+are a ``ValueError`` naming the key (``material.shininess: -1.0 must be >= 0``).
+
+The ``[material]`` table holds the lighting equation's coefficients (``color``,
+``specular_color``, ``ka``, ``kd``, ``ks``, read by every model) and the parameters of the chosen
+reflection model (:data:`raster_edu.shade.reflection.MODEL_KEYS`); a parameter the model does not read
+is an error, and defaults (:data:`raster_edu.scene.materials.MATERIAL_PARAMETERS`) fill in only
+the ones it reads. Lights are checked in :mod:`raster_edu.scene.lights`.
+"""
+
+from __future__ import annotations
+
+import copy
+import inspect
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from raster_edu.scene import meshes, teapot, transforms
+from raster_edu.scene.choices import (
+    INTERPOLATIONS,
+    MODEL_KEYS,
+    MODELS,
+    RASTERIZERS,
+    SHADING_MODES,
+    TONE_MAPPINGS,
+)
+from raster_edu.scene.lights import validate_lights
+from raster_edu.scene.materials import MATERIAL_PARAMETERS, validate_material
+from raster_edu.scene.validation import (
+    as_bool,
+    as_choice,
+    as_color,
+    as_int,
+    as_number,
+    as_vector,
+    check_image_size,
+    check_keys,
+)
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python 3.10
+    import tomli as tomllib
+
+PRIMITIVES = {
+    "icosphere": meshes.icosphere,
+    "uv_sphere": meshes.uv_sphere,
+    "cube": meshes.cube,
+    "plane": meshes.plane,
+    "torus_knot": meshes.torus_knot,
+    "teapot": teapot.teapot,
+    "hose": meshes.hose,
+}
+MESH_PLACEMENT = ("translate", "rotate_deg", "scale")
+
+DEFAULTS: dict = {
+    "image": {"width": 512, "height": 512, "background": [0.0, 0.0, 0.0]},
+    "camera": {
+        "eye": [0.0, 0.0, 3.0],
+        "target": [0.0, 0.0, 0.0],
+        "up": [0.0, 1.0, 0.0],
+        "projection": "perspective",
+        "fov_y": 45.0,
+        "near": 0.1,
+        "far": 100.0,
+        "height": 2.0,
+    },
+    "mesh": {
+        "primitive": "icosphere",
+        "translate": [0.0, 0.0, 0.0],
+        "rotate_deg": [0.0, 0.0, 0.0],
+        "scale": 1.0,
+    },
+    "material": {
+        "color": [0.8, 0.3, 0.2],
+        "specular_color": [1.0, 1.0, 1.0],
+        "ka": 0.1,
+        "kd": 0.7,
+        "ks": 0.5,
+    },
+    "lights": [
+        {"type": "ambient", "color": [1.0, 1.0, 1.0], "intensity": 1.0},
+        {
+            "type": "point",
+            "position": [2.0, 2.0, 3.0],
+            "color": [1.0, 1.0, 1.0],
+            "intensity": 1.0,
+            "attenuation": [1.0, 0.0, 0.0],
+        },
+    ],
+    "render": {
+        "shading": "phong",
+        "model": "blinn-phong",
+        "rasterizer": "barycentric",
+        "interpolation": "perspective",
+        "cull_backfaces": False,
+        "gamma": 1.0,
+        "shadows": False,
+        "shadow_map_size": 512,
+        "shadow_bias": [0.002, 2.0],
+        "pcf": 3,
+        "output": "color",
+        "tone_mapping": "none",
+    },
+}
+OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene: plain dicts per section, every key present, plus the scene's folder
+    (mesh files are found relative to it)."""
+
+    image: dict
+    camera: dict
+    mesh: dict
+    material: dict
+    lights: list
+    render: dict
+    base_dir: str = "."
+
+    def as_dict(self) -> dict:
+        """The scene as a plain dict that :func:`load_scene` accepts."""
+        return copy.deepcopy(
+            {
+                "image": self.image,
+                "camera": self.camera,
+                "mesh": self.mesh,
+                "material": self.material,
+                "lights": self.lights,
+                "render": self.render,
+            }
+        )
+
+    def with_values(self, changes: Mapping[str, object]) -> Scene:
+        """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``."""
+        data = self.as_dict()
+        for dotted, value in changes.items():
+            section, _, key = dotted.partition(".")
+            if section not in data:
+                check_keys({section: None}, data, "scene")
+            if not key:
+                data[section] = value
+            elif section == "lights":
+                index, _, light_key = key.partition(".")
+                if not index.isdigit() or int(index) >= len(data["lights"]) or not light_key:
+                    raise ValueError(f"{dotted}: name a light as lights.N.key with N < {len(data['lights'])}")
+                data["lights"][int(index)][light_key] = value
+            else:
+                data[section][key] = value
+        if "render.model" in changes:
+            _keep_material_of_model(data, changes)
+        return load_scene(data, base_dir=self.base_dir)
+
+    @property
+    def size(self) -> tuple[int, int]:
+        return self.image["width"], self.image["height"]
+
+    def view_matrix(self) -> np.ndarray:
+        cam = self.camera
+        return transforms.look_at(cam["eye"], cam["target"], cam["up"])
+
+    def projection_matrix(self) -> np.ndarray:
+        cam = self.camera
+        aspect = self.image["width"] / self.image["height"]
+        if cam["projection"] == "orthographic":
+            return transforms.orthographic(cam["height"], aspect, cam["near"], cam["far"])
+        return transforms.perspective(cam["fov_y"], aspect, cam["near"], cam["far"])
+
+    def model_matrix(self) -> np.ndarray:
+        return transforms.model_matrix(self.mesh["translate"], self.mesh["rotate_deg"], self.mesh["scale"])
+
+    def build_mesh(self) -> meshes.Mesh:
+        """The object-space mesh (primitives and files are built once and cached)."""
+        spec = {k: v for k, v in self.mesh.items() if k not in MESH_PLACEMENT}
+        if "file" in spec:
+            path = os.path.join(self.base_dir, spec["file"])
+            return _cached_file(os.path.abspath(path), os.path.getmtime(path) if os.path.exists(path) else 0)
+        if "vertices" in spec:
+            return meshes.triangle(spec["vertices"], spec.get("faces"), spec.get("normals"))
+        params = tuple(sorted((k, _freeze(v)) for k, v in spec.items() if k != "primitive"))
+        return _cached_primitive(spec["primitive"], params)
+
+
+def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
+    """After a change of ``render.model``, drop the old model's parameters that the new model
+    does not read (a comparison across models keeps the colours and the shared parameters);
+    parameters set in the same ``changes`` stay, and are validated against the new model."""
+    material = data.get("material")
+    model = data["render"].get("model") if isinstance(data.get("render"), dict) else None
+    if not isinstance(material, dict) or not isinstance(model, str):
+        return  # a bad model (say, a list) is reported by load_scene, naming render.model
+    reads = set(MODEL_KEYS.get(model, ()))
+    for key in list(material):
+        if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
+            del material[key]
+
+
+def _freeze(value):
+    return tuple(value) if isinstance(value, list) else value
+
+
+@lru_cache(maxsize=16)
+def _cached_primitive(name: str, params: tuple) -> meshes.Mesh:
+    return PRIMITIVES[name](**dict(params))
+
+
+@lru_cache(maxsize=8)
+def _cached_file(path: str, mtime: float) -> meshes.Mesh:
+    return meshes.load_mesh(path)
+
+
+def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
+    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is)."""
+    if isinstance(source, Scene):
+        return source
+    if isinstance(source, (str, os.PathLike)):
+        return load_scene(
+            _read_toml(Path(source)), base_dir=Path(source).parent if base_dir is None else base_dir
+        )
+    if not isinstance(source, Mapping):
+        raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
+    check_keys(source, DEFAULTS, "scene")
+    render = _render(source.get("render", {}))  # first: the model decides the material keys
+    scene = Scene(
+        image=_image(source.get("image", {})),
+        camera=_camera(source.get("camera", {})),
+        mesh=_mesh(source.get("mesh", {})),
+        material=validate_material(source.get("material", {}), render["model"], DEFAULTS["material"]),
+        lights=validate_lights(source.get("lights", DEFAULTS["lights"])),
+        render=render,
+        base_dir=os.fspath(base_dir) if base_dir is not None else ".",
+    )
+    index = light_output_index(scene.render["output"])
+    if index is not None and index >= len(scene.lights):
+        raise ValueError(
+            f"render.output: {scene.render['output']!r} names no light; the scene has "
+            f"{len(scene.lights)} (light:0 .. light:{len(scene.lights) - 1})"
+        )
+    scene.view_matrix()  # camera errors surface now, not at render time
+    scene.projection_matrix()
+    return scene
+
+
+def _read_toml(path: Path) -> dict:
+    """The tables of a scene file; a missing, mis-named, unreadable or empty file is a ValueError."""
+    if not path.is_file():
+        raise ValueError(f"scene: file {str(path)!r} does not exist")
+    if path.suffix.lower() != ".toml":
+        raise ValueError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
+        raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
+    if not data:
+        # load_scene({}) is the default scene, but an empty *file* is almost always a mistake
+        # (a truncated save, the wrong file), so it is not silently rendered as a sphere.
+        raise ValueError(f"scene: {str(path)!r} is empty (expected tables such as [mesh] or [camera])")
+    return data
+
+
+def _section(table, name: str) -> dict:
+    check_keys(table, DEFAULTS[name], name)
+    return {**copy.deepcopy(DEFAULTS[name]), **table}
+
+
+def _image(table) -> dict:
+    t = _section(table, "image")
+    width, height = check_image_size(t["width"], t["height"])
+    return {
+        "width": width,
+        "height": height,
+        "background": as_color(t["background"], "image.background").tolist(),
+    }
+
+
+def _camera(table) -> dict:
+    t = _section(table, "camera")
+    cam = {key: as_vector(t[key], 3, f"camera.{key}").tolist() for key in ("eye", "target", "up")}
+    cam["projection"] = as_choice(t["projection"], ("perspective", "orthographic"), "camera.projection")
+    # A field of view under a thousandth of a degree or a view narrower than 1e-6 would scale
+    # clip coordinates past float32's range.
+    cam["fov_y"] = as_number(t["fov_y"], "camera.fov_y", minimum=1e-3, maximum=180.0)
+    cam["near"] = as_number(t["near"], "camera.near")
+    cam["far"] = as_number(t["far"], "camera.far")
+    cam["height"] = as_number(t["height"], "camera.height", minimum=1e-6)
+    return cam
+
+
+def _mesh(table) -> dict:
+    if not isinstance(table, Mapping):
+        raise ValueError("mesh: expected a table of keys")
+    sources = [key for key in ("primitive", "file", "vertices") if key in table]
+    if len(sources) > 1:
+        raise ValueError(f"mesh: give only one of primitive, file or vertices (got {', '.join(sources)})")
+    t = {**copy.deepcopy(DEFAULTS["mesh"]), **table}
+    if sources and sources[0] != "primitive":
+        del t["primitive"]
+    if "file" in t:
+        allowed = {"file", *MESH_PLACEMENT}
+        if not isinstance(t["file"], str):
+            raise ValueError(f"mesh.file: {t['file']!r} must be a path string")
+    elif "vertices" in t:
+        allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
+    else:
+        name = as_choice(t["primitive"], PRIMITIVES, "mesh.primitive")
+        parameters = inspect.signature(PRIMITIVES[name]).parameters
+        allowed = {"primitive", *MESH_PLACEMENT, *parameters}
+        for key in parameters:
+            # Every primitive parameter is one number; the primitive itself checks its range.
+            if key in t and isinstance(t[key], (list, tuple, Mapping)):
+                raise ValueError(f"mesh.{key}: {t[key]!r} must be a single number")
+    check_keys(t, sorted(allowed), "mesh")
+    t["translate"] = as_vector(t["translate"], 3, "mesh.translate").tolist()
+    t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()
+    transforms.model_matrix(t["translate"], t["rotate_deg"], t["scale"])  # validates scale
+    return t
+
+
+def _render(table) -> dict:
+    t = _section(table, "render")
+    gamma = t["gamma"]
+    if gamma != "srgb":
+        gamma = as_number(gamma, "render.gamma", minimum=0.0, exclusive_minimum=True)
+    return {
+        "shading": SHADING_MODES[as_choice(t["shading"], SHADING_MODES, "render.shading")],
+        "model": as_choice(t["model"], MODELS, "render.model"),
+        "rasterizer": as_choice(t["rasterizer"], RASTERIZERS, "render.rasterizer"),
+        "interpolation": as_choice(t["interpolation"], INTERPOLATIONS, "render.interpolation"),
+        "cull_backfaces": as_bool(t["cull_backfaces"], "render.cull_backfaces"),
+        "gamma": gamma,
+        "shadows": as_bool(t["shadows"], "render.shadows"),
+        "shadow_map_size": as_int(t["shadow_map_size"], "render.shadow_map_size", 16, 4096),
+        "shadow_bias": _shadow_bias(t["shadow_bias"]),
+        "pcf": _pcf(t["pcf"]),
+        "output": _output(t["output"]),
+        "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
+    }
+
+
+def _shadow_bias(value) -> list:
+    """``[constant, slope]`` (world units; slope in texels · tan θ), or one number for the constant."""
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        value = [value, 0.0]
+    bias = as_vector(value, 2, "render.shadow_bias")
+    if np.any(bias < 0):
+        raise ValueError(f"render.shadow_bias: {bias.tolist()} must be >= 0 ([constant, slope])")
+    return bias.tolist()
+
+
+def _pcf(value) -> int:
+    pcf = as_int(value, "render.pcf", 1, 15)
+    if pcf % 2 == 0:
+        raise ValueError(f"render.pcf: {pcf} must be odd (a block of pcf x pcf texels centred on the point)")
+    return pcf
+
+
+def _output(value) -> str:
+    """One of :data:`OUTPUTS`; ``light:N`` names the scene light N (checked against the lights later)."""
+    if isinstance(value, str) and value.startswith("light:") and value[6:].isdigit():
+        return f"light:{int(value[6:])}"
+    if value in OUTPUTS[:-1]:
+        return value
+    raise ValueError(f"render.output: {value!r} is not one of {', '.join(OUTPUTS)} (N: a light's number)")
+
+
+def light_output_index(output: str) -> int | None:
+    """N of a ``light:N`` output, else None."""
+    return int(output[6:]) if output.startswith("light:") else None

@@ -1,0 +1,126 @@
+"""The pieces of the Cook-Torrance microfacet model, and the material values behind them.
+
+A rough surface is modelled as tiny mirror facets. The specular BRDF
+(:func:`raster_edu.shade.reflection.cook_torrance_brdf`) multiplies three terms, each a function of
+cosines between N, L, V and the halfway vector H:
+
+- ``D``, the *distribution*: how many facets face along H (:func:`beckmann`, :func:`ggx`);
+- ``F``, the *Fresnel* reflectance of one facet (:func:`schlick_fresnel`), set by ``f0``, its
+  reflectance at normal incidence (:func:`f0_from_ior`; metals: :func:`metallic_material`);
+- ``G``, the *geometry* (masking-shadowing) term: the share of those facets that neither
+  hides from the viewer nor lies in another facet's shadow (:func:`cook_torrance_geometry`,
+  :func:`smith_ggx_geometry`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from raster_edu.core.workers import helper
+from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES
+
+# Selectors of the Cook-Torrance terms (see :func:`raster_edu.shade.reflection.cook_torrance_brdf`).
+# (the names a scene file uses live in raster_edu.scene.choices).
+D_BECKMANN, D_GGX = DISTRIBUTIONS["beckmann"], DISTRIBUTIONS["ggx"]
+G_COOK_TORRANCE, G_SMITH_GGX = GEOMETRIES["cook-torrance"], GEOMETRIES["smith-ggx"]
+DENOM_PI, DENOM_FOUR = DENOMINATORS["pi"], DENOMINATORS["four"]
+
+
+@helper
+def beckmann(n_dot_h, m):
+    """Beckmann's microfacet distribution ``D = exp(−tan²α / m²) / (π m² cos⁴α)``.
+
+    ``α`` is the angle between N and H (``cos α = n_dot_h``), ``m`` the RMS slope of the
+    facets (Beckmann & Spizzichino 1963, as used by Cook & Torrance 1982, eq. in §3). Normalised so that
+    ``∫ D cos α dω = 1`` over the hemisphere; zero for ``n_dot_h ≤ 0`` (facets facing away).
+    """
+    if n_dot_h <= 0.0:
+        return 0.0
+    cos2 = n_dot_h * n_dot_h
+    tan2 = (1.0 - cos2) / cos2
+    return np.exp(-tan2 / (m * m)) / (np.pi * m * m * cos2 * cos2)
+
+
+@helper
+def ggx(n_dot_h, alpha):
+    """GGX / Trowbridge-Reitz distribution ``D = α² / (π ((N·H)²(α² − 1) + 1)²)``.
+
+    Trowbridge & Reitz 1975; named GGX by Walter et al. 2007, "Microfacet Models for Refraction
+    through Rough Surfaces", eq. 33. Normalised like :func:`beckmann`; zero for ``n_dot_h ≤ 0``.
+    """
+    if n_dot_h <= 0.0:
+        return 0.0
+    a2 = alpha * alpha
+    t = n_dot_h * n_dot_h * (a2 - 1.0) + 1.0
+    return a2 / (np.pi * t * t)
+
+
+@helper
+def schlick_fresnel(cos_theta, f0):
+    """Schlick's Fresnel approximation ``F = f0 + (1 − f0)(1 − cos θ)^5``.
+
+    Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering". ``f0`` is the
+    reflectance at normal incidence; ``cos θ`` is clamped to [0, 1].
+    """
+    c = min(max(cos_theta, 0.0), 1.0)
+    return f0 + (1.0 - f0) * (1.0 - c) ** 5
+
+
+@helper
+def cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h):
+    """Cook-Torrance masking/shadowing ``G = min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))``.
+
+    Cook & Torrance 1982 (after Blinn 1977), V-groove facets: the share of a facet that is
+    neither hidden from the viewer nor shadowed from the light. Zero when ``V·H ≤ 0``.
+    """
+    if v_dot_h <= 0.0:
+        return 0.0
+    masking = 2.0 * n_dot_h * n_dot_v / v_dot_h
+    shadowing = 2.0 * n_dot_h * n_dot_l / v_dot_h
+    return max(min(1.0, masking, shadowing), 0.0)
+
+
+@helper
+def smith_ggx_g1(n_dot_x, alpha):
+    """Smith's one-direction GGX term ``G1 = 2 (N·X) / ((N·X) + sqrt(α² + (1 − α²)(N·X)²))``
+    (Walter et al. 2007, eq. 34); zero for ``N·X ≤ 0``."""
+    if n_dot_x <= 0.0:
+        return 0.0
+    a2 = alpha * alpha
+    return 2.0 * n_dot_x / (n_dot_x + np.sqrt(a2 + (1.0 - a2) * n_dot_x * n_dot_x))
+
+
+@helper
+def smith_ggx_geometry(n_dot_l, n_dot_v, alpha):
+    """Separable Smith masking-shadowing for GGX: ``G = G1(N·L) · G1(N·V)``
+    (Walter et al. 2007, eqs. 23 and 34), see :func:`smith_ggx_g1`."""
+    return smith_ggx_g1(n_dot_l, alpha) * smith_ggx_g1(n_dot_v, alpha)
+
+
+def f0_from_ior(ior: float) -> float:
+    """Reflectance at normal incidence of a dielectric in air, ``f0 = ((ior − 1)/(ior + 1))²``
+    (Fresnel's equations at θ = 0; ior 1.5, glass, gives 0.04)."""
+    return ((ior - 1.0) / (ior + 1.0)) ** 2
+
+
+def metallic_material(material: dict) -> dict:
+    """The lighting-equation coefficients of a (partly) metallic material.
+
+    ``metallic`` in [0, 1] blends a dielectric into a metal: a metal has no diffuse term and a
+    specular tinted by its own colour, so ``kd → kd · (1 − metallic)``,
+    ``S → mix(S, C, metallic)``, and ``f0 → mix(f0, 1, metallic)`` (in
+    :func:`raster_edu.shade.reflection.material_params`).
+    At normal incidence a full metal thus reflects ``ks · C``, as an RGB ``f0 = C`` would; the
+    whitening of RGB Fresnel towards grazing angles is not modelled (the factors are scalars).
+    Materials without ``metallic`` are returned unchanged.
+    """
+    metallic = material.get("metallic", 0.0)
+    if metallic == 0.0:
+        return material
+    color = np.asarray(material["color"], dtype=float)
+    specular = np.asarray(material["specular_color"], dtype=float)
+    return {
+        **material,
+        "kd": material["kd"] * (1.0 - metallic),
+        "specular_color": (specular + (color - specular) * metallic).tolist(),
+    }

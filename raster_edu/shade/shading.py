@@ -1,0 +1,289 @@
+"""Shading modes: *where* the lighting equation is evaluated.
+
+- ``lambert`` (alias ``flat``): once per face, at its centroid, with the face's own normal;
+  every pixel of the face gets that one colour.
+- ``gouraud``: at each vertex with the vertex normal; pixels interpolate the vertex *colours*.
+- ``phong``: at each pixel, with the position and normal interpolated from the vertices and
+  the normal renormalised (interpolating unit vectors shortens them).
+
+All three evaluate the same lighting (:func:`raster_edu.shade.lighting.shade_with_scratch`) in one
+kernel, :func:`shade_rows`; they differ only in its inputs: face centroids, vertices, or the
+point interpolated at each pixel.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from raster_edu.core.workers import helper, run_chunks
+from raster_edu.raster.rasterize import Fragments
+from raster_edu.scene.choices import SHADING_MODES
+from raster_edu.shade.lighting import shade_with_scratch
+from raster_edu.shade.reflection import dot, normalize
+
+ROW_CHUNK = 16  # image rows per unit of parallel work
+ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
+SCRATCH_ROW = 16  # doubles per row of a chunk's scratch (see _scratch)
+
+
+@dataclass(frozen=True)
+class Lighting:
+    """Everything the lighting equation needs besides the surface point.
+
+    eye : (3,) camera position; view_dir : (3,) unit viewing direction
+    orthographic : True makes the viewer infinitely far (V = −view_dir everywhere)
+    material : packed material vector (:func:`raster_edu.shade.lighting.pack_material`)
+    model : reflection model id; ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
+    shadows : the shadow maps' kernel tuple (:meth:`raster_edu.shade.shadows.ShadowMaps.kernel_args`)
+    output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.shade.lighting`
+    """
+
+    eye: np.ndarray
+    view_dir: np.ndarray
+    orthographic: bool
+    material: np.ndarray
+    model: int
+    ambient: np.ndarray
+    lights: np.ndarray
+    shadows: tuple
+    output: int
+
+    def kernel_args(self):
+        return (
+            self.eye,
+            self.view_dir,
+            self.orthographic,
+            self.material,
+            self.model,
+            self.ambient,
+            self.lights,
+            self.shadows,
+            self.output,
+        )
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def view_vector(p, eye, view_dir, orthographic):
+    """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
+    if orthographic:
+        return (-view_dir[0], -view_dir[1], -view_dir[2])
+    return normalize((eye[0] - p[0], eye[1] - p[1], eye[2] - p[2]))
+
+
+@helper
+def centroid_and_normal(vertices, faces, f):
+    """Centroid of face ``f`` and its unit geometric normal ``(b − a) × (c − a)`` (3-tuples)."""
+    a, b, c = vertices[faces[f, 0]], vertices[faces[f, 1]], vertices[faces[f, 2]]
+    centroid = ((a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0, (a[2] + b[2] + c[2]) / 3.0)
+    u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
+    w = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
+    cross = (u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0])
+    return centroid, normalize(cross)
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _blend(values, a, b, c, bary):
+    """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
+    return (
+        bary[0] * values[a, 0] + bary[1] * values[b, 0] + bary[2] * values[c, 0],
+        bary[0] * values[a, 1] + bary[1] * values[b, 1] + bary[2] * values[c, 1],
+        bary[0] * values[a, 2] + bary[1] * values[b, 2] + bary[2] * values[c, 2],
+    )
+
+
+@helper
+def interpolated_point(vertices, normals, faces, f, bary):
+    """Position and renormalised normal at barycentric ``bary`` of face ``f`` (the Phong inputs).
+
+    Where the interpolated normal vanishes (opposite vertex normals), the face normal stands in.
+    """
+    a, b, c = faces[f, 0], faces[f, 1], faces[f, 2]
+    p = _blend(vertices, a, b, c, bary)
+    n = normalize(_blend(normals, a, b, c, bary))
+    if dot(n, n) == 0.0:
+        n = centroid_and_normal(vertices, faces, f)[1]
+    return p, n
+
+
+# The kernels below each handle the items [start, stop) of a split made by
+# raster_edu.core.workers.run_chunks: faces, vertices, or image rows. They are compiled without
+# reference counting (_nrt=False, see raster_edu.core.workers), so they allocate nothing: the
+# lighting kernels take ``scratch``, one array per chunk for light_terms (see _scratch).
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals):
+    """Flat shading's inputs: centroid and unit geometric normal of faces ``face_ids[start:stop]``."""
+    for k in range(start, stop):
+        p, n = centroid_and_normal(vertices, faces, face_ids[k])
+        out_points[k, 0], out_points[k, 1], out_points[k, 2] = p
+        out_normals[k, 0], out_normals[k, 1], out_normals[k, 2] = n
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+def shade_rows(
+    start,
+    stop,
+    per_pixel,
+    face_id,
+    bary,
+    points,
+    normals,
+    faces,
+    eye,
+    view_dir,
+    orthographic,
+    material,
+    model,
+    ambient,
+    lights,
+    shadows,
+    output,
+    out,
+    scratch,
+    chunk,
+):
+    """The lighting equation for rows ``[start, stop)`` of ``out``, an ``(rows, columns, 3)`` array.
+
+    - ``per_pixel`` (Phong): ``out`` is the image. At a covered pixel the surface point and
+      normal are interpolated from the corners of face ``face_id[row, col]`` (rows of ``faces``
+      index ``points`` and ``normals``, the mesh's vertices) with weights ``bary[row, col]``;
+      uncovered pixels get 0.
+    - otherwise (flat shading, Gouraud): ``out`` has one column and row ``i`` is the point
+      ``points[i]`` with unit normal ``normals[i]`` (face centroids with face normals, or the
+      mesh's vertices); ``face_id``, ``bary`` and ``faces`` are not read.
+
+    One kernel for all three modes: the lighting code is inlined into the kernel that calls it,
+    and compiling it into a second kernel took a tenth of the first compile. ``scratch`` has
+    one slot per ``chunk`` rows (see :func:`_scratch`).
+    """
+    terms = scratch[start // chunk]
+    for row in range(start, stop):
+        for col in range(out.shape[1]):
+            if per_pixel:
+                f = face_id[row, col]
+                if f < 0:
+                    out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+                    continue
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                p, n = interpolated_point(points, normals, faces, f, w)
+            else:
+                # Tuples either way: one compiled version of the lighting code.
+                p = (points[row, 0], points[row, 1], points[row, 2])
+                n = (normals[row, 0], normals[row, 1], normals[row, 2])
+            v = view_vector(p, eye, view_dir, orthographic)
+            out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
+                p, n, v, material, model, ambient, lights, shadows, output, terms
+            )
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+def fill_face_colors(start, stop, face_id, face_color, out):
+    """Flat shading's second half: each pixel takes its face's colour."""
+    for row in range(start, stop):
+        for col in range(face_id.shape[1]):
+            f = face_id[row, col]
+            if f >= 0:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = (
+                    face_color[f, 0],
+                    face_color[f, 1],
+                    face_color[f, 2],
+                )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, out):
+    """Gouraud's second half: each pixel blends its face's three vertex colours."""
+    for row in range(start, stop):
+        for col in range(face_id.shape[1]):
+            f = face_id[row, col]
+            if f >= 0:
+                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = _blend(
+                    vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], w
+                )
+            else:
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+
+
+def _scratch(count: int, chunk: int) -> np.ndarray:
+    """One light_terms scratch per chunk of ``count`` items (chunks never share one).
+
+    light_terms uses a (3, 3) corner of each; the rows are SCRATCH_ROW long so that two chunks'
+    scratch never share a 64-byte cache line. Neighbouring chunks run on different threads, and
+    both write their scratch at every pixel: in one line, each write would take the line away
+    from the other core (false sharing), which made Phong shading on two threads slower than
+    on one."""
+    return np.empty((max(1, -(-count // chunk)), 3, SCRATCH_ROW))
+
+
+def _shade_points(points, normals, fragments: Fragments, faces, lighting: Lighting) -> np.ndarray:
+    """``(k, 3)`` colours of the lighting equation at ``(k, 3)`` points with unit normals."""
+    colors = np.empty((len(points), 3))
+    points, normals = np.ascontiguousarray(points), np.ascontiguousarray(normals)
+    _shade_rows(False, fragments, points, normals, faces, lighting, colors.reshape(-1, 1, 3), ITEM_CHUNK)
+    return colors
+
+
+def _shade_rows(per_pixel, fragments, points, normals, faces, lighting, out, chunk) -> None:
+    """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
+    run_chunks(
+        shade_rows,
+        len(out),
+        chunk,
+        per_pixel,
+        fragments.face_id,
+        fragments.bary,
+        points,
+        normals,
+        faces,
+        *lighting.kernel_args(),
+        out,
+        _scratch(len(out), chunk),
+        chunk,
+    )
+
+
+def shade_fragments(
+    mode: str,
+    fragments: Fragments,
+    vertices_world: np.ndarray,
+    normals_world: np.ndarray,
+    faces: np.ndarray,
+    lighting: Lighting,
+) -> np.ndarray:
+    """Colour every covered pixel in shading ``mode``; returns ``(H, W, 3) float64`` (0 elsewhere).
+
+    Only faces and vertices that some pixel shows are lit (deferred shading): a million-triangle
+    mesh costs no more to light than the pixels it covers.
+    """
+    face_id, bary = fragments.face_id, fragments.bary
+    height = face_id.shape[0]
+    color = np.empty(face_id.shape + (3,))  # every kernel below writes every pixel
+    if mode in ("lambert", "gouraud"):
+        visible_faces = np.zeros(len(faces), dtype=np.bool_)
+        visible_faces[face_id[face_id >= 0]] = True
+    if mode == "lambert":
+        ids = np.flatnonzero(visible_faces).astype(np.int32)  # int32 like face_id: one compile
+        points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
+        run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
+        face_color = np.zeros((len(faces), 3))
+        face_color[ids] = _shade_points(points, normals, fragments, faces, lighting)
+        run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
+    elif mode == "gouraud":
+        visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
+        visible_vertices[faces[visible_faces].ravel()] = True
+        ids = np.flatnonzero(visible_vertices)
+        vertex_color = np.zeros((len(vertices_world), 3))
+        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], fragments, faces, lighting)
+        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
+    elif mode == "phong":
+        _shade_rows(True, fragments, vertices_world, normals_world, faces, lighting, color, ROW_CHUNK)
+    else:
+        raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
+    return color

@@ -1,0 +1,350 @@
+"""Explain one pixel: every number the renderer computed on the way to its colour.
+
+:func:`explain` runs the renderer's own stages (transform, rasterize, the shading functions,
+the lighting equation, the framebuffer's clamp and gamma) and records what they produce at one
+pixel. Nothing is re-derived here: the explanation calls the same functions the kernels call, so
+the colour it reports is the rendered pixel, bit for bit (the tests check this).
+
+Pixel coordinates are image coordinates: ``x`` is the column (0 = left) and ``y`` the row
+(0 = **top**), as in ``frame.color[y, x]``. The rasterizer's window row is ``H − 1 − y``.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from raster_edu.raster import clipping
+from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
+from raster_edu.raster.rasterize import Fragments, classify, rasterize
+from raster_edu.render import apply_overrides, framebuffer, scene_lighting, transform_mesh
+from raster_edu.scene.schema import Scene, load_scene
+from raster_edu.scene.validation import as_int
+from raster_edu.shade import views
+from raster_edu.shade.lighting import (
+    AREA_SAMPLE,
+    L_COLOR,
+    L_CONE,
+    L_SHADOW,
+    L_SOURCE,
+    L_TYPE,
+    SPOT,
+    axis_dot,
+    light_sample,
+    light_shadow,
+    light_terms,
+    shade,
+)
+from raster_edu.shade.reflection import dot, halfway, reflect
+from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
+from raster_edu.teaching.explain_format import format_explanation
+
+OUTPUT_WORDS = {
+    "color": "ambient + diffuse + specular, clamped to [0, 1]",
+    "ambient": "the ambient term alone",
+    "diffuse": "the diffuse term alone",
+    "specular": "the specular term alone",
+    "normals": "the normal as a colour, (N + 1)/2",
+}
+WHERE_SHADED = {
+    "lambert": "once per face, at its centroid, with the geometric face normal",
+    "gouraud": "at the three vertices; the pixel blends their clamped colours",
+    "phong": "at the pixel, with interpolated position and renormalised normal",
+}
+
+
+@dataclass(frozen=True)
+class Explanation:
+    """What the renderer did at one pixel.
+
+    data : nested dict of plain numbers and lists (``json.dumps``-able); ``data["color"]`` is the
+        final pixel value, as in ``frame.color[y, x]``
+    """
+
+    data: dict
+
+    @property
+    def color(self) -> np.ndarray:
+        """(3,) float32, the rendered pixel value."""
+        return np.asarray(self.data["color"], dtype=np.float32)
+
+    def to_json(self) -> str:
+        return json.dumps(self.data, indent=2)
+
+    def __str__(self) -> str:
+        return format_explanation(self.data)
+
+
+def explain(scene, x: int, y: int, **overrides) -> Explanation:
+    """Trace pixel column ``x``, row ``y`` (row 0 = top) through the pipeline.
+
+    ``overrides`` are those of :func:`raster_edu.render` (``shading="gouraud"``, ``width=64``).
+    """
+    scene = apply_overrides(load_scene(scene), overrides)
+    width, height = scene.size
+    col = as_int(x, "pixel x (column)", 0, width - 1)
+    row = as_int(y, "pixel y (row from the top)", 0, height - 1)
+    geometry = transform_mesh(scene)
+    fragments = rasterize(
+        geometry.vertices_clip,
+        geometry.faces,
+        width,
+        height,
+        rasterizer=scene.render["rasterizer"],
+        interpolation=scene.render["interpolation"],
+        cull_backfaces=scene.render["cull_backfaces"],
+    )
+    face = int(fragments.face_id[row, col])
+    data: dict = {
+        "pixel": {
+            "x": col,
+            "y": row,
+            "window_row": height - 1 - row,
+            "centre": [col + 0.5, height - row - 0.5],
+        },
+        "shading": scene.render["shading"],
+        "model": scene.render["model"],
+        "face": face if face >= 0 else None,
+    }
+    output = scene.render["output"]
+    data["output"] = output
+    if output == "depth" or (output == "face_id" and face >= 0):
+        # Read straight off the rasterizer's record: no lighting, no background, no gamma.
+        data["color"] = np.float32(views.buffer_image(output, fragments)[row, col]).tolist()
+        return Explanation(_plain(data))
+    data["framebuffer"] = _framebuffer_steps(scene)
+    data["kernel_returns"] = OUTPUT_WORDS.get(output, "this light's share, clamped below at 0")
+    if output == "color" and scene.render["tone_mapping"] != "none":
+        data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (tone mapping follows)"
+    if face < 0:
+        data["background"] = scene.image["background"]
+        data["color"] = _final(np.zeros(3), -1, scene)
+        return Explanation(_plain(data))
+    data["corners"] = geometry.faces[face].tolist()
+    data["depth"] = float(fragments.depth[row, col])
+    data["coverage"] = coverage(geometry, face, col, row, scene)
+    bary = fragments.bary[row, col]
+    data["barycentric_used"] = bary
+    data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
+    linear = _shade_pixel(scene, geometry, face, bary, data)
+    data["color"] = _final(linear, face, scene)
+    return Explanation(_plain(data))
+
+
+def coverage(geometry, face: int, col: int, row: int, scene: Scene) -> dict:
+    """Edge functions, the top-left decision and both kinds of barycentrics for one face.
+
+    The numbers are the rasterizer's: fixed-point window corners from ``project_to_window``, the
+    counter-clockwise order from ``triangle_setup``, ``edge_value`` and ``edge_bias``. A face that
+    crosses the near plane or the guard band was cut up before rasterizing; its pieces have other
+    corners, so only the fact is reported.
+    """
+    width, height = scene.size
+    corners = geometry.faces[face]
+    vertices_clip = np.ascontiguousarray(geometry.vertices_clip[corners])
+    local = np.array([[0, 1, 2]], dtype=np.int32)
+    if classify(vertices_clip, local)[0] != clipping.DRAW:
+        return {
+            "clipped": True,
+            "note": "the face was cut by the near plane or guard band before rasterizing",
+        }
+    x, y, z, inv_w = window_coordinates(vertices_clip, width, height)
+    x0, y0, x1, y1, x2, y2, area2, swapped = triangle_setup(x, y, local[0], scene.render["cull_backfaces"])
+    px, py = col * SUBPIXEL + HALF, (height - 1 - row) * SUBPIXEL + HALF
+    ccw = [(x0, y0), (x1, y1), (x2, y2)]
+    # Corner k of the counter-clockwise order is original corner order[k].
+    order = [0, 2, 1] if swapped else [0, 1, 2]
+    edges = []
+    for k in range(3):
+        (xa, ya), (xb, yb) = ccw[(k + 1) % 3], ccw[(k + 2) % 3]
+        value = int(edge_value(xa, ya, xb, yb, px, py))
+        bias = int(edge_bias(xa, ya, xb, yb))
+        edges.append(
+            {
+                "opposite_corner": order[k],
+                "from": [xa / SUBPIXEL, ya / SUBPIXEL],
+                "to": [xb / SUBPIXEL, yb / SUBPIXEL],
+                "value": value,
+                "top_or_left": bias == 0,
+                "passes": value + bias >= 0,
+            }
+        )
+    affine = np.zeros(3)
+    for k in range(3):
+        affine[order[k]] = edges[k]["value"] / area2 if area2 else 0.0
+    perspective = affine * inv_w
+    perspective = perspective / perspective.sum() if perspective.sum() else perspective
+    return {
+        "clipped": False,
+        "window_corners": np.stack([x, y], axis=1) / SUBPIXEL,
+        "window_depth": z,
+        "w": 1.0 / inv_w,
+        "back_face": bool(swapped),
+        "area2_fixed_point": int(area2),
+        "edges": edges,
+        "on_an_edge": any(e["value"] == 0 for e in edges),
+        "inside": all(e["passes"] for e in edges) and area2 != 0,
+        "barycentric_affine": affine,
+        "barycentric_perspective": perspective,
+    }
+
+
+def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
+    """The linear value the shading mode produced at this pixel (before the framebuffer)."""
+    lighting = scene_lighting(scene, geometry)
+    mode = scene.render["shading"]
+    vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
+    if mode == "lambert":
+        p, n = centroid_and_normal(vertices, faces, face)
+        data["points"] = [evaluate_point("face centroid", p, n, lighting, scene)]
+        return np.asarray(data["points"][0]["shaded"])
+    if mode == "gouraud":
+        points = [
+            evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene) for i in faces[face]
+        ]
+        data["points"] = points
+        c = [np.asarray(point["shaded"]) for point in points]
+        # The same blend, in the same order, as shading.interpolate_vertex_colors.
+        blended = bary[0] * c[0] + bary[1] * c[1] + bary[2] * c[2]
+        data["interpolated_color"] = blended
+        return blended
+    p, n = interpolated_point(vertices, normals, faces, face, bary)
+    data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene)]
+    return np.asarray(data["points"][0]["shaded"])
+
+
+def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene) -> dict:
+    """The lighting equation at one surface point, light by light, with its terms and sum.
+
+    ``shaded`` is what the kernels return there for the scene's output: the sum clamped to
+    [0, 1] for ``color``, clamped below only when tone mapping follows, one term for a term view.
+    """
+    v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
+    per_light = []
+    no_ambient = np.zeros(3)
+    terms = np.empty((3, 3))
+    sources = lighting.lights[:, L_SOURCE].astype(int)
+    for index, light_row in enumerate(lighting.lights):
+        l, distance, att, spot, diffuse, specular = light_sample(
+            light_row, p, n, v, lighting.material, lighting.model
+        )
+        one_light = lighting.lights[index : index + 1]
+        light_terms(
+            p, n, v, lighting.material, lighting.model, no_ambient, one_light, lighting.shadows, terms
+        )
+        source = int(sources[index])  # an area light gives one row per sample
+        r = reflect(l, n)
+        h = halfway(l, v)
+        entry = {
+            "light": f"{scene.lights[source]['type']} light #{source}",
+            "source": source,
+            "radiance": light_row[L_COLOR : L_COLOR + 3],
+            "L": l,
+            "distance": float(distance) if np.isfinite(distance) else "infinite",
+            "R": r,
+            "H": h,
+            "N.L": dot(n, l),
+            "R.V": dot(r, v),
+            "N.H": dot(n, h),
+            "attenuation": att,
+            "spot": spot,
+            **_emission(light_row, l, scene.lights[source], index - int(np.argmax(sources == source))),
+            "shadow": light_shadow(light_row, p, n, l, lighting.shadows),
+            "shadow_test": _shadow_test(light_row, p, n, l, lighting.shadows),
+            "diffuse_factor": diffuse,
+            "specular_factor": specular,
+            "diffuse_term": terms[1].copy(),
+            "specular_term": terms[2].copy(),
+        }
+        per_light.append(entry)
+    light_terms(
+        p, n, v, lighting.material, lighting.model, lighting.ambient, lighting.lights, lighting.shadows, terms
+    )
+    shaded = shade(
+        p,
+        n,
+        v,
+        lighting.material,
+        lighting.model,
+        lighting.ambient,
+        lighting.lights,
+        lighting.shadows,
+        lighting.output,
+    )
+    return {
+        "at": label,
+        "position": p,
+        "normal": n,
+        "V": v,
+        "lights": per_light,
+        "ambient_term": terms[0].copy(),
+        "diffuse_sum": terms[1].copy(),
+        "specular_sum": terms[2].copy(),
+        "sum": terms.sum(axis=0),
+        "shaded": shaded,
+    }
+
+
+def _emission(light_row: np.ndarray, l, light: dict, sample: int) -> dict:
+    """What the spot factor is made of: a spot's angle off its axis and its cone, or an area
+    sample's place in the grid and its emission cosine."""
+    kind = int(light_row[L_TYPE])
+    if kind == SPOT:
+        cos_angle = min(max(-axis_dot(light_row, l), -1.0), 1.0)
+        return {
+            "angle_from_axis_deg": float(np.degrees(np.arccos(cos_angle))),
+            "inner_deg": light["inner_deg"],
+            "outer_deg": light["outer_deg"],
+            "cone_cos": light_row[L_CONE : L_CONE + 2],
+        }
+    if kind == AREA_SAMPLE:
+        return {"sample": sample, "samples": light["samples"], "emission_cos": -axis_dot(light_row, l)}
+    return {}
+
+
+def _shadow_test(light_row: np.ndarray, p, n, l, shadows) -> str:
+    """The shadow factor in words: no map, lit, in shadow, or the PCF fraction."""
+    if light_row[L_SHADOW] < 0:
+        return "no shadow map (render.shadows is off)"
+    if dot(n, l) <= 0.0:
+        return "not looked up: the surface faces away from the light (N.L <= 0)"
+    factor = light_shadow(light_row, p, n, l, shadows)
+    if factor == 1.0:
+        return "lit: nothing nearer the light in its shadow map"
+    if factor == 0.0:
+        return "in shadow: the shadow map holds a nearer surface"
+    return f"partly lit: {factor:.3f} of the PCF block sees the point (soft edge)"
+
+
+def _final(linear: np.ndarray, face: int, scene: Scene) -> list:
+    """The pixel as the framebuffer finishes it: :func:`raster_edu.render.framebuffer` itself,
+    run on a one-pixel frame (tone mapping, background where ``face`` is −1, clamp, gamma)."""
+    one_pixel = Fragments(np.full((1, 1), face, dtype=np.int32), np.ones((1, 1)), np.zeros((1, 1, 3)))
+    color = np.asarray(linear, dtype=np.float64).reshape(1, 1, 3)
+    return framebuffer(color, one_pixel, scene).color[0, 0].tolist()
+
+
+def _framebuffer_steps(scene: Scene) -> str:
+    """The framebuffer's steps for this scene, in words (for the report)."""
+    if scene.render["output"] in views.DATA_OUTPUTS:
+        return "data: shown as it is"
+    gamma = scene.render["gamma"]
+    steps = ["Reinhard c/(1 + c)"] if scene.render["tone_mapping"] == "reinhard" else []
+    steps.append("clamped to [0, 1]")
+    steps.append("linear" if gamma == 1.0 else f"gamma {gamma}")
+    return ", then ".join(steps)
+
+
+def _plain(value):
+    """numpy values to plain Python, recursively, for JSON."""
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
