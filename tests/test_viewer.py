@@ -1,12 +1,20 @@
-"""The viewer's callbacks, driven headless: each must change the image the way it should."""
+"""The viewer's callbacks, driven headless: each must change the image the way it should; the
+window redraws only the image and the slider on a drag; the notebook viewer has the same controls."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
 
 from raster_edu import render
 from raster_edu.shade.reflection import MODELS
 from raster_edu.teaching.matching import match_parameter
-from raster_edu.teaching.viewer import MESHES, MODEL_PARAMETER, OUTPUTS, Viewer
+from raster_edu.teaching.viewer import COLORS, MESHES, MODEL_PARAMETER, OUTPUTS, SLIDERS, Viewer, ViewerState
 
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 
@@ -123,8 +131,13 @@ def test_every_model_switches_and_its_parameter_slider_follows(viewer):
         moved = MODEL_PARAMETER[model]
         assert slider.label.get_text() == (moved[0] if moved else "(no parameter)")
         if moved:
-            assert (slider.valmin, slider.valmax) == moved[1:]
-            assert slider.val == pytest.approx(viewer.scene.material[moved[0]])
+            # A shininess slider stands at log10 of the exponent; the others at the value itself.
+            scale = np.log10 if moved[0] == "shininess" else float
+            assert (slider.valmin, slider.valmax) == pytest.approx((scale(moved[1]), scale(moved[2])))
+            assert slider.val == pytest.approx(scale(viewer.scene.material[moved[0]]))
+            assert float(slider.valtext.get_text()) == pytest.approx(
+                viewer.scene.material[moved[0]], rel=1e-2
+            )
         seen.append(viewer.image.copy())
     # Each model draws its own picture (Lambert and Oren-Nayar differ too: σ = 0.3 is not 0).
     for a in range(len(seen)):
@@ -181,3 +194,128 @@ def test_viewer_opens_on_a_scene_whose_model_has_no_shininess():
     assert viewer.widgets["parameter"].val == pytest.approx(0.2)
     viewer.set_value("ks", 0.9)
     assert viewer.scene.material["ks"] == pytest.approx(0.9)
+
+
+TEAPOT = Path(__file__).resolve().parent.parent / "scenes" / "teapot.toml"
+
+
+def test_the_image_keeps_the_scenes_aspect_ratio():
+    viewer = Viewer(TEAPOT, size=96)  # a 512 x 384 scene
+    assert viewer.image.shape == (72, 96, 3)
+    assert viewer.scene.size == (96, 72)
+    # imshow keeps the pixels square: the shown image is 4:3 on screen, enlarged smoothly.
+    x0, x1, y0, y1 = viewer.shown.get_extent()
+    assert abs(x1 - x0) / abs(y1 - y0) == pytest.approx(4 / 3)
+    assert viewer.image_axes.get_aspect() == 1.0
+    assert viewer.shown.get_interpolation() == "bilinear"
+    assert ViewerState(TEAPOT, size=(50, 40)).image.shape == (40, 50, 3)
+
+
+def test_the_shininess_slider_is_logarithmic(viewer):
+    viewer.set_model("phong")
+    slider = viewer.widgets["parameter"]
+    slider.set_val(2.0)  # halfway along a 1..256 log slider is 16; 2.0 is 10^2
+    assert viewer.scene.material["shininess"] == pytest.approx(100.0)
+    assert slider.valtext.get_text() == "100"
+    slider.set_val(np.log10(256.0))
+    assert viewer.scene.material["shininess"] == pytest.approx(256.0)
+    viewer.set_model("cook-torrance")  # roughness is linear
+    viewer.widgets["parameter"].set_val(0.5)
+    assert viewer.scene.material["roughness"] == pytest.approx(0.5)
+
+
+def test_the_colour_choice_starts_at_the_scenes_colour():
+    own = Viewer({"material": {"color": [0.1, 0.2, 0.9]}}, size=32)
+    assert own.widgets["colour"].value_selected == "scene"
+    own.set_color("gold")
+    own.set_color("scene")
+    assert own.scene.material["color"] == pytest.approx([0.1, 0.2, 0.9])
+    named = Viewer({"material": {"color": COLORS["jade"]}}, size=32)
+    assert named.widgets["colour"].value_selected == "jade"
+    assert "scene" not in [text.get_text() for text in named.widgets["colour"].labels]
+
+
+def test_no_value_label_overlaps_a_handle():
+    figure = Figure(figsize=(11, 7))
+    viewer = Viewer(size=32, figure=figure)
+    renderer = FigureCanvasAgg(figure).get_renderer()
+    for name in SLIDERS:
+        slider = viewer.widgets[name]
+        for position in (slider.valmin, slider.valmax):
+            slider.eventson = False
+            slider.set_val(position)
+            handle = slider._handle.get_window_extent(renderer)
+            for text in (slider.label, slider.valtext):
+                assert not handle.overlaps(text.get_window_extent(renderer)), (
+                    name,
+                    position,
+                    text.get_text(),
+                )
+
+
+def test_a_slider_drag_redraws_only_the_image_and_the_slider():
+    figure = Figure(figsize=(11, 7))
+    canvas = FigureCanvasAgg(figure)
+    viewer = Viewer(size=64, figure=figure)
+    assert viewer.blitting
+    full_draws = []
+    canvas.mpl_connect("draw_event", full_draws.append)
+    canvas.draw()
+    before = np.asarray(canvas.buffer_rgba()).copy()
+    image_box = viewer.image_axes.bbox
+    blits = []
+    canvas.blit = blits.append  # Agg has no screen: record what would be shown
+    viewer.widgets["light x"].set_val(-4.0)
+    after = np.asarray(canvas.buffer_rgba())
+    assert len(full_draws) == 1  # the drag drew no full figure
+    assert any(np.allclose(region.bounds, image_box.bounds) for region in blits)
+    changed_rows, changed_cols = np.nonzero(np.any(before != after, axis=2))
+    height = after.shape[0]
+    # Every changed pixel lies in the image or in the moved slider's region.
+    slider_box = viewer._slider_region(viewer.widgets["light x"], canvas.get_renderer())
+    inside = [
+        box.x0 - 1 <= col <= box.x1 + 1 and box.y0 - 1 <= height - row <= box.y1 + 1
+        for row, col in zip(changed_rows, changed_cols)
+        for box in [image_box if image_box.x0 <= col <= image_box.x1 else slider_box]
+    ]
+    assert len(changed_rows) > 100 and all(inside)
+
+
+def test_without_a_display_view_says_so_and_exits_2(tmp_path):
+    environment = {
+        key: value for key, value in os.environ.items() if key not in ("DISPLAY", "WAYLAND_DISPLAY")
+    }
+    environment.pop("MPLBACKEND", None)
+    result = subprocess.run(
+        [sys.executable, "-m", "raster_edu.cli", "view", str(TEAPOT)],
+        capture_output=True,
+        text=True,
+        env=environment,
+        timeout=300,
+    )
+    assert result.returncode == 2
+    lines = [line for line in result.stderr.splitlines() if "compiling" not in line]
+    assert len(lines) == 1 and "no display" in lines[0], result.stderr
+
+
+def test_the_notebook_viewer_has_the_same_controls():
+    pytest.importorskip("ipywidgets")
+    from raster_edu.teaching.notebook_viewer import png_bytes
+    from raster_edu.teaching.viewer import notebook
+
+    box = notebook({"material": {"color": [0.1, 0.2, 0.9]}}, size=48)
+    state, controls = box.state, box.controls
+    assert set(controls) == {"mesh", "shading", "model", "output", "colour", *SLIDERS}
+    assert controls["colour"].value == "#1a33e6"  # starts at the scene's colour
+    shown = box.children[0].children[1]
+    first = shown.value
+    controls["ks"].value = 0.05
+    assert state.scene.material["ks"] == pytest.approx(0.05)
+    assert shown.value != first and shown.value == png_bytes(state.image)
+    controls["model"].value = "phong"
+    (shininess,) = controls["parameter"].children
+    assert type(shininess).__name__ == "FloatLogSlider"
+    shininess.value = 100.0
+    assert state.scene.material["shininess"] == pytest.approx(100.0)
+    controls["colour"].value = "#ffffff"
+    assert state.scene.material["color"] == pytest.approx([1.0, 1.0, 1.0])

@@ -1,22 +1,32 @@
-"""An interactive viewer: matplotlib widgets around one rendered image.
+"""An interactive viewer: one rendered image and the controls that change its scene.
 
-:class:`Viewer` holds the scene and one callback method per widget (``set_mesh``,
-``set_shading``, ``set_output``, ``set_model``, ``set_color``, ``set_value``); each callback
-changes the scene and re-renders. The callbacks are ordinary methods, so tests (and notebooks)
-drive them directly under the Agg backend; :func:`open_viewer` puts the same viewer in a window.
-At 256 × 256 a re-render takes a few tens of milliseconds once the kernels are compiled.
+:class:`ViewerState` holds the scene and one method per control (``set_mesh``, ``set_shading``,
+``set_output``, ``set_model``, ``set_color``, ``set_value``); each changes the scene and re-renders.
+Two front ends drive it: :class:`Viewer` lays matplotlib widgets around the image (a window, from
+:func:`open_viewer`), and :func:`notebook` shows ipywidgets in Jupyter. Tests drive the same
+methods headless.
 
 Every output choice is one of the renderer's own views, ``render(scene, output=...)``
 (:mod:`raster_edu.shade.views`). The ``parameter`` slider moves the chosen model's own parameter
-(:data:`MODEL_PARAMETER`); switching models drops the parameters the new model does not read
-and carries the highlight's width across (:func:`raster_edu.teaching.matching.switch_model`): Phong
-n = 32 becomes the Blinn-Phong exponent or the Cook-Torrance roughness whose highlight is as wide.
+(:data:`MODEL_PARAMETER`), on a logarithmic scale for a shininess exponent (1 to 1024: each
+doubling narrows the highlight as much); switching models drops the parameters the new model does
+not read and carries the highlight's width across (:func:`raster_edu.teaching.matching.switch_model`).
+
+The window keeps up with a dragged slider by redrawing only what moved (blitting): the image and
+the slider are *animated* artists, left out of a full redraw and drawn onto a saved copy of the
+rest of the figure. A full redraw of the twelve widget panels takes well over 100 ms; the blit
+costs the render plus a few milliseconds (``benchmarks/bench_viewer.py`` measures both).
 """
 
 from __future__ import annotations
 
+import math
+import os
+import sys
+
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.transforms import Bbox
 from matplotlib.widgets import RadioButtons, Slider
 
 from raster_edu.render import render
@@ -66,6 +76,8 @@ MODEL_PARAMETER = {
     "oren-nayar": ("sigma", 0.0, 1.5),
     "ward": ("alpha_x", 0.02, 1.0),
 }
+# Parameters whose slider moves their logarithm: an exponent's effect is multiplicative.
+LOG_PARAMETERS = ("shininess",)
 
 
 def normals_image(scene: Scene) -> np.ndarray:
@@ -76,23 +88,47 @@ def normals_image(scene: Scene) -> np.ndarray:
     return render(scene, output="normals").color.astype(np.float64)
 
 
-class Viewer:
-    """The viewer's state, its widgets and their callbacks.
+def viewer_size(scene: Scene, size) -> tuple[int, int]:
+    """``(width, height)`` to render at: ``size`` as the longer side with the scene's aspect
+    ratio kept, or an explicit ``(width, height)``."""
+    if isinstance(size, (tuple, list)):
+        width, height = (int(side) for side in size)
+    else:
+        width, height = scene.size
+        scale = int(size) / max(width, height)
+        width, height = max(1, round(width * scale)), max(1, round(height * scale))
+    if width < 1 or height < 1:
+        raise ValueError(f"viewer size: {size!r} must be at least one pixel each way")
+    return width, height
 
-    scene : the scene being shown (a TOML path, dict or Scene; default: a lit sphere)
-    size : image side in pixels
-    figure : a Figure to draw into (default: a new one, not attached to any window)
+
+class ViewerState:
+    """The viewer's scene and what each control does to it; no drawing.
+
+    Parameters
+    ----------
+    scene : str, os.PathLike, dict or Scene, optional
+        The scene shown (default: a lit sphere).
+    size : int or (int, int), default 256
+        The longer side of the image in pixels (the scene's aspect ratio is kept), or an explicit
+        ``(width, height)``.
+
+    Attributes
+    ----------
+    scene : Scene
+        The scene as the controls have left it.
+    image : (H, W, 3) float32 ndarray
+        The current render of ``output``.
     """
 
-    def __init__(self, scene=None, size: int = 256, figure: Figure | None = None):
+    def __init__(self, scene=None, size=256):
         base = load_scene(scene if scene is not None else {})
-        self.scene = base.with_values({"image.width": size, "image.height": size})
-        self.scene = self._ensure_light(self.scene)
+        width, height = viewer_size(base, size)
+        self.scene = self._ensure_light(base.with_values({"image.width": width, "image.height": height}))
         self.scene_mesh = dict(self.scene.mesh)
+        self.scene_color = list(self.scene.material["color"])
         self.output = "colour"
-        self.figure = figure if figure is not None else Figure(figsize=(10, 6.5))
         self.image = self.render()
-        self._build()
 
     @staticmethod
     def _ensure_light(scene: Scene) -> Scene:
@@ -113,10 +149,22 @@ class Viewer:
         return list(light["position"])
 
     def render(self) -> np.ndarray:
-        """The current output as an ``(H, W, 3)`` image: the renderer's own output view."""
+        """The current output as an ``(H, W, 3)`` float32 image: the renderer's own output view."""
         return render(self.scene, output=OUTPUTS[self.output]).color
 
-    # --- callbacks: each changes the scene, then redraws ---------------------------------
+    def color_choices(self) -> tuple[list[str], str]:
+        """The colour labels and the one the scene starts at: ``"scene"`` is added first when the
+        scene's colour is none of :data:`COLORS`."""
+        for label, rgb in COLORS.items():
+            if np.allclose(rgb, self.scene_color):
+                return list(COLORS), label
+        return ["scene", *COLORS], "scene"
+
+    def parameter(self) -> tuple[str, float, float] | None:
+        """``(key, lowest, highest)`` the parameter slider moves for the current model, or None."""
+        return MODEL_PARAMETER[self.scene.render["model"]]
+
+    # --- what the controls do: each changes the scene, then re-renders ------------------
 
     def set_mesh(self, label: str) -> None:
         if label == "scene":
@@ -143,7 +191,6 @@ class Viewer:
                 {f"material.{moved[0]}": min(max(match.value, moved[1]), moved[2])}
             )
         self._update({})
-        self._show_parameter()
 
     def set_output(self, label: str) -> None:
         if label not in OUTPUTS:
@@ -151,17 +198,22 @@ class Viewer:
         self.output = label
         self._update({})
 
-    def set_color(self, label: str) -> None:
-        if label not in COLORS:
-            raise ValueError(f"viewer colour: {label!r} is not one of {', '.join(COLORS)}")
-        self._update({"material.color": COLORS[label]})
+    def set_color(self, label) -> None:
+        """A label of :data:`COLORS`, ``"scene"`` (the scene's own colour) or an RGB triple."""
+        if isinstance(label, str):
+            named = {"scene": self.scene_color, **COLORS}
+            if label not in named:
+                raise ValueError(f"viewer colour: {label!r} is not one of {', '.join(named)}")
+            label = named[label]
+        self._update({"material.color": [float(c) for c in label]})
 
     def set_value(self, name: str, value: float) -> None:
-        """A slider moved: ``name`` is a key of :data:`SLIDERS`."""
+        """A slider moved: ``name`` is a key of :data:`SLIDERS`, ``value`` the scene value (the
+        shininess itself, not its logarithm)."""
         if name not in SLIDERS:
             raise ValueError(f"viewer slider: {name!r} is not one of {', '.join(SLIDERS)}")
         if name == "parameter":
-            moved = MODEL_PARAMETER[self.scene.render["model"]]
+            moved = self.parameter()
             if moved is not None:  # Lambert has no parameter: the slider is idle
                 self._update({f"material.{moved[0]}": float(value)})
             return
@@ -179,69 +231,10 @@ class Viewer:
         else:
             self._update({f"lights.{self.light_index}.position": position})
 
-    def _update(self, changes: dict) -> None:
-        if changes:
-            self.scene = self.scene.with_values(changes)
-        self.image = self.render()
-        if hasattr(self, "shown"):
-            self.shown.set_data(self.image)
-            self.image_axes.set_title(self._title())
-            self.figure.canvas.draw_idle()
-
-    def _title(self) -> str:
-        r = self.scene.render
-        return f"{r['shading']} shading, {r['model']} model, {self.output}"
-
-    # --- layout --------------------------------------------------------------------------
-
-    def _build(self) -> None:
-        fig = self.figure
-        self.image_axes = fig.add_axes((0.02, 0.08, 0.5, 0.86))
-        self.image_axes.set_axis_off()
-        self.shown = self.image_axes.imshow(self.image, interpolation="nearest")
-        self.image_axes.set_title(self._title())
-        self.widgets: dict = {}
-        r = self.scene.render
-        radios = [
-            ("mesh", ["scene", *MESHES], "scene", self.set_mesh, (0.54, 0.62, 0.12, 0.32)),
-            ("shading", list(SHADINGS), r["shading"], self.set_shading, (0.54, 0.45, 0.12, 0.13)),
-            ("model", list(MODELS), r["model"], self.set_model, (0.67, 0.45, 0.18, 0.49)),
-            ("output", list(OUTPUTS), "colour", self.set_output, (0.86, 0.7, 0.13, 0.24)),
-            ("colour", list(COLORS), None, self.set_color, (0.86, 0.45, 0.13, 0.21)),
-        ]
-        for name, labels, active, callback, rect in radios:
-            ax = fig.add_axes(rect)
-            ax.set_title(name, fontsize="small")
-            buttons = RadioButtons(ax, labels, active=labels.index(active) if active in labels else 0)
-            for text in buttons.labels:
-                text.set_fontsize("small")
-            buttons.on_clicked(callback)
-            self.widgets[name] = buttons
-        values = {name: self._slider_value(name) for name in SLIDERS}
-        for k, (name, (_, low, high)) in enumerate(SLIDERS.items()):
-            ax = fig.add_axes((0.62, 0.38 - 0.045 * k, 0.3, 0.03))
-            slider = Slider(ax, name, low, high, valinit=min(max(values[name], low), high))
-            slider.on_changed(lambda value, name=name: self.set_value(name, value))
-            self.widgets[name] = slider
-        self._show_parameter()
-
-    def _show_parameter(self) -> None:
-        """Give the parameter slider the current model's key, range and value (no re-render)."""
-        slider = self.widgets.get("parameter")
-        if slider is None:
-            return
-        moved = MODEL_PARAMETER[self.scene.render["model"]]
-        key, low, high = moved if moved is not None else ("(no parameter)", 0.0, 1.0)
-        slider.label.set_text(key)
-        slider.valmin, slider.valmax = low, high
-        slider.ax.set_xlim(low, high)
-        slider.eventson = False  # the scene already holds this value
-        slider.set_val(min(max(self._slider_value("parameter"), low), high))
-        slider.eventson = True
-
-    def _slider_value(self, name: str) -> float:
+    def slider_value(self, name: str) -> float:
+        """The scene value a slider stands at (for ``parameter``, the model's parameter or 0)."""
         if name == "parameter":
-            moved = MODEL_PARAMETER[self.scene.render["model"]]
+            moved = self.parameter()
             return float(self.scene.material[moved[0]]) if moved is not None else 0.0
         key = SLIDERS[name][0]
         if isinstance(key, str):
@@ -249,13 +242,248 @@ class Viewer:
             return float(getattr(self.scene, section)[field])
         return float(self.light_position()[key])
 
+    def _update(self, changes: dict) -> None:
+        if changes:
+            self.scene = self.scene.with_values(changes)
+        self.image = self.render()
 
-def open_viewer(scene=None, size: int = 256) -> Viewer:
-    """Open the viewer in a matplotlib window (blocks until the window is closed)."""
+    def title(self) -> str:
+        r = self.scene.render
+        return f"{r['shading']} shading, {r['model']} model, {self.output}"
+
+
+class Viewer(ViewerState):
+    """The viewer as matplotlib widgets: the image on the left, the controls on the right.
+
+    Parameters
+    ----------
+    scene, size
+        As for :class:`ViewerState`.
+    figure : matplotlib.figure.Figure, optional
+        The figure to draw into (default: a new one, attached to no window). On a canvas that
+        can blit (every GUI backend, and Agg), a slider move redraws only the image and the slider.
+
+    Attributes
+    ----------
+    widgets : dict
+        Each control by name: :class:`~matplotlib.widgets.RadioButtons` for ``mesh``, ``shading``,
+        ``model``, ``output``, ``colour``; a :class:`~matplotlib.widgets.Slider` per :data:`SLIDERS`
+        key. The ``parameter`` slider stands at log10 of a shininess.
+    """
+
+    def __init__(self, scene=None, size=256, figure: Figure | None = None):
+        super().__init__(scene, size)
+        self.figure = figure if figure is not None else Figure(figsize=(11, 7))
+        self._background = None
+        self._build()
+
+    @property
+    def blitting(self) -> bool:
+        return self.figure.canvas.supports_blit
+
+    # --- matplotlib widget callbacks -----------------------------------------------------
+
+    def set_model(self, label: str) -> None:
+        super().set_model(label)
+        self._show_parameter()
+        self._redraw_all()
+
+    def _radio(self, method):
+        """A radio callback: change the scene, then one full redraw (a click, not a drag)."""
+
+        def changed(label: str) -> None:
+            method(label)
+            self._redraw_all()
+
+        return changed
+
+    def _slider_moved(self, name: str, position: float) -> None:
+        slider = self.widgets[name]
+        if name == "parameter":
+            value = self._from_position(position)
+            slider.valtext.set_text(f"{value:.3g}")
+        else:
+            value = position
+        self.set_value(name, value)
+        self.shown.set_data(self.image)
+        self._blit(slider)
+
+    def _is_log(self) -> bool:
+        moved = self.parameter()
+        return moved is not None and moved[0] in LOG_PARAMETERS
+
+    def _from_position(self, position: float) -> float:
+        return 10.0**position if self._is_log() else position
+
+    def _to_position(self, value: float) -> float:
+        return math.log10(value) if self._is_log() else value
+
+    # --- drawing -------------------------------------------------------------------------
+
+    def _animated(self) -> list:
+        """The artists a slider move changes: the image, and each slider's bar, handle and value."""
+        moving = [self.shown]
+        for name in SLIDERS:
+            slider = self.widgets[name]
+            moving += [slider.poly, slider._handle, slider.valtext]
+        return moving
+
+    def _on_draw(self, _event) -> None:
+        """After a full redraw: keep a copy of the figure without the animated artists, then draw them."""
+        self._background = self.figure.canvas.copy_from_bbox(self.figure.bbox)
+        for artist in self._animated():
+            self.figure.draw_artist(artist)
+
+    def _blit(self, slider: Slider) -> None:
+        """Redraw only the image and ``slider`` on the saved background, and show just those regions."""
+        canvas = self.figure.canvas
+        if not self.blitting or self._background is None:
+            canvas.draw_idle()
+            return
+        canvas.restore_region(self._background)
+        for artist in self._animated():
+            self.figure.draw_artist(artist)
+        renderer = canvas.get_renderer()
+        for region in (self.image_axes.bbox, self._slider_region(slider, renderer)):
+            canvas.blit(region)
+
+    @staticmethod
+    def _slider_region(slider: Slider, renderer) -> Bbox:
+        """The slider's axes, its handle (which overhangs the ends) and its value text."""
+        return Bbox.union(
+            [
+                slider.ax.bbox,
+                slider.valtext.get_window_extent(renderer),
+                slider._handle.get_window_extent(renderer),
+            ]
+        ).expanded(1.05, 1.2)
+
+    def _redraw_all(self) -> None:
+        self.shown.set_data(self.image)
+        self.image_axes.set_title(self.title())
+        self.figure.canvas.draw_idle()
+
+    # --- layout --------------------------------------------------------------------------
+
+    def _build(self) -> None:
+        fig = self.figure
+        self.image_axes = fig.add_axes((0.02, 0.04, 0.5, 0.9))
+        self.image_axes.set_axis_off()
+        # Bilinear: the image is enlarged smoothly to the axes, its aspect ratio kept.
+        self.shown = self.image_axes.imshow(self.image, interpolation="bilinear")
+        self.image_axes.set_title(self.title())
+        self.widgets: dict = {}
+        r = self.scene.render
+        colours, colour = self.color_choices()
+        radios = [
+            ("mesh", ["scene", *MESHES], "scene", self.set_mesh, (0.55, 0.62, 0.12, 0.32)),
+            ("shading", list(SHADINGS), r["shading"], self.set_shading, (0.55, 0.45, 0.12, 0.13)),
+            ("model", list(MODELS), r["model"], self.set_model, (0.68, 0.45, 0.18, 0.49)),
+            ("output", list(OUTPUTS), "colour", self.set_output, (0.87, 0.70, 0.12, 0.24)),
+            ("colour", colours, colour, self.set_color, (0.87, 0.42, 0.12, 0.24)),
+        ]
+        for name, labels, active, callback, rect in radios:
+            ax = fig.add_axes(rect)
+            ax.set_title(name, fontsize="small")
+            buttons = RadioButtons(ax, labels, active=labels.index(active) if active in labels else 0)
+            for text in buttons.labels:
+                text.set_fontsize("small")
+            buttons.on_clicked(callback if name == "model" else self._radio(callback))
+            self.widgets[name] = buttons
+        for k, (name, (_, low, high)) in enumerate(SLIDERS.items()):
+            ax = fig.add_axes((0.66, 0.34 - 0.045 * k, 0.25, 0.03))
+            value = min(max(self.slider_value(name), low), high)
+            slider = Slider(ax, name, low, high, valinit=value, initcolor="none")
+            # The handle overhangs the bar's ends by its radius: keep both texts clear of it.
+            slider.label.set_position((-0.05, 0.5))
+            slider.valtext.set_position((1.05, 0.5))
+            slider.drawon = False  # this viewer blits the slider itself
+            slider.on_changed(lambda position, name=name: self._slider_moved(name, position))
+            self.widgets[name] = slider
+        if self.blitting:
+            for artist in self._animated():
+                artist.set_animated(True)
+            fig.canvas.mpl_connect("draw_event", self._on_draw)
+        self._show_parameter()
+
+    def _show_parameter(self) -> None:
+        """Give the parameter slider the current model's key, range (log10 for a shininess) and value."""
+        slider = self.widgets["parameter"]
+        moved = self.parameter()
+        key, low, high = moved if moved is not None else ("(no parameter)", 0.0, 1.0)
+        slider.label.set_text(key)
+        slider.valmin, slider.valmax = self._to_position(low), self._to_position(high)
+        slider.ax.set_xlim(slider.valmin, slider.valmax)
+        slider.eventson = False  # the scene already holds this value
+        value = min(max(self.slider_value("parameter"), low), high)
+        slider.set_val(self._to_position(value))
+        slider.eventson = True
+        slider.valtext.set_text(f"{value:.3g}")
+
+
+def has_display() -> bool:
+    """Whether a window can be opened: on Linux and the BSDs an X11 or Wayland display is named."""
+    if sys.platform.startswith(("linux", "freebsd", "openbsd", "netbsd")):
+        return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    return True
+
+
+def open_viewer(scene=None, size=256) -> Viewer:
+    """Open the viewer in a matplotlib window and block until it is closed.
+
+    Parameters
+    ----------
+    scene : str, os.PathLike, dict or Scene, optional
+        The scene to show (default: a lit sphere).
+    size : int or (int, int), default 256
+        The image's longer side in pixels, or ``(width, height)``.
+
+    Returns
+    -------
+    Viewer
+        The viewer, as it was when the window closed.
+
+    Raises
+    ------
+    ValueError
+        If there is no display to open a window on (the command line prints it in one line and
+        exits with code 2).
+    """
     from matplotlib import pyplot
 
+    if not has_display():
+        raise ValueError(
+            "view: no display to open a window on (DISPLAY is not set); in Jupyter use "
+            "raster_edu.teaching.viewer.notebook(scene)"
+        )
     figure = pyplot.figure(figsize=(11, 7))
+    if type(figure.canvas).required_interactive_framework is None:
+        pyplot.close(figure)
+        raise ValueError(f"view: matplotlib's backend {pyplot.get_backend()!r} cannot open a window")
     figure.canvas.manager.set_window_title("raster-edu viewer")
     viewer = Viewer(scene, size=size, figure=figure)
     pyplot.show()
     return viewer
+
+
+def notebook(scene=None, size=256):
+    """The viewer in Jupyter: the image and the same controls as ipywidgets.
+
+    Needs the ``notebook`` extra (``pip install -e ".[notebook]"``).
+
+    Parameters
+    ----------
+    scene : str, os.PathLike, dict or Scene, optional
+        The scene to show (default: a lit sphere).
+    size : int or (int, int), default 256
+        The image's longer side in pixels, or ``(width, height)``.
+
+    Returns
+    -------
+    ipywidgets.Widget
+        The viewer; a notebook shows it when it ends a cell. Its ``state`` attribute is the
+        :class:`ViewerState` the controls drive.
+    """
+    from raster_edu.teaching.notebook_viewer import notebook_viewer
+
+    return notebook_viewer(ViewerState(scene, size))

@@ -1,0 +1,68 @@
+"""Sphinx configuration of the raster_edu documentation site.
+
+Build it with ``sphinx-build -W -b html docs docs/_build/html``. The lesson, gallery, worked
+example and scene-file pages are written at build time by the extensions in ``docs/_ext``
+(from ``lessons/``, ``scenes/``, ``worked_examples/`` and the scene schema), so they follow the
+code; the lessons are executed by myst-nb through a Jupyter kernel.
+"""
+
+import os
+import sys
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+sys.path.insert(0, str(DOCS / "_ext"))
+
+# The lessons read these when the kernel runs them: a small image keeps the build inside CI's
+# time, and their figure files go under _build, not into the source tree.
+os.environ.setdefault("RASTER_EDU_LESSON_SIZE", "128")
+os.environ.setdefault("RASTER_EDU_LESSON_OUT", str(DOCS / "_build" / "lesson_output"))
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+project = "raster_edu"
+author = "the raster_edu authors"
+copyright = "the raster_edu authors"
+
+extensions = [
+    "sphinx.ext.autodoc",
+    "numpydoc",
+    "sphinx.ext.intersphinx",
+    "sphinx-mathjax-offline",
+    "sphinxarg.ext",
+    "sphinx_copybutton",
+    "myst_nb",
+    "lesson_pages",
+    "example_pages",
+    "gallery",
+    "scene_reference",
+]
+
+exclude_patterns = ["_build", "_ext", "conf.py", "lessons/_files", "**/.ipynb_checkpoints", "jupyter_execute"]
+source_suffix = {".rst": "restructuredtext", ".md": "myst-nb"}
+# The lessons are jupytext percent-format scripts; myst-nb reads them as notebooks.
+nb_custom_formats = {".py": ["jupytext.reads", {"fmt": "py:percent"}]}
+nb_execution_mode = "cache"
+nb_execution_cache_path = str(DOCS / "_build" / "jupyter_cache")
+nb_execution_timeout = 600
+nb_execution_raise_on_error = True
+nb_execution_show_tb = True
+nb_kernel_rgx_aliases = {".*": "python3"}
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
+
+autodoc_typehints = "none"  # numpydoc's Parameters section states types and shapes
+autodoc_member_order = "bysource"
+numpydoc_show_class_members = False
+numpydoc_xref_param_type = False
+
+intersphinx_mapping = {}
+
+html_theme = "pydata_sphinx_theme"
+html_title = "raster_edu"
+html_static_path = ["_static"]
+html_css_files = ["gallery.css"]
+html_theme_options = {
+    "navigation_with_keys": False,
+    "show_toc_level": 2,
+    "secondary_sidebar_items": ["page-toc", "sourcelink"],
+}
+html_show_sourcelink = False
