@@ -20,7 +20,8 @@ OUT = DOCS / "examples"
 
 def example_page(name: str, module) -> str:
     statement = "\n\n".join(
-        RST_SPECIAL.sub(r"\\\1", " ".join(paragraph.split())) for paragraph in module.STATEMENT.strip().split("\n\n")
+        RST_SPECIAL.sub(r"\\\1", " ".join(paragraph.split()))
+        for paragraph in module.STATEMENT.strip().split("\n\n")
     )
     tables = report.to_text("", "", module.solve()).lstrip("\n")
     page = heading(module.TITLE) + f"\n{statement}\n\n"

@@ -83,7 +83,9 @@ def write_scene_pages() -> str:
         write_if_changed(OUT / "thumbs" / name, png(frame.color, THUMB_WIDTH))
         page = f"scene_{path.stem}"
         command = f"raster-edu render scenes/{path.name} -o {name}"
-        write_if_changed(OUT / f"{page}.rst", scene_page(path.name, scene_comment(path), name, command, path.name))
+        write_if_changed(
+            OUT / f"{page}.rst", scene_page(path.name, scene_comment(path), name, command, path.name)
+        )
         figures.append(thumbnail(page, name, path.name))
     return "".join(figures)
 
@@ -103,8 +105,8 @@ def write_grid_pages() -> str:
             page = f"grid_{model}_{shading}"
             title = f"{GRID_SCENE}: {model} model, {shading} shading"
             intro = (
-                f"The scene ``scenes/{GRID_SCENE}`` with ``render.model = \"{model}\"`` and "
-                f"``render.shading = \"{shading}\"``; the model's parameters take their defaults "
+                f'The scene ``scenes/{GRID_SCENE}`` with ``render.model = "{model}"`` and '
+                f'``render.shading = "{shading}"``; the model\'s parameters take their defaults '
                 "(see :doc:`../reference/scene_file`).\n"
             )
             command = (

@@ -71,7 +71,11 @@ def accepted(scene: dict, set_value, default) -> str:
     if isinstance(default, str) or default is None:
         message = rejection(scene, set_value, WORD) or ""
         found = re.search(r"is not one of (.*?)(?: \(did you mean.*)?$", message)
-        return "one of " + ", ".join(f"``{word}``" for word in found.group(1).split(", ")) if found else "a string"
+        return (
+            "one of " + ", ".join(f"``{word}``" for word in found.group(1).split(", "))
+            if found
+            else "a string"
+        )
     if isinstance(default, list):
         probes = ([-1.0] * len(default), [1e300] * len(default))
         bounds = [_bound_text(rejection(scene, set_value, probe)) for probe in probes]
@@ -156,15 +160,27 @@ def mesh_text() -> str:
         for key, parameter in inspect.signature(build).parameters.items():
             base = {"mesh": {"primitive": primitive}}
             default = parameter.default
-            rows.append((f"``{key}``", type_name(default), literal(default), accepted(base, setter("mesh", key), default), ""))
-        text += f"``primitive = \"{primitive}\"``\n\n" + (table(rows) if rows else "No parameters.\n\n")
+            rows.append(
+                (
+                    f"``{key}``",
+                    type_name(default),
+                    literal(default),
+                    accepted(base, setter("mesh", key), default),
+                    "",
+                )
+            )
+        text += f'``primitive = "{primitive}"``\n\n' + (table(rows) if rows else "No parameters.\n\n")
     return text
 
 
 def material_text() -> str:
     text = heading("[material]", "-")
-    text += "\nThe lighting equation's coefficients, read by every model:\n\n" + table(section_rows("material"))
-    readers = {key: [model for model, keys in MODEL_KEYS.items() if key in keys] for key in MATERIAL_PARAMETERS}
+    text += "\nThe lighting equation's coefficients, read by every model:\n\n" + table(
+        section_rows("material")
+    )
+    readers = {
+        key: [model for model, keys in MODEL_KEYS.items() if key in keys] for key in MATERIAL_PARAMETERS
+    }
     rows = []
     for key, (default, _) in MATERIAL_PARAMETERS.items():
         model = readers[key][0]
