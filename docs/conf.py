@@ -17,7 +17,10 @@ sys.path.insert(0, str(DOCS / "_ext"))
 # time, and their figure files go under _build, not into the source tree.
 os.environ.setdefault("RASTER_EDU_LESSON_SIZE", "128")
 os.environ.setdefault("RASTER_EDU_LESSON_OUT", str(DOCS / "_build" / "lesson_output"))
-os.environ.setdefault("MPLBACKEND", "Agg")
+# The kernel shows a lesson's Figure as a PNG through matplotlib's inline backend, whatever
+# backend the shell that runs the build asks for; progress bars would be widgets on the page.
+os.environ["MPLBACKEND"] = "module://matplotlib_inline.backend_inline"
+os.environ["TQDM_DISABLE"] = "1"
 
 project = "raster_edu"
 author = "the raster_edu authors"
@@ -47,6 +50,8 @@ nb_execution_timeout = 600
 nb_execution_raise_on_error = True
 nb_execution_show_tb = True
 nb_kernel_rgx_aliases = {".*": "python3"}
+# No widget scripts from a CDN: the pages hold no live widgets, and the site works offline.
+nb_ipywidgets_js = {}
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
 
 autodoc_typehints = "none"  # numpydoc's Parameters section states types and shapes
@@ -60,6 +65,10 @@ html_theme = "pydata_sphinx_theme"
 html_title = "raster_edu"
 html_static_path = ["_static"]
 html_css_files = ["gallery.css"]
+html_favicon = "_static/favicon.svg"
+html_context = {"default_mode": "light"}
+# The gallery's grid needs the page's width: no section list beside it.
+html_sidebars = {"gallery/index": []}
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,

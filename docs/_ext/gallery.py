@@ -126,7 +126,8 @@ def write_gallery(app) -> None:
     scenes = write_scene_pages()
     grid = write_grid_pages()
     index = (
-        heading("Gallery")
+        ":html_theme.sidebar_secondary.remove: true\n\n"
+        + heading("Gallery")
         + "\nEvery picture here was rendered by ``raster_edu.render`` when this site was built.\n"
         "Click one for its scene file and the command that draws it.\n\n"
         + heading("Example scenes", "-")

@@ -1,7 +1,8 @@
 """The lessons as pages: every ``lessons/NN_*.py`` becomes ``docs/lessons/NN_*.py``, read by myst-nb.
 
 The page is the lesson itself (jupytext percent format) with one Markdown cell added after its
-title, linking the unchanged script and the same lesson as a notebook (converted by jupytext).
+title, linking the unchanged script and the same lesson as a notebook (converted by jupytext),
+and one hidden cell that turns on matplotlib's inline display.
 myst-nb executes the page at build time, so its figures are the ones the code draws today; the
 lessons render at ``RASTER_EDU_LESSON_SIZE`` pixels (conf.py sets a small side).
 """
@@ -29,6 +30,10 @@ def with_download_cell(text: str, stem: str) -> str:
         f"# Download this lesson: {{download}}`{stem}.py <_files/{stem}.py>` (the script) or "
         f"{{download}}`{stem}.ipynb <_files/{stem}.ipynb>` (a notebook). Run it with "
         f"`raster-edu lesson run {stem[:2]}`.\n\n"
+        # A lesson's cell shows the Figure it returns once the inline backend has registered
+        # IPython's PNG formatter, which happens only when pyplot or this magic loads it.
+        '# %% tags=["remove-cell"]\n'
+        'get_ipython().run_line_magic("matplotlib", "inline")\n\n'
     )
     return text[: cells[1]] + links + text[cells[1] :]
 
