@@ -24,6 +24,9 @@ def lobe_ratio(lobe, value, delta):
         return r.blinn_phong(Z, tilted(2 * delta), Z, value)
     if lobe == "gaussian":
         return r.gaussian(Z, tilted(2 * delta), Z, value)
+    if lobe == "torrance-sparrow":
+        norm = mf.gaussian_facets_norm(value)
+        return mf.gaussian_facets(np.cos(delta), value, norm) / mf.gaussian_facets(1.0, value, norm)
     distribution = mf.ggx if lobe == "ggx" else mf.beckmann
     return distribution(np.cos(delta), value) / distribution(1.0, value)
 
@@ -38,6 +41,8 @@ CASES = [
     (0.25, "gaussian", "ggx"),
     (0.5, "beckmann", "blinn-phong"),
     (10.0, "phong", "gaussian"),
+    (0.3, "torrance-sparrow", "beckmann"),
+    (64.0, "blinn-phong", "torrance-sparrow"),
 ]
 
 

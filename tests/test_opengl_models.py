@@ -27,6 +27,13 @@ CASES = {
     ),
     "oren-nayar": ("oren-nayar", {"sigma": 0.8, "kd": 0.9}),
     "ward": ("ward", {"alpha_x": 0.08, "alpha_y": 0.35, "tangent_axis": [0.0, 1.0, 1.0]}),
+    "lafortune-defaults": ("lafortune", {}),
+    "lafortune-anisotropic-retro": (
+        "lafortune",
+        {"lobes": [[-1.2, -0.6, 1.0, 12.0], [0.9, 0.9, 0.9, 6.0]], "tangent_axis": [1, 1, 0], "ks": 0.8},
+    ),
+    "torrance-sparrow-defaults": ("torrance-sparrow", {}),
+    "torrance-sparrow-rough-ior": ("torrance-sparrow", {"roughness": 0.6, "ior": 2.2, "ks": 1.0}),
 }
 
 

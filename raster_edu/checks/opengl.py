@@ -234,8 +234,12 @@ class ReferenceRenderer:
             P_DENOMINATOR,
             P_DISTRIBUTION,
             P_F0,
+            P_FACET_NORM,
             P_GEOMETRY,
+            P_IOR,
+            P_LOBES,
             P_M,
+            P_N_LOBES,
             P_ROUGHNESS,
             P_SIGMA,
             P_TANGENT_AXIS,
@@ -275,6 +279,10 @@ class ReferenceRenderer:
         ):
             values[name] = int(params[slot])
         values["tangent_axis"] = tuple(params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3])
+        values["ts_ior"] = params[P_IOR]
+        values["ts_norm"] = params[P_FACET_NORM]
+        values["n_lobes"] = int(params[P_N_LOBES])
+        values["lobes"] = [tuple(lobe) for lobe in params[P_LOBES:].reshape(-1, 4)]
         lights = np.zeros((MAX_LIGHTS, lighting.lights.shape[1] if len(lighting.lights) else 16))
         lights[: len(lighting.lights)] = lighting.lights
         values["light_type"] = [int(t) for t in lights[:, L_TYPE]]

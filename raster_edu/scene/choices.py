@@ -26,6 +26,8 @@ MODELS = {
     "cook-torrance": 6,
     "oren-nayar": 7,
     "ward": 8,
+    "lafortune": 9,
+    "torrance-sparrow": 10,
 }
 
 # The material keys each model reads (besides color, specular_color, ka, kd, ks, which belong to
@@ -40,6 +42,8 @@ MODEL_KEYS = {
     "cook-torrance": ("roughness", "metallic", "f0", "ior", "distribution", "geometry", "denominator"),
     "oren-nayar": ("sigma",),
     "ward": ("alpha_x", "alpha_y", "tangent_axis"),
+    "lafortune": ("lobes", "tangent_axis"),
+    "torrance-sparrow": ("roughness", "f0", "ior"),
 }
 
 # Selectors of the Cook-Torrance terms (raster_edu.shade.microfacet): name -> id.

@@ -14,7 +14,35 @@ from collections.abc import Mapping
 import numpy as np
 
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS
-from raster_edu.scene.validation import as_choice, as_color, as_direction, as_number, check_keys
+from raster_edu.scene.validation import (
+    as_choice,
+    as_color,
+    as_direction,
+    as_number,
+    as_vector,
+    check_keys,
+)
+
+MAX_LOBES = 4  # Lafortune lobes a material may have (each takes four slots of the kernels' vector)
+# The default Lafortune lobe [-c, -c, c, n] is normalised Phong with n = 20: C·(u∘v) = c (R·V), and
+# c^n = (n + 2)/(2π) makes it the BRDF (n + 2)/(2π) (R·V)^n (raster_edu.shade.reflection.lafortune).
+_C20 = round(((20.0 + 2.0) / (2.0 * np.pi)) ** (1.0 / 20.0), 6)
+DEFAULT_LOBES = [[-_C20, -_C20, _C20, 20.0]]
+
+
+def as_lobes(value, field: str) -> list:
+    """Lafortune lobes: a list of 1 to :data:`MAX_LOBES` entries ``[Cx, Cy, Cz, n]``, ``n ≥ 0``."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
+        raise ValueError(f"{field}: a {type(value).__name__} is not a list of [Cx, Cy, Cz, n] lobes")
+    if not 1 <= len(value) <= MAX_LOBES:
+        raise ValueError(f"{field}: {len(value)} lobes; give 1 to {MAX_LOBES}")
+    lobes = []
+    for i, lobe in enumerate(value):
+        c = as_vector(lobe, 4, f"{field}[{i}]")
+        as_number(float(c[3]), f"{field}[{i}][3] (the exponent n)", minimum=0.0, maximum=10000.0)
+        lobes.append(c.tolist())
+    return lobes
+
 
 # Reflection-model parameters: default and how each is checked. ``ior`` has no default: it is the
 # alternative to ``f0`` (f0 = ((ior − 1)/(ior + 1))²).
@@ -33,6 +61,7 @@ MATERIAL_PARAMETERS: dict = {
     "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
     "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
     "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: as_direction(v, f)),
+    "lobes": (DEFAULT_LOBES, as_lobes),
 }
 
 

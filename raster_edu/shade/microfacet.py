@@ -67,6 +67,63 @@ def schlick_fresnel(cos_theta, f0):
 
 
 @helper
+def fresnel_dielectric(cos_theta, eta):
+    """The exact Fresnel reflectance of unpolarised light at a dielectric boundary.
+
+    ``cos θ`` is the cosine of the angle of incidence (clamped to [0, 1]) and ``eta`` the ratio of
+    the refractive indices, far side over near side. With ``g² = η² − 1 + cos²θ``::
+
+        F = ½ · (g − c)²/(g + c)² · (1 + (c(g + c) − 1)² / (c(g − c) + 1)²),   c = cos θ
+
+    (Fresnel's equations averaged over both polarisations, in the form Cook & Torrance 1982 print).
+    ``g² < 0`` is total internal reflection (light inside the denser medium): ``F = 1``. At normal
+    incidence ``F = ((η − 1)/(η + 1))²``, :func:`f0_from_ior`.
+    """
+    c = min(max(cos_theta, 0.0), 1.0)
+    g2 = eta * eta - 1.0 + c * c
+    if g2 < 0.0:
+        return 1.0
+    g = np.sqrt(g2)
+    if g + c == 0.0:
+        return 1.0  # grazing light on a boundary of equal indices: nothing to divide by
+    a = (g - c) / (g + c)
+    b = (c * (g + c) - 1.0) / (c * (g - c) + 1.0)
+    return 0.5 * a * a * (1.0 + b * b)
+
+
+@helper
+def gaussian_facets(n_dot_h, m, norm):
+    """Torrance & Sparrow's facet distribution: facet slope angles Gaussian about the normal,
+    ``D = exp(−(α/m)²) / K``, ``α = ∠(N, H)`` in radians, ``m`` its width (``roughness``).
+
+    Torrance & Sparrow 1967 took the facets' angles to the mean surface as normally distributed;
+    ``K = 2π ∫₀^{π/2} exp(−(α/m)²) cos α sin α dα`` (:func:`gaussian_facets_norm`) makes
+    ``∫ D (N·H) dω = 1`` over the hemisphere, as every microfacet distribution here must.
+    """
+    if n_dot_h <= 0.0:
+        return 0.0
+    angle = np.arccos(min(n_dot_h, 1.0))
+    return np.exp(-((angle / m) ** 2)) / norm
+
+
+def gaussian_facets_norm(m: float, nodes: int = 512) -> float:
+    """The normalisation ``K`` of :func:`gaussian_facets` for width ``m``, by Gauss-Legendre
+    quadrature over α in [0, π/2] (the integral has no closed form on the hemisphere; for small
+    ``m`` it tends to ``π m²``)."""
+    x, w = np.polynomial.legendre.leggauss(nodes)
+    alpha = 0.25 * np.pi * (x + 1.0)
+    integrand = np.exp(-((alpha / m) ** 2)) * np.cos(alpha) * np.sin(alpha)
+    return float(2.0 * np.pi * 0.25 * np.pi * np.dot(w, integrand))
+
+
+def ior_from_f0(f0: float) -> float:
+    """The refractive index whose normal-incidence reflectance is ``f0`` (inverse of
+    :func:`f0_from_ior`): ``ior = (1 + √f0)/(1 − √f0)``; ``f0`` below 1."""
+    root = np.sqrt(f0)
+    return float((1.0 + root) / (1.0 - root))
+
+
+@helper
 def cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h):
     """Cook-Torrance masking/shadowing ``G = min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))``.
 

@@ -32,6 +32,7 @@ from numba import njit
 
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
+from raster_edu.scene.materials import MAX_LOBES
 from raster_edu.shade.microfacet import (
     D_GGX,
     DENOM_PI,
@@ -39,7 +40,11 @@ from raster_edu.shade.microfacet import (
     beckmann,
     cook_torrance_geometry,
     f0_from_ior,
+    fresnel_dielectric,
+    gaussian_facets,
+    gaussian_facets_norm,
     ggx,
+    ior_from_f0,
     schlick_fresnel,
     smith_ggx_geometry,
 )
@@ -49,6 +54,7 @@ from raster_edu.shade.microfacet import (
 LAMBERT, PHONG, BLINN_PHONG, GAUSSIAN = (MODELS[m] for m in ("lambert", "phong", "blinn-phong", "gaussian"))
 PHONG_NORMALIZED, BLINN_PHONG_NORMALIZED = MODELS["phong-normalized"], MODELS["blinn-phong-normalized"]
 COOK_TORRANCE, OREN_NAYAR, WARD = MODELS["cook-torrance"], MODELS["oren-nayar"], MODELS["ward"]
+LAFORTUNE, TORRANCE_SPARROW = MODELS["lafortune"], MODELS["torrance-sparrow"]
 
 # Layout of the material parameter vector handed to kernels (one slot per key, so a lesson can
 # read any value back by name).
@@ -63,7 +69,11 @@ P_SIGMA = 7
 P_ALPHA_X = 8
 P_ALPHA_Y = 9
 P_TANGENT_AXIS = 10  # 3 values
-N_PARAMS = 13
+P_IOR = 13  # Torrance-Sparrow's refractive index (from f0 where f0 was given)
+P_FACET_NORM = 14  # the normalisation K of Torrance-Sparrow's Gaussian facets
+P_N_LOBES = 15
+P_LOBES = 16  # MAX_LOBES × (Cx, Cy, Cz, n)
+N_PARAMS = P_LOBES + 4 * MAX_LOBES
 
 
 @helper
@@ -302,6 +312,60 @@ def ward(n, l, v, alpha_x, alpha_y, axis):
 
 
 @helper
+def lafortune(n, l, v, params):
+    """Lafortune's generalised cosine lobes (Lafortune, Foo, Torrance & Greenberg 1997, "Non-Linear
+    Approximation of Reflectance Functions", eq. 5), BRDF ``f = Σᵢ max(Cx,i Lx Vx + Cy,i Ly Vy +
+    Cz,i Lz Vz, 0)^nᵢ`` in the local frame (x = T, y = B, z = N; :func:`ward_tangent`).
+
+    Each lobe ``[Cx, Cy, Cz, n]`` weighs the products of L's and V's local coordinates: with
+    ``−Cx = −Cy = Cz = c`` the base is ``c (R·V)`` (Phong's mirror lobe, scaled), with all three equal
+    it is ``c (L·V)`` (a retro-reflective lobe), with ``|Cx| ≠ |Cy|`` it is anisotropic and with
+    ``Cz < −Cx`` it leans off-specular towards grazing angles. The lobes' scale is in the C's:
+    ``c^n = (n + 2)/(2π)`` is normalised Phong. Factor ``π f (N·L)``; zero where ``N·L ≤ 0``.
+    The lobes are ``params[P_LOBES:]``, ``params[P_N_LOBES]`` of them.
+    """
+    n_dot_l = dot(n, l)
+    if n_dot_l <= 0.0:
+        return 0.0
+    t, b = ward_tangent(n, params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3])
+    lx, ly, lz = dot(l, t), dot(l, b), n_dot_l
+    vx, vy, vz = dot(v, t), dot(v, b), dot(v, n)
+    f = 0.0
+    for i in range(int(params[P_N_LOBES])):
+        k = P_LOBES + 4 * i
+        base = params[k] * lx * vx + params[k + 1] * ly * vy + params[k + 2] * lz * vz
+        if base > 0.0:
+            f += base ** params[k + 3]
+    return np.pi * f * n_dot_l
+
+
+@helper
+def torrance_sparrow(n, l, v, roughness, ior, norm):
+    """Torrance-Sparrow specular factor (Torrance & Sparrow 1967, "Theory for Off-Specular
+    Reflection From Roughened Surfaces"), BRDF ``f = F · D · G / (4 (N·L)(N·V))``:
+
+    - ``D``: Gaussian facet angles, :func:`gaussian_facets` with width ``roughness`` (radians)
+      and normalisation ``norm``;
+    - ``G``: the V-cavity masking and shadowing of their paper,
+      ``min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))`` (:func:`cook_torrance_geometry`);
+    - ``F``: the exact dielectric Fresnel term at ``cos θ = V·H`` with index ``ior``
+      (:func:`fresnel_dielectric`), which is what pushes the lobe off-specular at grazing light.
+
+    Factor ``π f (N·L) = π F D G / (4 N·V)``; zero where ``N·L ≤ 0`` or ``N·V ≤ 0``.
+    """
+    n_dot_l = dot(n, l)
+    n_dot_v = dot(n, v)
+    if n_dot_l <= 0.0 or n_dot_v <= 0.0:
+        return 0.0
+    h = halfway(l, v)
+    n_dot_h = dot(n, h)
+    v_dot_h = dot(v, h)
+    d = gaussian_facets(n_dot_h, roughness, norm)
+    g = cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h)
+    return np.pi * fresnel_dielectric(v_dot_h, ior) * d * g / (4.0 * n_dot_v)
+
+
+@helper
 def cook_torrance(n, l, v, params):
     """Cook-Torrance specular factor ``π · ρs · max(N·L, 0)`` with ``ρs`` from
     :func:`cook_torrance_brdf` and the selectors in ``params``."""
@@ -343,6 +407,10 @@ def reflection_factors(model, n, l, v, params):
     if model == WARD:
         axis = params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3]
         return diffuse, ward(n, l, v, params[P_ALPHA_X], params[P_ALPHA_Y], axis)
+    if model == LAFORTUNE:
+        return diffuse, lafortune(n, l, v, params)
+    if model == TORRANCE_SPARROW:
+        return diffuse, torrance_sparrow(n, l, v, params[P_ROUGHNESS], params[P_IOR], params[P_FACET_NORM])
     return diffuse, 0.0
 
 
@@ -366,7 +434,15 @@ def material_params(model: str, material: dict) -> np.ndarray:
     if model == "ward":
         params[P_ALPHA_X] = material["alpha_x"]
         params[P_ALPHA_Y] = material["alpha_y"]
+    if "tangent_axis" in keys:
         params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3] = normalize(
             np.asarray(material["tangent_axis"], dtype=float)
         )
+    if model == "torrance-sparrow":
+        params[P_IOR] = material["ior"] if "ior" in material else ior_from_f0(material["f0"])
+        params[P_FACET_NORM] = gaussian_facets_norm(material["roughness"])
+    if model == "lafortune":
+        lobes = np.asarray(material["lobes"], dtype=float)
+        params[P_N_LOBES] = len(lobes)
+        params[P_LOBES : P_LOBES + lobes.size] = lobes.ravel()
     return params

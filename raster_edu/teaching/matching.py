@@ -13,6 +13,7 @@ another and says how. Two methods:
   blinn-phong         cosⁿδ                                   acos(2^(−1/n))
   phong               cosⁿψ, ψ = ∠(R, V) ≈ 2δ                 ½ acos(2^(−1/n))
   gaussian            exp(−(δ/m)²)                            m √(ln 2)
+  torrance-sparrow    D(δ)/D(0) = exp(−(δ/m)²)                m √(ln 2)
   beckmann            D(δ) / D(0)                             root of tan²δ/m² + 4 ln cos δ = ln 2
   ggx                 D(δ) / D(0)                             acos √((1 − √2 α²)/(1 − α²))
   ==================  ======================================  =========================
@@ -38,6 +39,7 @@ LOBES = {
     "phong-normalized": "shininess",
     "blinn-phong-normalized": "shininess",
     "gaussian": "m",
+    "torrance-sparrow": "roughness",
     "beckmann": "roughness",
     "ggx": "roughness",
 }
@@ -54,8 +56,9 @@ class Match:
 
 
 def _shape(lobe: str) -> str:
-    """The lobe shape behind a name: the normalised variants share their model's shape."""
-    return lobe.removesuffix("-normalized")
+    """The lobe shape behind a name: the normalised variants share their model's shape, and
+    Torrance-Sparrow's facets are the Gaussian lobe (in D; its F and G vary slowly)."""
+    return "gaussian" if lobe == "torrance-sparrow" else lobe.removesuffix("-normalized")
 
 
 def half_width(lobe: str, value: float) -> float:
@@ -183,7 +186,7 @@ def match_parameter(value: float, source: str, target: str, method: str = "half-
 
 def model_lobe(model: str, material: Mapping) -> str | None:
     """The highlight lobe of reflection ``model`` as :data:`LOBES` names it (Cook-Torrance's is its
-    ``distribution``), or None for a model without one (Lambert, Oren-Nayar, Ward)."""
+    ``distribution``), or None for a model without one (Lambert, Oren-Nayar, Ward, Lafortune)."""
     if model == "cook-torrance":
         return material["distribution"]
     return model if model in LOBES else None
@@ -194,7 +197,8 @@ def switch_model(scene, model: str, method: str = "half-maximum") -> tuple:
     set to ``model`` and the new model's highlight parameter matched to the current one's.
 
     The old model's other parameters are dropped (:meth:`~raster_edu.scene.schema.Scene.with_values`).
-    ``match`` is the :class:`Match`, or None where either model has no highlight lobe or no
+    ``match`` is the :class:`Match`, or None where either model has no highlight lobe (Lambert,
+    Oren-Nayar, Ward, Lafortune, whose lobes are a list) or no
     parameter of the new one is as wide (the new model then keeps its default).
     """
     switched = scene.with_values({"render.model": model})

@@ -65,6 +65,8 @@ MODEL_PARAMETER = {
     "cook-torrance": ("roughness", 0.02, 1.0),
     "oren-nayar": ("sigma", 0.0, 1.5),
     "ward": ("alpha_x", 0.02, 1.0),
+    "lafortune": None,  # its lobes are a list: no one number to slide
+    "torrance-sparrow": ("roughness", 0.02, 1.0),
 }
 
 

@@ -10,7 +10,7 @@ uniform float ks;
 uniform float shininess;
 uniform int model;            // raster_edu.reflection.MODELS: 0 lambert, 1 phong, 2 blinn-phong,
                               // 3 gaussian, 4/5 normalized phong/blinn-phong, 6 cook-torrance,
-                              // 7 oren-nayar, 8 ward
+                              // 7 oren-nayar, 8 ward, 9 lafortune, 10 torrance-sparrow
 uniform float gauss_m;
 uniform float roughness;
 uniform float f0;             // after ior and metallic
@@ -21,6 +21,10 @@ uniform float sigma;
 uniform float alpha_x;
 uniform float alpha_y;
 uniform vec3 tangent_axis;
+uniform float ts_ior;         // Torrance-Sparrow: refractive index, and the Gaussian facets' normalisation
+uniform float ts_norm;
+uniform int n_lobes;          // Lafortune: lobes (Cx, Cy, Cz, n)
+uniform vec4 lobes[4];
 uniform vec3 ambient;
 uniform int n_lights;
 // MAX_LIGHTS is defined by raster_edu/opengl.py, which prepends it to this file.
@@ -156,8 +160,9 @@ float oren_nayar(vec3 n, vec3 l, vec3 v, float nl) {
     return nl * (a + b * max(cos_phi, 0.0) * sin(max(theta_i, theta_r)) * tan(min(theta_i, theta_r)));
 }
 
-float ward(vec3 n, vec3 h, float nl, float nv, float nh) {
-    if (nv <= 0.0 || nh <= 0.0) return 0.0;
+// The tangent T of a mesh without UVs (Ward, Lafortune): across tangent_axis, or across the
+// coordinate axis least aligned with n where the two are parallel.
+vec3 tangent(vec3 n) {
     vec3 t = cross(tangent_axis, n);
     if (dot(t, t) < 1e-12) {
         vec3 an = abs(n);
@@ -165,11 +170,49 @@ float ward(vec3 n, vec3 h, float nl, float nv, float nh) {
         if (an.x <= an.y && an.x <= an.z) e = vec3(1, 0, 0);
         t = cross(e, n);
     }
-    t = normalize(t);
+    return normalize(t);
+}
+
+float ward(vec3 n, vec3 h, float nl, float nv, float nh) {
+    if (nv <= 0.0 || nh <= 0.0) return 0.0;
+    vec3 t = tangent(n);
     vec3 b = cross(n, t);
     float x = dot(h, t) / alpha_x;
     float y = dot(h, b) / alpha_y;
     return exp(-(x * x + y * y) / (nh * nh)) * sqrt(nl / nv) / (4.0 * alpha_x * alpha_y);
+}
+
+// Lafortune et al. 1997: a sum of cosine lobes over the products of L's and V's local coordinates.
+float lafortune(vec3 n, vec3 l, vec3 v, float nl) {
+    vec3 t = tangent(n);
+    vec3 b = cross(n, t);
+    vec3 prod = vec3(dot(l, t) * dot(v, t), dot(l, b) * dot(v, b), nl * dot(v, n));
+    float f = 0.0;
+    for (int i = 0; i < n_lobes; ++i) {
+        float base = dot(lobes[i].xyz, prod);
+        if (base > 0.0) f += pow(base, lobes[i].w);
+    }
+    return PI * f * nl;
+}
+
+// Fresnel's equations for unpolarised light, from the s and p amplitudes (Snell's law for the
+// refracted angle), entering a medium of index eta from air.
+float fresnel_sp(float cos_i, float eta) {
+    float sin_t = sqrt(max(1.0 - cos_i * cos_i, 0.0)) / eta;
+    if (sin_t >= 1.0) return 1.0;
+    float cos_t = sqrt(1.0 - sin_t * sin_t);
+    float rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t);
+    float rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t);
+    return 0.5 * (rs * rs + rp * rp);
+}
+
+// Torrance & Sparrow 1967: Gaussian facet angles, V-cavities, exact Fresnel; F D G / (4 N.L N.V).
+float torrance_sparrow(float nl, float nv, float nh, float vh) {
+    if (nv <= 0.0 || vh <= 0.0 || nh <= 0.0) return 0.0;
+    float angle = acos(min(nh, 1.0)) / roughness;
+    float d = exp(-angle * angle) / ts_norm;
+    float g = min(1.0, min(2.0 * nh * nv / vh, 2.0 * nh * nl / vh));
+    return PI * fresnel_sp(min(vh, 1.0), ts_ior) * d * g / (4.0 * nv);
 }
 
 vec3 shade(vec3 p, vec3 n) {
@@ -222,6 +265,10 @@ vec3 shade(vec3 p, vec3 n) {
                 diff = oren_nayar(n, l, v, n_dot_l);
             } else if (model == 8) {
                 spec = ward(n, h, n_dot_l, n_dot_v, n_dot_h);
+            } else if (model == 9) {
+                spec = lafortune(n, l, v, n_dot_l);
+            } else if (model == 10) {
+                spec = torrance_sparrow(n_dot_l, n_dot_v, n_dot_h, dot(v, h));
             }
         }
         c += att * light_color[i] * (kd * mat_color * diff + ks * mat_specular * spec);
