@@ -67,8 +67,10 @@ html_static_path = ["_static"]
 html_css_files = ["gallery.css"]
 html_favicon = "_static/favicon.svg"
 html_context = {"default_mode": "light"}
-# The gallery's grid needs the page's width: no section list beside it.
-html_sidebars = {"gallery/index": []}
+# Pages outside a section have no section list to show; the gallery's grid needs the width.
+html_sidebars = {
+    page: [] for page in ("index", "getting_started", "viewer", "conventions", "architecture", "reference/*")
+} | {"gallery/index": []}
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,

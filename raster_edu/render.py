@@ -34,6 +34,8 @@ IMAGE_OVERRIDES = ("width", "height", "background")
 class Frame:
     """A rendered image and what the rasterizer found at each pixel (row 0 = top).
 
+    Attributes
+    ----------
     color : (H, W, 3) float32 in [0, 1] (gamma-encoded if the scene asks for it)
     depth : (H, W) float32 window depth in [0, 1]; 1 (the far plane) where nothing was drawn
     face_id : (H, W) int32 index of the visible face, −1 for background
@@ -65,6 +67,21 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     ``[image]`` keys (``width=256``) for this render only. ``Frame.color`` holds the view that
     ``output`` names (:mod:`raster_edu.shade.views`). ``mistakes`` switches on deliberate bugs for
     teaching (:mod:`raster_edu.core.mistakes`); leave it empty for a correct image.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene, or what :func:`~raster_edu.scene.schema.load_scene` reads it from.
+    mistakes : sequence of str, default ()
+        Names of deliberate mistakes to switch on.
+    **overrides
+        ``[render]`` or ``[image]`` keys for this render only, validated like the scene file's.
+
+    Returns
+    -------
+    Frame
+        ``color`` (H, W, 3) float32 in [0, 1], ``depth`` (H, W) float32, ``face_id`` (H, W)
+        int32, row 0 at the top.
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)

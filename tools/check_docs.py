@@ -132,7 +132,7 @@ def screenshot(driver: webdriver.Chrome, path: Path) -> None:
     driver.set_window_size(1280, 900)
 
 
-def check(root: Path, screenshots: Path | None) -> int:
+def check(root: Path, screenshots: Path | None, shoot: tuple[str, ...] = SCREENSHOT_PAGES) -> int:
     pages = sorted(path.relative_to(root).as_posix() for path in root.rglob("*.html"))
     pages = [page for page in pages if not page.startswith(("_static/", "_sources/", "_images/"))]
     if not pages:
@@ -158,7 +158,7 @@ def check(root: Path, screenshots: Path | None) -> int:
                         problems.append(f"{page}: {problem}")
                 image_count += len(state["images"])
                 link_count += sum(1 for href in state["links"] if href.startswith(base))
-                if screenshots is not None and page in SCREENSHOT_PAGES:
+                if screenshots is not None and page in shoot:
                     screenshots.mkdir(parents=True, exist_ok=True)
                     screenshot(driver, screenshots / (page.replace("/", "_").removesuffix(".html") + ".png"))
         finally:
@@ -177,9 +177,15 @@ def check(root: Path, screenshots: Path | None) -> int:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--html", default=str(REPOSITORY / "docs" / "_build" / "html"), help="the built site")
-    parser.add_argument("--screenshots", metavar="DIR", help="save full-page screenshots of two pages here")
+    parser.add_argument("--screenshots", metavar="DIR", help="save full-page screenshots of some pages here")
+    parser.add_argument(
+        "--page",
+        action="append",
+        help=f"a page to screenshot, relative to --html (repeatable; default {', '.join(SCREENSHOT_PAGES)})",
+    )
     args = parser.parse_args()
-    return check(Path(args.html).resolve(), Path(args.screenshots) if args.screenshots else None)
+    shots = Path(args.screenshots) if args.screenshots else None
+    return check(Path(args.html).resolve(), shots, tuple(args.page or SCREENSHOT_PAGES))
 
 
 if __name__ == "__main__":

@@ -59,6 +59,8 @@ def type_name(default) -> str:
         return "number"
     if isinstance(default, str):
         return "string"
+    if isinstance(default, list) and default and isinstance(default[0], list):
+        return f"list of lists of {len(default[0])} numbers"
     if isinstance(default, list):
         return f"list of {len(default)} numbers"
     return "—"

@@ -116,7 +116,17 @@ OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_
 @dataclass(frozen=True)
 class Scene:
     """A validated scene: plain dicts per section, every key present, plus the scene's folder
-    (mesh files are found relative to it)."""
+    (mesh files are found relative to it).
+
+    Attributes
+    ----------
+    image, camera, mesh, material, render : dict
+        The scene file's tables, completed with their defaults (see the scene-file reference).
+    lights : list of dict
+        One dict per ``[[lights]]`` table, in the file's order.
+    base_dir : str
+        The folder mesh files are found relative to.
+    """
 
     image: dict
     camera: dict
@@ -218,7 +228,25 @@ def _cached_file(path: str, mtime: float) -> meshes.Mesh:
 
 
 def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
-    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is)."""
+    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is).
+
+    Parameters
+    ----------
+    source : str, os.PathLike, Mapping or Scene
+        A ``.toml`` scene file, a dict of the same shape (``{}`` is the default scene), or a Scene.
+    base_dir : str or os.PathLike, optional
+        The folder mesh files are found in (default: the scene file's folder, or ``"."``).
+
+    Returns
+    -------
+    Scene
+        Every key present, every value checked.
+
+    Raises
+    ------
+    ValueError
+        For an unknown key or a bad value, naming the key (``material.shininess: -1.0 must be >= 0``).
+    """
     if isinstance(source, Scene):
         return source
     if isinstance(source, (str, os.PathLike)):

@@ -116,20 +116,50 @@ def halfway(l, v):
 
 @helper
 def lambert(n, l):
-    """Lambert's cosine law, the diffuse factor of every model here: ``max(N·L, 0)``.
+    r"""Lambert's cosine law, the diffuse factor of every model here: ``max(N·L, 0)``.
+
+    .. math::
+
+       f_d = \max(N \cdot L,\ 0)
 
     A surface tilted away from the light intercepts less of it per unit area; light from
     behind (N·L < 0) does not reach it at all.
+
+    Parameters
+    ----------
+    n, l : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal and the direction towards the light.
+
+    Returns
+    -------
+    float
+        The diffuse factor in [0, 1], which the lighting equation multiplies by ``kd·C``.
     """
     return max(dot(n, l), 0.0)
 
 
 @helper
 def phong(n, l, v, shininess):
-    """Phong's specular factor (Bui Tuong Phong, 1975): ``max(R·V, 0)^n``, ``R = 2(N·L)N − L``.
+    r"""Phong's specular factor (Bui Tuong Phong, 1975): ``max(R·V, 0)^n``, ``R = 2(N·L)N − L``.
+
+    .. math::
+
+       f_s = \max(R \cdot V,\ 0)^n, \qquad R = 2 (N \cdot L) N - L
 
     Zero where ``N·L ≤ 0``: a light behind the surface makes no highlight. ``0^0`` is taken as 1
     (shininess 0 makes the highlight cover the whole lit side).
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    shininess : float
+        The exponent ``n`` (≥ 0).
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     if dot(n, l) <= 0.0:
         return 0.0
@@ -138,10 +168,26 @@ def phong(n, l, v, shininess):
 
 @helper
 def blinn_phong(n, l, v, shininess):
-    """Blinn's specular factor (Jim Blinn, 1977): ``max(N·H, 0)^n``, ``H = normalize(L + V)``.
+    r"""Blinn's specular factor (Jim Blinn, 1977): ``max(N·H, 0)^n``, ``H = normalize(L + V)``.
+
+    .. math::
+
+       f_s = \max(N \cdot H,\ 0)^n, \qquad H = \frac{L + V}{\lVert L + V \rVert}
 
     Zero where ``N·L ≤ 0``. For the same highlight size as Phong's ``n`` it needs about ``4n``,
     because the angle between N and H is about half the angle between R and V.
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    shininess : float
+        The exponent ``n`` (≥ 0).
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     if dot(n, l) <= 0.0:
         return 0.0
@@ -150,7 +196,11 @@ def blinn_phong(n, l, v, shininess):
 
 @helper
 def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominator):
-    """The Cook-Torrance specular BRDF ``ρs = F · D · G / (k (N·V)(N·L))``.
+    r"""The Cook-Torrance specular BRDF ``ρs = F · D · G / (k (N·V)(N·L))``.
+
+    .. math::
+
+       \rho_s = \frac{F\,D\,G}{k\,(N \cdot V)(N \cdot L)}, \qquad k = \pi \text{ or } 4
 
     Cook & Torrance 1982, "A Reflectance Model for Computer Graphics"; document 000 prints it as
     ``ρs = F D G / π[(N·V)(N·L)]``.
@@ -167,6 +217,22 @@ def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominat
     - Fresnel: :func:`schlick_fresnel` at ``cos θ = V·H`` with reflectance ``f0``.
 
     Returns 0 where ``N·L ≤ 0`` or ``N·V ≤ 0`` (light or viewer below the surface).
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    roughness : float
+        Beckmann's ``m`` or GGX's ``α``, in [0.01, 1].
+    f0 : float
+        Reflectance at normal incidence, in [0, 1].
+    distribution, geometry, denominator : int
+        The selectors above.
+
+    Returns
+    -------
+    float
+        The BRDF ``ρs`` (per steradian, ≥ 0).
     """
     n_dot_l = dot(n, l)
     n_dot_v = dot(n, v)
@@ -189,11 +255,27 @@ def cook_torrance_brdf(n, l, v, roughness, f0, distribution, geometry, denominat
 
 @helper
 def gaussian(n, l, v, m):
-    """Gaussian specular factor ``exp(−(∠(N, H) / m)²)``, ``m`` in (0, 1] (radians).
+    r"""Gaussian specular factor ``exp(−(∠(N, H) / m)²)``, ``m`` in (0, 1] (radians).
+
+    .. math::
+
+       f_s = \exp\!\left(-\left(\frac{\angle(N, H)}{m}\right)^2\right)
 
     The highlight falls off with the angle between N and Blinn's H as a Gaussian of width ``m``
     (larger ``m``: rougher, wider highlight); document 000, "Gaussian specular model", after the
     facet distribution of Torrance & Sparrow 1967. Zero where ``N·L ≤ 0``; exactly 1 at ``N = H``.
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    m : float
+        The lobe's width in radians, in (0, 1].
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     if dot(n, l) <= 0.0:
         return 0.0
@@ -203,11 +285,27 @@ def gaussian(n, l, v, m):
 
 @helper
 def phong_normalized(n, l, v, shininess):
-    """Energy-conserving Phong: BRDF ``(n + 2)/(2π) · max(R·V, 0)^n``, factor ``π f (N·L)``
+    r"""Energy-conserving Phong: BRDF ``(n + 2)/(2π) · max(R·V, 0)^n``, factor ``π f (N·L)``
     ``= (n + 2)/2 · max(R·V, 0)^n · (N·L)``.
+
+    .. math::
+
+       f = \frac{n + 2}{2\pi} \max(R \cdot V,\ 0)^n, \qquad f_s = \pi f\,(N \cdot L)
 
     Lewis 1994, "Making Shaders More Physically Plausible": ``(n + 2)/2π`` makes the directional
     albedo exactly 1 at normal incidence and less elsewhere (the lobe is cut by the horizon).
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    shininess : float
+        The exponent ``n`` (≥ 0).
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
@@ -217,12 +315,28 @@ def phong_normalized(n, l, v, shininess):
 
 @helper
 def blinn_phong_normalized(n, l, v, shininess):
-    """Energy-conserving Blinn-Phong: BRDF ``(n + 8)/(8π) · max(N·H, 0)^n``, factor
+    r"""Energy-conserving Blinn-Phong: BRDF ``(n + 8)/(8π) · max(N·H, 0)^n``, factor
     ``(n + 8)/8 · max(N·H, 0)^n · (N·L)``.
+
+    .. math::
+
+       f = \frac{n + 8}{8\pi} \max(N \cdot H,\ 0)^n, \qquad f_s = \pi f\,(N \cdot L)
 
     Akenine-Möller, Haines & Hoffman, *Real-Time Rendering* 3rd ed. (2008) §7.6. The constant
     is an approximation: the albedo stays below 1 away from the normal but overshoots it at normal
     incidence, by up to 7.5 % near n = 9 (tests/test_energy.py works out the closed form).
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    shininess : float
+        The exponent ``n`` (≥ 0).
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
@@ -232,13 +346,30 @@ def blinn_phong_normalized(n, l, v, shininess):
 
 @helper
 def oren_nayar(n, l, v, sigma):
-    """Oren-Nayar rough diffuse factor ``(N·L) · (A + B · max(0, cos(φi − φr)) · sin α · tan β)``.
+    r"""Oren-Nayar rough diffuse factor ``(N·L) · (A + B · max(0, cos(φi − φr)) · sin α · tan β)``.
+
+    .. math::
+
+       f_d = (N \cdot L) \left(A + B \max(0, \cos(\phi_i - \phi_r)) \sin\alpha \tan\beta\right),
+       A = 1 - \frac{0.5\,\sigma^2}{\sigma^2 + 0.33}, \qquad B = \frac{0.45\,\sigma^2}{\sigma^2 + 0.09}
 
     Oren & Nayar 1994, "Generalization of Lambert's Reflectance Model" (the qualitative model):
     ``A = 1 − 0.5 σ²/(σ² + 0.33)``, ``B = 0.45 σ²/(σ² + 0.09)``, ``α = max(θi, θr)``,
     ``β = min(θi, θr)``, ``σ`` the standard deviation of the facet slope angle in radians, and
     ``φi − φr`` the azimuth between L and V about N. ``σ = 0`` gives ``A = 1, B = 0``: exactly
     Lambert. A viewer below the surface (interpolated normals near a silhouette) counts as grazing.
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    sigma : float
+        The standard deviation of the facet slope angle, radians, in [0, π/2].
+
+    Returns
+    -------
+    float
+        The diffuse factor (≥ 0), which the lighting equation multiplies by ``kd·C``.
     """
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
@@ -285,13 +416,32 @@ def ward_tangent(n, axis):
 
 @helper
 def ward(n, l, v, alpha_x, alpha_y, axis):
-    """Ward's anisotropic specular factor (Ward 1992, "Measuring and Modeling Anisotropic
+    r"""Ward's anisotropic specular factor (Ward 1992, "Measuring and Modeling Anisotropic
     Reflection", eq. 5), BRDF ``exp(−((H·T/αx)² + (H·B/αy)²) / (H·N)²) / (4π αx αy √((N·L)(N·V)))``.
+
+    .. math::
+
+       f = \frac{\exp\!\left(-\left((H \cdot T/\alpha_x)^2 + (H \cdot B/\alpha_y)^2\right)
+                 / (H \cdot N)^2\right)}{4\pi\,\alpha_x \alpha_y \sqrt{(N \cdot L)(N \cdot V)}}
 
     ``αx`` is the slope roughness along T, ``αy`` along B (:func:`ward_tangent` with ``axis``).
     As a factor ``π f (N·L)``: ``exp(...) · √((N·L)/(N·V)) / (4 αx αy)``; zero where
     ``N·L ≤ 0`` or ``N·V ≤ 0``. The ``1/√(N·V)`` makes silhouettes seen edge-on flare: that is
     Ward's model, not an artefact of the renderer.
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    alpha_x, alpha_y : float
+        Slope roughness along T and along B, in [0.01, 1].
+    axis : (3,) float64 ndarray
+        The axis the tangents run around (:func:`ward_tangent`).
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     n_dot_l = dot(n, l)
     n_dot_v = dot(n, v)
@@ -313,9 +463,13 @@ def ward(n, l, v, alpha_x, alpha_y, axis):
 
 @helper
 def lafortune(n, l, v, params):
-    """Lafortune's generalised cosine lobes (Lafortune, Foo, Torrance & Greenberg 1997, "Non-Linear
+    r"""Lafortune's generalised cosine lobes (Lafortune, Foo, Torrance & Greenberg 1997, "Non-Linear
     Approximation of Reflectance Functions", eq. 5), BRDF ``f = Σᵢ max(Cx,i Lx Vx + Cy,i Ly Vy +
     Cz,i Lz Vz, 0)^nᵢ`` in the local frame (x = T, y = B, z = N; :func:`ward_tangent`).
+
+    .. math::
+
+       f = \sum_i \max\!\left(C_{x,i} L_x V_x + C_{y,i} L_y V_y + C_{z,i} L_z V_z,\ 0\right)^{n_i}
 
     Each lobe ``[Cx, Cy, Cz, n]`` weighs the products of L's and V's local coordinates: with
     ``−Cx = −Cy = Cz = c`` the base is ``c (R·V)`` (Phong's mirror lobe, scaled), with all three equal
@@ -323,6 +477,18 @@ def lafortune(n, l, v, params):
     ``Cz < −Cx`` it leans off-specular towards grazing angles. The lobes' scale is in the C's:
     ``c^n = (n + 2)/(2π)`` is normalised Phong. Factor ``π f (N·L)``; zero where ``N·L ≤ 0``.
     The lobes are ``params[P_LOBES:]``, ``params[P_N_LOBES]`` of them.
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    params : (N_PARAMS,) float64 ndarray
+        The material parameter vector (:func:`material_params`) holding the lobes.
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
@@ -341,8 +507,12 @@ def lafortune(n, l, v, params):
 
 @helper
 def torrance_sparrow(n, l, v, roughness, ior, norm):
-    """Torrance-Sparrow specular factor (Torrance & Sparrow 1967, "Theory for Off-Specular
+    r"""Torrance-Sparrow specular factor (Torrance & Sparrow 1967, "Theory for Off-Specular
     Reflection From Roughened Surfaces"), BRDF ``f = F · D · G / (4 (N·L)(N·V))``:
+
+    .. math::
+
+       f = \frac{F\,D\,G}{4\,(N \cdot L)(N \cdot V)}, \qquad f_s = \pi f\,(N \cdot L)
 
     - ``D``: Gaussian facet angles, :func:`gaussian_facets` with width ``roughness`` (radians)
       and normalisation ``norm``;
@@ -352,6 +522,22 @@ def torrance_sparrow(n, l, v, roughness, ior, norm):
       (:func:`fresnel_dielectric`), which is what pushes the lobe off-specular at grazing light.
 
     Factor ``π f (N·L) = π F D G / (4 N·V)``; zero where ``N·L ≤ 0`` or ``N·V ≤ 0``.
+
+    Parameters
+    ----------
+    n, l, v : (3,) float64 ndarray or 3-tuple
+        Unit vectors in world space: the surface normal, towards the light, towards the viewer.
+    roughness : float
+        The width of the Gaussian facet-angle distribution, radians.
+    ior : float
+        The dielectric's index of refraction (≥ 1).
+    norm : float
+        The normalisation of ``D`` (:func:`gaussian_facets`).
+
+    Returns
+    -------
+    float
+        The specular factor (≥ 0), which the lighting equation multiplies by ``ks·S``.
     """
     n_dot_l = dot(n, l)
     n_dot_v = dot(n, v)

@@ -57,8 +57,10 @@ WHERE_SHADED = {
 
 @dataclass(frozen=True)
 class Explanation:
-    """What the renderer did at one pixel.
+    """What the renderer did at one pixel; ``str()`` of it is the report, :meth:`to_json` the data.
 
+    Attributes
+    ----------
     data : nested dict of plain numbers and lists (``json.dumps``-able); ``data["color"]`` is the
         final pixel value, as in ``frame.color[y, x]``
     """
@@ -81,6 +83,21 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     """Trace pixel column ``x``, row ``y`` (row 0 = top) through the pipeline.
 
     ``overrides`` are those of :func:`raster_edu.render` (``shading="gouraud"``, ``width=64``).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    x, y : int
+        The pixel: column ``x`` from the left, row ``y`` from the top, as in ``frame.color[y, x]``.
+    **overrides
+        Render overrides for this trace.
+
+    Returns
+    -------
+    Explanation
+        The covering triangle, its edge functions and barycentrics, each light's vectors, dot
+        products and terms, and the final colour, equal to ``render(scene).color[y, x]``.
     """
     scene = apply_overrides(load_scene(scene), overrides)
     width, height = scene.size
