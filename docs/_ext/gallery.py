@@ -122,7 +122,24 @@ def write_grid_pages() -> str:
     return "".join(rows)
 
 
+def write_viewer_picture() -> None:
+    """The viewer's window as it opens on the teapot, drawn off screen (Agg) for docs/viewer.md."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from raster_edu.teaching.viewer import Viewer
+
+    figure = Figure(figsize=(11, 7))
+    canvas = FigureCanvasAgg(figure)
+    Viewer(REPOSITORY / "scenes" / GRID_SCENE, figure=figure)
+    canvas.draw()  # the viewer draws its image and sliders onto the buffer after the figure
+    buffer = io.BytesIO()
+    Image.fromarray(np.asarray(canvas.buffer_rgba())).convert("RGB").save(buffer, format="PNG")
+    write_if_changed(OUT / "images" / "viewer.png", buffer.getvalue())
+
+
 def write_gallery(app) -> None:
+    write_viewer_picture()
     scenes = write_scene_pages()
     grid = write_grid_pages()
     index = (
