@@ -228,25 +228,7 @@ def _cached_file(path: str, mtime: float) -> meshes.Mesh:
 
 
 def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
-    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is).
-
-    Parameters
-    ----------
-    source : str, os.PathLike, Mapping or Scene
-        A ``.toml`` scene file, a dict of the same shape (``{}`` is the default scene), or a Scene.
-    base_dir : str or os.PathLike, optional
-        The folder mesh files are found in (default: the scene file's folder, or ``"."``).
-
-    Returns
-    -------
-    Scene
-        Every key present, every value checked.
-
-    Raises
-    ------
-    ValueError
-        For an unknown key or a bad value, naming the key (``material.shininess: -1.0 must be >= 0``).
-    """
+    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is)."""
     if isinstance(source, Scene):
         return source
     if isinstance(source, (str, os.PathLike)):
