@@ -74,6 +74,12 @@ html_sidebars = {
 html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
-    "secondary_sidebar_items": ["page-toc", "sourcelink"],
+    # Wide tables need the width more than a contents list does.
+    "secondary_sidebar_items": {
+        "**": ["page-toc"],
+        "examples/*": [],
+        "gallery/**": [],
+        "reference/scene_file": [],
+    },
 }
 html_show_sourcelink = False
