@@ -160,6 +160,11 @@ def write_gallery(app) -> None:
         + "\n.. toctree::\n   :hidden:\n   :glob:\n\n   scene_*\n   grid_*\n"
     )
     write_if_changed(OUT / "index.rst", index)
+    # A scene or model that is gone must not linger as a page.
+    written = set(re.findall(r":target: (\w[\w.-]*)\.html", index))
+    for page in [*OUT.glob("scene_*.rst"), *OUT.glob("grid_*.rst")]:
+        if page.stem not in written:
+            page.unlink()
 
 
 def setup(app):
