@@ -12,6 +12,7 @@ from numba import njit
 
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
+from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.rasterize import Fragments, rasterize
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
@@ -25,7 +26,7 @@ from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps
 
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
-    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
+    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping", "method"),
 )
 IMAGE_OVERRIDES = ("width", "height", "background")
 
@@ -36,12 +37,15 @@ class Frame:
 
     color : (H, W, 3) float32 in [0, 1] (gamma-encoded if the scene asks for it)
     depth : (H, W) float32 window depth in [0, 1]; 1 (the far plane) where nothing was drawn
-    face_id : (H, W) int32 index of the visible face, −1 for background
+    face_id : (H, W) int32 index of the visible face within its object, −1 for background
+    object_id : (H, W) int32 index of the visible object (``[[objects]]`` order; 0 in a
+        one-object scene), −1 for background
     """
 
     color: np.ndarray
     depth: np.ndarray
     face_id: np.ndarray
+    object_id: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,15 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    if scene.render["method"] == "radiosity":
+        color, fragments = radiosity_image(scene)
+        return split_objects(framebuffer(color, fragments, scene), scene)
+    check_one_material(scene)
+    return split_objects(rasterize_and_shade(scene, mistakes), scene)
+
+
+def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
+    """The rasterizer's pipeline with local lighting (``render.method = "raster"``)."""
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(
         geometry.vertices_clip,
@@ -85,6 +98,33 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     lighting = scene_lighting(scene, geometry, clamp=clamp)
     color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
     return framebuffer(color, fragments, scene, clamp=clamp)
+
+
+def check_one_material(scene: Scene) -> None:
+    """The rasterizer's kernels shade one material per image so far: a scene of objects must
+    give them all the same material and model (radiosity draws each object's own)."""
+    first = scene.objects[0] if scene.objects else None
+    for index, obj in enumerate(scene.objects[1:], start=1):
+        if obj["material"] != first["material"] or obj["model"] != first["model"]:
+            raise ValueError(
+                f"objects[{index}].material: differs from objects[0].material, and render.method "
+                "'raster' shades one material per image so far; give the objects one material, "
+                "or use render.method = 'radiosity'"
+            )
+
+
+def split_objects(frame: Frame, scene: Scene) -> Frame:
+    """The frame with ``face_id`` counted within each object and ``object_id`` filled in."""
+    counts = scene.object_face_counts() if scene.objects else None
+    drawn = frame.face_id >= 0
+    object_id = np.where(drawn, 0, -1).astype(np.int32)
+    face_id = frame.face_id
+    if counts is not None and len(counts) > 1:
+        starts = np.concatenate([[0], np.cumsum(counts)])
+        object_id[drawn] = np.searchsorted(starts, frame.face_id[drawn], side="right") - 1
+        face_id = frame.face_id.copy()
+        face_id[drawn] -= starts[object_id[drawn]].astype(np.int32)
+    return Frame(frame.color, frame.depth, face_id, object_id)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:

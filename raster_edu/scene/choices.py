@@ -14,6 +14,10 @@ SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", 
 RASTERIZERS = ("barycentric", "scanline")
 INTERPOLATIONS = ("perspective", "affine")
 TONE_MAPPINGS = ("none", "reinhard")
+# How the picture is made: the rasterizer's local lighting, or global illumination by radiosity.
+METHODS = ("raster", "radiosity")
+RADIOSITY_SOLVERS = ("gauss-seidel", "progressive")
+RADIOSITY_DISPLAYS = ("gouraud", "flat")
 
 # Reflection models: name -> the id the kernels switch on (raster_edu.shade.reflection).
 MODELS = {

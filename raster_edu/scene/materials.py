@@ -65,36 +65,47 @@ MATERIAL_PARAMETERS: dict = {
 }
 
 
-def validate_material(table: Mapping, model: str, defaults: Mapping) -> dict:
+def as_emission(value, field: str) -> list:
+    """Emitted radiance (RGB, ≥ 0, any size: a lamp is far brighter than 1). The global-
+    illumination methods light the scene with it; the rasterizer's local lighting does not."""
+    emission = as_vector(value, 3, field)
+    if np.any(emission < 0):
+        raise ValueError(f"{field}: {emission.tolist()} must be >= 0 in every channel")
+    return emission.tolist()
+
+
+def validate_material(table: Mapping, model: str, defaults: Mapping, section: str = "material") -> dict:
     """The scene's ``[material]`` table, checked for reflection model ``model``.
 
     table : Mapping of the keys the scene file gives
     model : a key of :data:`raster_edu.shade.reflection.MODELS` (``render.model``)
     defaults : the lighting equation's coefficients (``color``, ``specular_color``, ``ka``,
         ``kd``, ``ks``) used where ``table`` leaves them out
-    Returns a plain dict with those coefficients and exactly the parameters ``model`` reads
+    section : the name errors give the table (``objects[2].material`` for an object's)
+    Returns a plain dict with those coefficients, ``emission`` and exactly the parameters ``model`` reads
     (:data:`raster_edu.shade.reflection.MODEL_KEYS`), defaults filled in from
     :data:`MATERIAL_PARAMETERS`.
     """
-    check_keys(table, [*defaults, *MATERIAL_PARAMETERS], "material")
+    check_keys(table, [*defaults, *MATERIAL_PARAMETERS], section)
     reads = MODEL_KEYS[model]
     for key in table:
         if key in MATERIAL_PARAMETERS and key not in reads:
             used = ", ".join(reads) or "no parameters"
-            raise ValueError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
+            raise ValueError(f"{section}.{key}: not used by render.model {model!r} (it reads {used})")
     if "f0" in table and "ior" in table:
-        raise ValueError("material.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
+        raise ValueError(f"{section}.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
     t = {**copy.deepcopy(defaults), **table}
     material = {
-        "color": as_color(t["color"], "material.color").tolist(),
-        "specular_color": as_color(t["specular_color"], "material.specular_color").tolist(),
+        "color": as_color(t["color"], f"{section}.color").tolist(),
+        "specular_color": as_color(t["specular_color"], f"{section}.specular_color").tolist(),
+        "emission": as_emission(t["emission"], f"{section}.emission"),
     }
     for key in ("ka", "kd", "ks"):
-        material[key] = as_number(t[key], f"material.{key}", minimum=0.0)
+        material[key] = as_number(t[key], f"{section}.{key}", minimum=0.0)
     for key in reads:
         default, check = MATERIAL_PARAMETERS[key]
         if key in t or default is not None:
-            value = check(t.get(key, default), f"material.{key}")
+            value = check(t.get(key, default), f"{section}.{key}")
             material[key] = value.tolist() if isinstance(value, np.ndarray) else value
     if "ior" in material:
         del material["f0"]

@@ -16,7 +16,7 @@ import copy
 import inspect
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from pathlib import Path
 
@@ -25,8 +25,11 @@ import numpy as np
 from raster_edu.scene import meshes, teapot, transforms
 from raster_edu.scene.choices import (
     INTERPOLATIONS,
+    METHODS,
     MODEL_KEYS,
     MODELS,
+    RADIOSITY_DISPLAYS,
+    RADIOSITY_SOLVERS,
     RASTERIZERS,
     SHADING_MODES,
     TONE_MAPPINGS,
@@ -84,6 +87,7 @@ DEFAULTS: dict = {
         "ka": 0.1,
         "kd": 0.7,
         "ks": 0.5,
+        "emission": [0.0, 0.0, 0.0],
     },
     "lights": [
         {"type": "ambient", "color": [1.0, 1.0, 1.0], "intensity": 1.0},
@@ -108,7 +112,21 @@ DEFAULTS: dict = {
         "pcf": 3,
         "output": "color",
         "tone_mapping": "none",
+        "method": "raster",
     },
+    # Radiosity (render.method = "radiosity"): patches is roughly how many the surfaces are cut
+    # into, hemicube the side of each hemicube face in pixels, tolerance the largest change of a
+    # patch's radiance (relative to the brightest) at which the solver stops.
+    "radiosity": {
+        "patches": 2000,
+        "hemicube": 64,
+        "solver": "gauss-seidel",
+        "tolerance": 1e-6,
+        "max_iterations": 1000,
+        "display": "gouraud",
+    },
+    # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
+    "objects": [],
 }
 OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
 
@@ -125,19 +143,29 @@ class Scene:
     lights: list
     render: dict
     base_dir: str = "."
+    radiosity: dict = field(default_factory=lambda: copy.deepcopy(DEFAULTS["radiosity"]))
+    # () for a one-object scene ([mesh] + [material]); else one {"mesh", "material", "model"}
+    # dict per [[objects]] table, and mesh/material above describe the merged whole.
+    objects: tuple = ()
 
     def as_dict(self) -> dict:
         """The scene as a plain dict that :func:`load_scene` accepts."""
-        return copy.deepcopy(
-            {
-                "image": self.image,
-                "camera": self.camera,
-                "mesh": self.mesh,
-                "material": self.material,
-                "lights": self.lights,
-                "render": self.render,
-            }
-        )
+        data = {
+            "image": self.image,
+            "camera": self.camera,
+            "mesh": self.mesh,
+            "material": self.material,
+            "lights": self.lights,
+            "render": self.render,
+            "radiosity": self.radiosity,
+        }
+        if self.objects:
+            del data["mesh"], data["material"]
+            data["objects"] = [
+                {**obj["mesh"], "material": {**obj["material"], "model": obj["model"]}}
+                for obj in self.objects
+            ]
+        return copy.deepcopy(data)
 
     def with_values(self, changes: Mapping[str, object]) -> Scene:
         """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``."""
@@ -178,8 +206,32 @@ class Scene:
         return transforms.model_matrix(self.mesh["translate"], self.mesh["rotate_deg"], self.mesh["scale"])
 
     def build_mesh(self) -> meshes.Mesh:
-        """The object-space mesh (primitives and files are built once and cached)."""
-        spec = {k: v for k, v in self.mesh.items() if k not in MESH_PLACEMENT}
+        """The object-space mesh (primitives and files are built once and cached). A scene of
+        ``[[objects]]`` gives all of them merged, each placed in the world (its model matrix
+        applied, so :meth:`model_matrix` is the identity), faces in object order."""
+        if self.objects:
+            return merge_meshes([self.object_mesh(i) for i in range(len(self.objects))])
+        return self._mesh_of(self.mesh)
+
+    def object_mesh(self, index: int) -> meshes.Mesh:
+        """Object ``index`` of a ``[[objects]]`` scene, in world space."""
+        spec = self.objects[index]["mesh"]
+        mesh = self._mesh_of(spec)
+        model = transforms.model_matrix(spec["translate"], spec["rotate_deg"], spec["scale"])
+        return meshes.Mesh(
+            transforms.transform_points(model, mesh.vertices)[:, :3],
+            mesh.faces,
+            transforms.transform_normals(transforms.normal_matrix(model), mesh.normals),
+        )
+
+    def object_face_counts(self) -> np.ndarray:
+        """``(k,) int64``: how many faces each object has (one entry for a one-object scene)."""
+        if not self.objects:
+            return np.array([len(self.build_mesh().faces)])
+        return np.array([len(self._mesh_of(obj["mesh"]).faces) for obj in self.objects])
+
+    def _mesh_of(self, table: dict) -> meshes.Mesh:
+        spec = {k: v for k, v in table.items() if k not in MESH_PLACEMENT}
         if "file" in spec:
             path = os.path.join(self.base_dir, spec["file"])
             return _cached_file(os.path.abspath(path), os.path.getmtime(path) if os.path.exists(path) else 0)
@@ -229,14 +281,21 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
         raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
     check_keys(source, DEFAULTS, "scene")
     render = _render(source.get("render", {}))  # first: the model decides the material keys
+    objects = _objects(source, render["model"])
     scene = Scene(
         image=_image(source.get("image", {})),
         camera=_camera(source.get("camera", {})),
-        mesh=_mesh(source.get("mesh", {})),
-        material=validate_material(source.get("material", {}), render["model"], DEFAULTS["material"]),
+        mesh=_mesh(source.get("mesh", {})) if not objects else _placed_at_origin(),
+        material=(
+            validate_material(source.get("material", {}), render["model"], DEFAULTS["material"])
+            if not objects
+            else copy.deepcopy(objects[0]["material"])
+        ),
         lights=validate_lights(source.get("lights", DEFAULTS["lights"])),
         render=render,
         base_dir=os.fspath(base_dir) if base_dir is not None else ".",
+        radiosity=_radiosity(source.get("radiosity", {})),
+        objects=objects,
     )
     index = light_output_index(scene.render["output"])
     if index is not None and index >= len(scene.lights):
@@ -294,34 +353,84 @@ def _camera(table) -> dict:
     return cam
 
 
-def _mesh(table) -> dict:
+def _mesh(table, field: str = "mesh") -> dict:
     if not isinstance(table, Mapping):
-        raise ValueError("mesh: expected a table of keys")
+        raise ValueError(f"{field}: expected a table of keys")
     sources = [key for key in ("primitive", "file", "vertices") if key in table]
     if len(sources) > 1:
-        raise ValueError(f"mesh: give only one of primitive, file or vertices (got {', '.join(sources)})")
+        raise ValueError(f"{field}: give only one of primitive, file or vertices (got {', '.join(sources)})")
     t = {**copy.deepcopy(DEFAULTS["mesh"]), **table}
     if sources and sources[0] != "primitive":
         del t["primitive"]
     if "file" in t:
         allowed = {"file", *MESH_PLACEMENT}
         if not isinstance(t["file"], str):
-            raise ValueError(f"mesh.file: {t['file']!r} must be a path string")
+            raise ValueError(f"{field}.file: {t['file']!r} must be a path string")
     elif "vertices" in t:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
     else:
-        name = as_choice(t["primitive"], PRIMITIVES, "mesh.primitive")
+        name = as_choice(t["primitive"], PRIMITIVES, f"{field}.primitive")
         parameters = inspect.signature(PRIMITIVES[name]).parameters
         allowed = {"primitive", *MESH_PLACEMENT, *parameters}
         for key in parameters:
             # Every primitive parameter is one number; the primitive itself checks its range.
             if key in t and isinstance(t[key], (list, tuple, Mapping)):
-                raise ValueError(f"mesh.{key}: {t[key]!r} must be a single number")
-    check_keys(t, sorted(allowed), "mesh")
-    t["translate"] = as_vector(t["translate"], 3, "mesh.translate").tolist()
-    t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()
+                raise ValueError(f"{field}.{key}: {t[key]!r} must be a single number")
+    check_keys(t, sorted(allowed), field)
+    t["translate"] = as_vector(t["translate"], 3, f"{field}.translate").tolist()
+    t["rotate_deg"] = as_vector(t["rotate_deg"], 3, f"{field}.rotate_deg").tolist()
     transforms.model_matrix(t["translate"], t["rotate_deg"], t["scale"])  # validates scale
     return t
+
+
+def _objects(source: Mapping, default_model: str) -> tuple:
+    """The ``[[objects]]`` tables, each checked like ``[mesh]`` (its ``material`` sub-table like
+    ``[material]``, for the model it names or ``render.model``); () when there are none."""
+    tables = source.get("objects", [])
+    if isinstance(tables, Mapping) or not isinstance(tables, (list, tuple)):
+        raise ValueError("objects: expected a list of tables ([[objects]] in a scene file)")
+    if not tables:
+        return ()
+    if "mesh" in source or "material" in source:
+        raise ValueError("objects: give [[objects]] or [mesh] + [material], not both")
+    objects = []
+    for i, table in enumerate(tables):
+        field = f"objects[{i}]"
+        if not isinstance(table, Mapping) or not isinstance(table.get("material", {}), Mapping):
+            raise ValueError(f"{field}: expected a table of keys with a material sub-table")
+        material = dict(table.get("material", {}))
+        model = as_choice(material.pop("model", default_model), MODELS, f"{field}.material.model")
+        mesh = _mesh({k: v for k, v in table.items() if k != "material"}, field)
+        material = validate_material(material, model, DEFAULTS["material"], section=f"{field}.material")
+        objects.append({"mesh": mesh, "material": material, "model": model})
+    return tuple(objects)
+
+
+def _placed_at_origin() -> dict:
+    """The ``mesh`` entry of a scene of objects: their merged mesh is already in world space."""
+    return {"objects": True, "translate": [0.0, 0.0, 0.0], "rotate_deg": [0.0, 0.0, 0.0], "scale": 1.0}
+
+
+def merge_meshes(parts: list) -> meshes.Mesh:
+    """One mesh of several: vertices stacked, each part's faces offset by the vertices before it."""
+    offsets = np.cumsum([0] + [len(part.vertices) for part in parts[:-1]])
+    return meshes.Mesh(
+        np.concatenate([part.vertices for part in parts]),
+        np.concatenate([part.faces + offset for part, offset in zip(parts, offsets)]).astype(np.int32),
+        np.concatenate([part.normals for part in parts]),
+    )
+
+
+def _radiosity(table) -> dict:
+    t = _section(table, "radiosity")
+    return {
+        "patches": as_int(t["patches"], "radiosity.patches", 1, 200_000),
+        "hemicube": as_int(t["hemicube"], "radiosity.hemicube", 8, 1024),
+        "solver": as_choice(t["solver"], RADIOSITY_SOLVERS, "radiosity.solver"),
+        "tolerance": as_number(t["tolerance"], "radiosity.tolerance", minimum=1e-12, maximum=1.0),
+        "max_iterations": as_int(t["max_iterations"], "radiosity.max_iterations", 1, 1_000_000),
+        "display": as_choice(t["display"], RADIOSITY_DISPLAYS, "radiosity.display"),
+    }
 
 
 def _render(table) -> dict:
@@ -342,6 +451,7 @@ def _render(table) -> dict:
         "pcf": _pcf(t["pcf"]),
         "output": _output(t["output"]),
         "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
+        "method": as_choice(t["method"], METHODS, "render.method"),
     }
 
 
