@@ -40,13 +40,13 @@ def test_delta_form_factors_of_a_hemicube_sum_to_one():
 
 def test_subdivision_keeps_shared_edges_shared():
     vertices = np.array([[0.0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]])
-    v, f, parent = subdivide(vertices, np.array([[0, 1, 2], [0, 2, 3]]), 2)
+    v, f, parent = subdivide(vertices, np.array([[0, 1, 2], [0, 2, 3]]), 4)
     assert len(f) == 32
     assert np.bincount(parent).tolist() == [16, 16]
     # each small triangle lies inside its parent: its centroid is on the parent's side of the diagonal
     centroids = v[f].mean(axis=1)
     assert np.all((centroids[:, 0] > centroids[:, 1]) == (parent == 0))
-    # a watertight grid of 2 × 16 triangles has (4 + 1)² corners: nothing duplicated on the diagonal
+    # a watertight grid of 2 × 16 triangles has (4 + 1)² corners: nothing doubled on the diagonal
     assert len(np.unique(v.round(12), axis=0)) == len(v) == 25
 
 
@@ -118,12 +118,25 @@ def test_energy_is_conserved(cornell):
     assert np.all(energy["escaped"] > 0)  # the box is open at the front
 
 
-def test_progressive_ambient_estimate_shrinks_with_the_unshot_light(cornell):
-    scene, solution, _ = cornell
-    patches = solution.patches
-    full = rad.ambient_estimate(patches, patches.emission)
-    assert np.all(full > 0)
-    assert np.all(rad.ambient_estimate(patches, 0.1 * patches.emission) == pytest.approx(0.1 * full))
+def test_the_ambient_term_stands_in_for_the_unshot_light(cornell):
+    """An unfinished progressive solution plus its ambient estimate is nearer the converged
+    brightness than the unfinished solution alone."""
+    scene, converged, _ = cornell
+    early = rad.radiosity(
+        scene.with_values({"radiosity.max_iterations": 1}), solver="progressive", progress=False
+    )
+    assert early.unshot.max() > 0 and np.all(converged.unshot == 0)
+    areas = early.patches.areas
+
+    def mean(radiance):
+        return areas @ radiance / areas.sum()
+
+    target = mean(converged.radiance)
+    without = np.abs(mean(early.display_radiance(ambient=False)) - target)
+    with_ambient = np.abs(mean(early.display_radiance()) - target)
+    assert np.all(with_ambient < without)
+    full = rad.ambient_estimate(early.patches, early.patches.emission)
+    assert rad.ambient_estimate(early.patches, 0.1 * early.patches.emission) == pytest.approx(0.1 * full)
 
 
 def test_the_cornell_box_bleeds_colour(cornell):

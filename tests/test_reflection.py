@@ -226,7 +226,7 @@ def test_material_keys_per_model():
 
 
 def test_defaults_fill_only_what_the_model_reads():
-    coefficients = {"color", "specular_color", "ka", "kd", "ks"}
+    coefficients = {"color", "specular_color", "ka", "kd", "ks", "emission"}
     assert set(load_scene({}).material) == coefficients | {"shininess"}
     assert load_scene({}).material["shininess"] == 32.0
     assert set(load_scene({"render": {"model": "lambert"}}).material) == coefficients

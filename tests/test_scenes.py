@@ -20,9 +20,14 @@ def test_the_teachers_scenes_are_there():
 @pytest.mark.parametrize("path", SCENES, ids=[path.stem for path in SCENES])
 def test_scene_renders_something(path: Path):
     scene = load_scene(path)
+    room = scene.render["method"] == "radiosity"  # a room seen from its open side fills the frame
+    if room:
+        scene = scene.with_values({"radiosity.patches": 150})
     frame = render(scene, **SMALL, shadow_map_size=128)
     covered = frame.face_id >= 0
-    assert 0.05 < covered.mean() < 0.95, "the object should fill part of the frame, not all or none"
+    assert 0.05 < covered.mean() < (1.0 if room else 0.95), (
+        "the objects should fill part of the frame, not all or none"
+    )
     lit = frame.color[covered].max(axis=1)
     assert lit.max() > 0.3 and lit.std() > 0.02, "a lit, shaded object, not a flat or dark silhouette"
     assert np.all((frame.color >= 0) & (frame.color <= 1))

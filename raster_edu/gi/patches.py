@@ -1,10 +1,9 @@
 """Patches: the scene's surfaces cut into small triangles, each with one radiance.
 
 Radiosity assumes every patch is Lambertian and uniformly lit, so a patch must be small next to
-the changes of light across it. Each object's triangles are split four ways (at their edge
-midpoints) the same number of times, so the edges an object's triangles share are split alike and
-the patches of one object meet without cracks; the number of splits is chosen so that the whole
-scene has about ``[radiosity] patches`` of them.
+the changes of light across it. Each object's triangles are cut by a grid of the same number of
+steps, so the edges an object's triangles share are cut alike and the patches of one object meet
+without cracks; the steps are chosen so that the whole scene has about ``[radiosity] patches``.
 """
 
 from __future__ import annotations
@@ -42,35 +41,63 @@ class Patches:
         return len(self.faces)
 
 
-def subdivide(
-    vertices: np.ndarray, faces: np.ndarray, levels: int
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Each triangle split into ``4^levels`` by repeated midpoint subdivision; a shared edge's
-    midpoint is made once, so neighbours stay connected. Returns ``(vertices, faces, parent)``,
-    ``parent[k]`` the input triangle that face k was cut from."""
-    parent = np.arange(len(faces))
-    for _ in range(levels):
-        parent = np.tile(parent, 4)  # the four corner groups below are stacked in input order
-        edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
-        unique, inverse = np.unique(edges, axis=0, return_inverse=True)
-        midpoints = 0.5 * (vertices[unique[:, 0]] + vertices[unique[:, 1]])
-        m = len(vertices) + inverse.reshape(3, -1)  # midpoint ids of edges 01, 12, 20 of each face
-        a, b, c = faces.T
-        faces = np.concatenate(
-            [
-                np.stack(corners, axis=1)
-                for corners in ((a, m[0], m[2]), (m[0], b, m[1]), (m[2], m[1], c), (m[0], m[1], m[2]))
-            ]
-        )
-        vertices = np.concatenate([vertices, midpoints])
-    return vertices, faces.astype(np.int32), parent
+def subdivide(vertices: np.ndarray, faces: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Each triangle cut into ``n²`` by a grid of ``n`` steps along its edges.
+
+    The corners ``(a, b, c)`` become the points ``a + (i/n)(b − a) + (j/n)(c − a)``, i + j ≤ n.
+    A point on an edge is made once for both triangles that share the edge (it is keyed by the
+    edge's two corner indices and its step from the lower one), so neighbours cut with the same
+    ``n`` stay connected, without cracks. Returns ``(vertices, faces, parent)``, ``parent[k]`` the
+    input triangle that face k was cut from.
+    """
+    if n == 1:
+        return vertices, faces.astype(np.int32), np.arange(len(faces))
+    points = list(vertices)
+    edge_points: dict = {}
+
+    def on_edge(p: int, q: int, k: int) -> int:
+        """Index of the point k steps from p towards q (0 < k < n)."""
+        key = (p, q, k) if p < q else (q, p, n - k)
+        if key not in edge_points:
+            lo, hi, step = key
+            edge_points[key] = len(points)
+            points.append(vertices[lo] + (step / n) * (vertices[hi] - vertices[lo]))
+        return edge_points[key]
+
+    out_faces, parent = [], []
+    for index, (a, b, c) in enumerate(faces):
+        grid = {(0, 0): a, (n, 0): b, (0, n): c}
+        for i in range(n + 1):
+            for j in range(n + 1 - i):
+                if (i, j) in grid:
+                    continue
+                if j == 0:
+                    grid[i, j] = on_edge(a, b, i)
+                elif i == 0:
+                    grid[i, j] = on_edge(a, c, j)
+                elif i + j == n:
+                    grid[i, j] = on_edge(b, c, j)
+                else:
+                    grid[i, j] = len(points)
+                    points.append(
+                        vertices[a]
+                        + (i / n) * (vertices[b] - vertices[a])
+                        + (j / n) * (vertices[c] - vertices[a])
+                    )
+        for i in range(n):
+            for j in range(n - i):
+                out_faces.append((grid[i, j], grid[i + 1, j], grid[i, j + 1]))
+                if i + j < n - 1:
+                    out_faces.append((grid[i + 1, j], grid[i + 1, j + 1], grid[i, j + 1]))
+        parent.extend([index] * (n * n))
+    return np.array(points), np.array(out_faces, dtype=np.int32), np.array(parent)
 
 
-def _levels(total_area: float, object_area: float, triangles: int, target: int) -> int:
-    """Splits for one object so that its patches are about as large as ``total_area / target``."""
+def _steps(total_area: float, object_area: float, triangles: int, target: int) -> int:
+    """Grid steps for one object so that its patches are about as large as ``total_area / target``."""
     wanted = total_area / target
     mean = object_area / triangles
-    return max(0, int(np.ceil(np.log(max(mean / wanted, 1.0)) / np.log(4.0) - 0.5)))
+    return max(1, int(round(np.sqrt(mean / wanted))))
 
 
 def _triangle_areas(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -92,8 +119,8 @@ def make_patches(scene: Scene) -> Patches:
     offset = face_offset = 0
     for index, (part, area, material) in enumerate(zip(parts, areas, materials)):
         keep = area > 0.0  # a degenerate triangle has no area to exchange light through
-        levels = _levels(total, float(area.sum()), max(int(keep.sum()), 1), target)
-        v, f, parent = subdivide(part.vertices, part.faces[keep], levels)
+        steps = _steps(total, float(area.sum()), max(int(keep.sum()), 1), target)
+        v, f, parent = subdivide(part.vertices, part.faces[keep], steps)
         source.append(face_offset + np.nonzero(keep)[0][parent])
         face_offset += len(part.faces)
         vertices.append(v)

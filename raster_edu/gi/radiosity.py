@@ -48,6 +48,7 @@ class Solution:
     radiance : (n, 3) each patch's outgoing radiance L
     residuals : (k,) after each iteration, the largest ``|E + ρ F L − L|`` over patches and channels
     solver : ``"gauss-seidel"`` or ``"progressive"``
+    unshot : (n, 3) the radiance progressive refinement has not shot yet (0 for Gauss-Seidel)
     """
 
     patches: Patches
@@ -56,6 +57,14 @@ class Solution:
     radiance: np.ndarray
     residuals: np.ndarray
     solver: str
+    unshot: np.ndarray
+
+    def display_radiance(self, ambient: bool = True) -> np.ndarray:
+        """``(n, 3)``: the radiance to show; with ``ambient``, an unfinished progressive solution
+        gets ``ρ ·`` :func:`ambient_estimate` added, the light it has not yet passed on."""
+        if not ambient:
+            return self.radiance
+        return self.radiance + self.patches.reflectance * ambient_estimate(self.patches, self.unshot)
 
     def energy(self) -> dict:
         """Power (W, per channel, ``π A L`` units) ``emitted``, ``absorbed`` and ``escaped``."""
@@ -116,7 +125,8 @@ def _gauss_seidel_sweep(form, emission, reflectance, radiance):
 
 
 def gauss_seidel(form, patches: Patches, tolerance: float, max_iterations: int, progress=True):
-    """``(radiance (n, 3), residuals)`` by Gauss-Seidel sweeps from ``L = E``."""
+    """``(radiance (n, 3), residuals, unshot)`` by Gauss-Seidel sweeps from ``L = E`` (nothing is
+    left unshot: every sweep gathers all of it)."""
     radiance = patches.emission.copy()
     scale = max(float(radiance.max()), 1e-300)
     residuals = []
@@ -128,7 +138,7 @@ def gauss_seidel(form, patches: Patches, tolerance: float, max_iterations: int, 
         if change <= tolerance * scale:
             break
     bar.close()
-    return radiance, np.array(residuals)
+    return radiance, np.array(residuals), np.zeros_like(radiance)
 
 
 @njit(cache=True, no_cfunc_wrapper=True, nogil=True)
@@ -157,8 +167,8 @@ def _shoot(form, areas, reflectance, radiance, unshot, steps, tolerance):
 
 
 def progressive(form, patches: Patches, tolerance: float, max_iterations: int, progress=True):
-    """``(radiance (n, 3), residuals)`` by progressive refinement; one iteration is n shots (so
-    the two solvers' iterations cost about the same)."""
+    """``(radiance (n, 3), residuals, unshot)`` by progressive refinement; one iteration is n
+    shots (so the two solvers' iterations cost about the same)."""
     radiance = patches.emission.copy()
     unshot = patches.emission.copy()
     scale = max(float(radiance.max()), 1e-300)
@@ -173,7 +183,7 @@ def progressive(form, patches: Patches, tolerance: float, max_iterations: int, p
         if taken < len(patches):
             break
     bar.close()
-    return radiance, np.array(residuals)
+    return radiance, np.array(residuals), unshot
 
 
 def ambient_estimate(patches: Patches, unshot: np.ndarray) -> np.ndarray:
@@ -194,15 +204,17 @@ def radiosity(scene, solver: str | None = None, progress: bool = True) -> Soluti
     measured = form_factors(patches, settings["hemicube"], progress=progress)
     form = make_reciprocal(measured, patches.areas)
     solve = gauss_seidel if settings["solver"] == "gauss-seidel" else progressive
-    radiance, residuals = solve(form, patches, settings["tolerance"], settings["max_iterations"], progress)
-    return Solution(patches, measured, form, radiance, residuals, settings["solver"])
+    radiance, residuals, unshot = solve(
+        form, patches, settings["tolerance"], settings["max_iterations"], progress
+    )
+    return Solution(patches, measured, form, radiance, residuals, settings["solver"], unshot)
 
 
-def vertex_radiance(solution: Solution, crease_cos: float = 0.99) -> tuple[np.ndarray, np.ndarray]:
-    """``(corner_radiance (n, 3, 3), ...)``: each patch corner's radiance for Gouraud display —
-    the area-weighted mean over the patches of the same object that share the corner's position
-    and (within ``crease_cos``) its normal, so a block's edges stay sharp."""
-    p = solution.patches
+def vertex_radiance(patches: Patches, radiance: np.ndarray, crease_cos: float = 0.99) -> np.ndarray:
+    """``(n, 3, 3)``: each patch corner's radiance for Gouraud display, the area-weighted mean of
+    ``radiance`` over the patches of the same object that share the corner and (within
+    ``crease_cos``) its normal, so a block's edges stay sharp."""
+    p = patches
     corners = p.faces.reshape(-1)
     owner = np.repeat(np.arange(len(p)), 3)
     # Patches of one object share corner vertices; group by vertex id and normal direction.
@@ -213,16 +225,18 @@ def vertex_radiance(solution: Solution, crease_cos: float = 0.99) -> tuple[np.nd
     weights = p.areas[owner]
     total = np.bincount(group, weights=weights)
     values = np.stack(
-        [np.bincount(group, weights=weights * solution.radiance[owner, c]) / total for c in range(3)], axis=1
+        [np.bincount(group, weights=weights * radiance[owner, c]) / total for c in range(3)], axis=1
     )
-    return values[group].reshape(len(p), 3, 3), group
+    return values[group].reshape(len(p), 3, 3)
 
 
-def radiosity_image(scene: Scene, progress: bool = True) -> tuple[np.ndarray, Fragments]:
+def radiosity_image(scene: Scene, solution: Solution | None = None, progress: bool = True) -> tuple:
     """``(color (H, W, 3) linear radiance, fragments)``: the solution seen by the scene's camera,
     Gouraud-interpolated from the corners (or flat per patch). The fragments' ``face_id`` names
-    the scene face each visible patch was cut from, as the rasterizer's own frames do."""
-    solution = radiosity(scene, progress=progress)
+    the scene face each visible patch was cut from, as the rasterizer's own frames do.
+    ``solution`` (from :func:`radiosity` on this scene) saves solving again."""
+    solution = solution if solution is not None else radiosity(scene, progress=progress)
+    radiance = solution.display_radiance()
     p = solution.patches
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
     clip = np.hstack([p.vertices, np.ones((len(p.vertices), 1))]) @ clip_from_world.T
@@ -238,9 +252,9 @@ def radiosity_image(scene: Scene, progress: bool = True) -> tuple[np.ndarray, Fr
     drawn = face >= 0
     color = np.zeros((*face.shape, 3))
     if scene.radiosity["display"] == "flat":
-        color[drawn] = solution.radiance[face[drawn]]
+        color[drawn] = radiance[face[drawn]]
     else:
-        corners, _ = vertex_radiance(solution)
+        corners = vertex_radiance(p, radiance)
         color[drawn] = np.einsum("pk,pkc->pc", fragments.bary[drawn], corners[face[drawn]])
     scene_face = np.where(drawn, p.source_face[np.maximum(face, 0)], -1).astype(np.int32)
     return color, Fragments(scene_face, fragments.depth, fragments.bary)

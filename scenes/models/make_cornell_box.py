@@ -87,8 +87,8 @@ HEADER = """# The Cornell box (Cornell Program of Computer Graphics, published g
 # render it with render.method = "radiosity" (or `raster-edu render cornell_box.toml`).
 # The red wall is at -x, the green at +x; the camera looks down -z through the open side.
 [image]
-width = 256
-height = 256
+width = 400
+height = 400
 background = [0.0, 0.0, 0.0]
 
 [camera]
