@@ -75,11 +75,6 @@ html_theme_options = {
     "navigation_with_keys": False,
     "show_toc_level": 2,
     # Wide tables need the width more than a contents list does.
-    "secondary_sidebar_items": {
-        "**": ["page-toc"],
-        "examples/*": [],
-        "gallery/**": [],
-        "reference/scene_file": [],
-    },
+    "secondary_sidebar_items": {"examples/*": [], "gallery/*": [], "reference/scene_file": []},
 }
 html_show_sourcelink = False

@@ -48,7 +48,11 @@ def scene_comment(path) -> str:
     prose, code = [], []
     for line in lines:
         (code if line.startswith("  ") else prose).append(line.strip())
-    text = RST_SPECIAL.sub(r"\\\1", " ".join(prose))
+    # `word` in a comment is code: an inline literal; everything else is escaped.
+    pieces = re.split(r"`([^`]*)`", " ".join(prose))
+    text = "".join(
+        f"``{piece}``" if k % 2 else RST_SPECIAL.sub(r"\\\1", piece) for k, piece in enumerate(pieces)
+    )
     if code:
         text += "\n\n.. code-block:: bash\n\n" + "".join(f"   {line}\n" for line in code)
     return text + "\n"
@@ -113,7 +117,9 @@ def write_grid_pages() -> str:
                 f"raster-edu render scenes/{GRID_SCENE} -o {model}_{shading}.png "
                 f"--model {model} --shading {shading} --size {width}x{height}"
             )
-            write_if_changed(OUT / f"{page}.rst", scene_page(title, intro, name, command, GRID_SCENE))
+            # Reached from the grid only: orphans keep 33 pages out of the section's navigation.
+            page_text = ":orphan:\n\n" + scene_page(title, intro, name, command, GRID_SCENE)
+            write_if_changed(OUT / f"{page}.rst", page_text)
             cells.append(
                 f"     - .. image:: thumbs/{name}\n          :target: {page}.html\n"
                 f"          :alt: {model}, {shading}\n"
@@ -157,7 +163,7 @@ def write_gallery(app) -> None:
         "lights every pixel.\n\n"
         + ".. list-table::\n   :header-rows: 1\n   :class: model-grid\n\n"
         + grid
-        + "\n.. toctree::\n   :hidden:\n   :glob:\n\n   scene_*\n   grid_*\n"
+        + "\n.. toctree::\n   :hidden:\n   :glob:\n\n   scene_*\n"
     )
     write_if_changed(OUT / "index.rst", index)
     # A scene or model that is gone must not linger as a page.

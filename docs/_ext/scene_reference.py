@@ -227,6 +227,15 @@ def lights_text() -> str:
     return text
 
 
+def objects_text() -> str:
+    return (
+        heading("[[objects]]", "-")
+        + "\nInstead of ``[mesh]`` and ``[material]``, a list of objects: each table takes the keys of"
+        " ``[mesh]`` and a ``material`` sub-table with the keys of ``[material]`` and its own ``model``"
+        " (default: ``render.model``).\n\n"
+    )
+
+
 def write_scene_reference(app) -> None:
     page = (
         heading("Scene files")
@@ -236,10 +245,12 @@ def write_scene_reference(app) -> None:
         " built: the accepted values are what ``load_scene`` itself accepts. Every number is also"
         f" bounded by ±{MAX_MAGNITUDE:g}.\n\n"
     )
-    for name in ("image", "camera"):
-        page += heading(f"[{name}]", "-") + "\n" + table(section_rows(name))
-    page += mesh_text() + material_text() + lights_text()
-    page += heading("[render]", "-") + "\n" + table(section_rows("render"))
+    special = {"mesh": mesh_text, "material": material_text, "lights": lights_text, "objects": objects_text}
+    for name in DEFAULTS:
+        if name in special:
+            page += special[name]()
+        else:
+            page += heading(f"[{name}]", "-") + "\n" + table(section_rows(name))
     page += "An example that sets every section, ``scenes/teapot.toml``:\n\n"
     page += ".. literalinclude:: ../../scenes/teapot.toml\n   :language: toml\n"
     write_if_changed(OUT, page)
