@@ -15,8 +15,10 @@ from raster_edu.teaching.animation import turntable, turntable_frames
 LESSONS = course.lessons()
 
 
-def test_there_are_twelve_numbered_lessons():
-    assert [lesson.number for lesson in LESSONS] == [f"{k:02d}" for k in range(1, 13)]
+def test_the_lessons_are_numbered_in_order():
+    numbers = [lesson.number for lesson in LESSONS]
+    assert numbers[:12] == [f"{k:02d}" for k in range(1, 13)]
+    assert numbers == sorted(set(numbers))
     assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
 
 

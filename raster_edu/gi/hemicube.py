@@ -47,33 +47,34 @@ def _frame(normal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return t, np.cross(normal, t)
 
 
-def hemicube_row(patches: Patches, i: int, resolution: int, near: float, far: float, dff=None) -> np.ndarray:
-    """``(n,)``: the form factors from patch ``i`` to every patch, by one hemicube at i's centre."""
-    top, side = dff if dff is not None else delta_form_factors(resolution)
+HEMICUBE_FACES = ("top", "+t", "-t", "+b", "-b")
+
+
+def hemicube_views(patches: Patches, i: int, resolution: int, near: float, far: float) -> list[np.ndarray]:
+    """The five item buffers of patch ``i``'s hemicube, ``(R, R) int32`` patch ids (−1: nothing),
+    in :data:`HEMICUBE_FACES` order: the top face looks along N, each side out along a tangent
+    with N as its up, so a side image's upper half is the part above the horizon."""
     centre, normal = patches.centroids[i], patches.normals[i]
     t, b = _frame(normal)
     projection = perspective(90.0, 1.0, near, far)
     points = np.hstack([patches.vertices, np.ones((len(patches.vertices), 1))])
+    views = []
+    for forward, up in ((normal, b), (t, normal), (-t, normal), (b, normal), (-b, normal)):
+        clip = points @ (projection @ look_at(centre, centre + forward, up)).T
+        views.append(rasterize(clip, patches.faces, resolution, resolution).face_id)
+    return views
+
+
+def hemicube_row(patches: Patches, i: int, resolution: int, near: float, far: float, dff=None) -> np.ndarray:
+    """``(n,)``: the form factors from patch ``i`` to every patch, by one hemicube at i's centre."""
+    top, side = dff if dff is not None else delta_form_factors(resolution)
     # Only patches whose front faces the centre exchange light with it; the others still hide
     # what lies behind them, so they are drawn and then ignored.
-    facing = np.einsum("ij,ij->i", centre - patches.centroids, patches.normals) > 0.0
+    facing = np.einsum("ij,ij->i", patches.centroids[i] - patches.centroids, patches.normals) > 0.0
     row = np.zeros(len(patches))
-    # (looking along, up): the top face looks along N; each side looks out along a tangent with
-    # N as its up, so the image's upper half is the part above the horizon.
-    for forward, up, weights in (
-        (normal, b, top),
-        (t, normal, side),
-        (-t, normal, side),
-        (b, normal, side),
-        (-b, normal, side),
-    ):
-        clip_from_world = projection @ look_at(centre, centre + forward, up)
-        clip = points @ clip_from_world.T
-        seen = rasterize(clip, patches.faces, resolution, resolution).face_id
-        if weights is side:
-            seen = seen[: resolution // 2]
-            weights = weights[: resolution // 2]
-        hit = seen >= 0
+    for k, seen in enumerate(hemicube_views(patches, i, resolution, near, far)):
+        weights = top if k == 0 else side
+        hit = (seen >= 0) & (weights > 0.0)
         ids = seen[hit]
         useful = facing[ids]
         row += np.bincount(ids[useful], weights=weights[hit][useful], minlength=len(patches))
@@ -81,11 +82,15 @@ def hemicube_row(patches: Patches, i: int, resolution: int, near: float, far: fl
     return row
 
 
+def view_range(patches: Patches) -> tuple[float, float]:
+    """``(near, far)`` for hemicubes in this scene: nearer than any other patch, beyond all."""
+    extent = float(np.ptp(patches.vertices, axis=0).max())
+    return 1e-4 * extent, 4.0 * extent
+
+
 def form_factors(patches: Patches, resolution: int = 64, progress: bool = True) -> np.ndarray:
     """``(n, n)`` form factors ``F[i, j]`` from every patch to every other, one hemicube each."""
-    extent = np.ptp(patches.vertices, axis=0).max()
-    near = 1e-4 * extent  # nearer than any patch but i's own neighbours at its edge
-    far = 4.0 * extent
+    near, far = view_range(patches)
     dff = delta_form_factors(resolution)
     matrix = np.zeros((len(patches), len(patches)))
     for i in tqdm(range(len(patches)), desc="hemicubes", unit="patch", disable=not progress, leave=False):

@@ -166,21 +166,20 @@ def _shoot(form, areas, reflectance, radiance, unshot, steps, tolerance):
     return steps
 
 
-def progressive(form, patches: Patches, tolerance: float, max_iterations: int, progress=True):
-    """``(radiance (n, 3), residuals, unshot)`` by progressive refinement; one iteration is n
-    shots (so the two solvers' iterations cost about the same)."""
+def progressive(form, patches: Patches, tolerance: float, max_iterations: int, progress=True, shots=None):
+    """``(radiance (n, 3), residuals, unshot)`` by progressive refinement; one iteration is
+    ``shots`` shots, by default n (so the two solvers' iterations cost about the same)."""
     radiance = patches.emission.copy()
     unshot = patches.emission.copy()
     scale = max(float(radiance.max()), 1e-300)
     residuals = []
     bar = tqdm(total=max_iterations, desc="progressive", unit="n shots", disable=not progress, leave=False)
     for _ in range(max_iterations):
-        taken = _shoot(
-            form, patches.areas, patches.reflectance, radiance, unshot, len(patches), tolerance * scale
-        )
+        steps = shots or len(patches)
+        taken = _shoot(form, patches.areas, patches.reflectance, radiance, unshot, steps, tolerance * scale)
         residuals.append(residual(form, patches, radiance))
         bar.update()
-        if taken < len(patches):
+        if taken < steps:
             break
     bar.close()
     return radiance, np.array(residuals), unshot
