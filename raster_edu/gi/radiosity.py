@@ -93,11 +93,10 @@ def make_reciprocal(form: np.ndarray, areas: np.ndarray, iterations: int = 500) 
     scale = np.ones(len(areas))
     for _ in range(iterations):
         sums = transfer @ scale
+        if np.max(np.abs(scale * sums - target)) <= 1e-10 * max(target.max(), 1e-300):
+            break
         with np.errstate(divide="ignore", invalid="ignore"):
             scale = np.where(sums > 0.0, np.sqrt(scale * target / sums), 0.0)
-        rows = scale * (transfer @ scale)
-        if np.max(np.abs(rows - target)) <= 1e-13 * max(target.max(), 1e-300):
-            break
     return (scale[:, None] * transfer * scale[None, :]) / areas[:, None]
 
 
