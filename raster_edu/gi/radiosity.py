@@ -93,11 +93,10 @@ def make_reciprocal(form: np.ndarray, areas: np.ndarray, iterations: int = 500) 
     scale = np.ones(len(areas))
     for _ in range(iterations):
         sums = transfer @ scale
+        if np.max(np.abs(scale * sums - target)) <= 1e-10 * max(target.max(), 1e-300):
+            break
         with np.errstate(divide="ignore", invalid="ignore"):
             scale = np.where(sums > 0.0, np.sqrt(scale * target / sums), 0.0)
-        rows = scale * (transfer @ scale)
-        if np.max(np.abs(rows - target)) <= 1e-13 * max(target.max(), 1e-300):
-            break
     return (scale[:, None] * transfer * scale[None, :]) / areas[:, None]
 
 
@@ -166,21 +165,20 @@ def _shoot(form, areas, reflectance, radiance, unshot, steps, tolerance):
     return steps
 
 
-def progressive(form, patches: Patches, tolerance: float, max_iterations: int, progress=True):
-    """``(radiance (n, 3), residuals, unshot)`` by progressive refinement; one iteration is n
-    shots (so the two solvers' iterations cost about the same)."""
+def progressive(form, patches: Patches, tolerance: float, max_iterations: int, progress=True, shots=None):
+    """``(radiance (n, 3), residuals, unshot)`` by progressive refinement; one iteration is
+    ``shots`` shots, by default n (so the two solvers' iterations cost about the same)."""
     radiance = patches.emission.copy()
     unshot = patches.emission.copy()
     scale = max(float(radiance.max()), 1e-300)
     residuals = []
     bar = tqdm(total=max_iterations, desc="progressive", unit="n shots", disable=not progress, leave=False)
     for _ in range(max_iterations):
-        taken = _shoot(
-            form, patches.areas, patches.reflectance, radiance, unshot, len(patches), tolerance * scale
-        )
+        steps = shots or len(patches)
+        taken = _shoot(form, patches.areas, patches.reflectance, radiance, unshot, steps, tolerance * scale)
         residuals.append(residual(form, patches, radiance))
         bar.update()
-        if taken < len(patches):
+        if taken < steps:
             break
     bar.close()
     return radiance, np.array(residuals), unshot
