@@ -319,3 +319,19 @@ def test_the_notebook_viewer_has_the_same_controls():
     assert state.scene.material["shininess"] == pytest.approx(100.0)
     controls["colour"].value = "#ffffff"
     assert state.scene.material["color"] == pytest.approx([1.0, 1.0, 1.0])
+
+
+def test_blitted_moves_show_what_a_full_redraw_shows():
+    def window(blit: bool) -> np.ndarray:
+        figure = Figure(figsize=(11, 7))
+        canvas = FigureCanvasAgg(figure)
+        viewer = Viewer(TEAPOT, size=96, figure=figure)
+        if blit:
+            canvas.draw()  # the background is saved; every move below is a blit
+        for name, position in (("light x", -4.0), ("light x", 2.5), ("ks", 0.9), ("parameter", 2.0)):
+            viewer.widgets[name].set_val(position)
+        if not blit:
+            canvas.draw()
+        return np.asarray(canvas.buffer_rgba()).copy()
+
+    np.testing.assert_array_equal(window(blit=True), window(blit=False))

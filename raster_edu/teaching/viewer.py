@@ -342,11 +342,18 @@ class Viewer(ViewerState):
         if not self.blitting or self._background is None:
             canvas.draw_idle()
             return
-        canvas.restore_region(self._background)
-        for artist in self._animated():
+        # Only the two regions that change are restored and redrawn: the other sliders keep
+        # what the buffer already shows.
+        regions = [self.image_axes.bbox, self._slider_region(slider, canvas.get_renderer())]
+        height = self.figure.bbox.height
+        for region in regions:
+            # Agg keeps a saved region in rows from the top; the background is the whole figure,
+            # so its corner is (0, 0).
+            x0, y0, x1, y1 = region.extents
+            canvas.restore_region(self._background, bbox=(x0, height - y1, x1, height - y0), xy=(0, 0))
+        for artist in (self.shown, slider.poly, slider._handle, slider.valtext):
             self.figure.draw_artist(artist)
-        renderer = canvas.get_renderer()
-        for region in (self.image_axes.bbox, self._slider_region(slider, renderer)):
+        for region in regions:
             canvas.blit(region)
 
     @staticmethod
