@@ -54,6 +54,26 @@ def compare(
     gives every model the highlight parameter whose lobe is as wide as the scene's own
     (:func:`raster_edu.teaching.matching.switch_model`); each panel names its value and the figure says how
     they were matched. ``overrides`` are render's (``width=128``).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    vary : str, default "shading"
+        What changes from panel to panel.
+    values : sequence, optional
+        Its values (default for ``shading``: lambert, gouraud, phong; for ``model``: every model).
+    differences : bool, default False
+        Add the row of signed luminance differences.
+    match : bool, default False
+        Match highlight widths across models (``vary="model"`` only).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     if values is None:
@@ -118,7 +138,24 @@ def _difference_row(figure: Figure, axes, images, values) -> None:
 
 def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = None) -> Figure:
     """Images in rows and columns: ``images[r][c]`` is an ``(H, W, 3)`` or ``(H, W)`` array
-    (or None for an empty cell), ``titles[r][c]`` its title."""
+    (or None for an empty cell), ``titles[r][c]`` its title.
+
+    Parameters
+    ----------
+    images : sequence of sequences of (H, W, 3) or (H, W) ndarray or None
+        The rows of images.
+    titles : sequence of sequences of str, optional
+        A title per image.
+    cell : float, default 3.0
+        The width of one cell in inches.
+    suptitle : str, optional
+        A title over the whole grid.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     rows, cols = len(images), max(len(row) for row in images)
     wrapped = [[_wrapped(title, cell) for title in row] for row in titles] if titles else None
     # Room for the tallest title of each row (about 0.2 inch a line) and for the suptitle.
@@ -157,6 +194,18 @@ def render_component(scene, component: str) -> np.ndarray:
 
     The renderer's own ``output`` view (:mod:`raster_edu.shade.views`): the term alone, evaluated
     where the shading mode evaluates the lighting, clamped to [0, 1] only in the framebuffer.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    component : str
+        ``"ambient"``, ``"diffuse"``, ``"specular"`` or ``"color"``.
+
+    Returns
+    -------
+    (H, W, 3) float32 ndarray
+        The term's image, row 0 at the top.
     """
     if component != "color" and component not in COMPONENTS:
         raise ValueError(f"component: {component!r} is not one of color, {', '.join(COMPONENTS)}")
@@ -164,7 +213,22 @@ def render_component(scene, component: str) -> np.ndarray:
 
 
 def component_grid(scene, shadings=("phong",), **overrides) -> Figure:
-    """ambient | diffuse | specular | total, one row per shading mode."""
+    """ambient | diffuse | specular | total, one row per shading mode.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    shadings : sequence of str, default ("phong",)
+        One row per shading mode.
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     names = [*COMPONENTS, "color"]
     images, titles = [], []
@@ -176,7 +240,20 @@ def component_grid(scene, shadings=("phong",), **overrides) -> Figure:
 
 
 def light_grid(scene, **overrides) -> Figure:
-    """Each light alone (with the ambient light) and all together: lights add up."""
+    """Each light alone (with the ambient light) and all together: lights add up.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     ambient = [light for light in scene.lights if light["type"] == "ambient"]
     others = [light for light in scene.lights if light["type"] != "ambient"]
@@ -191,7 +268,28 @@ def light_grid(scene, **overrides) -> Figure:
 
 def sweep_grid(scene, key: str, values, rows: str = "model", row_values=None, **overrides) -> Figure:
     """One row per value of ``rows`` (default: the reflection model), one column per value of
-    ``key`` — e.g. shininess or roughness sweeps for Phong and Blinn-Phong."""
+    ``key`` — e.g. shininess or roughness sweeps for Phong and Blinn-Phong.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    key : str
+        The scene key swept across the columns (``"material.shininess"``).
+    values : sequence
+        Its values.
+    rows : str, default "model"
+        The key that changes from row to row.
+    row_values : sequence, optional
+        Its values (default: Phong and Blinn-Phong for ``model``).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     row_values = list(row_values or [scene.render["model"]])
     images, titles = [], []
@@ -219,7 +317,22 @@ def tessellation_errors(scene, subdivisions=range(0, 6)) -> dict:
 
 
 def tessellation_sweep(scene, subdivisions=range(0, 6), **overrides) -> Figure:
-    """The error of flat and Gouraud against Phong as the triangle count grows (log-log)."""
+    """The error of flat and Gouraud against Phong as the triangle count grows (log-log).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    subdivisions : iterable of int, default range(0, 6)
+        Icosphere subdivision levels.
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     errors = tessellation_errors(apply_overrides(load_scene(scene), overrides), subdivisions)
     figure = Figure(figsize=(5.5, 4), layout="constrained")
     ax = figure.subplots()
@@ -282,6 +395,20 @@ def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figu
     :func:`raster_edu.teaching.energy.directional_albedo`'s ``total`` (``albedo_options`` go to it, e.g.
     ``n_theta=64``). The dashed line at 1 is energy conservation: a curve above it reflects more
     than arrives.
+
+    Parameters
+    ----------
+    entries : sequence of (str, str, dict)
+        ``(label, model, material)`` per curve.
+    angles_deg : iterable of float, default range(0, 90, 5)
+        The light's angles from the normal.
+    **albedo_options
+        Passed to :func:`raster_edu.teaching.energy.directional_albedo`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     angles = [float(a) for a in angles_deg]
     figure = Figure(figsize=(6.4, 5.2), layout="constrained")
@@ -331,7 +458,20 @@ def coverage_figure(scene, **overrides) -> Figure:
 
 
 def buffers_figure(frame, title: str = "") -> Figure:
-    """A frame's colour, depth buffer and face-id buffer side by side."""
+    """A frame's colour, depth buffer and face-id buffer side by side.
+
+    Parameters
+    ----------
+    frame : Frame
+        A rendered frame (:func:`raster_edu.render`).
+    title : str, optional
+        The colour panel's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     depth = np.where(frame.face_id >= 0, frame.depth, np.nan)
     figure = Figure(figsize=(10, 3.6), layout="constrained")
     axes = figure.subplots(1, 3)
@@ -353,6 +493,15 @@ def save_figure(figure: Figure, path: str | os.PathLike, dpi: int = 100) -> None
     """Write a figure atomically (no partial file if saving fails).
 
     ``dpi`` is at most 1200: beyond that a figure of a few inches needs gigabytes of pixels.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        The figure to write.
+    path : str or os.PathLike
+        The file; its extension picks the format (PNG, PDF, SVG, ...).
+    dpi : int, default 100
+        Resolution in dots per inch.
     """
     fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower() or "png"
     formats = figure.canvas.get_supported_filetypes()
@@ -370,6 +519,18 @@ def annotated_render(panels, title: str | None = None) -> Figure:
     ``(H, W, 3)`` (row 0 = top), ``points_xy`` is ``(k, 2)`` image coordinates (column, row, as
     :meth:`matplotlib.axes.Axes.imshow` places pixel centres on integers) and ``labels`` the ``k``
     texts written beside the markers (for example a vertex name and its worked value).
+
+    Parameters
+    ----------
+    panels : sequence of ((H, W, 3) ndarray, (k, 2) ndarray, sequence of str, str)
+        ``(image, points_xy, labels, panel_title)`` per panel.
+    title : str, optional
+        A title over the panels.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     panels = list(panels)
     if not panels:
