@@ -50,3 +50,10 @@ MODEL_KEYS = {
 DISTRIBUTIONS = {"beckmann": 0, "ggx": 1}
 GEOMETRIES = {"cook-torrance": 0, "smith-ggx": 1}
 DENOMINATORS = {"pi": 0, "four": 1}
+
+# How a frame is made: the rasterizer, or rays (raster_edu.raytrace).
+METHODS = ("raster", "raytrace")
+# The ray tracer's Fresnel weight of a transparent surface (raster_edu.shade.microfacet).
+FRESNEL = ("exact", "schlick")
+# Analytic shapes a [mesh] table may be (raster_edu.scene.shapes).
+SHAPES = ("sphere", "plane")

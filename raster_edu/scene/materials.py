@@ -65,6 +65,35 @@ MATERIAL_PARAMETERS: dict = {
 }
 
 
+# Keys read by the ray tracer (raster_edu.raytrace), accepted with every reflection model and
+# kept only when given (the tracer fills in the defaults): the mirror and transmission weights
+# of the hit colour, the Beer-Lambert absorption coefficient per unit length (RGB) inside a
+# transparent material, and the index of refraction ``ior`` (also the f0 source of the models
+# that read it; default 1.5, glass).
+TRACE_PARAMETERS = ("reflectivity", "transparency", "absorption", "ior")
+
+
+def validate_trace_material(table: Mapping) -> dict:
+    """The ray tracer's keys that ``table`` gives, checked (``reflectivity + transparency ≤ 1``)."""
+    checked: dict = {}
+    for key in ("reflectivity", "transparency"):
+        if key in table:
+            checked[key] = as_number(table[key], f"material.{key}", minimum=0.0, maximum=1.0)
+    if checked.get("reflectivity", 0.0) + checked.get("transparency", 0.0) > 1.0:
+        raise ValueError(
+            f"material.transparency: reflectivity {checked['reflectivity']} + transparency "
+            f"{checked['transparency']} must not exceed 1 (the rest is the local colour's weight)"
+        )
+    if "absorption" in table:
+        absorption = as_vector(table["absorption"], 3, "material.absorption")
+        if np.any(absorption < 0):
+            raise ValueError(f"material.absorption: {absorption.tolist()} must be >= 0 (per unit length)")
+        checked["absorption"] = absorption.tolist()
+    if "ior" in table:
+        checked["ior"] = as_number(table["ior"], "material.ior", minimum=1.0)
+    return checked
+
+
 def validate_material(table: Mapping, model: str, defaults: Mapping) -> dict:
     """The scene's ``[material]`` table, checked for reflection model ``model``.
 
@@ -76,10 +105,10 @@ def validate_material(table: Mapping, model: str, defaults: Mapping) -> dict:
     (:data:`raster_edu.shade.reflection.MODEL_KEYS`), defaults filled in from
     :data:`MATERIAL_PARAMETERS`.
     """
-    check_keys(table, [*defaults, *MATERIAL_PARAMETERS], "material")
+    check_keys(table, [*defaults, *MATERIAL_PARAMETERS, *TRACE_PARAMETERS], "material")
     reads = MODEL_KEYS[model]
     for key in table:
-        if key in MATERIAL_PARAMETERS and key not in reads:
+        if key in MATERIAL_PARAMETERS and key not in reads and key not in TRACE_PARAMETERS:
             used = ", ".join(reads) or "no parameters"
             raise ValueError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
     if "f0" in table and "ior" in table:
@@ -96,6 +125,7 @@ def validate_material(table: Mapping, model: str, defaults: Mapping) -> dict:
         if key in t or default is not None:
             value = check(t.get(key, default), f"material.{key}")
             material[key] = value.tolist() if isinstance(value, np.ndarray) else value
+    material.update(validate_trace_material(t))
     if "ior" in material:
-        del material["f0"]
+        material.pop("f0", None)
     return material

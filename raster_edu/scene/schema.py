@@ -22,9 +22,11 @@ from pathlib import Path
 
 import numpy as np
 
-from raster_edu.scene import meshes, teapot, transforms
+from raster_edu.scene import meshes, shapes, teapot, transforms
 from raster_edu.scene.choices import (
+    FRESNEL,
     INTERPOLATIONS,
+    METHODS,
     MODEL_KEYS,
     MODELS,
     RASTERIZERS,
@@ -108,8 +110,15 @@ DEFAULTS: dict = {
         "pcf": 3,
         "output": "color",
         "tone_mapping": "none",
+        # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
+        "method": "raster",
+        "samples": 1,
+        "max_depth": 5,
+        "fresnel": "exact",
     },
 }
+MAX_PIXEL_SAMPLES = 64  # 8 x 8 rays per pixel
+MAX_DEPTH = 16  # bounces of reflected and refracted rays
 OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
 
 
@@ -183,6 +192,8 @@ class Scene:
         if "file" in spec:
             path = os.path.join(self.base_dir, spec["file"])
             return _cached_file(os.path.abspath(path), os.path.getmtime(path) if os.path.exists(path) else 0)
+        if "shape" in spec:
+            return _cached_shape(tuple(sorted((k, _freeze(v)) for k, v in spec.items())))
         if "vertices" in spec:
             return meshes.triangle(spec["vertices"], spec.get("faces"), spec.get("normals"))
         params = tuple(sorted((k, _freeze(v)) for k, v in spec.items() if k != "primitive"))
@@ -210,6 +221,11 @@ def _freeze(value):
 @lru_cache(maxsize=16)
 def _cached_primitive(name: str, params: tuple) -> meshes.Mesh:
     return PRIMITIVES[name](**dict(params))
+
+
+@lru_cache(maxsize=8)
+def _cached_shape(spec: tuple) -> meshes.Mesh:
+    return shapes.tessellate(dict(spec))
 
 
 @lru_cache(maxsize=8)
@@ -297,9 +313,11 @@ def _camera(table) -> dict:
 def _mesh(table) -> dict:
     if not isinstance(table, Mapping):
         raise ValueError("mesh: expected a table of keys")
-    sources = [key for key in ("primitive", "file", "vertices") if key in table]
+    sources = [key for key in ("primitive", "file", "vertices", "shape") if key in table]
     if len(sources) > 1:
-        raise ValueError(f"mesh: give only one of primitive, file or vertices (got {', '.join(sources)})")
+        raise ValueError(
+            f"mesh: give only one of primitive, file, vertices or shape (got {', '.join(sources)})"
+        )
     t = {**copy.deepcopy(DEFAULTS["mesh"]), **table}
     if sources and sources[0] != "primitive":
         del t["primitive"]
@@ -309,6 +327,11 @@ def _mesh(table) -> dict:
             raise ValueError(f"mesh.file: {t['file']!r} must be a path string")
     elif "vertices" in t:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
+    elif "shape" in t:
+        shape = shapes.validate_shape(t)
+        check_keys(t, ["shape", *shapes.SHAPE_KEYS[shape["shape"]], *MESH_PLACEMENT], "mesh")
+        t = {**t, **shape}
+        allowed = set(t)
     else:
         name = as_choice(t["primitive"], PRIMITIVES, "mesh.primitive")
         parameters = inspect.signature(PRIMITIVES[name]).parameters
@@ -342,6 +365,22 @@ def _render(table) -> dict:
         "pcf": _pcf(t["pcf"]),
         "output": _output(t["output"]),
         "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
+        **_ray_options(t),
+    }
+
+
+def _ray_options(t: dict) -> dict:
+    """``method``, ``samples`` (a square: a k x k grid in each pixel), ``max_depth``, ``fresnel``."""
+    samples = as_int(t["samples"], "render.samples", 1, MAX_PIXEL_SAMPLES)
+    if round(np.sqrt(samples)) ** 2 != samples:
+        raise ValueError(
+            f"render.samples: {samples} must be a square number (1, 4, 9, ...): a k x k grid in each pixel"
+        )
+    return {
+        "method": as_choice(t["method"], METHODS, "render.method"),
+        "samples": samples,
+        "max_depth": as_int(t["max_depth"], "render.max_depth", 0, MAX_DEPTH),
+        "fresnel": as_choice(t["fresnel"], FRESNEL, "render.fresnel"),
     }
 
 

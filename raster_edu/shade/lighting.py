@@ -236,26 +236,39 @@ def light_shadow(light, p, n, l, shadows):
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def ambient_term(material, ambient, out):
+    """Start the three terms in ``out`` rows 0-2: ``ka·I_a·C`` in row 0, zero diffuse and specular."""
+    for c in range(3):
+        out[0, c] = material[M_KA] * ambient[c] * material[M_COLOR + c]
+        out[1, c] = 0.0
+        out[2, c] = 0.0
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def add_light(light, reach, diffuse, specular, material, out):
+    """Add one light's ``reach·I_l·(kd·C·diffuse + ks·S·specular)`` to rows 1 and 2 of ``out``;
+    ``reach = att · spot · shadow``. Shared by the rasterizer's shading and the ray tracer, which
+    get ``shadow`` from a shadow map or a shadow ray."""
+    for c in range(3):
+        scale = reach * light[L_COLOR + c]
+        out[1, c] += scale * material[M_KD] * material[M_COLOR + c] * diffuse
+        out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
     ``out`` (at least ``(3, 3)``) receives the ambient, diffuse and specular RGB sums in its rows.
     The sums run channel by channel on scalars: no temporary arrays in a per-pixel kernel.
     """
-    for c in range(3):
-        out[0, c] = material[M_KA] * ambient[c] * material[M_COLOR + c]
-        out[1, c] = 0.0
-        out[2, c] = 0.0
+    ambient_term(material, ambient, out)
     for i in range(lights.shape[0]):
         light = lights[i]
         l, _, att, spot, diffuse, specular = light_sample(light, p, n, v, material, model)
         if att * spot == 0.0 or (diffuse == 0.0 and specular == 0.0):
             continue  # contributes nothing: skip the shadow lookup
-        reach = att * spot * light_shadow(light, p, n, l, shadows)
-        for c in range(3):
-            scale = reach * light[L_COLOR + c]
-            out[1, c] += scale * material[M_KD] * material[M_COLOR + c] * diffuse
-            out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
+        add_light(light, att * spot * light_shadow(light, p, n, l, shadows), diffuse, specular, material, out)
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
@@ -270,9 +283,17 @@ def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, outpu
     chunk of pixels, so that no pixel allocates (they run without reference counting, see
     :mod:`raster_edu.core.workers`). From Python, :func:`shade` is the same without it.
     """
+    if output != OUT_NORMALS:
+        light_terms(p, n, v, material, model, ambient, lights, shadows, terms)
+    return output_of_terms(output, n, terms)
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def output_of_terms(output, n, terms):
+    """The ``output`` view (see :func:`shade_with_scratch`) of the terms :func:`light_terms` left
+    in ``terms`` (not read for OUT_NORMALS)."""
     if output == OUT_NORMALS:
         return ((n[0] + 1.0) * 0.5, (n[1] + 1.0) * 0.5, (n[2] + 1.0) * 0.5)
-    light_terms(p, n, v, material, model, ambient, lights, shadows, terms)
     if output == OUT_AMBIENT or output == OUT_DIFFUSE or output == OUT_SPECULAR:
         k = output - OUT_AMBIENT  # the row of that term
         return (terms[k, 0], terms[k, 1], terms[k, 2])

@@ -1,0 +1,380 @@
+"""A bounding volume hierarchy (BVH) over triangles: how a ray finds its first hit among a
+million triangles by testing a few dozen.
+
+Build (:func:`build_bvh`)
+-------------------------
+Every node is an axis-aligned box around some triangles. The root holds all of them; a node is
+split in two by a plane across one axis, each triangle going to the side its *centroid* lies
+on, until a node holds few triangles (a *leaf*). Which plane? The *surface area heuristic*
+(SAH; Goldsmith & Salmon 1987, MacDonald & Booth 1990): a ray that hits a box hits a child box
+with probability ``area(child) / area(box)`` (for rays from all directions), so the expected cost
+of a split is
+
+    C_split = C_box + (A_left · n_left + A_right · n_right) / A_node        (in triangle tests)
+
+against ``n`` triangle tests for a leaf. Trying every triangle as a plane would cost O(n²);
+*binning* (Wald 2007) drops the centroids into ``BINS`` equal slabs per axis and tries only the
+``BINS − 1`` slab boundaries, one pass over the node's triangles per level: O(n log n) in all.
+
+Nodes are numbered so that an inner node's two children sit next to each other; each node is a
+box and two integers: ``first`` (a leaf: its first triangle slot; an inner node: its left
+child, the right one is ``first + 1``) and ``count`` (a leaf: its triangles, > 0; inner: 0).
+Triangles are reordered so that each leaf's are consecutive; ``triangles`` stores each one as
+``v0, e1 = v1 − v0, e2 = v2 − v0`` (float32: half the memory traffic), the form the ray test
+reads.
+
+Traversal (:func:`traverse`)
+----------------------------
+A loop with a small stack instead of recursion: at an inner node test both child boxes (the
+slab test), go on into the nearer one and push the farther one with its entry distance; at a
+leaf test its triangles (Möller & Trumbore 1997). A popped node that starts beyond the nearest
+hit found so far is skipped, which is why visiting the nearer child first pays: most far
+children are never opened. A primary ray opens about ``O(log n)`` nodes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from raster_edu.core.workers import helper
+
+BINS = 16  # candidate split planes per axis: 15
+MAX_LEAF = 8  # a node with more triangles is always split
+BOX_COST = 1.0  # cost of a box test, in triangle tests
+MISS = -1
+
+
+@dataclass(frozen=True)
+class Bvh:
+    """The hierarchy over ``n`` triangles (``N ≤ 2n − 1`` nodes).
+
+    bounds : (N, 6) float32, each node's box ``(min xyz, max xyz)``
+    first : (N,) int32, leaf: first triangle slot; inner node: left child (right = first + 1)
+    count : (N,) int32, leaf: its number of triangles (> 0); inner node: 0
+    triangles : (n, 9) float32, triangle slot → ``v0, e1, e2`` (world space)
+    face_of_slot : (n,) int32, triangle slot → the face it is
+    depth : levels from the root to the deepest leaf (1: the root is a leaf); a traversal
+        stack of ``depth`` entries never overflows (:func:`traversal_stack`)
+    """
+
+    bounds: np.ndarray
+    first: np.ndarray
+    count: np.ndarray
+    triangles: np.ndarray
+    face_of_slot: np.ndarray
+    depth: int
+
+    def kernel_args(self) -> tuple:
+        return self.bounds, self.first, self.count, self.triangles, self.face_of_slot
+
+
+def traversal_stack(bvh: Bvh, chunks: int = 1) -> np.ndarray:
+    """``(chunks, depth + 1, 2)`` float64 scratch for :func:`traverse`, one per chunk of work.
+
+    The traversal pushes at most one node per level it descends, so ``depth`` entries always
+    suffice, whatever shape the tree took (a kernel does not check array bounds)."""
+    return np.zeros((chunks, bvh.depth + 1, 2))
+
+
+_CACHE: dict = {}
+
+
+def build_bvh(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
+    """The BVH of a triangle mesh, built once per geometry and then reused.
+
+    vertices : (n, 3) float, world space; faces : (m, 3) int, indices into ``vertices``.
+    A later call with the same arrays' contents returns the stored hierarchy (the key is a
+    hash of the bytes: a few milliseconds for a million triangles, against a second to build).
+    """
+    vertices = np.ascontiguousarray(vertices, dtype=np.float64)
+    faces = np.ascontiguousarray(faces, dtype=np.int32)
+    if vertices.ndim != 2 or vertices.shape[1] != 3 or faces.ndim != 2 or faces.shape[1] != 3:
+        raise ValueError(f"bvh: vertices {vertices.shape} and faces {faces.shape} must both be (k, 3)")
+    if len(faces) and (faces.min() < 0 or faces.max() >= len(vertices)):
+        raise ValueError(f"bvh: face indices must lie in [0, {len(vertices)})")
+    if not np.all(np.isfinite(vertices)):
+        raise ValueError("bvh: vertices contain NaN or infinite coordinates")
+    key = hashlib.blake2b(vertices.tobytes() + faces.tobytes(), digest_size=16).digest()
+    if key not in _CACHE:
+        if len(_CACHE) >= 4:
+            _CACHE.pop(next(iter(_CACHE)))
+        _CACHE[key] = _build(vertices, faces)
+    return _CACHE[key]
+
+
+def _build(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
+    m = len(faces)
+    boxes = np.empty((m, 9))
+    _triangle_boxes(vertices, faces, boxes)
+    nodes = max(1, 2 * m - 1)
+    bounds = np.zeros((nodes, 6))
+    first = np.zeros(nodes, dtype=np.int32)
+    count = np.zeros(nodes, dtype=np.int32)
+    order = np.arange(m, dtype=np.int32)
+    used, depth = _build_nodes(boxes, order, bounds, first, count)
+    triangles = np.empty((m, 9), dtype=np.float32)
+    _slot_triangles(vertices, faces, order, triangles)
+    return Bvh(_outward_float32(bounds[:used]), first[:used].copy(), count[:used].copy(), triangles, order, depth)
+
+
+def _outward_float32(bounds: np.ndarray) -> np.ndarray:
+    """float32 boxes that still contain the float64 ones: minima rounded down, maxima up (a box
+    rounded inwards could lose a ray that grazes a triangle on its side)."""
+    rounded = bounds.astype(np.float32)
+    lo, hi = rounded[:, :3], rounded[:, 3:]
+    lo[...] = np.where(lo > bounds[:, :3], np.nextafter(lo, np.float32(-np.inf)), lo)
+    hi[...] = np.where(hi < bounds[:, 3:], np.nextafter(hi, np.float32(np.inf)), hi)
+    return rounded
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+def _triangle_boxes(vertices, faces, boxes):
+    """Each face's box and centroid, one row ``(min xyz, max xyz, centroid xyz)`` together: the
+    build reads all three for a triangle at once."""
+    for f in range(faces.shape[0]):
+        for a in range(3):
+            x, y, z = vertices[faces[f, 0], a], vertices[faces[f, 1], a], vertices[faces[f, 2], a]
+            boxes[f, a], boxes[f, 3 + a] = min(x, y, z), max(x, y, z)
+            boxes[f, 6 + a] = (x + y + z) / 3.0
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+def _slot_triangles(vertices, faces, order, triangles):
+    """``v0, e1, e2`` of each triangle slot (the faces in leaf order)."""
+    for slot in range(order.shape[0]):
+        f = order[slot]
+        for a in range(3):
+            v0 = vertices[faces[f, 0], a]
+            triangles[slot, a] = v0
+            triangles[slot, 3 + a] = vertices[faces[f, 1], a] - v0
+            triangles[slot, 6 + a] = vertices[faces[f, 2], a] - v0
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _area(box):
+    """Surface area of a box ``(min xyz, max xyz)`` (0 for an empty one, min above max)."""
+    dx, dy, dz = box[3] - box[0], box[4] - box[1], box[5] - box[2]
+    if dx < 0.0:
+        return 0.0
+    return 2.0 * (dx * dy + dy * dz + dz * dx)
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _grow(box, other, row):
+    """Grow ``box`` (6,) to contain ``other[row, :6]``."""
+    for k in range(3):
+        box[k] = min(box[k], other[row, k])
+        box[3 + k] = max(box[3 + k], other[row, 3 + k])
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _bin_of(boxes, t, a, c_lo, scale):
+    """Which of the BINS slabs along axis ``a`` triangle ``t``'s centroid falls in."""
+    return min(int((boxes[t, 6 + a] - c_lo) * scale), BINS - 1)
+
+
+@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+def _build_nodes(boxes, order, bounds, first, count):
+    """Split nodes top-down (a stack of nodes still to split, with their levels); returns the
+    number of nodes and the tree's depth.
+
+    boxes : (m, 9) per triangle ``(min xyz, max xyz, centroid xyz)``. ``order`` is permuted in
+    place so that every node's triangles are ``order[first:first+count]``.
+    """
+    m = len(order)
+    first[0], count[0] = 0, m
+    todo = np.empty((m + 2, 2), dtype=np.int64)  # never more pending nodes than leaves
+    todo[0, 0], todo[0, 1], top, used, depth = 0, 1, 1, 1, 1
+    bin_n = np.zeros((3, BINS), dtype=np.int64)
+    bin_box = np.empty((3, BINS, 6))
+    right_area = np.empty(BINS)
+    box = np.empty(6)
+    centroids = np.empty(6)  # the box of the node's centroids: the bins span it
+    scale = np.empty(3)
+    while top > 0:
+        top -= 1
+        node, level = todo[top, 0], todo[top, 1]
+        depth = max(depth, level)
+        start, n = first[node], count[node]
+        box[:3], box[3:] = np.inf, -np.inf
+        centroids[:3], centroids[3:] = np.inf, -np.inf
+        for i in range(start, start + n):
+            t = order[i]
+            _grow(box, boxes, t)
+            for a in range(3):
+                centroids[a] = min(centroids[a], boxes[t, 6 + a])
+                centroids[3 + a] = max(centroids[3 + a], boxes[t, 6 + a])
+        bounds[node] = box
+        if n <= 2:
+            continue
+        # Drop each centroid into its bin on every axis; grow the bin's box and count.
+        bin_n[:] = 0
+        bin_box[:, :, :3] = np.inf
+        bin_box[:, :, 3:] = -np.inf
+        for a in range(3):
+            extent = centroids[3 + a] - centroids[a]
+            scale[a] = BINS / extent if extent > 0.0 else 0.0
+        for i in range(start, start + n):
+            t = order[i]
+            for a in range(3):
+                b = _bin_of(boxes, t, a, centroids[a], scale[a])
+                bin_n[a, b] += 1
+                _grow(bin_box[a, b], boxes, t)
+        # Sweep each axis from the right (areas of the right sides), then from the left,
+        # pricing each of the BINS − 1 planes by the SAH.
+        best_cost, best_axis, best_plane = np.inf, -1, 0
+        for a in range(3):
+            if scale[a] == 0.0:
+                continue
+            side = np.full(6, np.inf)
+            side[3:] = -np.inf
+            for b in range(BINS - 1, 0, -1):
+                _grow(side, bin_box[a], b)
+                right_area[b] = _area(side)
+            side[:3], side[3:] = np.inf, -np.inf
+            left_n = 0
+            for b in range(BINS - 1):
+                left_n += bin_n[a, b]
+                _grow(side, bin_box[a], b)
+                cost = _area(side) * left_n + right_area[b + 1] * (n - left_n)
+                if 0 < left_n < n and cost < best_cost:
+                    best_cost, best_axis, best_plane = cost, a, b + 1
+        node_area = _area(box)
+        split_cost = BOX_COST + best_cost / node_area if node_area > 0.0 else np.inf
+        if best_axis < 0 and n > MAX_LEAF:
+            mid = n // 2  # all centroids coincide: split the list in half
+        elif best_axis < 0 or (split_cost >= n and n <= MAX_LEAF):
+            continue  # a leaf
+        else:
+            # Partition the node's slots: centroids in bins below the plane to the front.
+            i, j = start, start + n - 1
+            while i <= j:
+                if _bin_of(boxes, order[i], best_axis, centroids[best_axis], scale[best_axis]) < best_plane:
+                    i += 1
+                else:
+                    order[i], order[j] = order[j], order[i]
+                    j -= 1
+            mid = i - start
+        left = used
+        used += 2
+        first[left], count[left] = start, mid
+        first[left + 1], count[left + 1] = start + mid, n - mid
+        first[node], count[node] = left, 0
+        todo[top, 0], todo[top, 1] = left + 1, level + 1
+        todo[top + 1, 0], todo[top + 1, 1] = left, level + 1
+        top += 2
+    return used, depth
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _box_entry(bounds, node, o, inv, t_max):
+    """Where the ray ``o + t·d`` (``inv = 1/d``) enters the node's box, or inf if it misses it
+    or enters beyond ``t_max`` (the slab test: the overlap of three ``t`` intervals)."""
+    t0 = (bounds[node, 0] - o[0]) * inv[0]
+    t1 = (bounds[node, 3] - o[0]) * inv[0]
+    near, far = min(t0, t1), max(t0, t1)
+    t0 = (bounds[node, 1] - o[1]) * inv[1]
+    t1 = (bounds[node, 4] - o[1]) * inv[1]
+    near, far = max(near, min(t0, t1)), min(far, max(t0, t1))
+    t0 = (bounds[node, 2] - o[2]) * inv[2]
+    t1 = (bounds[node, 5] - o[2]) * inv[2]
+    near, far = max(near, min(t0, t1)), min(far, max(t0, t1))
+    if far < max(near, 0.0) or near > t_max:
+        return np.inf
+    return near
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def ray_triangle(tri, slot, o, d, t_min, t_max):
+    """Möller-Trumbore: ``(t, u, v)`` where ``o + t·d = v0 + u·e1 + v·e2`` with ``u, v ≥ 0,
+    u + v ≤ 1`` and ``t_min < t < t_max``; ``t = inf`` otherwise. Both faces count as hits.
+
+    Solves the 3×3 system by Cramer's rule with cross products: ``p = d × e2``,
+    ``det = e1 · p`` (0 when the ray runs parallel to the triangle)."""
+    e1 = (np.float64(tri[slot, 3]), np.float64(tri[slot, 4]), np.float64(tri[slot, 5]))
+    e2 = (np.float64(tri[slot, 6]), np.float64(tri[slot, 7]), np.float64(tri[slot, 8]))
+    p = (d[1] * e2[2] - d[2] * e2[1], d[2] * e2[0] - d[0] * e2[2], d[0] * e2[1] - d[1] * e2[0])
+    det = e1[0] * p[0] + e1[1] * p[1] + e1[2] * p[2]
+    if det == 0.0:
+        return np.inf, 0.0, 0.0
+    inv_det = 1.0 / det
+    s = (o[0] - tri[slot, 0], o[1] - tri[slot, 1], o[2] - tri[slot, 2])
+    u = (s[0] * p[0] + s[1] * p[1] + s[2] * p[2]) * inv_det
+    if u < 0.0 or u > 1.0:
+        return np.inf, 0.0, 0.0
+    q = (s[1] * e1[2] - s[2] * e1[1], s[2] * e1[0] - s[0] * e1[2], s[0] * e1[1] - s[1] * e1[0])
+    v = (d[0] * q[0] + d[1] * q[1] + d[2] * q[2]) * inv_det
+    if v < 0.0 or u + v > 1.0:
+        return np.inf, 0.0, 0.0
+    t = (e2[0] * q[0] + e2[1] * q[1] + e2[2] * q[2]) * inv_det
+    if t <= t_min or t >= t_max:
+        return np.inf, 0.0, 0.0
+    return t, u, v
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _safe_inverse(x):
+    """``1/x`` with a zero component replaced by a tiny one of the same sign (so the slab test
+    gets ±huge instead of a division by zero)."""
+    if x == 0.0:
+        x = 1e-300
+    return 1.0 / x
+
+
+@helper(_nrt=False)
+def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, shadow, clearance, stack):
+    """The nearest hit of the ray ``o + t·d`` with ``t_min < t < t_max`` — or, for a shadow ray,
+    how much light passes.
+
+    shadow : False: find the nearest hit and return ``(face, t, u, v, 1.0)`` (``face = -1``,
+        ``t = t_max`` for a miss). True: ``clearance`` (n_faces,) is the share of light each
+        face lets through (its material's transparency); every hit on the segment multiplies
+        the returned last value, and the search stops at 0 (an opaque blocker). The product
+        does not depend on the order the hits are found in.
+    stack : (depth + 1, 2) float64 scratch (node, entry distance), see :func:`traversal_stack`.
+    Returns ``(face, t, u, v, passed)``; ``u, v`` weight corners 1 and 2 of the face.
+    """
+    inv = (_safe_inverse(d[0]), _safe_inverse(d[1]), _safe_inverse(d[2]))
+    best_face, best_t, best_u, best_v, passed = MISS, t_max, 0.0, 0.0, 1.0
+    if bounds.shape[0] == 0 or _box_entry(bounds, 0, o, inv, t_max) == np.inf:
+        return best_face, best_t, best_u, best_v, passed
+    node, top = 0, 0
+    while True:
+        n = count[node]
+        if n > 0:
+            start = first[node]
+            for slot in range(start, start + n):
+                t, u, v = ray_triangle(triangles, slot, o, d, t_min, best_t)
+                if t == np.inf:
+                    continue
+                if shadow:
+                    passed *= clearance[face_of_slot[slot]]
+                    if passed == 0.0:
+                        return face_of_slot[slot], t, u, v, 0.0
+                else:
+                    best_face, best_t, best_u, best_v = face_of_slot[slot], t, u, v
+            node = -1
+        else:
+            left = first[node]
+            t_left = _box_entry(bounds, left, o, inv, best_t)
+            t_right = _box_entry(bounds, left + 1, o, inv, best_t)
+            near, far, t_far = left, left + 1, t_right
+            if t_right < t_left:
+                near, far, t_far = left + 1, left, t_left
+            if min(t_left, t_right) == np.inf:
+                node = -1
+            else:
+                node = near
+                if t_far != np.inf:
+                    stack[top, 0], stack[top, 1] = far, t_far
+                    top += 1
+        while node < 0:
+            if top == 0:
+                return best_face, best_t, best_u, best_v, passed
+            top -= 1
+            if stack[top, 1] < best_t:  # not beyond the nearest hit found since it was pushed
+                node = int(stack[top, 0])
