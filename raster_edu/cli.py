@@ -20,7 +20,7 @@ except ModuleNotFoundError:  # Python 3.10
 
 from raster_edu.core.images import save_npy, save_png
 from raster_edu.render import render
-from raster_edu.scene.choices import SHADING_MODES
+from raster_edu.scene.choices import METHODS, SHADING_MODES
 from raster_edu.scene.schema import load_scene
 
 
@@ -56,7 +56,7 @@ def parse_size(text: str) -> tuple[int, int]:
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
     overrides = {}
-    for key in ("shading", "model", "output"):
+    for key in ("shading", "model", "output", "method"):
         if getattr(args, key, None) is not None:
             overrides[key] = getattr(args, key)
     if getattr(args, "size", None):
@@ -149,6 +149,7 @@ def cmd_example(args) -> None:
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", help="override [render] model (reflection model)")
+    parser.add_argument("--method", choices=METHODS, help="override [render] method: raster or raytrace")
     parser.add_argument("--size", metavar="WxH", help="override the image size, e.g. 512x512")
     parser.add_argument(
         "--output",

@@ -13,6 +13,7 @@ from numba import njit
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.raytrace.trace import trace_scene
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
@@ -26,6 +27,7 @@ from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
     *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
+    *("method", "samples", "max_depth", "fresnel"),
 )
 IMAGE_OVERRIDES = ("width", "height", "background")
 
@@ -61,13 +63,17 @@ class Geometry:
 def render(scene, mistakes=(), **overrides) -> Frame:
     """Render a scene (a :class:`Scene`, a dict, or a TOML path) to a :class:`Frame`.
 
-    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``, ``output="diffuse"``) or
+    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``, ``output="diffuse"``,
+    ``method="raytrace"``: the frame by rays, :mod:`raster_edu.raytrace`) or
     ``[image]`` keys (``width=256``) for this render only. ``Frame.color`` holds the view that
     ``output`` names (:mod:`raster_edu.shade.views`). ``mistakes`` switches on deliberate bugs for
     teaching (:mod:`raster_edu.core.mistakes`); leave it empty for a correct image.
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
+        color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
+        return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(
         geometry.vertices_clip,

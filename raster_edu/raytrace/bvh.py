@@ -115,7 +115,7 @@ def _build(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
     first = np.zeros(nodes, dtype=np.int32)
     count = np.zeros(nodes, dtype=np.int32)
     order = np.arange(m, dtype=np.int32)
-    used, depth = _build_nodes(boxes, order, bounds, first, count)
+    used, depth = _build_nodes(boxes, order, bounds, first, count) if m else (0, 0)  # no triangles: no root
     triangles = np.empty((m, 9), dtype=np.float32)
     _slot_triangles(vertices, faces, order, triangles)
     return Bvh(_outward_float32(bounds[:used]), first[:used].copy(), count[:used].copy(), triangles, order, depth)
@@ -155,26 +155,46 @@ def _slot_triangles(vertices, faces, order, triangles):
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
-def _area(box):
-    """Surface area of a box ``(min xyz, max xyz)`` (0 for an empty one, min above max)."""
-    dx, dy, dz = box[3] - box[0], box[4] - box[1], box[5] - box[2]
+def _empty(boxes, row):
+    """Make ``boxes[row]`` the empty box (min +inf, max −inf), which any growth replaces."""
+    for k in range(3):
+        boxes[row, k], boxes[row, 3 + k] = np.inf, -np.inf
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _grow(boxes, row, other, other_row):
+    """Grow the box ``boxes[row]`` (min xyz, max xyz) to contain the box ``other[other_row, :6]``."""
+    for k in range(3):
+        boxes[row, k] = min(boxes[row, k], other[other_row, k])
+        boxes[row, 3 + k] = max(boxes[row, 3 + k], other[other_row, 3 + k])
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _grow_to_centroid(boxes, row, triangle_boxes, t):
+    """Grow the box ``boxes[row]`` to contain triangle ``t``'s centroid."""
+    for k in range(3):
+        boxes[row, k] = min(boxes[row, k], triangle_boxes[t, 6 + k])
+        boxes[row, 3 + k] = max(boxes[row, 3 + k], triangle_boxes[t, 6 + k])
+
+
+@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+def _area(boxes, row):
+    """Surface area of the box ``boxes[row]`` (0 for an empty one, min above max)."""
+    dx = boxes[row, 3] - boxes[row, 0]
+    dy, dz = boxes[row, 4] - boxes[row, 1], boxes[row, 5] - boxes[row, 2]
     if dx < 0.0:
         return 0.0
     return 2.0 * (dx * dy + dy * dz + dz * dx)
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
-def _grow(box, other, row):
-    """Grow ``box`` (6,) to contain ``other[row, :6]``."""
-    for k in range(3):
-        box[k] = min(box[k], other[row, k])
-        box[3 + k] = max(box[3 + k], other[row, 3 + k])
-
-
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _bin_of(boxes, t, a, c_lo, scale):
     """Which of the BINS slabs along axis ``a`` triangle ``t``'s centroid falls in."""
     return min(int((boxes[t, 6 + a] - c_lo) * scale), BINS - 1)
+
+
+# Rows of the build's scratch boxes: the node, its centroids, a running side, then the bins.
+NODE, CENTROIDS, SIDE, FIRST_BIN = 0, 1, 2, 3
 
 
 @njit(cache=True, no_cfunc_wrapper=True, nogil=True)
@@ -189,61 +209,56 @@ def _build_nodes(boxes, order, bounds, first, count):
     first[0], count[0] = 0, m
     todo = np.empty((m + 2, 2), dtype=np.int64)  # never more pending nodes than leaves
     todo[0, 0], todo[0, 1], top, used, depth = 0, 1, 1, 1, 1
-    bin_n = np.zeros((3, BINS), dtype=np.int64)
-    bin_box = np.empty((3, BINS, 6))
+    work = np.empty((FIRST_BIN + 3 * BINS, 6))  # bin b of axis a: row FIRST_BIN + a·BINS + b
+    bin_n = np.empty(3 * BINS, dtype=np.int64)
     right_area = np.empty(BINS)
-    box = np.empty(6)
-    centroids = np.empty(6)  # the box of the node's centroids: the bins span it
     scale = np.empty(3)
     while top > 0:
         top -= 1
         node, level = todo[top, 0], todo[top, 1]
         depth = max(depth, level)
         start, n = first[node], count[node]
-        box[:3], box[3:] = np.inf, -np.inf
-        centroids[:3], centroids[3:] = np.inf, -np.inf
+        _empty(work, NODE)
+        _empty(work, CENTROIDS)
         for i in range(start, start + n):
-            t = order[i]
-            _grow(box, boxes, t)
-            for a in range(3):
-                centroids[a] = min(centroids[a], boxes[t, 6 + a])
-                centroids[3 + a] = max(centroids[3 + a], boxes[t, 6 + a])
-        bounds[node] = box
+            _grow(work, NODE, boxes, order[i])
+            _grow_to_centroid(work, CENTROIDS, boxes, order[i])
+        for k in range(6):
+            bounds[node, k] = work[NODE, k]
         if n <= 2:
             continue
         # Drop each centroid into its bin on every axis; grow the bin's box and count.
-        bin_n[:] = 0
-        bin_box[:, :, :3] = np.inf
-        bin_box[:, :, 3:] = -np.inf
+        for b in range(3 * BINS):
+            bin_n[b] = 0
+            _empty(work, FIRST_BIN + b)
         for a in range(3):
-            extent = centroids[3 + a] - centroids[a]
+            extent = work[CENTROIDS, 3 + a] - work[CENTROIDS, a]
             scale[a] = BINS / extent if extent > 0.0 else 0.0
         for i in range(start, start + n):
             t = order[i]
             for a in range(3):
-                b = _bin_of(boxes, t, a, centroids[a], scale[a])
-                bin_n[a, b] += 1
-                _grow(bin_box[a, b], boxes, t)
+                b = a * BINS + _bin_of(boxes, t, a, work[CENTROIDS, a], scale[a])
+                bin_n[b] += 1
+                _grow(work, FIRST_BIN + b, boxes, t)
         # Sweep each axis from the right (areas of the right sides), then from the left,
         # pricing each of the BINS − 1 planes by the SAH.
         best_cost, best_axis, best_plane = np.inf, -1, 0
         for a in range(3):
             if scale[a] == 0.0:
                 continue
-            side = np.full(6, np.inf)
-            side[3:] = -np.inf
+            _empty(work, SIDE)
             for b in range(BINS - 1, 0, -1):
-                _grow(side, bin_box[a], b)
-                right_area[b] = _area(side)
-            side[:3], side[3:] = np.inf, -np.inf
+                _grow(work, SIDE, work, FIRST_BIN + a * BINS + b)
+                right_area[b] = _area(work, SIDE)
+            _empty(work, SIDE)
             left_n = 0
             for b in range(BINS - 1):
-                left_n += bin_n[a, b]
-                _grow(side, bin_box[a], b)
-                cost = _area(side) * left_n + right_area[b + 1] * (n - left_n)
+                left_n += bin_n[a * BINS + b]
+                _grow(work, SIDE, work, FIRST_BIN + a * BINS + b)
+                cost = _area(work, SIDE) * left_n + right_area[b + 1] * (n - left_n)
                 if 0 < left_n < n and cost < best_cost:
                     best_cost, best_axis, best_plane = cost, a, b + 1
-        node_area = _area(box)
+        node_area = _area(work, NODE)
         split_cost = BOX_COST + best_cost / node_area if node_area > 0.0 else np.inf
         if best_axis < 0 and n > MAX_LEAF:
             mid = n // 2  # all centroids coincide: split the list in half
@@ -251,9 +266,10 @@ def _build_nodes(boxes, order, bounds, first, count):
             continue  # a leaf
         else:
             # Partition the node's slots: centroids in bins below the plane to the front.
+            c_lo, c_scale = work[CENTROIDS, best_axis], scale[best_axis]
             i, j = start, start + n - 1
             while i <= j:
-                if _bin_of(boxes, order[i], best_axis, centroids[best_axis], scale[best_axis]) < best_plane:
+                if _bin_of(boxes, order[i], best_axis, c_lo, c_scale) < best_plane:
                     i += 1
                 else:
                     order[i], order[j] = order[j], order[i]

@@ -99,14 +99,15 @@ def trace_scene(scene: Scene, objects: list[TracedObject] | None = None, clamp: 
 
 
 def trace_pixel(scene: Scene, column: int, row: int, objects: list[TracedObject] | None = None):
-    """Every ray traced for image pixel ``(column, row)`` (row 0 = top): ``(log, color, face)``.
+    """Every ray traced for image pixel ``(column, row)`` (row 0 = top): ``(log, color, fragments)``.
 
     log : (rays, LOG_WIDTH) float64, one row per ray in the order traced (columns ``G_*`` of
-    :mod:`raster_edu.raytrace.tracer`); color : (3,) the pixel's colour before the frame buffer.
+    :mod:`raster_edu.raytrace.tracer`); color : (1, 1, 3) the pixel's colour before the frame
+    buffer; fragments : its 1×1 record (face, window depth, barycentrics).
     """
     width, height = scene.size
     if not (0 <= column < width and 0 <= row < height):
         raise ValueError(f"pixel: ({column}, {row}) is outside the {width}x{height} image")
     log = np.zeros((MAX_LOG, LOG_WIDTH))
-    (color, _, face_id, _), rays = _run(prepare(scene, objects), range(row, row + 1), column, 1, log)
-    return log[: min(rays, MAX_LOG)], color[0, 0], int(face_id[0, 0])
+    (color, depth, face_id, bary), rays = _run(prepare(scene, objects), range(row, row + 1), column, 1, log)
+    return log[: min(rays, MAX_LOG)], color, Fragments(face_id, depth, bary)

@@ -40,6 +40,7 @@ from raster_edu.shade.lighting import (
 from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.teaching.explain_format import format_explanation
+from raster_edu.teaching.explain_ray import explain_ray
 
 OUTPUT_WORDS = {
     "color": "ambient + diffuse + specular, clamped to [0, 1]",
@@ -86,6 +87,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     width, height = scene.size
     col = as_int(x, "pixel x (column)", 0, width - 1)
     row = as_int(y, "pixel y (row from the top)", 0, height - 1)
+    if scene.render["method"] == "raytrace":
+        return explain_ray(scene, col, row)
     geometry = transform_mesh(scene)
     fragments = rasterize(
         geometry.vertices_clip,
