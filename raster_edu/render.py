@@ -73,6 +73,8 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     scene = apply_overrides(load_scene(scene), overrides)
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
+        if scene.render["output"] in views.BUFFER_OUTPUTS:
+            color = views.buffer_image(scene.render["output"], fragments)
         return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(

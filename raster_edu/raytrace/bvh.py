@@ -118,7 +118,9 @@ def _build(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
     used, depth = _build_nodes(boxes, order, bounds, first, count) if m else (0, 0)  # no triangles: no root
     triangles = np.empty((m, 9), dtype=np.float32)
     _slot_triangles(vertices, faces, order, triangles)
-    return Bvh(_outward_float32(bounds[:used]), first[:used].copy(), count[:used].copy(), triangles, order, depth)
+    return Bvh(
+        _outward_float32(bounds[:used]), first[:used].copy(), count[:used].copy(), triangles, order, depth
+    )
 
 
 def _outward_float32(bounds: np.ndarray) -> np.ndarray:

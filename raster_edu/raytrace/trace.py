@@ -94,7 +94,9 @@ def trace_scene(scene: Scene, objects: list[TracedObject] | None = None, clamp: 
     barycentrics), so the frame buffer, the buffer views and every comparison take them as they
     take the rasterizer's."""
     tracing = prepare(scene, objects, clamp)
-    (color, depth, face_id, bary), _ = _run(tracing, range(scene.size[1]), 0, scene.size[0], np.zeros((0, LOG_WIDTH)))
+    (color, depth, face_id, bary), _ = _run(
+        tracing, range(scene.size[1]), 0, scene.size[0], np.zeros((0, LOG_WIDTH))
+    )
     return color, Fragments(face_id, depth, bary)
 
 

@@ -93,7 +93,12 @@ def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
 def _push(rays, top, o, d, w, depth, medium, parent, kind):
     for k in range(3):
         rays[top, R_ORIGIN + k], rays[top, R_DIRECTION + k], rays[top, R_WEIGHT + k] = o[k], d[k], w[k]
-    rays[top, R_DEPTH], rays[top, R_MEDIUM], rays[top, R_PARENT], rays[top, R_KIND] = depth, medium, parent, kind
+    rays[top, R_DEPTH], rays[top, R_MEDIUM], rays[top, R_PARENT], rays[top, R_KIND] = (
+        depth,
+        medium,
+        parent,
+        kind,
+    )
     return top + 1
 
 
@@ -120,7 +125,11 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
         if me < log.shape[0]:
             logged[0] += 1
             log[me, :] = 0.0
-            log[me, G_PARENT], log[me, G_KIND], log[me, G_DEPTH] = rays[top, R_PARENT], rays[top, R_KIND], depth
+            log[me, G_PARENT], log[me, G_KIND], log[me, G_DEPTH] = (
+                rays[top, R_PARENT],
+                rays[top, R_KIND],
+                depth,
+            )
             log[me, G_SAMPLE] = sample
             for k in range(3):
                 log[me, G_ORIGIN + k], log[me, G_DIRECTION + k], log[me, G_WEIGHT + k] = o[k], d[k], w[k]
@@ -162,7 +171,9 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
             w_refract = (w[0] * kt * (1.0 - f), w[1] * kt * (1.0 - f), w[2] * kt * (1.0 - f))
             if kt > 0.0 and cos_t >= 0.0 and f < 1.0:
                 below = (hit[0] - offset * ng[0], hit[1] - offset * ng[1], hit[2] - offset * ng[2])
-                top = _push(rays, top, below, bent, w_refract, depth + 1, row if entering else -1, me, REFRACTED)
+                top = _push(
+                    rays, top, below, bent, w_refract, depth + 1, row if entering else -1, me, REFRACTED
+                )
             share = kr + kt * f
             if share > 0.0:
                 above = (hit[0] + offset * ng[0], hit[1] + offset * ng[1], hit[2] + offset * ng[2])
@@ -229,5 +240,7 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                 depth[i, j] = 1.0
                 bary[i, j, 0], bary[i, j, 1], bary[i, j, 2] = 0.0, 0.0, 0.0
             else:
-                depth[i, j] = window_depth(clip_from_world, (o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]))
+                depth[i, j] = window_depth(
+                    clip_from_world, (o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2])
+                )
                 bary[i, j, 0], bary[i, j, 1], bary[i, j, 2] = 1.0 - u - v, u, v

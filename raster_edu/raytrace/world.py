@@ -159,7 +159,9 @@ def build_world(objects: list[TracedObject], model: str) -> World:
             plane_material.append(first)
     vertices, normals, faces, face_material = _concatenate(meshes)
     optics = np.array(optics).reshape(-1, O_WIDTH)
-    sizes = [np.abs(vertices).ravel()] + [np.abs(s[:3]) + s[3] for s in spheres] + [np.abs(p[:3]) for p in planes]
+    sizes = (
+        [np.abs(vertices).ravel()] + [np.abs(s[:3]) + s[3] for s in spheres] + [np.abs(p[:3]) for p in planes]
+    )
     extent = max(1.0, float(np.max(np.concatenate(sizes))))
     return World(
         build_bvh(vertices, faces),
@@ -181,7 +183,12 @@ def build_world(objects: list[TracedObject], model: str) -> World:
 def _concatenate(meshes: list) -> tuple:
     """One vertex, normal, face and face-material array for all meshes (face indices shifted)."""
     if not meshes:
-        return np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3), dtype=np.int32), np.zeros(0, dtype=np.int32)
+        return (
+            np.zeros((0, 3)),
+            np.zeros((0, 3)),
+            np.zeros((0, 3), dtype=np.int32),
+            np.zeros(0, dtype=np.int32),
+        )
     shifts = np.cumsum([0] + [len(m[0]) for m in meshes[:-1]])
     return (
         np.ascontiguousarray(np.vstack([m[0] for m in meshes]), dtype=np.float64),

@@ -148,7 +148,11 @@ def format_ray_tree(data: dict) -> str:
         )
         if "fresnel" in hit:
             f = hit["fresnel"]
-            bend = "total internal reflection" if f["total_internal_reflection"] else f"cos θt {f['cos_refracted']:.4f}"
+            bend = (
+                "total internal reflection"
+                if f["total_internal_reflection"]
+                else f"cos θt {f['cos_refracted']:.4f}"
+            )
             lines.append(
                 f"{pad}  n1 {f['n1']:.3f} -> n2 {f['n2']:.3f}, cos θi {f['cos_incident']:.4f}, {bend}: "
                 f"R = {f['R']:.4f}, T = {f['T']:.4f}"
