@@ -2,7 +2,8 @@
 
 At the first surface a ray meets, the colour is (Whitted 1980, in the form the course uses)
 
-    c = (1 − kr − kt) · local + kr · trace(reflected) + kt · (F · trace(reflected) + (1 − F) · trace(refracted))
+    c = (1 − kr − kt) · local + kr · trace(reflected)
+        + kt · (F · trace(reflected) + (1 − F) · trace(refracted))
 
 - ``local``: the lighting equation at the hit, by the rasterizer's own functions
   (:func:`raster_edu.shade.lighting.light_sample`, ``ambient_term``, ``add_light``,
