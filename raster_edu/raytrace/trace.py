@@ -62,6 +62,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
         output in (OUT_COLOR, OUT_RADIANCE),  # a term or normal view shows the first hit only
         np.asarray(scene.image["background"], dtype=np.float64),
         ROW_CHUNK,
+        render["output"] not in views.BUFFER_OUTPUTS,
     )
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
     return Tracing(world, lighting, options, clip_from_world, scene.size)

@@ -202,12 +202,13 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     camera : ``(clip_from_world, world_from_clip, width, height, row0, col0, columns)``; ``out``
         row ``i``, column ``j`` is image pixel ``(row0 + i, col0 + j)`` (a whole frame: 0, 0,
         width; explain: one pixel)
-    options : ``(k, max_depth, fresnel, flat, whitted, background, chunk)``
+    options : ``(k, max_depth, fresnel, flat, whitted, background, chunk, shade)``; without
+        ``shade`` only the first hit is found (the depth and face-id views need no more)
     out : ``(color (·, ·, 3), depth, face_id, bary (·, ·, 3))``
     scratch : per-chunk ``(terms, bvh stacks, ray stacks)``, then ``(log, log count)``
     """
     clip_from_world, world_from_clip, width, height, row0, col0, columns = camera
-    k, chunk = options[0], options[6]
+    k, chunk, shade = options[0], options[6], options[7]
     color, depth, face_id, bary = out
     slot = start // chunk
     own = (scratch[0][slot], scratch[1][slot], scratch[2][slot], scratch[3], scratch[4])
@@ -217,7 +218,7 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
         window_row = height - 1 - row  # window y points up, image row 0 is the top
         for col in range(col0, col0 + columns):
             r, g, b = 0.0, 0.0, 0.0
-            for sample in range(k * k):
+            for sample in range(k * k if shade else 0):
                 jx, jy = 0.5, 0.5
                 if k > 1:
                     pixel = row * width + col
@@ -228,7 +229,7 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                 o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)
                 rgb, face, t, u, v = trace_tree(world, lighting, options, o, d, length, sample, own)
                 r, g, b = r + rgb[0], g + rgb[1], b + rgb[2]
-            if k > 1:  # the buffers come from the ray through the pixel centre
+            if k > 1 or not shade:  # the buffers come from the ray through the pixel centre
                 x_ndc = 2.0 * (col + 0.5) / width - 1.0
                 y_ndc = 2.0 * (window_row + 0.5) / height - 1.0
                 o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)
