@@ -289,18 +289,26 @@ def _build_nodes(boxes, order, bounds, first, count):
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
-def _box_entry(bounds, node, o, inv, t_max):
-    """Where the ray ``o + t·d`` (``inv = 1/d``) enters the node's box, or inf if it misses it
-    or enters beyond ``t_max`` (the slab test: the overlap of three ``t`` intervals)."""
-    t0 = (bounds[node, 0] - o[0]) * inv[0]
-    t1 = (bounds[node, 3] - o[0]) * inv[0]
-    near, far = min(t0, t1), max(t0, t1)
-    t0 = (bounds[node, 1] - o[1]) * inv[1]
-    t1 = (bounds[node, 4] - o[1]) * inv[1]
-    near, far = max(near, min(t0, t1)), min(far, max(t0, t1))
-    t0 = (bounds[node, 2] - o[2]) * inv[2]
-    t1 = (bounds[node, 5] - o[2]) * inv[2]
-    near, far = max(near, min(t0, t1)), min(far, max(t0, t1))
+def _box_entry(bounds, node, inv, o_inv, near_planes, t_max):
+    """Where the ray ``o + t·d`` enters the node's box, or inf if it misses it or enters beyond
+    ``t_max`` (the slab test: the overlap of three ``t`` intervals).
+
+    ``inv = 1/d`` and ``o_inv = o/d`` make each plane's ``t = plane·inv − o_inv`` one fused
+    multiply-add; ``near_planes`` are the box columns the ray meets first on each axis (the
+    minimum where ``d`` is positive, the maximum where negative), so no min/max is needed to
+    sort the two planes of a slab."""
+    x, y, z = near_planes
+    near = max(
+        bounds[node, x] * inv[0] - o_inv[0],
+        bounds[node, y] * inv[1] - o_inv[1],
+        bounds[node, z] * inv[2] - o_inv[2],
+    )
+    # the far planes are the other three columns: 0 <-> 3, 1 <-> 4, 2 <-> 5
+    far = min(
+        bounds[node, 3 - x] * inv[0] - o_inv[0],
+        bounds[node, 5 - y] * inv[1] - o_inv[1],
+        bounds[node, 7 - z] * inv[2] - o_inv[2],
+    )
     if far < max(near, 0.0) or near > t_max:
         return np.inf
     return near
@@ -336,10 +344,10 @@ def ray_triangle(tri, slot, o, d, t_min, t_max):
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
 def _safe_inverse(x):
-    """``1/x`` with a zero component replaced by a tiny one of the same sign (so the slab test
-    gets ±huge instead of a division by zero)."""
-    if x == 0.0:
-        x = 1e-300
+    """``1/x``, a component nearer zero than 1e-30 taken as ±1e-30 (so the slab test gets ±1e30
+    instead of a division by zero, and ``plane · inv`` stays far from overflow)."""
+    if abs(x) < 1e-30:
+        x = -1e-30 if x < 0.0 else 1e-30
     return 1.0 / x
 
 
@@ -357,8 +365,10 @@ def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, 
     Returns ``(face, t, u, v, passed)``; ``u, v`` weight corners 1 and 2 of the face.
     """
     inv = (_safe_inverse(d[0]), _safe_inverse(d[1]), _safe_inverse(d[2]))
+    o_inv = (o[0] * inv[0], o[1] * inv[1], o[2] * inv[2])
+    near_planes = (0 if inv[0] >= 0.0 else 3, 1 if inv[1] >= 0.0 else 4, 2 if inv[2] >= 0.0 else 5)
     best_face, best_t, best_u, best_v, passed = MISS, t_max, 0.0, 0.0, 1.0
-    if bounds.shape[0] == 0 or _box_entry(bounds, 0, o, inv, t_max) == np.inf:
+    if bounds.shape[0] == 0 or _box_entry(bounds, 0, inv, o_inv, near_planes, t_max) == np.inf:
         return best_face, best_t, best_u, best_v, passed
     node, top = 0, 0
     while True:
@@ -378,8 +388,8 @@ def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, 
             node = -1
         else:
             left = first[node]
-            t_left = _box_entry(bounds, left, o, inv, best_t)
-            t_right = _box_entry(bounds, left + 1, o, inv, best_t)
+            t_left = _box_entry(bounds, left, inv, o_inv, near_planes, best_t)
+            t_right = _box_entry(bounds, left + 1, inv, o_inv, near_planes, best_t)
             near, far, t_far = left, left + 1, t_right
             if t_right < t_left:
                 near, far, t_far = left + 1, left, t_left
