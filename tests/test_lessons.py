@@ -15,8 +15,10 @@ from raster_edu.teaching.animation import turntable, turntable_frames
 LESSONS = course.lessons()
 
 
-def test_there_are_twelve_numbered_lessons():
-    assert [lesson.number for lesson in LESSONS] == [f"{k:02d}" for k in range(1, 13)]
+def test_the_lessons_are_numbered_in_order():
+    numbers = [int(lesson.number) for lesson in LESSONS]
+    assert numbers == sorted(set(numbers)) and numbers[0] == 1
+    assert set(range(1, 13)) | {15, 16, 17} <= set(numbers)  # 15-17: ray tracing
     assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
 
 
@@ -42,7 +44,7 @@ def test_export_ipynb_keeps_the_cells(tmp_path):
 def test_cli_lesson_list_run_and_unknown(tmp_path, capsys):
     assert main(["lesson", "list"]) == 0
     listing = capsys.readouterr().out.splitlines()
-    assert len(listing) == 12 and listing[4].startswith("05  Lesson 05")
+    assert len(listing) == len(LESSONS) and listing[4].startswith("05  Lesson 05")
     assert main(["lesson", "run", "4", "--out", str(tmp_path), "--size", "48"]) == 0
     assert (tmp_path / "04_facets.png").is_file()
     assert main(["lesson", "run", "42"]) == 2

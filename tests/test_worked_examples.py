@@ -13,6 +13,7 @@ import pytest
 from raster_edu import load_scene, render
 from raster_edu.cli import main
 from raster_edu.shade import reflection
+from raster_edu.teaching.explain import explain
 from worked_examples import (
     EXAMPLES,
     ambient_diffuse,
@@ -21,6 +22,7 @@ from worked_examples import (
     material_parameters,
     phong_triangle,
     phong_vs_blinn,
+    raycast_sphere,
     view_triangle,
 )
 from worked_examples.evaluate import window_positions
@@ -493,3 +495,31 @@ def test_figure_for_an_example_without_geometry_is_an_error(tmp_path, capsys):
     assert main(["example", "ambient-diffuse", "--figure", str(out)]) == 2
     assert "has no geometry" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_raycast_sphere_solves_the_quadratic_and_lights_the_hit_like_the_tracer():
+    solution = raycast_sphere.solve()
+    distance = np.sqrt(30.0)  # |E − centre| for E = (1, 2, 5)
+    assert solution["t_near"] == pytest.approx(distance - 1.0)
+    assert solution["t_far"] == pytest.approx(distance + 1.0)
+    assert solution["discriminant"] == pytest.approx(1.0)  # r² for a ray through the centre
+    assert solution["t_tracer"] == pytest.approx(solution["t_near"], rel=1e-12)
+    np.testing.assert_allclose(solution["normal"], -solution["d"], atol=1e-12)
+    np.testing.assert_allclose(solution["hit"], np.array([1.0, 2.0, 5.0]) / distance, atol=1e-12)
+    terms = solution["renderer_terms"]
+    np.testing.assert_allclose(terms[0], solution["ambient"], atol=1e-12)
+    np.testing.assert_allclose(terms[1], solution["diffuse"], atol=1e-12)
+    np.testing.assert_allclose(terms[2], solution["specular"], atol=1e-12)
+    assert 0 < solution["N_dot_L"] < 1 and solution["specular"][0] > 0
+    # The ray tracer at the image's centre pixel traces this very ray.
+    tree = json.loads(explain(raycast_sphere.scene(), 16, 16).to_json())
+    primary = tree["rays"][0]
+    assert primary["hit"]["t"] == pytest.approx(solution["t_near"] - primary_offset(primary), abs=1e-9)
+    np.testing.assert_allclose(primary["hit"]["point"], solution["hit"], atol=1e-9)
+    np.testing.assert_allclose(primary["hit"]["local"], solution["color"], atol=1e-9)
+    np.testing.assert_allclose(tree["color"], solution["color_renderer"], atol=1e-6)
+
+
+def primary_offset(primary) -> float:
+    """How far from the eye a primary ray starts: on the near plane (0.1 along the view axis)."""
+    return float(np.linalg.norm(np.array(primary["origin"]) - np.array([1.0, 2.0, 5.0])))

@@ -20,6 +20,7 @@ from worked_examples import (
     material_parameters,
     phong_triangle,
     phong_vs_blinn,
+    raycast_sphere,
     view_triangle,
 )
 
@@ -33,6 +34,7 @@ EXAMPLES: dict[str, ModuleType] = {
         phong_vs_blinn,
         material_parameters,
         cook_torrance_point,
+        raycast_sphere,
     )
 }
 
