@@ -156,8 +156,10 @@ def main() -> None:
     print(
         f"primary rays, first hit, {args.size}² on 327,680 triangles ({pair['rays']:,} rays):\n"
         f"  raster_edu {pair['raster_edu_ms']:8.1f} ms  {pair['raster_edu_mrays_s']:5.2f} Mrays/s\n"
-        f"  Embree     {pair['embree_ms']:8.1f} ms  {pair['embree_mrays_s']:5.2f} Mrays/s (trimesh + embreex)\n"
-        f"  ratio {pair['ratio']:.2f}x (target >= 1.5x); same face on {100 * pair['same_face']:.3f} % of pixels"
+        f"  Embree     {pair['embree_ms']:8.1f} ms  {pair['embree_mrays_s']:5.2f} Mrays/s"
+        " (trimesh + embreex)\n"
+        f"  ratio {pair['ratio']:.2f}x (target >= 1.5x); "
+        f"same face on {100 * pair['same_face']:.3f} % of pixels"
     )
     start = run_probe()
     print(

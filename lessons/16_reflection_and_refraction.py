@@ -174,8 +174,9 @@ for ior in (1.5, 1.40):
     inside = next(r for r in tree if r["kind"] == "refracted" and r["depth"] == 1)
     fresnel = inside["hit"]["fresnel"]
     critical = np.degrees(np.arcsin(1.0 / ior))
+    incidence = np.degrees(np.arccos(fresnel["cos_incident"]))
     print(
-        f"ior {ior}: critical angle {critical:.1f}°, hit at {np.degrees(np.arccos(fresnel['cos_incident'])):.1f}°,"
+        f"ior {ior}: critical angle {critical:.1f}°, hit at {incidence:.1f}°,"
         f" R = {fresnel['R']:.3f}, total internal reflection: {fresnel['total_internal_reflection']}"
     )
     assert fresnel["total_internal_reflection"] == (critical < 45.0)
