@@ -12,8 +12,11 @@ from numba import njit
 
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
+from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.rasterize import Fragments, rasterize
 from raster_edu.raytrace.trace import trace_scene
+from raster_edu.raytrace.world import face_tables as traced_faces
+from raster_edu.raytrace.world import scene_objects
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
@@ -38,12 +41,15 @@ class Frame:
 
     color : (H, W, 3) float32 in [0, 1] (gamma-encoded if the scene asks for it)
     depth : (H, W) float32 window depth in [0, 1]; 1 (the far plane) where nothing was drawn
-    face_id : (H, W) int32 index of the visible face, −1 for background
+    face_id : (H, W) int32 index of the visible face within its object, −1 for background
+    object_id : (H, W) int32 index of the visible object (``[[objects]]`` order; 0 in a
+        one-object scene), −1 for background
     """
 
     color: np.ndarray
     depth: np.ndarray
     face_id: np.ndarray
+    object_id: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -72,10 +78,21 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
+        check_one_model(scene)
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
         if scene.render["output"] in views.BUFFER_OUTPUTS:
             color = views.buffer_image(scene.render["output"], fragments)
-        return framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
+        frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
+        return split_objects(frame, *traced_face_tables(scene))
+    if scene.render["method"] == "radiosity":
+        color, fragments = radiosity_image(scene)
+        return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
+    check_one_material(scene)
+    return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
+
+
+def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
+    """The rasterizer's pipeline with local lighting (``render.method = "raster"``)."""
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(
         geometry.vertices_clip,
@@ -93,6 +110,55 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     lighting = scene_lighting(scene, geometry, clamp=clamp)
     color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
     return framebuffer(color, fragments, scene, clamp=clamp)
+
+
+def check_one_material(scene: Scene) -> None:
+    """The rasterizer's kernels shade one material per image so far: a scene of objects must
+    give them all the same material and model (radiosity draws each object's own)."""
+    first = scene.objects[0] if scene.objects else None
+    for index, obj in enumerate(scene.objects[1:], start=1):
+        if obj["material"] != first["material"] or obj["model"] != first["model"]:
+            raise ValueError(
+                f"objects[{index}].material: differs from objects[0].material, and render.method "
+                "'raster' shades one material per image so far; give the objects one material, "
+                "or use render.method = 'radiosity'"
+            )
+
+
+def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """``(object_of_face, local_face)`` for the rasterizer's face ids: the objects' faces merged
+    in object order (:meth:`Scene.build_mesh`)."""
+    counts = scene.object_face_counts()
+    owner = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    return owner, (np.arange(counts.sum()) - np.repeat(starts, counts)).astype(np.int32)
+
+
+def traced_face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """The same for the ray tracer's face ids (:func:`raster_edu.raytrace.world.face_tables`)."""
+    return traced_faces(scene_objects(scene))
+
+
+def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarray) -> Frame:
+    """The frame with ``face_id`` counted within each object and ``object_id`` filled in."""
+    drawn = frame.face_id >= 0
+    ids = frame.face_id[drawn]
+    object_id = np.full(frame.face_id.shape, -1, dtype=np.int32)
+    face_id = np.full(frame.face_id.shape, -1, dtype=np.int32)
+    object_id[drawn] = object_of_face[ids]
+    face_id[drawn] = local_face[ids]
+    return Frame(frame.color, frame.depth, face_id, object_id)
+
+
+def check_one_model(scene: Scene) -> None:
+    """The ray tracer shades every object with ``render.model`` so far."""
+    for index, obj in enumerate(scene.objects):
+        if obj["model"] != scene.render["model"]:
+            raise ValueError(
+                f"objects[{index}].material.model: {obj['model']!r} differs from render.model "
+                f"{scene.render['model']!r}; render.method {scene.render['method']!r} shades every object "
+                "with render.model so far"
+            )
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:

@@ -100,23 +100,41 @@ class World:
 
 
 def scene_objects(scene: Scene) -> list[TracedObject]:
-    """The scene's ``[mesh]`` as traced objects: a ``shape`` analytically, anything else as
-    its triangles, placed by the model matrix."""
-    model = scene.model_matrix()
-    spec = scene.mesh
-    materials = (scene.material,)
+    """The scene's objects (its ``[mesh]``, or each of its ``[[objects]]``) as traced objects: a
+    ``shape`` analytically, anything else as its triangles, placed by its model matrix."""
+    return [_traced(scene, spec, material, model) for spec, material, model in scene.placements()]
+
+
+def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> TracedObject:
+    materials = (material,)
     if spec.get("shape") == "sphere":
         scale = abs(float(np.linalg.det(model[:3, :3]))) ** (1.0 / 3.0)  # one factor (validated)
-        return [TracedObject("sphere", materials, centre=model[:3, 3].copy(), radius=spec["radius"] * scale)]
+        return TracedObject("sphere", materials, centre=model[:3, 3].copy(), radius=spec["radius"] * scale)
     if spec.get("shape") == "plane":
         scale = abs(float(np.linalg.det(model[:3, :3]))) ** (1.0 / 3.0)
         normal = transform_normals(normal_matrix(model), np.asarray([spec["normal"]], dtype=float))[0]
         size = spec.get("size", np.inf) * scale
-        return [TracedObject("plane", materials, centre=model[:3, 3].copy(), normal=normal, size=size)]
-    mesh = scene.build_mesh()
+        return TracedObject("plane", materials, centre=model[:3, 3].copy(), normal=normal, size=size)
+    mesh = scene.mesh_of(spec)
     vertices = transform_points(model, mesh.vertices)[:, :3]  # an affine model: w stays 1
     normals = transform_normals(normal_matrix(model), mesh.normals)
-    return [TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces)]
+    return TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces)
+
+
+def face_tables(objects: list[TracedObject]) -> tuple[np.ndarray, np.ndarray]:
+    """``(object_of_face, local_face)``, each ``(World.face_count,) int32``: which object a traced
+    face id belongs to and its index within that object (the ids number every mesh's triangles
+    first, in object order, then the spheres, then the planes)."""
+    owner, local = [], []
+    for kind in ("mesh", "sphere", "plane"):
+        for index, obj in enumerate(objects):
+            if obj.kind == kind:
+                count = len(obj.faces) if kind == "mesh" else 1
+                owner.append(np.full(count, index, dtype=np.int32))
+                local.append(np.arange(count, dtype=np.int32))
+    if not owner:
+        return np.zeros(0, dtype=np.int32), np.zeros(0, dtype=np.int32)
+    return np.concatenate(owner), np.concatenate(local)
 
 
 def optics_row(material: dict) -> np.ndarray:
