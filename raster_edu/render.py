@@ -12,6 +12,7 @@ from numba import njit
 
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
+from raster_edu.gi.pathtrace import path_trace
 from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.rasterize import Fragments, rasterize
 from raster_edu.raytrace.trace import trace_scene
@@ -84,6 +85,10 @@ def render(scene, mistakes=(), **overrides) -> Frame:
             color = views.buffer_image(scene.render["output"], fragments)
         frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
         return split_objects(frame, *traced_face_tables(scene))
+    if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
+        check_one_model(scene)
+        color, _, fragments = path_trace(scene)
+        return split_objects(framebuffer(color, fragments, scene), *traced_face_tables(scene))
     if scene.render["method"] == "radiosity":
         color, fragments = radiosity_image(scene)
         return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))

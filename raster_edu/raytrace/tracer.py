@@ -56,7 +56,7 @@ LOG_WIDTH = 43
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
-def _unit_hash(a, b, c):
+def unit_hash(a, b, c):
     """A number in [0, 1) from three integers (SplitMix64's mixer): the jitter of a sample, the
     same on every run."""
     x = np.uint64(a) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(b) * np.uint64(0xBF58476D1CE4E5B9)
@@ -222,8 +222,8 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                 jx, jy = 0.5, 0.5
                 if k > 1:
                     pixel = row * width + col
-                    jx = (sample % k + _unit_hash(pixel, sample, 0)) * cell
-                    jy = (sample // k + _unit_hash(pixel, sample, 1)) * cell
+                    jx = (sample % k + unit_hash(pixel, sample, 0)) * cell
+                    jy = (sample // k + unit_hash(pixel, sample, 1)) * cell
                 x_ndc = 2.0 * (col + jx) / width - 1.0
                 y_ndc = 2.0 * (window_row + jy) / height - 1.0
                 o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)

@@ -133,7 +133,7 @@ DEFAULTS: dict = {
     # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
     "objects": [],
 }
-MAX_PIXEL_SAMPLES = 64  # 8 x 8 rays per pixel
+MAX_PIXEL_SAMPLES = 4096  # 64 x 64 rays per pixel (a path-traced reference takes hundreds)
 MAX_DEPTH = 16  # bounces of reflected and refracted rays
 OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
 
