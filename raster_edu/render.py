@@ -12,6 +12,7 @@ from numba import njit
 
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
+from raster_edu.gi.occlusion import occlusion_view
 from raster_edu.gi.pathtrace import path_trace
 from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.rasterize import Fragments, rasterize
@@ -78,6 +79,10 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    if scene.render["output"] == "ambient_occlusion":  # geometry only: the same for every method
+        ao, fragments = occlusion_view(scene)
+        frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
+        return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
         check_one_model(scene)
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)

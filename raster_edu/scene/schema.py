@@ -115,6 +115,10 @@ DEFAULTS: dict = {
         "tone_mapping": "none",
         # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
         "method": "raster",
+        # ambient occlusion (raster_edu.gi.occlusion): rays per point, and the longest one that
+        # counts as hidden (world units)
+        "ao_samples": 64,
+        "ao_distance": 1.0,
         "samples": 1,
         "max_depth": 5,
         "fresnel": "exact",
@@ -135,7 +139,17 @@ DEFAULTS: dict = {
 }
 MAX_PIXEL_SAMPLES = 4096  # 64 x 64 rays per pixel (a path-traced reference takes hundreds)
 MAX_DEPTH = 16  # bounces of reflected and refracted rays
-OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
+OUTPUTS = (
+    "color",
+    "ambient",
+    "diffuse",
+    "specular",
+    "normals",
+    "depth",
+    "face_id",
+    "ambient_occlusion",
+    "light:N",
+)
 
 
 @dataclass(frozen=True)
@@ -499,6 +513,8 @@ def _ray_options(t: dict) -> dict:
         )
     return {
         "method": as_choice(t["method"], METHODS, "render.method"),
+        "ao_samples": as_int(t["ao_samples"], "render.ao_samples", 1, 4096),
+        "ao_distance": as_number(t["ao_distance"], "render.ao_distance", minimum=0.0, exclusive_minimum=True),
         "samples": samples,
         "max_depth": as_int(t["max_depth"], "render.max_depth", 0, MAX_DEPTH),
         "fresnel": as_choice(t["fresnel"], FRESNEL, "render.fresnel"),

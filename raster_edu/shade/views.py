@@ -41,7 +41,7 @@ KERNEL_OUTPUTS = {
     "normals": OUT_NORMALS,
 }
 BUFFER_OUTPUTS = ("depth", "face_id")  # read off the rasterizer's record: no lighting needed
-DATA_OUTPUTS = ("normals", "depth", "face_id")  # not light: no tone mapping, no gamma
+DATA_OUTPUTS = ("normals", "depth", "face_id", "ambient_occlusion")  # not light: no tone mapping, no gamma
 
 
 def kernel_output(render: dict, clamp: bool = True) -> int:
