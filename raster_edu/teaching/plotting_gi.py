@@ -116,3 +116,29 @@ def form_factor_figure(solution: Solution, names: list[str] | None = None) -> Fi
     right.legend(fontsize="small")
     right.set_title("what each patch's hemicube saw in all")
     return figure
+
+
+def methods_figure(images: dict[str, np.ndarray], reference: str) -> Figure:
+    """The same scene by several methods (top row, display-encoded ``(H, W, 3)`` images) and,
+    below each, its luminance minus the ``reference``'s on one shared, symmetric colour scale."""
+    luminance = np.array([0.2126, 0.7152, 0.0722])
+    names = list(images)
+    base = images[reference] @ luminance
+    differences = {name: images[name] @ luminance - base for name in names}
+    # one scale for all, set by the 99th percentile so that a lamp drawn by one method and not
+    # by another does not wash out every other difference
+    limit = max(float(np.percentile(np.abs(d), 99)) for d in differences.values()) or 1.0
+    figure = Figure(figsize=(3.0 * len(names), 6.4), layout="constrained")
+    axes = figure.subplots(2, len(names), squeeze=False)
+    for k, name in enumerate(names):
+        axes[0][k].imshow(np.clip(images[name], 0.0, 1.0), interpolation="nearest")
+        axes[0][k].set_title(name)
+        shown = axes[1][k].imshow(
+            differences[name], cmap="RdBu_r", vmin=-limit, vmax=limit, interpolation="nearest"
+        )
+        mean = float(np.abs(differences[name]).mean())
+        axes[1][k].set_title("(the reference)" if name == reference else f"mean |Δ| = {mean:.3f}")
+        for row in (0, 1):
+            axes[row][k].set_axis_off()
+    figure.colorbar(shown, ax=axes[1, :], shrink=0.8, label=f"luminance minus the {reference} image")
+    return figure
