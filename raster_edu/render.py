@@ -12,8 +12,13 @@ from numba import njit
 
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
+from raster_edu.gi.occlusion import occlusion_view
+from raster_edu.gi.pathtrace import path_trace
 from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.raytrace.trace import trace_scene
+from raster_edu.raytrace.world import face_tables as traced_faces
+from raster_edu.raytrace.world import scene_objects
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
@@ -26,7 +31,8 @@ from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps
 
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
-    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping", "method"),
+    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
+    *("method", "samples", "max_depth", "fresnel"),
 )
 IMAGE_OVERRIDES = ("width", "height", "background")
 
@@ -67,7 +73,8 @@ class Geometry:
 def render(scene, mistakes=(), **overrides) -> Frame:
     """Render a scene (a :class:`Scene`, a dict, or a TOML path) to a :class:`Frame`.
 
-    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``, ``output="diffuse"``) or
+    ``overrides`` replace ``[render]`` keys (``shading="gouraud"``, ``output="diffuse"``,
+    ``method="raytrace"``: the frame by rays, :mod:`raster_edu.raytrace`) or
     ``[image]`` keys (``width=256``) for this render only. ``Frame.color`` holds the view that
     ``output`` names (:mod:`raster_edu.shade.views`). ``mistakes`` switches on deliberate bugs for
     teaching (:mod:`raster_edu.core.mistakes`); leave it empty for a correct image.
@@ -89,11 +96,26 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    if scene.render["output"] == "ambient_occlusion":  # geometry only: the same for every method
+        ao, fragments = occlusion_view(scene)
+        frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
+        return split_objects(frame, *traced_face_tables(scene))
+    if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
+        check_one_model(scene)
+        color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
+        if scene.render["output"] in views.BUFFER_OUTPUTS:
+            color = views.buffer_image(scene.render["output"], fragments)
+        frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
+        return split_objects(frame, *traced_face_tables(scene))
+    if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
+        check_one_model(scene)
+        color, _, fragments = path_trace(scene)
+        return split_objects(framebuffer(color, fragments, scene), *traced_face_tables(scene))
     if scene.render["method"] == "radiosity":
         color, fragments = radiosity_image(scene)
-        return split_objects(framebuffer(color, fragments, scene), scene)
+        return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
     check_one_material(scene)
-    return split_objects(rasterize_and_shade(scene, mistakes), scene)
+    return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
 
 
 def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
@@ -130,18 +152,40 @@ def check_one_material(scene: Scene) -> None:
             )
 
 
-def split_objects(frame: Frame, scene: Scene) -> Frame:
+def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """``(object_of_face, local_face)`` for the rasterizer's face ids: the objects' faces merged
+    in object order (:meth:`Scene.build_mesh`)."""
+    counts = scene.object_face_counts()
+    owner = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    return owner, (np.arange(counts.sum()) - np.repeat(starts, counts)).astype(np.int32)
+
+
+def traced_face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    """The same for the ray tracer's face ids (:func:`raster_edu.raytrace.world.face_tables`)."""
+    return traced_faces(scene_objects(scene))
+
+
+def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarray) -> Frame:
     """The frame with ``face_id`` counted within each object and ``object_id`` filled in."""
-    counts = scene.object_face_counts() if scene.objects else None
     drawn = frame.face_id >= 0
-    object_id = np.where(drawn, 0, -1).astype(np.int32)
-    face_id = frame.face_id
-    if counts is not None and len(counts) > 1:
-        starts = np.concatenate([[0], np.cumsum(counts)])
-        object_id[drawn] = np.searchsorted(starts, frame.face_id[drawn], side="right") - 1
-        face_id = frame.face_id.copy()
-        face_id[drawn] -= starts[object_id[drawn]].astype(np.int32)
+    ids = frame.face_id[drawn]
+    object_id = np.full(frame.face_id.shape, -1, dtype=np.int32)
+    face_id = np.full(frame.face_id.shape, -1, dtype=np.int32)
+    object_id[drawn] = object_of_face[ids]
+    face_id[drawn] = local_face[ids]
     return Frame(frame.color, frame.depth, face_id, object_id)
+
+
+def check_one_model(scene: Scene) -> None:
+    """The ray tracer shades every object with ``render.model`` so far."""
+    for index, obj in enumerate(scene.objects):
+        if obj["model"] != scene.render["model"]:
+            raise ValueError(
+                f"objects[{index}].material.model: {obj['model']!r} differs from render.model "
+                f"{scene.render['model']!r}; render.method {scene.render['method']!r} shades every object "
+                "with render.model so far"
+            )
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:

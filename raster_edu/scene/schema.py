@@ -22,8 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from raster_edu.scene import meshes, teapot, transforms
+from raster_edu.scene import meshes, shapes, teapot, transforms
 from raster_edu.scene.choices import (
+    FRESNEL,
     INTERPOLATIONS,
     METHODS,
     MODEL_KEYS,
@@ -112,7 +113,15 @@ DEFAULTS: dict = {
         "pcf": 3,
         "output": "color",
         "tone_mapping": "none",
+        # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
         "method": "raster",
+        # ambient occlusion (raster_edu.gi.occlusion): rays per point, and the longest one that
+        # counts as hidden (world units)
+        "ao_samples": 64,
+        "ao_distance": 1.0,
+        "samples": 1,
+        "max_depth": 5,
+        "fresnel": "exact",
     },
     # Radiosity (render.method = "radiosity"): patches is roughly how many the surfaces are cut
     # into, hemicube the side of each hemicube face in pixels, tolerance the largest change of a
@@ -128,7 +137,19 @@ DEFAULTS: dict = {
     # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
     "objects": [],
 }
-OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
+MAX_PIXEL_SAMPLES = 4096  # 64 x 64 rays per pixel (a path-traced reference takes hundreds)
+MAX_DEPTH = 16  # bounces of reflected and refracted rays
+OUTPUTS = (
+    "color",
+    "ambient",
+    "diffuse",
+    "specular",
+    "normals",
+    "depth",
+    "face_id",
+    "ambient_occlusion",
+    "light:N",
+)
 
 
 @dataclass(frozen=True)
@@ -221,13 +242,26 @@ class Scene:
         applied, so :meth:`model_matrix` is the identity), faces in object order."""
         if self.objects:
             return merge_meshes([self.object_mesh(i) for i in range(len(self.objects))])
-        return self._mesh_of(self.mesh)
+        return self.mesh_of(self.mesh)
+
+    def placements(self) -> list[tuple[dict, dict, np.ndarray]]:
+        """``(mesh table, material, model matrix)`` of every object (the one ``[mesh]`` of a
+        one-object scene, or each ``[[objects]]`` table), in order."""
+        if not self.objects:
+            return [(self.mesh, self.material, self.model_matrix())]
+        return [
+            (
+                o["mesh"],
+                o["material"],
+                transforms.model_matrix(o["mesh"]["translate"], o["mesh"]["rotate_deg"], o["mesh"]["scale"]),
+            )
+            for o in self.objects
+        ]
 
     def object_mesh(self, index: int) -> meshes.Mesh:
         """Object ``index`` of a ``[[objects]]`` scene, in world space."""
-        spec = self.objects[index]["mesh"]
-        mesh = self._mesh_of(spec)
-        model = transforms.model_matrix(spec["translate"], spec["rotate_deg"], spec["scale"])
+        spec, _, model = self.placements()[index]
+        mesh = self.mesh_of(spec)
         return meshes.Mesh(
             transforms.transform_points(model, mesh.vertices)[:, :3],
             mesh.faces,
@@ -238,13 +272,16 @@ class Scene:
         """``(k,) int64``: how many faces each object has (one entry for a one-object scene)."""
         if not self.objects:
             return np.array([len(self.build_mesh().faces)])
-        return np.array([len(self._mesh_of(obj["mesh"]).faces) for obj in self.objects])
+        return np.array([len(self.mesh_of(obj["mesh"]).faces) for obj in self.objects])
 
-    def _mesh_of(self, table: dict) -> meshes.Mesh:
+    def mesh_of(self, table: dict) -> meshes.Mesh:
+        """The object-space mesh a validated mesh table describes (built once and cached)."""
         spec = {k: v for k, v in table.items() if k not in MESH_PLACEMENT}
         if "file" in spec:
             path = os.path.join(self.base_dir, spec["file"])
             return _cached_file(os.path.abspath(path), os.path.getmtime(path) if os.path.exists(path) else 0)
+        if "shape" in spec:
+            return _cached_shape(tuple(sorted((k, _freeze(v)) for k, v in spec.items())))
         if "vertices" in spec:
             return meshes.triangle(spec["vertices"], spec.get("faces"), spec.get("normals"))
         params = tuple(sorted((k, _freeze(v)) for k, v in spec.items() if k != "primitive"))
@@ -272,6 +309,11 @@ def _freeze(value):
 @lru_cache(maxsize=16)
 def _cached_primitive(name: str, params: tuple) -> meshes.Mesh:
     return PRIMITIVES[name](**dict(params))
+
+
+@lru_cache(maxsize=8)
+def _cached_shape(spec: tuple) -> meshes.Mesh:
+    return shapes.tessellate(dict(spec))
 
 
 @lru_cache(maxsize=8)
@@ -366,9 +408,11 @@ def _camera(table) -> dict:
 def _mesh(table, field: str = "mesh") -> dict:
     if not isinstance(table, Mapping):
         raise ValueError(f"{field}: expected a table of keys")
-    sources = [key for key in ("primitive", "file", "vertices") if key in table]
+    sources = [key for key in ("primitive", "file", "vertices", "shape") if key in table]
     if len(sources) > 1:
-        raise ValueError(f"{field}: give only one of primitive, file or vertices (got {', '.join(sources)})")
+        raise ValueError(
+            f"{field}: give only one of primitive, file, vertices or shape (got {', '.join(sources)})"
+        )
     t = {**copy.deepcopy(DEFAULTS["mesh"]), **table}
     if sources and sources[0] != "primitive":
         del t["primitive"]
@@ -378,6 +422,11 @@ def _mesh(table, field: str = "mesh") -> dict:
             raise ValueError(f"{field}.file: {t['file']!r} must be a path string")
     elif "vertices" in t:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
+    elif "shape" in t:
+        shape = shapes.validate_shape(t)
+        check_keys(t, ["shape", *shapes.SHAPE_KEYS[shape["shape"]], *MESH_PLACEMENT], field)
+        t = {**t, **shape}
+        allowed = set(t)
     else:
         name = as_choice(t["primitive"], PRIMITIVES, f"{field}.primitive")
         parameters = inspect.signature(PRIMITIVES[name]).parameters
@@ -461,7 +510,24 @@ def _render(table) -> dict:
         "pcf": _pcf(t["pcf"]),
         "output": _output(t["output"]),
         "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
+        **_ray_options(t),
+    }
+
+
+def _ray_options(t: dict) -> dict:
+    """``method``, ``samples`` (a square: a k x k grid in each pixel), ``max_depth``, ``fresnel``."""
+    samples = as_int(t["samples"], "render.samples", 1, MAX_PIXEL_SAMPLES)
+    if round(np.sqrt(samples)) ** 2 != samples:
+        raise ValueError(
+            f"render.samples: {samples} must be a square number (1, 4, 9, ...): a k x k grid in each pixel"
+        )
+    return {
         "method": as_choice(t["method"], METHODS, "render.method"),
+        "ao_samples": as_int(t["ao_samples"], "render.ao_samples", 1, 4096),
+        "ao_distance": as_number(t["ao_distance"], "render.ao_distance", minimum=0.0, exclusive_minimum=True),
+        "samples": samples,
+        "max_depth": as_int(t["max_depth"], "render.max_depth", 0, MAX_DEPTH),
+        "fresnel": as_choice(t["fresnel"], FRESNEL, "render.fresnel"),
     }
 
 
