@@ -3,15 +3,27 @@
 import raster_edu
 frame = raster_edu.render(raster_edu.load_scene("scene.toml"), shading="gouraud")
 frame.color  # (H, W, 3) float32, row 0 = top
+raster_edu.show("teapot")  # a Figure of the render (in Jupyter: drawn in the cell)
 """
 
-from raster_edu.core import jit_cache
+from raster_edu.core import compile_notice, jit_cache
 
 jit_cache.configure()
+compile_notice.install()
 
 from raster_edu.render import Frame, render  # noqa: E402
 from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (after the cache is set up)
 from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
-__all__ = ["Frame", "Mesh", "Scene", "load_mesh", "load_scene", "make_mesh", "render"]
+
+
+def show(what, title: str | None = None, **overrides):
+    """A Figure of a render: :func:`raster_edu.teaching.plotting.show` (matplotlib is imported
+    only when it is called, so the command line starts fast)."""
+    from raster_edu.teaching.plotting import show as show_figure
+
+    return show_figure(what, title, **overrides)
+
+
+__all__ = ["Frame", "Mesh", "Scene", "load_mesh", "load_scene", "make_mesh", "render", "show"]
 __version__ = "0.1.0"

@@ -11,8 +11,6 @@ import argparse
 import os
 import sys
 
-from numba.core import event
-
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10
@@ -112,6 +110,9 @@ def cmd_view(args) -> None:
 def cmd_lesson(args) -> None:
     from raster_edu.teaching import course
 
+    if args.action == "copy":
+        course.cmd_lesson_copy(args)
+        return
     if args.action == "list":
         for lesson in course.lessons():
             print(f"{lesson.number}  {lesson.title}")
@@ -200,9 +201,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=int, default=256, help="image side in pixels (default 256)")
     p.set_defaults(run=cmd_view)
 
-    p = commands.add_parser("lesson", help="list the course lessons, run one or export it as a notebook")
-    p.add_argument("action", choices=["list", "run"])
-    p.add_argument("number", nargs="?", help="lesson number, e.g. 05, or all")
+    p = commands.add_parser(
+        "lesson", help="list the course lessons, run one, export it as a notebook, or copy them all to a folder"
+    )
+    p.add_argument("action", choices=["list", "run", "copy"])
+    p.add_argument("number", nargs="?", help="run: lesson number, e.g. 05, or all; copy: the folder to copy into")
+    p.add_argument("--ipynb", action="store_true", help="copy: also write each lesson as a notebook")
     p.add_argument("--out", default="lesson_output", help="folder for the figures (default lesson_output)")
     p.add_argument("--size", type=int, help="image side for the lesson's renders (smaller is faster)")
     p.add_argument("--export-ipynb", action="store_true", help="write the lesson as a .ipynb into --out")
@@ -224,36 +228,12 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-class CompileNotice(event.Listener):
-    """Says once, on stderr, that Numba has started compiling: the first run of a version (or
-    after an edit) compiles the kernels for about ten seconds, which should not look like a hang.
-    Numba reports no compile when it loads a kernel from its cache."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.said = False
-
-    def on_start(self, _event) -> None:
-        if not self.said:
-            self.said = True
-            print(
-                "raster-edu: compiling the kernels (about 10 s the first time; they are cached)",
-                file=sys.stderr,
-                flush=True,
-            )
-
-    def on_end(self, _event) -> None:
-        pass
-
-
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
     except SystemExit as exit_:  # argparse already printed its one-line usage error
         return int(exit_.code or 0)
-    notice = CompileNotice()
-    event.register("numba:compile", notice)
     try:
         args.run(args)
     except BrokenPipeError:  # output piped into `head` and closed early: not an error
@@ -262,8 +242,6 @@ def main(argv: list[str] | None = None) -> int:
     except (ValueError, OSError) as error:
         print(f"raster-edu: error: {error}", file=sys.stderr)
         return 2
-    finally:
-        event.unregister("numba:compile", notice)
     return 0
 
 

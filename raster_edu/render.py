@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from raster_edu.core.images import png_bytes
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments, rasterize
@@ -30,18 +31,34 @@ RENDER_OVERRIDES = (
 IMAGE_OVERRIDES = ("width", "height", "background")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Frame:
     """A rendered image and what the rasterizer found at each pixel (row 0 = top).
 
     color : (H, W, 3) float32 in [0, 1] (gamma-encoded if the scene asks for it)
     depth : (H, W) float32 window depth in [0, 1]; 1 (the far plane) where nothing was drawn
     face_id : (H, W) int32 index of the visible face, −1 for background
+
+    In Jupyter a Frame shows itself as its image (``_repr_png_``); ``repr`` is one line.
     """
 
     color: np.ndarray
     depth: np.ndarray
     face_id: np.ndarray
+
+    def __repr__(self) -> str:
+        height, width = self.face_id.shape
+        covered = int(np.count_nonzero(self.face_id >= 0))
+        return f"Frame({width}×{height}, {covered} of {width * height} pixels covered)"
+
+    def _repr_png_(self) -> bytes:
+        return png_bytes(self.color)
+
+    def show(self, title: str | None = None):
+        """The image in a matplotlib Figure with pixel axes (:func:`raster_edu.show`)."""
+        import raster_edu  # the public API above every layer; it draws with the teaching layer
+
+        return raster_edu.show(self, title)
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ when complete: a failed or interrupted write leaves no partial file and never re
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import tempfile
 from collections.abc import Callable, Iterator
@@ -44,6 +45,13 @@ def _umask() -> int:
 def to_uint8(image: np.ndarray) -> np.ndarray:
     """``(H, W, 3)`` floats in [0, 1] to 8-bit, rounding to nearest (as OpenGL does)."""
     return np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8)
+
+
+def png_bytes(image: np.ndarray) -> bytes:
+    """An ``(H, W, 3)`` float image (row 0 = top) encoded as 8-bit PNG, in memory."""
+    buffer = io.BytesIO()
+    Image.fromarray(to_uint8(image)).save(buffer, format="PNG")
+    return buffer.getvalue()
 
 
 def save_png(path: str | os.PathLike, image: np.ndarray) -> None:

@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from raster_edu.scene import meshes, teapot, transforms
+from raster_edu.scene.bundled import bundled_scene, bundled_scenes
 from raster_edu.scene.choices import (
     INTERPOLATIONS,
     MODEL_KEYS,
@@ -113,7 +114,7 @@ DEFAULTS: dict = {
 OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Scene:
     """A validated scene: plain dicts per section, every key present, plus the scene's folder
     (mesh files are found relative to it)."""
@@ -125,6 +126,18 @@ class Scene:
     lights: list
     render: dict
     base_dir: str = "."
+
+    def __repr__(self) -> str:
+        # One line a student can read in a notebook, not the six dicts in full.
+        mesh = self.mesh.get("primitive") if "file" not in self.mesh else self.mesh["file"]
+        if "vertices" in self.mesh:
+            mesh = f"{len(self.mesh['vertices'])} vertices"
+        lights = ", ".join(light["type"] for light in self.lights) or "no lights"
+        r = self.render
+        return (
+            f"Scene({self.image['width']}×{self.image['height']}, mesh {mesh}, {r['shading']} shading, "
+            f"{r['model']} model, lights: {lights})"
+        )
 
     def as_dict(self) -> dict:
         """The scene as a plain dict that :func:`load_scene` accepts."""
@@ -218,9 +231,13 @@ def _cached_file(path: str, mtime: float) -> meshes.Mesh:
 
 
 def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
-    """A validated :class:`Scene` from a TOML file path, a dict, or a Scene (returned as is)."""
+    """A validated :class:`Scene` from a TOML file path, the name of an example scene that ships
+    with the package (``"teapot"``; :func:`raster_edu.scene.bundled.bundled_scenes`), a dict, or
+    a Scene (returned as is). A file of that name in the current folder comes first."""
     if isinstance(source, Scene):
         return source
+    if isinstance(source, str) and not os.path.exists(source) and bundled_scene(source) is not None:
+        return load_scene(bundled_scene(source), base_dir=base_dir)
     if isinstance(source, (str, os.PathLike)):
         return load_scene(
             _read_toml(Path(source)), base_dir=Path(source).parent if base_dir is None else base_dir
@@ -252,7 +269,9 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
 def _read_toml(path: Path) -> dict:
     """The tables of a scene file; a missing, mis-named, unreadable or empty file is a ValueError."""
     if not path.is_file():
-        raise ValueError(f"scene: file {str(path)!r} does not exist")
+        raise ValueError(
+            f"scene: file {str(path)!r} does not exist (example scenes by name: {', '.join(bundled_scenes())})"
+        )
     if path.suffix.lower() != ".toml":
         raise ValueError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")
     try:

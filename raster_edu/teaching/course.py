@@ -1,9 +1,12 @@
-"""The course: find the lessons, run them (figures into a folder), export them as notebooks.
+"""The course: find the lessons, run them (figures into a folder), copy them for a student,
+export them as notebooks.
 
-Lessons are jupytext percent-format scripts in the repository's ``lessons/`` folder, named
-``NN_topic.py``. Each one starts with :func:`setup`, which tells it the image size and where
-to save figures; :func:`run` sets both through environment variables, so a test can run every
-lesson quickly at a small size and the command line can send figures anywhere.
+Lessons are jupytext percent-format scripts named ``NN_topic.py``: the repository's ``lessons/``
+folder, which an installed package carries as data (:mod:`raster_edu.scene.bundled`). Each one
+starts with :func:`setup`, which tells it the image size and where to save figures; :func:`run`
+sets both through environment variables, so a test can run every lesson quickly at a small size
+and the command line can send figures anywhere. In Jupyter, :meth:`Session.save` also shows the
+figure in the cell's output, wherever in the cell it is called.
 """
 
 from __future__ import annotations
@@ -11,6 +14,8 @@ from __future__ import annotations
 import os
 import re
 import runpy
+import shutil
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -19,9 +24,10 @@ from pathlib import Path
 from tqdm.auto import tqdm
 
 from raster_edu.core.images import atomic_path
+from raster_edu.scene.bundled import course_folder
 
-LESSON_DIR = Path(__file__).resolve().parent.parent.parent / "lessons"
-SCENE_DIR = LESSON_DIR.parent / "scenes"
+LESSON_DIR = course_folder("lessons")
+SCENE_DIR = course_folder("scenes")
 SIZE_VARIABLE = "RASTER_EDU_LESSON_SIZE"
 OUT_VARIABLE = "RASTER_EDU_LESSON_OUT"
 
@@ -39,7 +45,7 @@ def lessons(folder: str | os.PathLike = LESSON_DIR) -> list[Lesson]:
     """Every lesson in ``folder``, in order."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise ValueError(f"lessons: folder {str(folder)!r} not found (run from a checkout of raster_edu)")
+        raise ValueError(f"lessons: folder {str(folder)!r} not found")
     found = []
     for path in sorted(folder.glob("[0-9][0-9]_*.py")):
         heading = re.search(r"^# # (.+)$", path.read_text(encoding="utf-8"), flags=re.MULTILINE)
@@ -59,7 +65,7 @@ def find(number: str | int, folder: str | os.PathLike = LESSON_DIR) -> Lesson:
 
 
 def scene_path(name: str) -> Path:
-    """A scene file shipped in the repository's ``scenes/`` folder, e.g. ``"teapot.toml"``."""
+    """An example scene file that ships with the package, e.g. ``"teapot.toml"``."""
     return SCENE_DIR / name
 
 
@@ -71,14 +77,14 @@ class Session:
     size: int
     out: Path
 
-    def save(self, figure, name: str):
-        """Save ``figure`` as ``NN_name.png`` in the output folder; returns the figure (so a
-        notebook cell ending in ``lesson.save(...)`` also shows it)."""
-        from raster_edu.teaching.plotting import save_figure
+    def save(self, figure, name: str) -> None:
+        """Save ``figure`` as ``NN_name.png`` in the output folder and, in a notebook, show it
+        in the cell's output (a Figure made without pyplot is otherwise never drawn there)."""
+        from raster_edu.teaching.plotting import save_figure, show_in_notebook
 
         self.out.mkdir(parents=True, exist_ok=True)
         save_figure(figure, self.out / f"{self.number}_{name}.png")
-        return figure
+        show_in_notebook(figure)
 
 
 def setup(number: str, size: int = 256) -> Session:
@@ -123,13 +129,61 @@ def run_all(out: str | os.PathLike = "lesson_output", size: int | None = None) -
     return {lesson.number: run(lesson, out, size) for lesson in tqdm(lessons(), desc="lessons")}
 
 
+def _jupytext():
+    try:
+        import jupytext
+    except ModuleNotFoundError:
+        raise ValueError(
+            "notebooks: jupytext is not installed; pip install 'raster_edu[notebook]'"
+        ) from None
+    return jupytext
+
+
 def export_ipynb(lesson: Lesson, out: str | os.PathLike = "lesson_output") -> Path:
     """The lesson as a Jupyter notebook (``NN_topic.ipynb`` in ``out``), converted by jupytext."""
-    import jupytext
-
+    jupytext = _jupytext()
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     target = out / f"{lesson.path.stem}.ipynb"
     with atomic_path(target) as temporary:
         jupytext.write(jupytext.read(lesson.path), temporary, fmt="ipynb")
     return target
+
+
+def copy(folder: str | os.PathLike, notebooks: bool = False) -> tuple[list[Path], list[Path]]:
+    """Copy every lesson into ``folder`` for a student to edit and run there (``python
+    01_....py``, or the ``.ipynb`` twins that ``notebooks=True`` adds). A file that is already
+    there is kept: a second copy must never overwrite a student's work.
+
+    Returns ``(written, kept)``.
+    """
+    folder = Path(folder)
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"lesson copy: {str(folder)!r} is a file, not a folder")
+    jupytext = _jupytext() if notebooks else None  # before writing anything
+    folder.mkdir(parents=True, exist_ok=True)
+    written, kept = [], []
+    for lesson in lessons():
+        targets = [folder / lesson.path.name] + ([folder / f"{lesson.path.stem}.ipynb"] if notebooks else [])
+        for target in targets:
+            if target.exists():
+                kept.append(target)
+                continue
+            with atomic_path(target) as temporary:
+                if target.suffix == ".py":
+                    shutil.copyfile(lesson.path, temporary)
+                else:
+                    jupytext.write(jupytext.read(lesson.path), temporary, fmt="ipynb")
+            written.append(target)
+    return written, kept
+
+
+def cmd_lesson_copy(args) -> None:
+    """``raster-edu lesson copy DIR [--ipynb]``."""
+    if args.number is None:
+        raise ValueError("lesson copy: give the folder to copy the lessons into, e.g. raster-edu lesson copy course")
+    written, kept = copy(args.number, notebooks=args.ipynb)
+    for path in written:
+        print(f"wrote {path}")
+    if kept:
+        print(f"kept {len(kept)} file(s) already in {args.number} (delete them to copy afresh)", file=sys.stderr)

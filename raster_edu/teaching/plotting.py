@@ -1,14 +1,19 @@
 """Figures with matplotlib — the one module of the package that imports it (with the viewer).
 
 Every function returns a :class:`matplotlib.figure.Figure` built without pyplot's global state,
-so it works under the Agg backend, in scripts and in Jupyter (where a Figure displays itself).
+so it works under the Agg backend and in scripts. Jupyter draws a Figure only through pyplot's
+inline backend, so when this module is imported inside a notebook kernel it teaches IPython to
+show any Figure as a PNG (:func:`register_notebook_display`); a cell ending in a Figure then
+shows it, and :func:`show_in_notebook` shows one from the middle of a cell.
 The images come from :func:`raster_edu.render`; the curves from the reflection models
 themselves (:func:`raster_edu.shade.reflection.reflection_factors`), never from a copy of an equation.
 """
 
 from __future__ import annotations
 
+import io
 import os
+import sys
 import textwrap
 
 import numpy as np
@@ -19,7 +24,7 @@ from tqdm.auto import tqdm
 from raster_edu.core.images import atomic_path
 from raster_edu.raster.edges import SUBPIXEL, window_coordinates
 from raster_edu.raster.rasterize import rasterize
-from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
+from raster_edu.render import Frame, apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.scene.validation import as_int
 from raster_edu.shade.lighting import M_KD, M_KS, M_PARAMS
@@ -349,6 +354,57 @@ def buffers_figure(frame, title: str = "") -> Figure:
     return figure
 
 
+def _notebook_shell():
+    """The running IPython kernel's shell, or None in a script or a terminal IPython (where a
+    PNG cannot be shown). IPython is looked up, never imported: scripts do not pay for it."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return shell if getattr(shell, "kernel", None) is not None else None
+
+
+def figure_png(figure: Figure, dpi: int = 100) -> bytes:
+    """The figure rendered to PNG bytes, as :func:`save_figure` would write it."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, dpi=dpi, format="png")
+    return buffer.getvalue()
+
+
+def register_notebook_display() -> bool:
+    """In a notebook kernel, show every :class:`Figure` as a PNG (True if there is a kernel)."""
+    shell = _notebook_shell()
+    if shell is not None:
+        shell.display_formatter.formatters["image/png"].for_type(Figure, figure_png)
+    return shell is not None
+
+
+def show_in_notebook(figure: Figure) -> None:
+    """Display ``figure`` in the current cell's output when running in a notebook; a no-op in a
+    script."""
+    if register_notebook_display():
+        from IPython.display import display
+
+        display(figure)
+
+
+def show(what, title: str | None = None, **overrides) -> Figure:
+    """A one-line look at a render: ``raster_edu.show("teapot", shading="gouraud")``.
+
+    ``what`` is a :class:`raster_edu.Frame` or anything :func:`raster_edu.render` accepts (a
+    scene, a dict, a TOML path or an example scene's name; ``overrides`` go to render). Returns
+    the image in a Figure with its pixel axes (column from the left, row from the top, as
+    ``frame.color[row, col]``), so a notebook cell ending in ``show(...)`` draws it.
+    """
+    frame = what if isinstance(what, Frame) else render(what, **overrides)
+    height, width = frame.face_id.shape
+    figure = Figure(figsize=(5.0, 5.0 * min(height / width, 1.5) + 0.4), layout="constrained")
+    ax = figure.subplots()
+    ax.imshow(frame.color, interpolation="nearest")
+    ax.set_xlabel("column")
+    ax.set_ylabel("row")
+    ax.set_title(title or repr(frame), fontsize="small")
+    return figure
+
+
 def save_figure(figure: Figure, path: str | os.PathLike, dpi: int = 100) -> None:
     """Write a figure atomically (no partial file if saving fails).
 
@@ -397,3 +453,6 @@ def annotated_render(panels, title: str | None = None) -> Figure:
     if title:
         figure.suptitle(title)
     return figure
+
+
+register_notebook_display()
