@@ -9,7 +9,11 @@ into it while also finding the code packages, hence these few lines.
 
 from setuptools import find_namespace_packages, setup
 
-COURSE_DATA = {"raster_edu.lessons": "lessons", "raster_edu.scenes": "scenes", "raster_edu.scenes.models": "scenes/models"}
+COURSE_DATA = {
+    "raster_edu.lessons": "lessons",
+    "raster_edu.scenes": "scenes",
+    "raster_edu.scenes.models": "scenes/models",
+}
 
 setup(
     packages=find_namespace_packages(include=["raster_edu*", "worked_examples*"]) + list(COURSE_DATA),

@@ -16,7 +16,6 @@ from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (af
 from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
 
-
 def show(what, title: str | None = None, **overrides):
     """A Figure of a render: :func:`raster_edu.teaching.plotting.show` (matplotlib is imported
     only when it is called, so the command line starts fast)."""

@@ -202,10 +202,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_view)
 
     p = commands.add_parser(
-        "lesson", help="list the course lessons, run one, export it as a notebook, or copy them all to a folder"
+        "lesson",
+        help="list the course lessons, run one, export it as a notebook, or copy them all to a folder",
     )
     p.add_argument("action", choices=["list", "run", "copy"])
-    p.add_argument("number", nargs="?", help="run: lesson number, e.g. 05, or all; copy: the folder to copy into")
+    p.add_argument(
+        "number", nargs="?", help="run: lesson number, e.g. 05, or all; copy: the folder to copy into"
+    )
     p.add_argument("--ipynb", action="store_true", help="copy: also write each lesson as a notebook")
     p.add_argument("--out", default="lesson_output", help="folder for the figures (default lesson_output)")
     p.add_argument("--size", type=int, help="image side for the lesson's renders (smaller is faster)")

@@ -1,6 +1,8 @@
-"""Every lesson runs headless at a small size, checks its own exercises and writes its figures."""
+"""Every lesson runs as a notebook at a small size, checks its own exercises, writes its figures
+and shows every one of them in the notebook."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -15,15 +17,40 @@ from raster_edu.teaching.animation import turntable, turntable_frames
 LESSONS = course.lessons()
 
 
-def test_there_are_twelve_numbered_lessons():
-    assert [lesson.number for lesson in LESSONS] == [f"{k:02d}" for k in range(1, 13)]
+def test_the_lessons_are_numbered_from_one_without_gaps():
+    assert [lesson.number for lesson in LESSONS] == [f"{k:02d}" for k in range(1, len(LESSONS) + 1)]
+    assert len(LESSONS) >= 14
     assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
 
 
+def _saves(lesson) -> int:
+    """How many figures the lesson's source saves (one ``lesson.save(`` call each)."""
+    return len(re.findall(r"^\s*lesson\.save\(", lesson.path.read_text(encoding="utf-8"), flags=re.MULTILINE))
+
+
+def _execute(notebook_path, out, monkeypatch):
+    """Run a notebook in a fresh kernel (which inherits this process's environment)."""
+    nbclient = pytest.importorskip("nbclient")
+    nbformat = pytest.importorskip("nbformat")
+    monkeypatch.setenv(course.SIZE_VARIABLE, "48")
+    monkeypatch.setenv(course.OUT_VARIABLE, str(out))
+    notebook = nbformat.read(notebook_path, as_version=4)
+    client = nbclient.NotebookClient(notebook, timeout=600, resources={"metadata": {"path": str(out)}})
+    client.execute()
+    return [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.outputs]
+
+
 @pytest.mark.parametrize("lesson", LESSONS, ids=[lesson.path.stem for lesson in LESSONS])
-def test_lesson_runs_and_writes_real_figures(lesson, tmp_path):
-    written = course.run(lesson, tmp_path, size=64)
-    assert written, "a lesson must save at least one figure"
+def test_lesson_as_a_notebook_shows_and_writes_every_figure(lesson, tmp_path, monkeypatch):
+    outputs = _execute(course.export_ipynb(lesson, tmp_path), tmp_path, monkeypatch)
+    shown = [output for output in outputs if "image/png" in output.get("data", {})]
+    assert _saves(lesson) >= 1, "a lesson must save at least one figure"
+    assert len(shown) >= _saves(lesson)
+    assert not [output for output in outputs if output.output_type == "error"]
+    stderr = "".join(output.get("text", "") for output in outputs if output.get("name") == "stderr")
+    assert "Warning" not in stderr and "Traceback" not in stderr, stderr
+    written = sorted(tmp_path.glob(f"{lesson.number}_*.png"))
+    assert len(written) == _saves(lesson)
     for path in written:
         with Image.open(path) as image:
             pixels = np.asarray(image.convert("L"))
@@ -42,7 +69,7 @@ def test_export_ipynb_keeps_the_cells(tmp_path):
 def test_cli_lesson_list_run_and_unknown(tmp_path, capsys):
     assert main(["lesson", "list"]) == 0
     listing = capsys.readouterr().out.splitlines()
-    assert len(listing) == 12 and listing[4].startswith("05  Lesson 05")
+    assert len(listing) == len(LESSONS) and listing[4].startswith("05  Lesson 05")
     assert main(["lesson", "run", "4", "--out", str(tmp_path), "--size", "48"]) == 0
     assert (tmp_path / "04_facets.png").is_file()
     assert main(["lesson", "run", "42"]) == 2

@@ -270,7 +270,7 @@ def _read_toml(path: Path) -> dict:
     """The tables of a scene file; a missing, mis-named, unreadable or empty file is a ValueError."""
     if not path.is_file():
         raise ValueError(
-            f"scene: file {str(path)!r} does not exist (example scenes by name: {', '.join(bundled_scenes())})"
+            f"scene: file {str(path)!r} does not exist (example scenes: {', '.join(bundled_scenes())})"
         )
     if path.suffix.lower() != ".toml":
         raise ValueError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")

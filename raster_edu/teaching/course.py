@@ -133,9 +133,7 @@ def _jupytext():
     try:
         import jupytext
     except ModuleNotFoundError:
-        raise ValueError(
-            "notebooks: jupytext is not installed; pip install 'raster_edu[notebook]'"
-        ) from None
+        raise ValueError("notebooks: jupytext is not installed; pip install 'raster_edu[notebook]'") from None
     return jupytext
 
 
@@ -181,9 +179,13 @@ def copy(folder: str | os.PathLike, notebooks: bool = False) -> tuple[list[Path]
 def cmd_lesson_copy(args) -> None:
     """``raster-edu lesson copy DIR [--ipynb]``."""
     if args.number is None:
-        raise ValueError("lesson copy: give the folder to copy the lessons into, e.g. raster-edu lesson copy course")
+        raise ValueError(
+            "lesson copy: give the folder to copy the lessons into, e.g. raster-edu lesson copy course"
+        )
     written, kept = copy(args.number, notebooks=args.ipynb)
     for path in written:
         print(f"wrote {path}")
     if kept:
-        print(f"kept {len(kept)} file(s) already in {args.number} (delete them to copy afresh)", file=sys.stderr)
+        print(
+            f"kept {len(kept)} file(s) already in {args.number} (delete them to copy afresh)", file=sys.stderr
+        )
