@@ -228,6 +228,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the solution as JSON")
     p.add_argument("--figure", metavar="PNG", help="also render the example's scene to this figure")
     p.set_defaults(run=cmd_example)
+
+    from raster_edu.teaching.exercises.checker import add_parser as add_exercise_parser
+
+    add_exercise_parser(commands)
     return parser
 
 
@@ -238,14 +242,14 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exit_:  # argparse already printed its one-line usage error
         return int(exit_.code or 0)
     try:
-        args.run(args)
+        code = args.run(args)  # None is success; a command may return 1 (exercise check: wrong)
     except BrokenPipeError:  # output piped into `head` and closed early: not an error
         sys.stderr.close()
         return 0
     except (ValueError, OSError) as error:
         print(f"raster-edu: error: {error}", file=sys.stderr)
         return 2
-    return 0
+    return code or 0
 
 
 if __name__ == "__main__":

@@ -456,3 +456,50 @@ def annotated_render(panels, title: str | None = None) -> Figure:
 
 
 register_notebook_display()
+
+
+def exercise_figure(student: np.ndarray, reference: np.ndarray, exact: bool, title: str) -> Figure:
+    """A student's picture beside the reference and their difference (``raster-edu exercise
+    check --figure``). ``exact`` pictures are face ids (coverage: every differing pixel counts);
+    the others are values, ``(n,)`` curves or ``(H, W)`` / ``(H, W, 3)`` images."""
+    if student.ndim == 1:
+        figure = Figure(figsize=(9, 3.6), layout="constrained")
+        left, right = figure.subplots(1, 2)
+        left.plot(reference, color="black", lw=3, alpha=0.4, label="reference")
+        left.plot(student, color="tab:red", label="yours")
+        left.set_xlabel("sample")
+        left.legend()
+        right.plot(student - reference, color="tab:red")
+        right.set_title(f"yours − reference (max |difference| {np.abs(student - reference).max():.3g})")
+        right.set_xlabel("sample")
+        figure.suptitle(title)
+        return figure
+    figure = Figure(figsize=(11, 3.9), layout="constrained")
+    axes = figure.subplots(1, 3)
+    if exact:
+        differ = student != reference
+        shown = [np.where(ids >= 0, ids % 10, np.nan) for ids in (student, reference)]
+        for ax, image, name in zip(axes, shown, ("yours", "the rasterizer's")):
+            ax.imshow(image, cmap="tab10", vmin=0, vmax=9, interpolation="nearest")
+            ax.set_title(f"{name}: face per pixel")
+        axes[2].imshow(differ, cmap="Reds", vmin=0, vmax=1, interpolation="nearest")
+        axes[2].set_title(f"{int(differ.sum())} differing pixels")
+    else:
+        difference = np.abs(student - reference)
+        if difference.ndim == 3:
+            difference = difference.max(axis=2)
+        limit = max(float(np.abs(reference).max()), float(np.abs(student).max()), 1e-12)
+        for ax, image, name in zip(axes, (student, reference), ("yours", "reference")):
+            ax.imshow(
+                np.clip(image / limit, 0, 1),
+                cmap="gray" if image.ndim == 2 else None,
+                interpolation="nearest",
+            )
+            ax.set_title(name)
+        heat = axes[2].imshow(difference, cmap="magma", interpolation="nearest")
+        axes[2].set_title(f"|difference|, max {difference.max():.3g}")
+        figure.colorbar(heat, ax=axes[2], shrink=0.8)
+    for ax in axes:
+        ax.set_axis_off()
+    figure.suptitle(title)
+    return figure

@@ -1,0 +1,175 @@
+"""Grade a student's function: import it from their file, compare it with the library's on every
+case of the exercise, and draw it plugged into the renderer beside the reference.
+
+``raster-edu exercise check NAME FILE.py`` exits 0 with a "correct" line, 1 with the first
+failing input, the expected and the received value and a hint, and 2 (one line, no traceback)
+when the file does not import or lacks the function.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import os
+import sys
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from raster_edu.teaching.exercises.catalogue import EXERCISES, Exercise
+
+TOLERANCE = 1e-9  # relative to the size of the answer (and absolute below 1)
+
+
+@dataclass(frozen=True)
+class Failure:
+    """The first case a student's function got wrong."""
+
+    arguments: tuple
+    expected: object
+    received: object
+
+    def describe(self, exercise: Exercise) -> str:
+        call = ", ".join(f"{name}={_show(value)}" for name, value in zip(exercise.parameters, self.arguments))
+        return (
+            f"{exercise.function}({call})\n  expected {_show(self.expected)}\n"
+            f"  received {_show(self.received)}\n"
+            f"  hint: {exercise.hint}"
+        )
+
+
+def _show(value) -> str:
+    if isinstance(value, np.ndarray | list | tuple):
+        return "[" + ", ".join(_show(v) for v in value) + "]"
+    if isinstance(value, float | np.floating):
+        return f"{float(value):.12g}"
+    return repr(value)
+
+
+def find(name: str) -> Exercise:
+    """The exercise called ``name``; a ValueError listing them all otherwise."""
+    if name not in EXERCISES:
+        raise ValueError(f"exercise: {name!r} is not an exercise; exercises are {', '.join(EXERCISES)}")
+    return EXERCISES[name]
+
+
+def load_function(exercise: Exercise, path: str | os.PathLike):
+    """The student's function from their file (run as a module of its own). A file that is
+    missing, does not import, lacks the function or gives it other parameters is a ValueError."""
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"exercise check: file {str(path)!r} does not exist")
+    spec = importlib.util.spec_from_file_location(f"student_{path.stem}", path)
+    module = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(module)
+    except Exception as error:  # any mistake in a student's file is reported, never raised
+        line = getattr(error, "lineno", None)
+        where = f" (line {line})" if line else ""
+        raise ValueError(
+            f"exercise check: {path.name} does not import{where}: {type(error).__name__}: {error}"
+        ) from None
+    function = getattr(module, exercise.function, None)
+    if not callable(function):
+        raise ValueError(
+            f"exercise check: {path.name} has no function "
+            f"{exercise.function}({', '.join(exercise.parameters)})"
+        )
+    try:
+        count = len(inspect.signature(function).parameters)
+    except (TypeError, ValueError):
+        count = len(exercise.parameters)
+    if count != len(exercise.parameters):
+        raise ValueError(
+            f"exercise check: {exercise.function} in {path.name} takes {count} parameters; "
+            "the exercise asks for "
+            f"{len(exercise.parameters)}: {exercise.function}({', '.join(exercise.parameters)})"
+        )
+    return function
+
+
+def _agrees(kind: str, expected, received) -> bool:
+    if kind == "bool":
+        return isinstance(received, bool | np.bool_) and bool(received) == bool(expected)
+    try:
+        received = np.asarray(received, dtype=float)
+    except (TypeError, ValueError):
+        return False
+    expected = np.asarray(expected, dtype=float)
+    if received.shape != expected.shape or not np.all(np.isfinite(received)):
+        return False
+    return bool(np.all(np.abs(received - expected) <= TOLERANCE * np.maximum(1.0, np.abs(expected))))
+
+
+def grade(exercise: Exercise, function) -> tuple[int, Failure | None]:
+    """``(cases tried, first failure or None)``: stops at the first wrong answer."""
+    cases = exercise.cases()
+    for count, arguments in enumerate(cases, start=1):
+        expected = exercise.reference(*arguments)
+        try:
+            received = function(*arguments)
+        except Exception as error:  # the student's code raising is a wrong answer, shown as such
+            received = f"raised {type(error).__name__}: {error}"
+        if not _agrees(exercise.kind, expected, received):
+            return count, Failure(arguments, expected, received)
+    return len(cases), None
+
+
+def solution_path(exercise: Exercise) -> Path:
+    """The reference solution a teacher can read (it passes :func:`grade`)."""
+    name = exercise.name.replace("-", "_") + ".py"
+    return Path(str(resources.files("raster_edu.teaching.exercises.solutions").joinpath(name)))
+
+
+def check(name: str, path: str | os.PathLike, figure: str | os.PathLike | None = None) -> tuple[bool, str]:
+    """Grade ``path`` on exercise ``name``; ``(correct, report)``. With ``figure`` also draw the
+    student's version beside the reference with the difference (written even when it is wrong)."""
+    exercise = find(name)
+    function = load_function(exercise, path)
+    count, failure = grade(exercise, function)
+    if failure is None:
+        report = f"{exercise.name}: correct on all {count} cases"
+    else:
+        total = len(exercise.cases())
+        report = f"{exercise.name}: wrong on case {count} of {total}:\n{failure.describe(exercise)}"
+    if figure is not None:
+        from raster_edu.teaching.exercises.pictures import picture
+        from raster_edu.teaching.plotting import exercise_figure, save_figure
+
+        student, reference, exact = picture(exercise.name, function, exercise.reference)
+        save_figure(exercise_figure(student, reference, exact, exercise.name), figure)
+        report += f"\nwrote {figure}"
+    return failure is None, report
+
+
+def cmd_exercise(args) -> int:
+    """``raster-edu exercise list`` and ``raster-edu exercise check NAME FILE.py [--figure PNG]``."""
+    if args.action == "list":
+        for exercise in EXERCISES.values():
+            signature = f"{exercise.function}({', '.join(exercise.parameters)})"
+            print(f"{exercise.name:20s} lesson {exercise.lesson}  def {signature}: {exercise.task}")
+        return 0
+    if args.name is None or args.file is None:
+        raise ValueError(
+            "exercise check: give the exercise and your file, "
+            "e.g. raster-edu exercise check edge-function edge.py"
+        )
+    if args.figure is not None and not os.path.isdir(os.path.dirname(os.path.abspath(args.figure))):
+        raise ValueError(f"--figure: folder of {args.figure!r} does not exist")
+    correct, report = check(args.name, args.file, args.figure)
+    print(report, file=sys.stdout if correct else sys.stderr)
+    return 0 if correct else 1
+
+
+def add_parser(commands) -> None:
+    """The ``exercise`` sub-command, for :func:`raster_edu.cli.build_parser`."""
+    p = commands.add_parser("exercise", help="list the exercises, or check your solution of one")
+    p.add_argument("action", choices=["list", "check"])
+    p.add_argument("name", nargs="?", help="the exercise, e.g. edge-function")
+    p.add_argument("file", nargs="?", help="your .py file defining the exercise's function")
+    p.add_argument(
+        "--figure", metavar="PNG", help="draw your version beside the reference, with the difference"
+    )
+    p.set_defaults(run=cmd_exercise)
