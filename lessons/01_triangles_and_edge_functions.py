@@ -31,7 +31,7 @@ import numpy as np
 
 from raster_edu import render
 from raster_edu.raster.edges import edge_bias, edge_value
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.explain import explain
 from raster_edu.teaching.plotting import coverage_figure
 
@@ -40,6 +40,8 @@ lesson = setup("01")
 # %% [markdown]
 # Two triangles sharing an edge, drawn into a 16 × 12 window with an orthographic camera. Each
 # dot is a pixel centre; black dots were covered, and the cell takes the colour of its triangle.
+# No centre here lies exactly on an edge, so the top-left rule never has to decide: that takes
+# the square below.
 
 # %%
 quad = {
@@ -53,33 +55,44 @@ quad = {
 lesson.save(coverage_figure(quad), "coverage")
 
 # %% [markdown]
-# ## Exercise 1: an edge function by hand
-# Edge from a = (1, 1) to b = (5, 2). Is p = (2, 4) left of it, and what is E? Work it out
-# first: (5 − 1)(4 − 1) − (2 − 1)(2 − 1) = 12 − 1 = **11 > 0**, so p is on the left.
+# ## Exercise 1: predict an edge function
+# The edge runs from a = (1, 1) to b = (5, 2). Is p = (2, 4) to its left, and what is E_ab(p)?
+# Work it out with the formula above, write your number in `my_edge_value`, then run the check.
 
 # %%
-answer = 11
-assert edge_value(1, 1, 5, 2, 2, 4) == answer
-assert edge_value(1, 1, 5, 2, 3, 1.5) == 0  # a point on the line itself
+my_edge_value = None  # your E_ab(p) for a = (1, 1), b = (5, 2), p = (2, 4)
+
+# %%
+predict("E_ab(p)", my_edge_value, edge_value(1, 1, 5, 2, 2, 4))
+assert edge_value(1, 1, 5, 2, 3, 1.5) == 0  # a point on the line itself: E is exactly 0
+
+# %% [markdown]
+# Now write it yourself: put `def edge(ax, ay, bx, by, px, py)` in a file `edge.py` and run
+# `raster-edu exercise check edge-function edge.py --figure edge.png`. The checker tries your
+# function on 145 inputs (ties on the edge among them), then lets it decide the pixels of the
+# square below and compares them with the rasterizer's.
 
 # %% [markdown]
 # ## Exercise 2: which edges are top or left?
-# With y pointing **up** (window coordinates) and counter-clockwise corners, a left edge runs
-# downwards and a top edge runs in the −x direction. `edge_bias` is 0 for those and −1 otherwise;
-# the inclusion test is `E + bias ≥ 0`.
+# With y pointing **up** (window coordinates) and counter-clockwise corners the inside is on the
+# left of each edge. Predict, for each of these four edges, whether it is a top or left edge
+# (True) or not (False), in order: (0,10)→(0,0), (10,5)→(0,5), (0,0)→(10,0), (0,0)→(0,10).
 
 # %%
-assert edge_bias(0, 10, 0, 0) == 0  # downwards: a left edge
-assert edge_bias(10, 5, 0, 5) == 0  # horizontal, towards −x: a top edge
-assert edge_bias(0, 0, 10, 0) == -1  # horizontal, towards +x: a bottom edge
-assert edge_bias(0, 0, 0, 10) == -1  # upwards: a right edge
+my_top_left = None  # e.g. [True, False, False, True]
+
+# %%
+edges = [(0, 10, 0, 0), (10, 5, 0, 5), (0, 0, 10, 0), (0, 0, 0, 10)]
+predict("top or left", my_top_left, [edge_bias(*edge) == 0 for edge in edges])
+# edge_bias is 0 for a top or left edge and −1 otherwise; a centre is inside when E + bias ≥ 0.
+# (raster-edu exercise check top-left FILE.py grades your own is_top_left.)
 
 # %% [markdown]
 # ## Exercise 3: a shared diagonal is drawn exactly once
 # A square split along its diagonal fills an 8 × 8 window; the diagonal passes exactly through
-# the 8 centres `(i + ½, i + ½)`. Below the diagonal there are 28 pixels, above it 28, and the
-# 8 on it must all go to **one** of the two triangles: the counts must be 28 and 36, and every
-# pixel must be covered.
+# the 8 centres `(i + ½, i + ½)`, ringed in red below. 28 centres lie strictly below the
+# diagonal and 28 above it. Predict the two triangles' pixel counts (smaller first) if each tie
+# goes to exactly one triangle, then look at the figure: which triangle took the ties, and why?
 
 # %%
 square = {
@@ -87,10 +100,14 @@ square = {
     "camera": {"projection": "orthographic"},
     "mesh": {"primitive": "plane"},
 }
+lesson.save(coverage_figure(square, title="the 8 ties on the shared diagonal go to one triangle"), "ties")
+my_counts = None  # [smaller, larger]
+
+# %%
 face_id = render(square).face_id
 counts = sorted(np.bincount(face_id.ravel(), minlength=2).tolist())
-assert counts == [28, 36], counts
-print("pixels per triangle:", counts)
+predict("pixels per triangle", my_counts, counts)
+assert counts == [28, 36] and (face_id >= 0).all()  # no crack, no pixel drawn twice
 
 # %% [markdown]
 # `explain` reports the decision for one of those centres: one edge function is exactly 0 and

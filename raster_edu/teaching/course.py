@@ -87,6 +87,23 @@ class Session:
         show_in_notebook(figure)
 
 
+def predict(question: str, guess, actual, tolerance: float = 1e-6) -> bool | None:
+    """The check of a "predict, then check" exercise: print whether the student's ``guess``
+    matches what the renderer computed (``actual``); None (and a reminder) if they have not
+    guessed yet. Numbers match to ``tolerance`` (relative), anything else exactly."""
+    if guess is None:
+        print(f"{question}: write your prediction in the cell above, then run this one again.")
+        return None
+    try:
+        right = abs(float(guess) - float(actual)) <= tolerance * max(1.0, abs(float(actual)))
+    except (TypeError, ValueError):
+        right = guess == actual
+    print(
+        f"{question}: {'right' if right else 'not quite'}, the renderer gives {actual!r} (you said {guess!r})"
+    )
+    return right
+
+
 def setup(number: str, size: int = 256) -> Session:
     """Called at the top of every lesson: ``size`` unless the runner asks for another."""
     size = int(os.environ.get(SIZE_VARIABLE, size))

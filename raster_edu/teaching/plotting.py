@@ -303,15 +303,19 @@ def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figu
     return figure
 
 
-def coverage_figure(scene, **overrides) -> Figure:
+def coverage_figure(scene, title: str | None = None, **overrides) -> Figure:
     """The pixel grid with the window-space triangles drawn over it and every pixel centre
-    coloured by the face the rasterizer gave it — for small images (a few dozen pixels)."""
+    coloured by the face the rasterizer gave it — for small images (a few dozen pixels).
+
+    Centres that lie exactly on an edge (an edge function of 0: the ties of the top-left rule)
+    are ringed in red; each still belongs to exactly one triangle.
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     width, height = scene.size
     geometry = transform_mesh(scene)
     fragments = rasterize(geometry.vertices_clip, geometry.faces, width, height)
     x, y, _, _ = window_coordinates(geometry.vertices_clip, width, height)
-    figure = Figure(figsize=(6, 6 * height / width), layout="constrained")
+    figure = Figure(figsize=(6, 6 * height / width + 0.5), layout="constrained")
     ax = figure.subplots()
     palette = np.array(
         [[0.85, 0.85, 0.85], *[np.roll([0.9, 0.45, 0.1], k) for k in range(3)], [0.3, 0.6, 0.3]]
@@ -323,16 +327,37 @@ def coverage_figure(scene, **overrides) -> Figure:
     for face in geometry.faces:
         corners = np.append(face, face[0])
         ax.plot(x[corners] / SUBPIXEL, y[corners] / SUBPIXEL, color="black", lw=1.2)
-    centres = np.arange(width) + 0.5, np.arange(height) + 0.5
-    cx, cy = np.meshgrid(*centres)
-    ax.scatter(cx, cy[::-1], s=6, c=np.where(ids.ravel() >= 0, "black", "white"), edgecolors="gray", lw=0.3)
+    cx, cy = np.meshgrid(np.arange(width) + 0.5, np.arange(height)[::-1] + 0.5)
+    ax.scatter(cx, cy, s=6, c=np.where(ids.ravel() >= 0, "black", "white"), edgecolors="gray", lw=0.3)
+    ties = _centres_on_an_edge(x, y, geometry.faces, cx * SUBPIXEL, cy * SUBPIXEL)
+    if ties.any():
+        ax.scatter(
+            cx[ties], cy[ties], s=60, facecolors="none", edgecolors="red", lw=1.2, label="centre on an edge"
+        )
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     ax.set_xticks(range(width + 1), minor=True)
     ax.set_yticks(range(height + 1), minor=True)
     ax.grid(True, which="minor", color="gray", lw=0.3)
     ax.set_xlim(0, width)
     ax.set_ylim(0, height)
-    ax.set_title("pixel centres inside a triangle (black dots) take its colour")
+    ax.set_xlabel("window x (pixels)")
+    ax.set_ylabel("window y (pixels, up)")
+    ax.set_title(title or "pixel centres inside a triangle (black dots) take its colour")
     return figure
+
+
+def _centres_on_an_edge(x, y, faces, px, py) -> np.ndarray:
+    """Which centres (fixed-point ``px``, ``py``) make some edge function exactly 0 within the
+    edge's extent — the ties the top-left rule decides. Integers: the test is exact."""
+    ties = np.zeros(px.shape, dtype=bool)
+    px, py = px.astype(np.int64), py.astype(np.int64)
+    for face in faces:
+        for a, b in ((face[0], face[1]), (face[1], face[2]), (face[2], face[0])):
+            value = (x[b] - x[a]) * (py - y[a]) - (y[b] - y[a]) * (px - x[a])
+            inside = (np.minimum(x[a], x[b]) <= px) & (px <= np.maximum(x[a], x[b]))
+            inside &= (np.minimum(y[a], y[b]) <= py) & (py <= np.maximum(y[a], y[b]))
+            ties |= (value == 0) & inside
+    return ties
 
 
 def buffers_figure(frame, title: str = "") -> Figure:
