@@ -10,8 +10,10 @@
 # %% [markdown]
 # # Lesson 04: Lambert's law and flat shading
 #
-# A matte surface scatters the light it receives equally in all directions, so it looks the same
-# from everywhere. How much it receives depends on how squarely it faces the light: a beam of
+# A matte (Lambertian) surface reflects the same *radiance* in every direction, so it looks equally
+# bright from everywhere; the *intensity* it sends out (power per solid angle from the whole patch)
+# does fall with the cosine of the viewing angle, because the patch looks smaller from the side
+# (lesson 13 makes this precise). How much it receives depends on how squarely it faces the light: a beam of
 # cross-section A spreads over an area A / cos θ of a surface tilted by θ. That is **Lambert's
 # cosine law**: the diffuse factor is `max(N·L, 0)` (no light from behind).
 #
@@ -19,7 +21,11 @@
 #
 #     c = ka·I_a·C + Σ_lights att·spot·I_l·(kd·C·max(N·L, 0) + ks·S·specular)
 #
-# **Flat shading** (`shading = "lambert"`) evaluates it once per triangle, at the centroid, with
+# (The shading *mode* that evaluates it once per face is called `flat`; the older name `lambert`
+# is still accepted, but it is not the Lambert *reflection model* — a flat-shaded face can carry
+# a Blinn-Phong highlight.)
+#
+# **Flat shading** (`shading = "flat"`) evaluates it once per triangle, at the centroid, with
 # the triangle's own geometric normal: every pixel of a face gets one colour. On a coarse sphere
 # the facets show; refining the mesh hides them.
 
@@ -31,11 +37,11 @@ from raster_edu.teaching.course import setup
 from raster_edu.teaching.plotting import compare, component_grid
 
 lesson = setup("04")
-sphere = {"image": {"width": lesson.size, "height": lesson.size}, "render": {"shading": "lambert"}}
+sphere = {"image": {"width": lesson.size, "height": lesson.size}, "render": {"shading": "flat"}}
 
 # %%
 lesson.save(compare(sphere, vary="mesh.subdivisions", values=[0, 1, 2, 4]), "facets")
-lesson.save(component_grid(sphere, shadings=("lambert",)), "components")
+lesson.save(component_grid(sphere, shadings=("flat",)), "components")
 
 # %% [markdown]
 # ## Exercise 1: a square lit at 60°
@@ -54,7 +60,7 @@ square = {
         {"type": "ambient", "intensity": 0.5},
         {"type": "directional", "direction": [np.sin(angle), 0.0, -np.cos(angle)]},
     ],
-    "render": {"shading": "lambert"},
+    "render": {"shading": "flat"},
 }
 answer = (0.2 * 0.5 + 0.6 * 0.5) * np.array([0.2, 0.9, 0.3])
 image = render(square).color

@@ -64,5 +64,5 @@ for row, col in covered[:: max(len(covered) // 8, 1)]:
 # 80-triangle sphere is the same in all three modes, because coverage does not depend on shading.
 
 # %%
-ids = [render(coarse, shading=s).face_id for s in ("lambert", "gouraud", "phong")]
+ids = [render(coarse, shading=s).face_id for s in ("flat", "gouraud", "phong")]
 assert all(np.array_equal(ids[0], other) for other in ids[1:])

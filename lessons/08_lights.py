@@ -77,8 +77,11 @@ assert np.allclose(first["L"], -np.array([1.0, 0.2, -0.4]) / np.linalg.norm([1.0
 # ## Constant, linear, inverse-square
 # A lamp one unit above a large floor, seen from above. The three falloffs are chosen to agree at
 # d = 1, straight below the lamp: `[1, 0, 0]` (no falloff), `[0, 1, 0]` (1/d) and the physical
-# `"inverse-square"` (1/d²). Farther out they part: the inverse square makes a small pool of
-# light, and that is how a real bulb near a floor looks.
+# `"inverse-square"` (1/d²). Farther out they part: the inverse square makes a pool of light.
+# To judge by eye how a real bulb near a floor looks, the linear values must be encoded for the
+# screen (`gamma = "srgb"`, lesson 14): shown linear, the pool one unit from the lamp's foot
+# (1/(2·√2) ≈ 0.35 of the peak) would look about 3.5× darker than it is, and the falloff far
+# harsher than a real one.
 
 # %%
 floor = {
@@ -87,6 +90,7 @@ floor = {
     "mesh": {"primitive": "plane", "size": 6.0, "subdivisions": 24},
     "material": {"color": [0.9, 0.9, 0.85], "ka": 0.0, "kd": 0.9, "ks": 0.0},
     "lights": [{"type": "point", "position": [0.0, 0.0, 1.0], "attenuation": [1.0, 0.0, 0.0]}],
+    "render": {"gamma": "srgb"},  # encoded for the display: the falloff as the eye would see it
 }
 falloffs = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], "inverse-square"]
 lesson.save(compare(floor, vary="lights.0.attenuation", values=falloffs), "attenuation")

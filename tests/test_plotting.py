@@ -133,9 +133,9 @@ def test_sweep_grid_shape_and_monotone_highlight():
 def test_tessellation_errors_fall_as_triangles_grow():
     errors = tessellation_errors(SMALL, subdivisions=range(0, 4))
     assert errors["triangles"] == [20, 80, 320, 1280]
-    for mode in ("lambert", "gouraud"):
+    for mode in ("flat", "gouraud"):
         assert all(a > b for a, b in zip(errors[mode], errors[mode][1:]))
-    assert errors["gouraud"][-1] < errors["lambert"][-1]
+    assert errors["gouraud"][-1] < errors["flat"][-1]
     figure = tessellation_sweep(SMALL, subdivisions=range(0, 3))
     assert len(figure.axes[0].lines) == 2
 

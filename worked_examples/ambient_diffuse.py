@@ -8,6 +8,7 @@ import numpy as np
 from raster_edu.shade.lighting import OUT_COLOR, light_terms, pack_lights, pack_material, shade
 from raster_edu.shade.reflection import LAMBERT, N_PARAMS, lambert, normalize
 from raster_edu.shade.shadows import no_shadow_maps
+from worked_examples.evaluate import View
 
 NAME = "ambient-diffuse"
 TITLE = "Ambient and diffuse light, as printed and corrected"
@@ -99,3 +100,22 @@ def solve() -> dict:
             "shows color_renderer = (0, 0.02 + 0.35, 0).",
         ],
     }
+
+
+def views() -> list[View]:
+    """The exercise's surface as the top of a green sphere, lit as given (corrected diffuse)."""
+    to_light = np.array([np.sqrt(1.0 - 0.7**2), 0.7, 0.0])
+    scene = {
+        "image": {"width": 256, "height": 256},
+        "camera": {"eye": [0.0, 2.4, 2.4], "target": [0.0, 0.2, 0.0]},
+        "mesh": {"primitive": "icosphere", "subdivisions": 4},
+        "material": {"color": GIVEN["Kd"], "ka": GIVEN["Ka"], "kd": 1.0, "ks": 0.0},
+        "lights": [
+            {"type": "ambient", "color": GIVEN["La (ambient light)"], "intensity": 1.0},
+            {"type": "directional", "color": GIVEN["directional light"], "direction": (-to_light).tolist()},
+        ],
+        "render": {"model": "lambert"},
+    }
+    color = solve()["color_renderer"]
+    label = f"N = (0,1,0): {np.array2string(np.asarray(color), precision=3)}"
+    return [View("green sphere, N·L = 0.7 at the marked point", scene, np.array([[0.0, 1.0, 0.0]]), [label])]

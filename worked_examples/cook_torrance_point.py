@@ -15,6 +15,7 @@ from raster_edu.shade.microfacet import (
     schlick_fresnel,
 )
 from raster_edu.shade.reflection import cook_torrance_brdf, dot, halfway
+from worked_examples.evaluate import View
 
 NAME = "cook-torrance-point"
 TITLE = "Cook-Torrance at one point: the document's π against the modern 4"
@@ -75,3 +76,25 @@ def solve() -> dict:
             "reflect up to 4/π, 27 % more light than arrives.",
         ],
     }
+
+
+def views() -> list[View]:
+    """A sphere seen from the exercise's viewer and lit from its light, in the printed π form and
+    the 4 form; the marked point is the one with N = (0, 0, 1)."""
+    solution = solve()
+    panels = []
+    for denominator, key in (("pi", "rho_s_pi"), ("four", "rho_s_four")):
+        scene = {
+            "image": {"width": 256, "height": 256},
+            "camera": {"eye": (3.0 * solution["V"]).tolist(), "target": [0.0, 0.0, 0.0]},
+            "mesh": {"primitive": "icosphere", "subdivisions": 4},
+            "material": {"roughness": GIVEN["m"], "f0": GIVEN["f0"], "ks": 1.0, "denominator": denominator},
+            "lights": [
+                {"type": "ambient", "intensity": 0.2},
+                {"type": "directional", "direction": (-solution["L"]).tolist()},
+            ],
+            "render": {"model": "cook-torrance", "output": "specular"},
+        }
+        label = f"N = (0,0,1): ρs = {solution[key]:.4f}"
+        panels.append(View(f"specular, {denominator} form", scene, np.array([[0.0, 0.0, 1.0]]), [label]))
+    return panels

@@ -114,7 +114,7 @@ def views() -> list[View]:
     points = [v["point"] for v in solution["vertices"]] + [solution["centroid"]["point"]]
     centroid = solution["centroid"]
     result = []
-    for shading, key in (("lambert", "flat"), ("gouraud", "gouraud"), ("phong", "phong")):
+    for shading, key in (("flat", "flat"), ("gouraud", "gouraud"), ("phong", "phong")):
         if key == "flat":  # one colour for the whole face: the vertices show the centroid's value
             labels = [v["label"] for v in solution["vertices"]]
         else:

@@ -104,7 +104,7 @@ def views() -> list[View]:
     colors = solve()["colors"]
     points = np.array([c["point"] for c in colors])
     result = []
-    for shading, key in (("lambert", "flat"), ("gouraud", "gouraud"), ("phong", "phong")):
+    for shading, key in (("flat", "flat"), ("gouraud", "gouraud"), ("phong", "phong")):
         labels = [f"{c['label']} {np.array2string(c[key], precision=3)}" for c in colors]
         result.append(View(f"{shading} shading", scene(shading), points, labels))
     return result

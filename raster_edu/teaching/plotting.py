@@ -33,7 +33,7 @@ from raster_edu.teaching.energy import directional_albedo
 from raster_edu.teaching.matching import LOBES, model_lobe, switch_model
 
 DEFAULT_VALUES = {
-    "shading": ["lambert", "gouraud", "phong"],
+    "shading": ["flat", "gouraud", "phong"],
     # One of each family: diffuse only, the empirical lobes, a microfacet model, rough diffuse.
     "model": ["lambert", "phong", "blinn-phong", "gaussian", "cook-torrance", "oren-nayar"],
 }
@@ -209,15 +209,15 @@ def sweep_grid(scene, key: str, values, rows: str = "model", row_values=None, **
 
 def tessellation_errors(scene, subdivisions=range(0, 6)) -> dict:
     """Mean absolute error of flat and Gouraud shading against Phong on icospheres of growing
-    triangle count. Returns ``{"triangles": [...], "lambert": [...], "gouraud": [...]}``."""
+    triangle count. Returns ``{"triangles": [...], "flat": [...], "gouraud": [...]}``."""
     scene = load_scene(scene)
-    result: dict = {"triangles": [], "lambert": [], "gouraud": []}
+    result: dict = {"triangles": [], "flat": [], "gouraud": []}
     for level in tqdm(list(subdivisions), desc="tessellation", leave=False):
         variant = scene.with_values({"mesh": {"primitive": "icosphere", "subdivisions": level}})
         phong = render(variant, shading="phong")
         covered = phong.face_id >= 0
         result["triangles"].append(len(variant.build_mesh().faces))
-        for mode in ("lambert", "gouraud"):
+        for mode in ("flat", "gouraud"):
             error = np.abs(render(variant, shading=mode).color - phong.color)[covered]
             result[mode].append(float(error.mean()))
     return result
@@ -228,7 +228,7 @@ def tessellation_sweep(scene, subdivisions=range(0, 6), **overrides) -> Figure:
     errors = tessellation_errors(apply_overrides(load_scene(scene), overrides), subdivisions)
     figure = Figure(figsize=(5.5, 4), layout="constrained")
     ax = figure.subplots()
-    for mode, marker in (("lambert", "o"), ("gouraud", "s")):
+    for mode, marker in (("flat", "o"), ("gouraud", "s")):
         ax.loglog(errors["triangles"], errors[mode], marker=marker, label=f"{mode} vs phong")
     ax.set_xlabel("triangles in the sphere")
     ax.set_ylabel("mean |difference| per covered pixel")
