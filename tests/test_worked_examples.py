@@ -9,6 +9,7 @@ import sys
 
 import numpy as np
 import pytest
+from PIL import Image
 
 from raster_edu import load_scene, render
 from raster_edu.cli import main
@@ -488,8 +489,9 @@ def test_figure_writes_a_png(tmp_path, capsys):
     assert f"wrote {out}" in capsys.readouterr().out
 
 
-def test_figure_for_an_example_without_geometry_is_an_error(tmp_path, capsys):
-    out = tmp_path / "none.png"
-    assert main(["example", "ambient-diffuse", "--figure", str(out)]) == 2
-    assert "has no geometry" in capsys.readouterr().err
-    assert not out.exists()
+@pytest.mark.parametrize("name", sorted(EXAMPLES))
+def test_every_example_draws_its_figure_with_the_marked_points(name, tmp_path, capsys):
+    out = tmp_path / f"{name}.png"
+    assert main(["example", name, "--figure", str(out)]) == 0, capsys.readouterr().err
+    with Image.open(out) as image:
+        assert np.asarray(image.convert("L")).std() > 5
