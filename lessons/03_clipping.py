@@ -31,13 +31,18 @@ from raster_edu.raster import clipping
 from raster_edu.raster.rasterize import classify
 from raster_edu.render import transform_mesh
 from raster_edu.scene.schema import load_scene
-from raster_edu.teaching.course import setup
-from raster_edu.teaching.plotting import buffers_figure
+from raster_edu.teaching.course import predict, setup
+from raster_edu.teaching.plotting import buffers_figure, clipping_top_view
 
 lesson = setup("03")
 
 # %% [markdown]
-# A floor that runs under and behind the camera: most of its triangles cross the near plane.
+# A floor that runs under and behind the camera, cut into 32 triangles. Before you run the next
+# cell, predict: how many are drawn as they are, how many rejected (entirely outside one plane of
+# the view volume: behind the camera or off to a side) and how many clipped?
+
+# %%
+my_tally = None  # e.g. {"drawn as is": 10, "rejected": 10, "clipped": 12}
 
 # %%
 floor = load_scene(
@@ -55,34 +60,56 @@ geometry = transform_mesh(floor)
 verdict = classify(geometry.vertices_clip, geometry.faces)
 names = {clipping.DRAW: "drawn as is", clipping.REJECT: "rejected", clipping.CLIP: "clipped"}
 tally = {names[k]: int((verdict == k).sum()) for k in names}
-print(tally)
+predict("drawn / rejected / clipped", my_tally, tally)
 lesson.save(buffers_figure(render(floor), "a floor running behind the camera"), "floor")
+
+# %% [markdown]
+# Most of the floor is *rejected*, not clipped: the triangles behind the camera or outside the
+# field of view lie wholly outside one plane and cost nothing. Only the 4 under the camera
+# straddle the near plane and are cut. The image above cannot show the cut: it happens in front
+# of the eye, outside the picture. Seen from above (view space, the camera at the origin looking
+# along −z), the pieces that survive are the parts of those triangles inside the near plane and
+# the guard band. In the close-up, the kept pieces stop at z ≈ −0.15, *before* the near plane
+# (z = −0.1): the floor lies 0.5 below the eye, and there the guard band in y (|y| ≤ 8w) cuts
+# first. Which plane cuts depends on the geometry; the clipper simply cuts against all of them.
+
+# %%
+lesson.save(clipping_top_view(floor), "clipped_from_above")
 
 # %% [markdown]
 # ## Exercise 1: where does an edge meet the near plane?
 # A point is on the kept side of the near plane when `d = z + w ≥ 0`. Take the clip-space corners
-# `a = (0, 0, 1, 2)` with `d_a = 3` (kept) and `b = (0, 0, −2, 1)` with `d_b = −1` (cut off).
-# `d` is linear along the edge, so it is zero at `t = d_a / (d_a − d_b) = 3/4`.
+# `a = (0, 0, 1, 2)` (kept) and `b = (0, 0, −2, 1)` (cut off). `d` is linear along the edge:
+# predict the fraction t of the way from a to b where the edge meets the plane.
+# (`raster-edu exercise check near-clip FILE.py` grades your own clipping of an edge.)
+
+# %%
+my_t = None
 
 # %%
 a, b = np.array([0.0, 0.0, 1.0, 2.0]), np.array([0.0, 0.0, -2.0, 1.0])
 d_a, d_b = a[2] + a[3], b[2] + b[3]
 t = d_a / (d_a - d_b)
-assert t == 0.75
+predict("t at the near plane", my_t, t)
 crossing = a + t * (b - a)
 assert np.isclose(crossing[2], -crossing[3])  # on the near plane
 
 # %% [markdown]
-# ## Exercise 2: clip a triangle with one corner behind the eye
-# Keeping two corners and cutting off the third leaves a quadrilateral: **two** triangles. Every
-# corner of the result lies on the kept side of every plane, and the new corners lie exactly on
-# the near plane.
+# ## Exercise 2: clip a triangle with one corner in front of the near plane
+# The third corner below, `(0, 1, −2, 1)`, has w = 1 > 0: it is *in front of* the eye, but
+# between the eye and the near plane (z < −w), so it is cut off all the same. (A corner behind the
+# eye, w < 0, is cut the same way: the test is `z + w ≥ 0`, never the sign of w alone.) Keeping
+# two corners and cutting off the third leaves a quadrilateral: how many triangles come out?
+
+# %%
+my_triangle_count = None
 
 # %%
 triangle = np.array([[-1.0, -1.0, 1.0, 2.0], [1.0, -1.0, 1.0, 2.0], [0.0, 1.0, -2.0, 1.0]])
 vertices, weights, source = clipping.clip_faces(
     triangle, np.array([[0, 1, 2]], dtype=np.int32), np.array([0], dtype=np.int32), clipping.NEAR_AND_GUARD
 )
+predict("triangles after clipping", my_triangle_count, len(source))
 assert len(source) == 2
 assert np.all(vertices @ clipping.NEAR_AND_GUARD.T >= -1e-12)
 on_near = np.isclose(vertices[:, 2], -vertices[:, 3])
@@ -93,7 +120,7 @@ print(f"{len(source)} triangles; weights of the new corners:\n{weights[on_near].
 
 # %% [markdown]
 # ## Exercise 3: the clipped floor has no holes
-# Looking down at a clipped floor from inside it, every pixel below the horizon must be covered.
+# Looking along a clipped floor from just above it, every pixel below the horizon must be covered.
 
 # %%
 face_id = render(floor).face_id

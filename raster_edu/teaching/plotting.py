@@ -22,8 +22,9 @@ from matplotlib.ticker import MaxNLocator
 from tqdm.auto import tqdm
 
 from raster_edu.core.images import atomic_path
+from raster_edu.raster import clipping
 from raster_edu.raster.edges import SUBPIXEL, window_coordinates
-from raster_edu.raster.rasterize import rasterize
+from raster_edu.raster.rasterize import classify, rasterize
 from raster_edu.render import Frame, apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.scene.validation import as_int
@@ -358,6 +359,66 @@ def _centres_on_an_edge(x, y, faces, px, py) -> np.ndarray:
             inside &= (np.minimum(y[a], y[b]) <= py) & (py <= np.maximum(y[a], y[b]))
             ties |= (value == 0) & inside
     return ties
+
+
+def clipping_top_view(scene, **overrides) -> Figure:
+    """The scene's triangles seen from above in view space (the camera at the origin looking
+    along −z, drawn upwards): faces drawn whole, faces rejected, and the pieces the clipper keeps
+    of the faces it cuts, with the view volume's sides, the guard band and the near plane. Two
+    panels: the whole mesh, and a close-up of the eye (where the near plane cuts)."""
+    scene = apply_overrides(load_scene(scene), overrides)
+    geometry = transform_mesh(scene)
+    projection = scene.projection_matrix()
+    to_view = np.linalg.inv(projection)
+    verdict = classify(geometry.vertices_clip, geometry.faces)
+    cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
+    pieces_clip, _, _ = clipping.clip_faces(
+        geometry.vertices_clip, geometry.faces, cut, clipping.NEAR_AND_GUARD
+    )
+    vertices_view = geometry.vertices_clip @ to_view.T
+    pieces_view = pieces_clip @ to_view.T
+    figure = Figure(figsize=(11, 5.4), layout="constrained")
+    extent = float(np.abs(vertices_view[:, [0, 2]]).max()) * 1.05
+    near = scene.camera["near"]
+    for ax, half in zip(figure.subplots(1, 2), (extent, 12 * near)):
+        styles = {clipping.DRAW: ("tab:green", 0.35), clipping.REJECT: ("lightgray", 0.0)}
+        for face, kind in zip(geometry.faces, verdict):
+            corners = vertices_view[np.append(face, face[0])]
+            colour, alpha = styles.get(kind, ("tab:orange", 0.0))
+            ax.plot(
+                corners[:, 0],
+                corners[:, 2],
+                color=colour,
+                lw=0.8,
+                linestyle="--" if kind == clipping.CLIP else "-",
+            )
+            if alpha:
+                ax.fill(corners[:, 0], corners[:, 2], color=colour, alpha=alpha, lw=0)
+        for k in range(0, len(pieces_view), 3):
+            ax.fill(
+                pieces_view[k : k + 3, 0], pieces_view[k : k + 3, 2], color="tab:orange", alpha=0.5, lw=0.5
+            )
+        depth = np.array([0.0, -2 * half])
+        for sign in (-1, 1):
+            ax.plot(sign * -depth / projection[0, 0], depth, color="black", lw=1)
+            ax.plot(
+                sign * clipping.GUARD * -depth / projection[0, 0], depth, color="black", lw=0.8, linestyle=":"
+            )
+        near_half = near / projection[0, 0]
+        ax.plot([-near_half, near_half], [-near, -near], color="red", lw=2)
+        ax.plot(0, 0, marker="o", color="black")
+        ax.set_xlim(-half, half)
+        ax.set_ylim(-half, half)
+        ax.set_aspect("equal")
+        ax.set_xlabel("view x")
+        ax.set_ylabel("view z (the camera looks up the page, along −z)")
+    figure.axes[0].set_title(
+        "from above: drawn (green), rejected (grey),\ncut (dashed orange) and the kept pieces (orange)"
+    )
+    figure.axes[1].set_title(
+        "close to the eye: the near plane (red);\nsolid: the view volume's sides, dotted: the guard band in x"
+    )
+    return figure
 
 
 def buffers_figure(frame, title: str = "") -> Figure:
