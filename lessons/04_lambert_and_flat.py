@@ -33,7 +33,7 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.plotting import compare, component_grid
 
 lesson = setup("04")
@@ -47,7 +47,11 @@ lesson.save(component_grid(sphere, shadings=("flat",)), "components")
 # ## Exercise 1: a square lit at 60°
 # A square facing +z, seen head-on by an orthographic camera, lit by a white directional light
 # travelling at 60° to the normal; ka = 0.2, kd = 0.6, ks = 0, colour C = (0.2, 0.9, 0.3), one
-# white ambient light of intensity 0.5. Every pixel is `ka·0.5·C + kd·cos 60°·C = (0.1 + 0.3)·C`.
+# white ambient light of intensity 0.5. Predict the colour of every pixel (three numbers), then
+# check.
+
+# %%
+my_square_colour = None  # e.g. [0.1, 0.2, 0.3]
 
 # %%
 angle = np.radians(60)
@@ -62,10 +66,10 @@ square = {
     ],
     "render": {"shading": "flat"},
 }
-answer = (0.2 * 0.5 + 0.6 * 0.5) * np.array([0.2, 0.9, 0.3])
 image = render(square).color
+predict("the square's colour", my_square_colour, image[0, 0].round(4).tolist(), tolerance=1e-3)
+answer = (0.2 * 0.5 + 0.6 * 0.5) * np.array([0.2, 0.9, 0.3])  # ka·I_a·C + kd·cos 60°·C
 assert np.allclose(image, answer, atol=1e-6), image[0, 0]
-print("every pixel:", image[0, 0], "by hand:", answer)
 
 # %% [markdown]
 # ## Exercise 2: flat means one colour per face

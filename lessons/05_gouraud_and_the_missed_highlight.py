@@ -23,7 +23,7 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.explain import explain
 from raster_edu.teaching.plotting import compare, tessellation_sweep
 
@@ -49,8 +49,11 @@ lesson.save(
 # %% [markdown]
 # ## Exercise 1: the specular term at a corner, by hand
 # At the corner (1, 1, 0): L points to (0, 0, 2), V to (0, 0, 3). With N = (0, 0, 1),
-# `R = 2(N·L)N − L` and the Phong factor is `(R·V)^64`. Work it out, then compare with the
-# numbers `explain` reports for a corner pixel.
+# `R = 2(N·L)N − L` and the Phong factor is `(R·V)^64`. Predict it (is it near 0, near 1, or in
+# between?), then compare with the number `explain` reports for a corner pixel.
+
+# %%
+my_corner_specular = None
 
 # %%
 p = np.array([1.0, 1.0, 0.0])
@@ -62,10 +65,7 @@ by_hand = max(r @ v, 0.0) ** 64
 centre = lesson.size // 2
 data = explain(square, centre, centre, shading="gouraud").data
 corner = next(point for point in data["points"] if np.allclose(point["position"], p))
-print(
-    f"specular factor at the corner: by hand {by_hand:.3g}, "
-    f"renderer {corner['lights'][0]['specular_factor']:.3g}"
-)
+predict("specular factor at the corner", my_corner_specular, corner["lights"][0]["specular_factor"], 1e-3)
 assert np.isclose(corner["lights"][0]["specular_factor"], by_hand)
 assert by_hand < 1e-3  # practically no highlight at any corner
 

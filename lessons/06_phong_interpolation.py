@@ -22,29 +22,32 @@
 import numpy as np
 
 from raster_edu import render
-from raster_edu.scene.schema import load_scene
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.explain import explain
-from raster_edu.teaching.plotting import compare, image_grid
-from raster_edu.teaching.viewer import normals_image
+from raster_edu.teaching.plotting import compare, normals_figure
 
 lesson = setup("06")
 size = {"width": lesson.size, "height": lesson.size}
 coarse = {"image": size, "mesh": {"primitive": "icosphere", "subdivisions": 1}}
 
 # %%
-lesson.save(compare(coarse, vary="shading", differences=True), "coarse_sphere")
-normals = normals_image(load_scene(coarse))
-lesson.save(image_grid([[normals]], [["interpolated normals, (N + 1)/2"]]), "normals")
+# Phong against Gouraud, the pair this lesson is about: same mesh, same lighting; Gouraud lights
+# the corners and blends colours, Phong blends normals and lights every pixel.
+lesson.save(compare(coarse, vary="shading", values=["gouraud", "phong"], differences=True), "coarse_sphere")
+lesson.save(normals_figure(coarse), "normals")
 
 # %% [markdown]
 # ## Exercise 1: how short is the blended normal?
-# Two unit normals 90° apart. Their average has length `cos 45° ≈ 0.707`.
+# Two unit normals 90° apart. Predict the length of their average, then check.
+
+# %%
+my_length = None
 
 # %%
 a, b = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
 midpoint = 0.5 * a + 0.5 * b
-assert np.isclose(np.linalg.norm(midpoint), np.cos(np.radians(45)))
+predict("length of the blended normal", my_length, round(float(np.linalg.norm(midpoint)), 4), 1e-3)
+assert np.isclose(np.linalg.norm(midpoint), np.cos(np.radians(45)))  # cos(θ/2)
 
 # %% [markdown]
 # ## Exercise 2: the renderer's normal is unit length at every pixel

@@ -21,6 +21,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 from tqdm.auto import tqdm
 
 from raster_edu.core.images import atomic_path
@@ -95,7 +96,10 @@ def predict(question: str, guess, actual, tolerance: float = 1e-6) -> bool | Non
         print(f"{question}: write your prediction in the cell above, then run this one again.")
         return None
     try:
-        right = abs(float(guess) - float(actual)) <= tolerance * max(1.0, abs(float(actual)))
+        guessed, computed = np.asarray(guess, dtype=float), np.asarray(actual, dtype=float)
+        right = guessed.shape == computed.shape and bool(
+            np.all(np.abs(guessed - computed) <= tolerance * np.maximum(1.0, np.abs(computed)))
+        )
     except (TypeError, ValueError):
         right = guess == actual
     print(

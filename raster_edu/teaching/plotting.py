@@ -421,6 +421,31 @@ def clipping_top_view(scene, **overrides) -> Figure:
     return figure
 
 
+def normals_figure(scene, **overrides) -> Figure:
+    """The unit normals Phong shading uses at each pixel as colours, ``(N + 1)/2`` (x → red,
+    y → green, z → blue), beside a key: the colour of every direction of the hemisphere that
+    faces the camera (+z), seen from the camera."""
+    scene = apply_overrides(load_scene(scene), overrides)
+    image = render(
+        scene.with_values({"render.shading": "phong", "image.background": [0.0, 0.0, 0.0]}), output="normals"
+    ).color
+    figure = Figure(figsize=(9.0, 4.6), layout="constrained")
+    left, right = figure.subplots(1, 2, width_ratios=[1.4, 1])
+    left.imshow(image, interpolation="nearest")
+    left.set_title("interpolated unit normals N as colours (N + 1)/2")
+    left.set_axis_off()
+    side = np.linspace(-1.0, 1.0, 201)
+    x, y = np.meshgrid(side, side[::-1])
+    inside = x * x + y * y <= 1.0
+    z = np.sqrt(np.clip(1.0 - x * x - y * y, 0.0, 1.0))
+    key = np.where(inside[..., None], (np.stack([x, y, z], axis=-1) + 1.0) / 2.0, 1.0)
+    right.imshow(key, extent=(-1, 1, -1, 1), interpolation="nearest")
+    right.set_xlabel("N.x  (red: 0 at −1, 1 at +1)")
+    right.set_ylabel("N.y  (green)")
+    right.set_title("key: the normals facing the camera\n(blue = N.z, largest at the centre)")
+    return figure
+
+
 def buffers_figure(frame, title: str = "") -> Figure:
     """A frame's colour, depth buffer and face-id buffer side by side."""
     depth = np.where(frame.face_id >= 0, frame.depth, np.nan)
