@@ -69,7 +69,8 @@ sphere = {
 # grazing angles, where Fresnel takes over.
 
 # %%
-lesson.save(brdf_figure(sphere, models=("lambert", "phong", "cook-torrance", "oren-nayar")), "lobes")
+models = ("lambert", "phong", "cook-torrance", "oren-nayar")
+lesson.save(brdf_figure(sphere, models=models, part="both"), "lobes")
 
 # %% [markdown]
 # ## Beckmann or GGX, π or 4

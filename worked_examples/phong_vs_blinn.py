@@ -138,6 +138,9 @@ def solve() -> dict:
             "Part B: beyond the edge R·V < 0, so Phong's term is exactly 0; with n = 0.5 it falls "
             "to 0 with infinite slope, a visible hard edge. N·H > 0 wherever L and V are both above "
             "the surface, so Blinn's term never clamps there.",
+            "This is Phong's cut-off. Blinn-Phong has another one, at the shadow line: both models "
+            "are zero where N·L ≤ 0, and with a low exponent N·H is still large there, so Blinn's "
+            "highlight ends abruptly where Phong's R·V is already small (lesson 07, Exercise 2).",
         ],
     }
 

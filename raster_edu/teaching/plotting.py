@@ -239,12 +239,20 @@ def tessellation_sweep(scene, subdivisions=range(0, 6), **overrides) -> Figure:
     return figure
 
 
-def brdf_lobe(scene, model: str, incidence_deg: float = 45.0, samples: int = 361) -> tuple:
-    """Reflected amount ``kd·diffuse + ks·specular`` in the plane of incidence.
+LOBE_PARTS = {"specular": "ks·specular", "diffuse": "kd·diffuse", "both": "kd·diffuse + ks·specular"}
+
+
+def brdf_lobe(
+    scene, model: str, incidence_deg: float = 45.0, samples: int = 361, part: str = "both"
+) -> tuple:
+    """Reflected amount in the plane of incidence: ``kd·diffuse + ks·specular`` (``part="both"``),
+    or one of the two terms (``"specular"``, ``"diffuse"``).
 
     Returns ``(angles, values)``: outgoing angles from the normal in radians, in ``[−π/2, π/2]``
     (positive on the mirror side), for light arriving ``incidence_deg`` from the normal.
     """
+    if part not in LOBE_PARTS:
+        raise ValueError(f"brdf_lobe.part: {part!r} is not one of {', '.join(LOBE_PARTS)}")
     scene = load_scene(scene).with_values({"render.model": model})
     material = scene_lighting(scene).material
     theta_i = np.radians(incidence_deg)
@@ -252,32 +260,45 @@ def brdf_lobe(scene, model: str, incidence_deg: float = 45.0, samples: int = 361
     l = np.array([-np.sin(theta_i), 0.0, np.cos(theta_i)])
     angles = np.linspace(-np.pi / 2, np.pi / 2, samples)
     values = np.empty(samples)
+    kd = material[M_KD] if part != "specular" else 0.0
+    ks = material[M_KS] if part != "diffuse" else 0.0
     for k, theta_o in enumerate(angles):
         v = np.array([np.sin(theta_o), 0.0, np.cos(theta_o)])
         diffuse, specular = reflection_factors(MODELS[model], n, l, v, material[M_PARAMS:])
-        values[k] = material[M_KD] * diffuse + material[M_KS] * specular
+        values[k] = kd * diffuse + ks * specular
     return angles, values
 
 
-def brdf_figure(scene, models=("phong", "blinn-phong"), incidence_deg: float = 45.0, **overrides) -> Figure:
-    """For each model: its lobe (polar, plane of incidence) above its render of the scene."""
+def brdf_figure(
+    scene, models=("phong", "blinn-phong"), incidence_deg: float = 45.0, part: str = "specular", **overrides
+) -> Figure:
+    """For each model: its lobe (polar, plane of incidence; ``part`` as in :func:`brdf_lobe`)
+    above its render of the scene. All lobes share one radial scale, so their sizes compare; the
+    angle ticks read degrees from the normal on either side (the light's side to the left)."""
     scene = apply_overrides(load_scene(scene), overrides)
-    figure = Figure(figsize=(3.6 * len(models), 7.0), layout="constrained")
-    for k, model in enumerate(models):
+    lobes = [brdf_lobe(scene, model, incidence_deg, part=part) for model in models]
+    top = max(float(values.max()) for _, values in lobes) * 1.05 or 1.0
+    figure = Figure(figsize=(3.6 * len(models), 7.4), layout="constrained")
+    for k, (model, (angles, values)) in enumerate(zip(models, lobes)):
         polar = figure.add_subplot(2, len(models), k + 1, projection="polar")
-        angles, values = brdf_lobe(scene, model, incidence_deg)
-        polar.plot(angles, values, color="tab:red")
-        polar.plot([-np.radians(incidence_deg)] * 2, [0, values.max()], color="gold", label="to light")
+        polar.plot(angles, values, color="tab:red", label=LOBE_PARTS[part])
+        polar.plot([-np.radians(incidence_deg)] * 2, [0, top], color="gold", lw=2, label="to the light")
         polar.set_theta_zero_location("N")
         polar.set_thetamin(-90)
         polar.set_thetamax(90)
-        polar.set_title(f"{model}, light at {incidence_deg:g}°")
+        # Positive angles (the mirror side) to the right, ticks in degrees from N on both sides.
+        polar.set_theta_direction(-1)
+        ticks = range(-90, 91, 45)
+        polar.set_thetagrids(ticks, labels=[f"{abs(t)}°" for t in ticks])
+        polar.set_ylim(0, top)
         polar.yaxis.set_major_locator(MaxNLocator(3))  # few radial labels: they share one line
         polar.tick_params(axis="y", labelsize="x-small")
-        polar.legend(loc="lower left", fontsize="small")
+        polar.set_title(f"{model}\nlight {incidence_deg:g}° from N (left)", fontsize="medium")
+        polar.legend(loc="lower center", bbox_to_anchor=(0.5, -0.25), fontsize="small", ncol=2)
         ax = figure.add_subplot(2, len(models), len(models) + k + 1)
         ax.imshow(render(scene.with_values({"render.model": model})).color, interpolation="nearest")
         ax.set_axis_off()
+    figure.suptitle(f"reflected {LOBE_PARTS[part]} against the viewing angle, one radial scale for all")
     return figure
 
 
