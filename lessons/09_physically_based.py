@@ -13,18 +13,29 @@
 # Phong's highlight is a good-looking guess. **Physically based** models start from a picture of
 # the surface: a rough surface is a crowd of tiny mirror facets (*microfacets*) tilted at random.
 #
+# A **BRDF** `f(L, V)` says how much of the light arriving from L leaves towards V: the radiance
+# reflected towards V per unit irradiance arriving from L. Its unit is 1/sr (per steradian);
+# lesson 13 builds it up from radiance and irradiance.
+#
 # **Cook-Torrance** (1982) writes the specular BRDF as
 # `ρs = F · D · G / (k (N·V)(N·L))`:
 #
-# * `D` — how many facets face along the half vector H (facets that mirror L into V):
-#   **Beckmann** `exp(−tan²α/m²)/(π m² cos⁴α)` or **GGX** `α²/(π((N·H)²(α² − 1) + 1)²)`, α the
-#   angle between N and H; GGX has longer tails (a glow around the highlight).
+# * `D` — how many facets face along the half vector H (facets that mirror L into V), as a
+#   function of `θh`, the angle between N and H: **Beckmann** `exp(−tan²θh/m²)/(π m² cos⁴θh)`
+#   with `m` the RMS slope of the facets, or **GGX** `α²/(π((N·H)²(α² − 1) + 1)²)` with `α` its
+#   roughness (here α always means the GGX roughness, never an angle). GGX has longer tails (a
+#   glow around the highlight).
 # * `F` — Fresnel: how much a facet reflects at that angle. **Schlick**:
 #   `F = f0 + (1 − f0)(1 − V·H)⁵`, `f0 = ((ior − 1)/(ior + 1))²` (0.04 for glass).
-# * `G` — masking and shadowing: facets hidden from the viewer or the light by other facets.
-# * `k` — the course document prints `π`; the derivation from the microfacet picture gives `4`
-#   (Walter et al. 2007), the form every modern renderer uses. `[material] denominator`
-#   chooses.
+# * `G` — masking and shadowing: the fraction of facets neither hidden from the viewer nor
+#   shadowed from the light by other facets. Cook and Torrance's V-groove form is
+#   `G = min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))`; `geometry = "smith-ggx"` chooses Smith's.
+# * `k` — **4**, from the microfacet picture: with D normalised so that `∫ D cos θh dω = 1` (as
+#   here), turning a density of half vectors into a density of outgoing directions costs a factor
+#   `dω_h/dω_o = 1/(4 V·H)`, and the 4 lands in the denominator (Walter et al. 2007 derive it).
+#   The course document prints `π`, as Cook and Torrance's paper did with a D normalised
+#   differently; paired with the normalised D used here, the π form is 4/π ≈ 1.27 times too
+#   bright. `[material] denominator` chooses, so the difference can be seen.
 #
 # **Oren-Nayar** (1994) does the same for *diffuse* facets: a rough matte surface (clay, the
 # moon) looks flatter than Lambert predicts. Its roughness `σ` is the spread of facet slopes in
@@ -76,12 +87,23 @@ lesson.save(brdf_figure(sphere, models=models, part="both"), "lobes")
 # ## Beckmann or GGX, π or 4
 # The same roughness (0.25) in both distributions: equal peaks, but GGX's tails spread a haze
 # around the highlight. The document's π in the denominator makes the highlight 4/π ≈ 1.27 times
-# brighter than the modern 4 — not a different shape, a different scale.
+# brighter than the modern 4 — not a different shape, a different scale. The panels show the
+# specular term alone (`output = "specular"`), with ks chosen so that no pixel reaches 1: a
+# clamped pixel would hide exactly the difference being measured, at the peak.
 
 # %%
 ct = load_scene(sphere).with_values(
-    {"render.model": "cook-torrance", "material.roughness": 0.25, "material.f0": 0.2}
+    {
+        "render.model": "cook-torrance",
+        "render.output": "specular",
+        "material.roughness": 0.25,
+        "material.f0": 0.2,
+        "material.ks": 0.6,
+    }
 )
+for variant in ("ggx", "beckmann"):
+    brightest = render(ct.with_values({"material.distribution": variant, "material.denominator": "pi"}))
+    assert brightest.color.max() < 1.0  # nothing clamps, so the differences are the models'
 lesson.save(
     compare(ct, vary="material.distribution", values=["beckmann", "ggx"], differences=True), "beckmann_ggx"
 )
@@ -117,7 +139,11 @@ assert np.isclose(schlick_fresnel(0.5, 0.04), 0.04 + 0.96 / 32)
 # %% [markdown]
 # ## Oren-Nayar: rough diffuse
 # `scenes/oren_nayar.toml`: a clay sphere lit from near the camera. As σ grows the disc looks
-# flatter — its rim almost as bright as its centre, as the full moon looks.
+# flatter: at σ = 1 the rim is as bright as the centre, the flat look of the full moon. Two
+# things in the figure are the model's, not the moon's: the whole disc gets *darker* as σ grows,
+# and at σ = 1 the centre is even a little darker than the ring around it. The model here is
+# Oren and Nayar's *qualitative* one, without the light the facets pass to each other
+# (interreflection), which would give some of that energy back.
 
 # %%
 clay = load_scene(scene_path("oren_nayar.toml")).with_values(
@@ -129,7 +155,7 @@ lesson.save(compare(clay, vary="material.sigma", values=[0.0, 0.4, 1.0]), "oren_
 # ## Exercise 3: σ = 0 is Lambert, exactly
 # `A = 1 − 0.5 σ²/(σ² + 0.33) = 1` and `B = 0.45 σ²/(σ² + 0.09) = 0` at σ = 0, so the factor
 # is `N·L` — the render is Lambert's, bit for bit. With σ = 1 the rim is brighter relative to the
-# centre.
+# centre: about as bright as the centre (measured two pixels inside the lit edge of the middle row).
 
 # %%
 smooth_clay = render(clay.with_values({"material.sigma": 0.0})).color
@@ -145,7 +171,8 @@ def rim_to_centre(image):
 
 
 rough_clay = render(clay.with_values({"material.sigma": 1.0})).color
-assert rim_to_centre(rough_clay) > rim_to_centre(smooth_clay) + 0.1
+print(f"rim/centre: Lambert {rim_to_centre(smooth_clay):.2f}, σ = 1 {rim_to_centre(rough_clay):.2f}")
+assert rim_to_centre(rough_clay) > max(rim_to_centre(smooth_clay) + 0.3, 0.85)
 
 # %% [markdown]
 # ## Energy conservation: the directional albedo
