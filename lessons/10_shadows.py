@@ -20,6 +20,7 @@
 
 # %%
 import numpy as np
+from matplotlib.figure import Figure
 
 from raster_edu import render
 from raster_edu.scene.meshes import plane
@@ -88,19 +89,19 @@ stage = {
     "render": {"shadows": True, "shadow_map_size": 256},
 }
 depth_seen_by_sun = shadow_map_image(stage, 1)
-lesson.save(
-    image_grid(
-        [
-            [
-                render(stage, shadows=False).color,
-                render(stage).color,
-                np.repeat(depth_seen_by_sun[..., None], 3, -1),
-            ]
-        ],
-        [["shadows off", "shadows on", "sun's depth (dark = near)"]],
-    ),
-    "shadow_map",
-)
+figure = Figure(figsize=(10.5, 3.8), layout="constrained")
+axes = figure.subplots(1, 3)
+for ax, image, title in zip(
+    axes, (render(stage, shadows=False).color, render(stage).color), ("shadows off", "shadows on")
+):
+    ax.imshow(image, interpolation="nearest")
+    ax.set_title(title)
+shown = axes[2].imshow(depth_seen_by_sun, cmap="gray", vmin=0.0, vmax=1.0, interpolation="nearest")
+axes[2].set_title("the shadow map: depth seen by the sun")
+figure.colorbar(shown, ax=axes[2], shrink=0.85, label="light-space depth (0 = nearest the sun)")
+for ax in axes:
+    ax.set_axis_off()
+lesson.save(figure, "shadow_map")
 
 # %% [markdown]
 # ## Exercise 3: a point in full shadow gets only ambient light
@@ -149,7 +150,13 @@ assert views[0].fraction > 0.2 > views[1].fraction > views[2].fraction
 # The block reaches (pcf − 1)/2 texels away, where a tilted floor is that many texels' slope
 # deeper: the slope bias grows with it, to about (pcf + 1)/2 (4 for pcf = 7), or the block
 # shadows the floor itself.
-coarse = {**stage, "render": {"shadows": True, "shadow_map_size": 64, "shadow_bias": [0.002, 4.0]}}
+# The stage is turned 30° about the vertical so that the lid's edges cross the map's texel grid
+# at a slant: an edge lined up with the grid casts a straight shadow edge and hides the staircase.
+coarse = {
+    **stage,
+    "mesh": {**stage["mesh"], "rotate_deg": [0.0, 0.0, 30.0]},
+    "render": {"shadows": True, "shadow_map_size": 64, "shadow_bias": [0.002, 4.0]},
+}
 pcf_values = [1, 3, 7]
 lesson.save(compare(coarse, vary="pcf", values=pcf_values), "pcf")
 
