@@ -14,10 +14,16 @@
 # (see `raster_edu/core/mistakes.py`). Seeing the wrong picture once makes the bug easy to recognise.
 #
 # 1. **Unnormalized normals** — the normal matrix of a scaled model scales the normals too; lit
-#    with them, N·L is wrong.
+#    with them, N·L is wrong. (And its cousin: transforming normals with the model matrix
+#    itself instead of its inverse transpose, which turns them the wrong way under a
+#    non-uniform scale — Exercise 1b.)
 # 2. **Colours out of range** — the sum of the terms is not clamped to [0, 1]. Stored in 8 bits
-#    without saturation, 1.2 wraps round to a dark 0.2: highlights turn black. (The same
-#    happens below 0 when `max(N·L, 0)` is forgotten: light from behind *subtracts*.)
+#    without saturation, 1.2 wraps round to a dark 0.2 — and it does so *channel by channel*.
+#    On this orange sphere red passes 1 first, then green, while blue stays below 1: the
+#    highlight becomes a cyan ring (red wrapped to dark), then a blue one (red and green
+#    wrapped), and at the centre, where all three have wrapped, a dim red: 1.54 − 1 is still more
+#    than 1.06 − 1. (Values go below 0 when `max(N·L, 0)` is forgotten:
+#    light from behind *subtracts*.)
 # 3. **Wrong depth-buffer initialisation** — cleared to 0 (the near plane) instead of 1, so no
 #    fragment is ever nearer and nothing is drawn.
 # 4. **Forgetting to divide by w** — x and y go to the screen without the perspective divide: no
@@ -27,8 +33,9 @@
 import numpy as np
 
 from raster_edu import render
+from raster_edu.scene.meshes import icosphere
 from raster_edu.scene.schema import load_scene
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.plotting import image_grid
 from raster_edu.teaching.viewer import normals_image
 
@@ -87,6 +94,68 @@ covered = right.face_id >= 0
 assert wrong.color[covered].mean() > 1.2 * right.color[covered].mean()
 phong = {**small_sphere, "render": {"shading": "phong"}}
 assert np.array_equal(render(phong).color, render(phong, mistakes=("unnormalized_normals",)).color)
+
+# %% [markdown]
+# ## Exercise 1b: a non-uniform scale turns the normals
+# Renormalising repairs the *length* of a normal, so a uniform scale hides the mistake above
+# from Phong shading. A non-uniform scale changes *directions*. Stretch a sphere to
+# (1.6, 0.6, 1): the surface gets flatter along x, so its normals must tilt *towards* x less —
+# the inverse transpose `S⁻¹ n` does that. Transforming them with the model matrix itself,
+# `S n`, tilts them the wrong way, and no renormalisation helps: the highlight and the
+# shading move. Both images below are the renderer's Phong shading, given the two sets of
+# normals explicitly. Predict first: which way does the wrong highlight move, towards the
+# long ends or towards the middle?
+
+# %%
+ball = icosphere(subdivisions=3)
+stretch = np.array([1.6, 0.6, 1.0])
+
+
+def unit(vectors):
+    return vectors / np.linalg.norm(vectors, axis=1, keepdims=True)
+
+
+def ellipsoid(normals):
+    return {
+        "image": size,
+        "mesh": {
+            "vertices": (ball.vertices * stretch).tolist(),
+            "faces": ball.faces.tolist(),
+            "normals": unit(normals).tolist(),
+        },
+        "material": {"ks": 0.6, "shininess": 40.0},
+        "lights": [
+            {"type": "ambient", "intensity": 0.3},
+            {"type": "directional", "direction": [-1.0, -0.6, -1.0]},
+        ],
+    }
+
+
+right_ellipsoid = render(ellipsoid(ball.normals / stretch))  # the inverse transpose: S⁻¹ n
+wrong_ellipsoid = render(ellipsoid(ball.normals * stretch))  # the model matrix: S n
+lesson.save(
+    image_grid(
+        [[right_ellipsoid.color, wrong_ellipsoid.color]],
+        [["normals by the inverse transpose S⁻¹n", "normals by the model matrix Sn"]],
+    ),
+    "nonuniform_scale",
+)
+my_direction = None  # "towards the ends" or "towards the middle"
+
+# %%
+
+
+def highlight_column(frame):
+    spec = frame.color.sum(axis=2) * (frame.face_id >= 0)
+    return np.unravel_index(np.argmax(spec), spec.shape)[1]
+
+
+centre_col = lesson.size / 2
+moved = abs(highlight_column(wrong_ellipsoid) - centre_col) > abs(
+    highlight_column(right_ellipsoid) - centre_col
+)
+predict("the wrong highlight moves", my_direction, "towards the ends" if moved else "towards the middle")
+assert not np.array_equal(right_ellipsoid.color, wrong_ellipsoid.color)
 
 # %% [markdown]
 # ## Exercise 2: where does the unclamped image exceed 1, and what does wrapping do there?
