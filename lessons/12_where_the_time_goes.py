@@ -8,17 +8,24 @@
 # ---
 
 # %% [markdown]
-# # Lesson 12: where the time goes — deferred shading, binning and threads
+# # Lesson 12: where the time goes — a visibility buffer, binning and threads
 #
 # A frame costs something per vertex (the transforms), per triangle (clipping, setup, finding
 # the pixels it covers) and per pixel (the depth test, interpolation, the lighting equation).
 # A million-triangle mesh on a million-pixel image has both in plenty, so how a rasterizer
 # organises its work decides how fast it is. raster_edu does three things:
 #
-# - **Deferred shading.** It rasterizes first, keeping only the nearest face and its weights at
-#   each pixel, and lights afterwards. A *forward* renderer lights every fragment that passes
-#   the depth test at the moment it is drawn, including the ones a nearer triangle later
-#   covers; here every visible pixel is lit exactly once.
+# - **A visibility buffer (shading after visibility).** It rasterizes first, keeping only the
+#   nearest face's id and its barycentric weights at each pixel, and lights afterwards. A
+#   *forward* renderer lights every fragment that passes the depth test at the moment it is
+#   drawn, including the ones a nearer triangle later covers; here every visible pixel is lit
+#   exactly once. This is often loosely called deferred shading, but it is not the classic
+#   **G-buffer** kind: a G-buffer stores the *attributes* (position, normal, material) of the
+#   nearest fragment at every pixel, several floats each, and lighting reads them back. A
+#   visibility buffer stores only *which* triangle and *where* in it, and the shading pass
+#   fetches the vertices and interpolates the attributes itself — less memory per pixel, at the
+#   price of interpolating again when shading (raster_edu's `Fragments`: `face_id`, `bary`,
+#   `depth`).
 # - **Binning.** The image is cut into bands of rows, and each band gets the list of triangles
 #   that reach into it, in the mesh's order. Bands share no pixel, so they can be drawn at the
 #   same time, each by one thread.
@@ -56,7 +63,7 @@ def with_subdivisions(scene: dict, subdivisions: int) -> dict:
 
 # %% [markdown]
 # ## Exercise 1: how often the lighting equation runs
-# Deferred shading lights each mode's points once: flat shading the faces some pixel shows,
+# Shading after visibility lights each mode's points once: flat shading the faces some pixel shows,
 # Gouraud the vertices of those faces, Phong every covered pixel. Count them for a sphere of 80
 # to 327 680 triangles. The Phong count follows the pixels, not the triangles: the sphere covers
 # about the same pixels however finely it is cut. Once triangles are smaller than pixels, flat
