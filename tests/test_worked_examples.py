@@ -352,17 +352,17 @@ def test_phong_vs_blinn_renders():
 def test_material_parameters_coefficients():
     solution = material_parameters.solve()
     c, d, s = np.array([0.9, 0.3, 0.1]), 0.5, 0.4
-    for kind, ks in (("plastic", s * np.ones(3)), ("metal", s * c)):
+    for kind, kd, ks in (("plastic", d * c, s * np.ones(3)), ("metal", 0 * c, s * c)):
         m = solution[kind]
         close(m["factors_at_pole"], [1.0, 1.0])
-        close(m["kd"], d * c)
+        close(m["kd"], kd)
         close(m["ks"], ks)
         # Pole: ka·I_a·C + 1·(kd·C·1 + ks·1), ka·I_a = 0.2·0.2.
-        close(m["color_at_pole"], 0.04 * c + d * c + ks)
+        close(m["color_at_pole"], 0.04 * c + kd + ks)
     close(solution["plastic"]["color_at_pole"], [0.886, 0.562, 0.454])
-    close(solution["metal"]["color_at_pole"], [0.846, 0.282, 0.094])
-    # Away from the highlight the two materials are the same colour.
-    close(solution["plastic"]["color_at_side"], solution["metal"]["color_at_side"], tol=1e-9)
+    close(solution["metal"]["color_at_pole"], [0.396, 0.132, 0.044])
+    # A metal has no diffuse term (as metallic_material says): darker than plastic everywhere.
+    assert np.all(solution["metal"]["color_at_side"] < solution["plastic"]["color_at_side"])
 
 
 @pytest.mark.parametrize("kind", ["plastic", "metal"])
@@ -495,3 +495,10 @@ def test_every_example_draws_its_figure_with_the_marked_points(name, tmp_path, c
     assert main(["example", name, "--figure", str(out)]) == 0, capsys.readouterr().err
     with Image.open(out) as image:
         assert np.asarray(image.convert("L")).std() > 5
+
+
+def test_the_half_vector_can_be_more_than_90_degrees_from_the_normal():
+    case = phong_vs_blinn.solve()["half_vector_below_the_horizon"]
+    assert case["N_dot_L"] < 0 and case["angle_N_H_deg"] == pytest.approx(160.0)
+    assert any("160°" in note for note in phong_vs_blinn.solve()["notes"])
+    assert main(["example", "phong-vs-blinn", "--json"]) == 0

@@ -18,8 +18,11 @@ and s.
 
 Diffuse light is coloured by the surface: kd = d·C. The highlight is the colour of the light for a
 dielectric such as plastic, whose surface reflection does not depend on wavelength: ks = s·white.
-A metal tints its reflection: ks = s·C. In raster_edu's lighting equation this is material.color =
-C, kd = d, ks = s, and specular_color = white (plastic) or C (metal). We take C = (0.9, 0.3, 0.1),
+A metal tints its reflection, ks = s·C, and has no diffuse term at all: light that enters a metal
+is absorbed within a few nanometres instead of scattering back out, so kd = 0 whatever d says
+(raster_edu's own metallic_material does the same: kd → kd·(1 − metallic)). In raster_edu's
+lighting equation plastic is material.color = C, kd = d, ks = s, specular_color = white, and metal
+is kd = 0, ks = s, specular_color = C. We take C = (0.9, 0.3, 0.1),
 d = 0.5, s = 0.4, n = 40, and render a unit sphere lit from the eye at (0,0,4) by a white light
 with a white ambient light of 0.2 (ka = 0.2).
 """
@@ -34,16 +37,16 @@ SIDE = np.array([0.0, -0.6, 0.8])
 
 
 def scene(kind: str) -> dict:
-    specular_color = WHITE if kind == "plastic" else GIVEN["C"]
+    plastic = kind == "plastic"
     return {
         "image": {"width": 128, "height": 128},
         "camera": {"eye": EYE, "target": [0.0, 0.0, 0.0], "fov_y": 40.0},
         "mesh": {"primitive": "icosphere", "subdivisions": 4},
         "material": {
             "color": GIVEN["C"],
-            "specular_color": specular_color,
+            "specular_color": WHITE if plastic else GIVEN["C"],
             "ka": 0.2,
-            "kd": GIVEN["d"],
+            "kd": GIVEN["d"] if plastic else 0.0,  # a metal has no diffuse term
             "ks": GIVEN["s"],
             "shininess": GIVEN["n"],
         },
@@ -75,13 +78,17 @@ def solve() -> dict:
         "name": NAME,
         "given": GIVEN,
         "plastic": {"formula": "kd = d·C, ks = s·(1,1,1)"} | _material("plastic"),
-        "metal": {"formula": "kd = d·C, ks = s·C"} | _material("metal"),
+        "metal": {"formula": "kd = 0, ks = s·C"} | _material("metal"),
         "notes": [
-            "The two materials differ only in the highlight: plastic's is white on top of the "
-            "orange body colour; metal's is orange, so the pole is a brighter orange, not white.",
+            "Plastic's highlight is white on top of the orange body colour; metal has no body "
+            "colour, only its orange highlight, so away from the highlight it is dark.",
             "At the pole, plastic = ka·I_a·C + d·C + s·white = (0.886, 0.562, 0.454) and metal = "
-            "ka·I_a·C + d·C + s·C = (0.846, 0.282, 0.094): red barely changes, green halves and "
-            "blue falls to a fifth. Away from the highlight (the side point) they are identical.",
+            "ka·I_a·C + s·C = (0.396, 0.132, 0.044).",
+            "Slip in the documents: one lists 'Ka: specular reflection coefficient' beside the "
+            "specular term. Ka is the *ambient* reflection coefficient; the specular one is Ks "
+            "(here s).",
+            "Giving the metal kd = d·C as well (a slip some texts make) would contradict the "
+            "package's own metallic_material, which drops the diffuse term of a metal.",
         ],
     }
 
