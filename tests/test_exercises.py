@@ -120,3 +120,19 @@ def test_exercise_list_names_every_exercise(capsys):
     assert main(["exercise", "list"]) == 0
     out = capsys.readouterr().out
     assert all(name in out for name in EXERCISES) and "def edge(ax, ay, bx, by, px, py)" in out
+
+
+def test_start_writes_a_template_that_imports_and_is_graded_wrong(tmp_path, capsys):
+    path = tmp_path / "mine.py"
+    assert main(["exercise", "start", "blinn-phong", str(path)]) == 0
+    assert "def specular(n, l, v, shininess):" in path.read_text()
+    assert "exercise check blinn-phong mine.py" in path.read_text()
+    assert main(["exercise", "check", "blinn-phong", str(path)]) == 1
+    assert "raised NotImplementedError" in capsys.readouterr().err
+    assert main(["exercise", "start", "blinn-phong", str(path)]) == 2  # never over a student's file
+
+
+def test_a_teacher_can_read_the_reference_solution(capsys):
+    assert main(["exercise", "solution", "edge-function"]) == 0
+    out = capsys.readouterr().out
+    assert "def edge(ax, ay, bx, by, px, py):" in out and "solutions/edge_function.py" in out

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
+from raster_edu.core.images import atomic_path
 from raster_edu.teaching.exercises.catalogue import EXERCISES, Exercise
 
 TOLERANCE = 1e-9  # relative to the size of the answer (and absolute below 1)
@@ -111,7 +112,7 @@ def grade(exercise: Exercise, function) -> tuple[int, Failure | None]:
         try:
             received = function(*arguments)
         except Exception as error:  # the student's code raising is a wrong answer, shown as such
-            received = f"raised {type(error).__name__}: {error}"
+            received = f"raised {type(error).__name__}" + (f": {error}" if str(error) else "")
         if not _agrees(exercise.kind, expected, received):
             return count, Failure(arguments, expected, received)
     return len(cases), None
@@ -144,12 +145,50 @@ def check(name: str, path: str | os.PathLike, figure: str | os.PathLike | None =
     return failure is None, report
 
 
+def template(exercise: Exercise, filename: str = "FILE.py") -> str:
+    """The file a student starts from: the function's exact signature, the task, no answer."""
+    return (
+        f"def {exercise.function}({', '.join(exercise.parameters)}):\n"
+        f'    """{exercise.task[0].upper()}{exercise.task[1:]} (lesson {exercise.lesson}).\n\n'
+        f"    Check it with: raster-edu exercise check {exercise.name} {filename} --figure {exercise.name}.png\n"
+        f'    """\n'
+        f"    raise NotImplementedError  # your code here\n"
+    )
+
+
+def start(name: str, path: str | os.PathLike) -> Path:
+    """Write the exercise's template to ``path`` (never over an existing file: it may be work)."""
+    exercise = find(name)
+    path = Path(path)
+    if path.exists():
+        raise ValueError(f"exercise start: {str(path)!r} already exists; choose another name")
+    with atomic_path(path) as temporary:
+        Path(temporary).write_text(template(exercise, path.name), encoding="utf-8")
+    return path
+
+
 def cmd_exercise(args) -> int:
-    """``raster-edu exercise list`` and ``raster-edu exercise check NAME FILE.py [--figure PNG]``."""
+    """``raster-edu exercise list | start NAME FILE.py | check NAME FILE.py [--figure PNG] |
+    solution NAME``."""
     if args.action == "list":
         for exercise in EXERCISES.values():
             signature = f"{exercise.function}({', '.join(exercise.parameters)})"
             print(f"{exercise.name:20s} lesson {exercise.lesson}  def {signature}: {exercise.task}")
+        return 0
+    if args.action == "solution":
+        if args.name is None:
+            raise ValueError(
+                "exercise solution: name the exercise, e.g. raster-edu exercise solution edge-function"
+            )
+        path = solution_path(find(args.name))
+        print(f"# {path}\n{path.read_text(encoding='utf-8')}", end="")
+        return 0
+    if args.action == "start":
+        if args.name is None or args.file is None:
+            raise ValueError(
+                "exercise start: give the exercise and a new file, e.g. raster-edu exercise start edge-function edge.py"
+            )
+        print(f"wrote {start(args.name, args.file)}")
         return 0
     if args.name is None or args.file is None:
         raise ValueError(
@@ -165,10 +204,15 @@ def cmd_exercise(args) -> int:
 
 def add_parser(commands) -> None:
     """The ``exercise`` sub-command, for :func:`raster_edu.cli.build_parser`."""
-    p = commands.add_parser("exercise", help="list the exercises, or check your solution of one")
-    p.add_argument("action", choices=["list", "check"])
+    p = commands.add_parser(
+        "exercise",
+        help="list the exercises, start one, check your solution, or (teachers) read the reference",
+    )
+    p.add_argument("action", choices=["list", "start", "check", "solution"])
     p.add_argument("name", nargs="?", help="the exercise, e.g. edge-function")
-    p.add_argument("file", nargs="?", help="your .py file defining the exercise's function")
+    p.add_argument(
+        "file", nargs="?", help="your .py file defining the exercise's function (start: the file to write)"
+    )
     p.add_argument(
         "--figure", metavar="PNG", help="draw your version beside the reference, with the difference"
     )
