@@ -150,7 +150,8 @@ def template(exercise: Exercise, filename: str = "FILE.py") -> str:
     return (
         f"def {exercise.function}({', '.join(exercise.parameters)}):\n"
         f'    """{exercise.task[0].upper()}{exercise.task[1:]} (lesson {exercise.lesson}).\n\n'
-        f"    Check it with: raster-edu exercise check {exercise.name} {filename} --figure {exercise.name}.png\n"
+        f"    Check it with:\n"
+        f"    raster-edu exercise check {exercise.name} {filename} --figure {exercise.name}.png\n"
         f'    """\n'
         f"    raise NotImplementedError  # your code here\n"
     )
@@ -186,7 +187,7 @@ def cmd_exercise(args) -> int:
     if args.action == "start":
         if args.name is None or args.file is None:
             raise ValueError(
-                "exercise start: give the exercise and a new file, e.g. raster-edu exercise start edge-function edge.py"
+                "exercise start: give the exercise and a new file, e.g. raster-edu exercise start ggx ggx.py"
             )
         print(f"wrote {start(args.name, args.file)}")
         return 0
