@@ -33,7 +33,7 @@ import numpy as np
 from raster_edu import render
 from raster_edu.scene.schema import load_scene
 from raster_edu.shade.lighting import area_samples, attenuation, cone_falloff, pack_lights
-from raster_edu.teaching.course import scene_path, setup
+from raster_edu.teaching.course import predict, scene_path, setup
 from raster_edu.teaching.explain import explain
 from raster_edu.teaching.plotting import compare, light_grid
 
@@ -97,8 +97,12 @@ lesson.save(compare(floor, vary="lights.0.attenuation", values=falloffs), "atten
 
 # %% [markdown]
 # ## Exercise 3: twice the distance, a quarter of the light
-# Inverse square at d = 2 is 1/4 — by the library's own `attenuation` function, and in a
-# render: a surface twice as far from the light receives a quarter as much.
+# A square lit head-on by an inverse-square point light, once from 0.8 and once from 1.6. Predict
+# the ratio of the two pixel values (near over far), then check it with the library's own
+# `attenuation` function and with a render.
+
+# %%
+my_ratio = None
 
 # %%
 _, rows = pack_lights(
@@ -133,6 +137,7 @@ def lit(distance):
     return render(square).color[4, 4, 0]
 
 
+predict("near / far", my_ratio, round(float(lit(0.8) / lit(1.6)), 2), tolerance=0.01)
 assert np.isclose(lit(0.8) / lit(1.6), 4.0, rtol=0.01)
 
 # %% [markdown]
@@ -170,15 +175,24 @@ lesson.save(
 
 # %% [markdown]
 # ## Exercise 4: the spot factor by hand
-# Inner 10°, outer 30°, a point 20° off the axis: `cos 20° = 0.93969`, `cos 30° = 0.86603`,
-# `cos 10° = 0.98481`, so `t = 0.07367/0.11878 = 0.6202` and the factor is
-# `0.6202²·(3 − 2·0.6202) = 0.6768`. The library's `cone_falloff` agrees.
+# Inner 10°, outer 30°, a point 20° off the axis. Work out t and the spot factor with the formula
+# above (is it 0.5, because 20° is halfway? less? more?) and check it against the library's
+# `cone_falloff`.
+
+# %%
+my_spot_factor = None
 
 # %%
 cos_inner, cos_outer = np.cos(np.radians([10.0, 30.0]))
 t = (np.cos(np.radians(20.0)) - cos_outer) / (cos_inner - cos_outer)
 by_hand = t * t * (3 - 2 * t)
-assert abs(by_hand - 0.6768) < 1e-4
+predict(
+    "spot factor at 20°",
+    my_spot_factor,
+    round(float(cone_falloff(np.cos(np.radians(20.0)), cos_inner, cos_outer)), 4),
+    1e-3,
+)
+assert abs(by_hand - 0.6768) < 1e-4  # not 0.5: the step is in cos θ, and smoothstep bends it
 assert np.isclose(cone_falloff(np.cos(np.radians(20.0)), cos_inner, cos_outer), by_hand)
 assert cone_falloff(np.cos(np.radians(9.0)), cos_inner, cos_outer) == 1.0
 assert cone_falloff(np.cos(np.radians(31.0)), cos_inner, cos_outer) == 0.0
@@ -222,8 +236,12 @@ lesson.save(compare(panel, vary="lights.1.samples", values=[1, 4, 16]), "area_li
 
 # %% [markdown]
 # ## Exercise 6: where the samples are, and what each carries
-# A 1 × 1 panel with 4 samples: the cells are 0.5 wide, so the samples sit ±0.25 from the centre
-# along both axes, and each carries a quarter of the intensity. `explain` lists the samples.
+# A 1 × 1 panel of intensity 2 with 4 samples, one at the centre of each cell. Predict where the
+# samples sit (their offsets from the panel's centre) and the intensity each carries; `explain`
+# lists them.
+
+# %%
+my_offset, my_sample_intensity = None, None
 
 # %%
 square_panel = {
@@ -238,11 +256,13 @@ square_panel = {
     "attenuation": [1.0, 0.0, 0.0],
 }
 points = area_samples(square_panel)
+predict("offset of a sample along each axis", my_offset, float(np.abs(points[0, 0])))
 assert np.allclose(
     sorted(map(tuple, points)), [(-0.25, -0.25, 2), (-0.25, 0.25, 2), (0.25, -0.25, 2), (0.25, 0.25, 2)]
 )
 under_panel = {**floor, "lights": [square_panel]}
 samples = explain(under_panel, centre, centre).data["points"][0]["lights"]
+predict("intensity per sample", my_sample_intensity, float(samples[0]["radiance"][0]))
 assert len(samples) == 4 and all(np.allclose(s["radiance"], 0.5) for s in samples)
 
 # %% [markdown]

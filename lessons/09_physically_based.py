@@ -58,7 +58,7 @@ from raster_edu.shade.microfacet import (
     schlick_fresnel,
 )
 from raster_edu.shade.reflection import cook_torrance_brdf
-from raster_edu.teaching.course import scene_path, setup
+from raster_edu.teaching.course import predict, scene_path, setup
 from raster_edu.teaching.energy import directional_albedo
 from raster_edu.teaching.matching import match_parameter
 from raster_edu.teaching.plotting import albedo_figure, brdf_figure, compare
@@ -111,15 +111,20 @@ lesson.save(compare(ct, vary="material.denominator", values=["four", "pi"], diff
 
 # %% [markdown]
 # ## Exercise 1: Cook-Torrance at normal incidence, by hand
-# With N = L = V, H = N too: α = 0, so Beckmann's `D = 1/(π m²)`; every G term is 1; and
-# `F = f0` (V·H = 1). So `ρs = f0 / (4 π m²)` with the modern denominator and `f0 / (π² m²)` with
-# the document's. For m = 0.3 and f0 = 0.04: `0.04/(4π·0.09) = 0.03537` and `0.04/(π²·0.09) = 0.04503`.
+# With N = L = V, H = N too: θh = 0, every G term is 1, and F = f0 (V·H = 1). Work out D, then
+# ρs with the modern 4, for m = 0.3 and f0 = 0.04 (4 decimals), and predict the ratio of the
+# document's π form to it.
+
+# %%
+my_rho_four, my_ratio_pi_to_four = None, None
 
 # %%
 n = np.array([0.0, 0.0, 1.0])
 m, f0 = 0.3, 0.04
 four = cook_torrance_brdf(n, n, n, m, f0, D_BECKMANN, G_COOK_TORRANCE, DENOM_FOUR)
 pi_form = cook_torrance_brdf(n, n, n, m, f0, D_BECKMANN, G_COOK_TORRANCE, DENOM_PI)
+predict("ρs with the 4", my_rho_four, round(float(four), 4), 1e-4)
+predict("π form / 4 form", my_ratio_pi_to_four, round(float(pi_form / four), 4), 1e-3)
 assert np.isclose(four, f0 / (4 * np.pi * m * m)) and abs(four - 0.03537) < 1e-5
 assert np.isclose(pi_form, f0 / (np.pi**2 * m * m)) and abs(pi_form - 0.04503) < 1e-5
 assert np.isclose(pi_form / four, 4 / np.pi)
@@ -128,10 +133,16 @@ assert np.isclose(cook_torrance_brdf(n, n, n, m, f0, D_GGX, G_COOK_TORRANCE, DEN
 
 # %% [markdown]
 # ## Exercise 2: Fresnel
-# Glass (ior 1.5) reflects `((1.5 − 1)/(1.5 + 1))² = 0.04` head-on; at grazing incidence every
-# surface becomes a mirror (F → 1); halfway, at 60°, Schlick gives `0.04 + 0.96·0.5⁵ = 0.07`.
+# Glass has ior 1.5. Predict how much it reflects head-on (f0), and with Schlick at 60° from the
+# normal (cos θ = 0.5). At grazing incidence, every surface becomes a mirror (F → 1).
+# (`raster-edu exercise check schlick FILE.py` grades your own Fresnel function.)
 
 # %%
+my_f0_glass, my_fresnel_60 = None, None
+
+# %%
+predict("f0 of glass", my_f0_glass, round(f0_from_ior(1.5), 4))
+predict("Schlick at 60°", my_fresnel_60, round(float(schlick_fresnel(0.5, 0.04)), 4), 1e-3)
 assert np.isclose(f0_from_ior(1.5), 0.04)
 assert schlick_fresnel(1.0, 0.04) == 0.04 and schlick_fresnel(0.0, 0.04) == 1.0
 assert np.isclose(schlick_fresnel(0.5, 0.04), 0.04 + 0.96 / 32)
@@ -214,13 +225,20 @@ lesson.save(albedo_figure(entries, angles_deg=range(0, 90, 10), **quick), "albed
 
 # %% [markdown]
 # ## Exercise 4: plain Phong breaks the rule, the normalised forms keep it
-# Phong with n = 0 has specular factor 1 wherever the light is above the surface; its albedo is
-# `∫ cos θ_V dω / (π cos θ_i) = 1/cos θ_i` — 2 at 60°. At normal incidence and n = 8 it is
-# `2/(8 + 2) = 0.2`.
+# Phong with n = 0 has specular factor 1 wherever the light is above the surface. Its BRDF is
+# `factor / (π cos θ_i)` (lesson 13): predict its albedo for light at 60° — is it at most 1? — and,
+# harder, its albedo at normal incidence for n = 8.
+
+# %%
+my_albedo_n0_60, my_albedo_n8_0 = None, None
 
 # %%
 mirror_white = {"kd": 0.0, "ks": 1.0}
-assert np.isclose(directional_albedo("phong", 60.0, {"shininess": 0.0, **mirror_white}, **quick).total, 2.0)
+phong_n0 = directional_albedo("phong", 60.0, {"shininess": 0.0, **mirror_white}, **quick).total
+phong_n8 = directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}, **quick).total
+predict("Phong n = 0 at 60°", my_albedo_n0_60, round(phong_n0, 3), 1e-2)  # 1/cos θ_i
+predict("Phong n = 8 head-on", my_albedo_n8_0, round(phong_n8, 3), 1e-2)  # 2/(n + 2)
+assert np.isclose(phong_n0, 2.0)
 assert np.isclose(
     directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}, **quick).total, 0.2, rtol=1e-3
 )
@@ -278,13 +296,17 @@ lesson.save(
 
 # %% [markdown]
 # ## Exercise 6: matching by hand
-# Blinn-Phong's `cosⁿ δ` falls to ½ at `δ = acos(2^(−1/n))` — 11.9° for n = 32. Phong's lobe is
-# `cosⁿ ψ` with ψ ≈ 2δ, so the matching Phong exponent solves `cosⁿ(2δ) = ½`:
-# `n = −ln 2 / ln cos(2δ)` ≈ 7.8. The rule of thumb says 32/4 = 8.
+# Blinn-Phong's `cosⁿ δ` falls to ½ at `δ = acos(2^(−1/n))`. Phong's lobe is `cosⁿ ψ` with
+# ψ ≈ 2δ, so the matching Phong exponent solves `cosⁿ(2δ) = ½`. Predict it for Blinn n = 32: is
+# it exactly the rule of thumb's 32/4 = 8, a little less, or a little more?
+
+# %%
+my_phong_exponent = None
 
 # %%
 delta = np.arccos(2 ** (-1 / 32))
 by_hand = -np.log(2) / np.log(np.cos(2 * delta))
+predict("the matched Phong exponent", my_phong_exponent, round(float(by_hand), 2), 1e-2)
 assert abs(np.degrees(delta) - 11.9) < 0.05
 assert np.isclose(match_parameter(32.0, "blinn-phong", "phong").value, by_hand)
 assert match_parameter(32.0, "blinn-phong", "phong", method="classic").value == 8.0

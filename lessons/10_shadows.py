@@ -24,7 +24,7 @@ from matplotlib.figure import Figure
 
 from raster_edu import render
 from raster_edu.scene.meshes import plane
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.explain import explain
 from raster_edu.teaching.plotting import compare, component_grid, image_grid, render_component
 from raster_edu.teaching.shadow_views import shadow_acne, shadow_map_image
@@ -162,9 +162,12 @@ lesson.save(compare(coarse, vary="pcf", values=pcf_values), "pcf")
 
 # %% [markdown]
 # ## Exercise 5: PCF makes partly lit pixels, in steps of 1/pcf²
-# Count the floor pixels that are neither fully lit nor in full shadow: with pcf = 1 there are
-# none; they grow with the block. At such a pixel `explain` reports the fraction of the block
-# that passed, a multiple of 1/49 for pcf = 7.
+# Count the floor pixels that are neither fully lit nor in full shadow. Predict first: how many
+# are there with pcf = 1? And at such a pixel with pcf = 7, the fraction of the block that passed
+# is a multiple of what?
+
+# %%
+my_partly_lit_at_pcf_1, my_step_at_pcf_7 = None, None
 
 # %%
 lit_floor = render(coarse, shadows=False).color
@@ -179,6 +182,8 @@ def partly_lit(pcf):
 
 counts = [len(partly_lit(pcf)) for pcf in pcf_values]
 print("partly lit pixels for pcf 1, 3, 7:", counts)
+predict("partly lit pixels at pcf = 1", my_partly_lit_at_pcf_1, counts[0])
+predict("the step of the lit fraction at pcf = 7", my_step_at_pcf_7, 1 / 49, 1e-3)
 assert counts[0] == 0 and counts[0] < counts[1] < counts[2]
 row, col = partly_lit(7)[len(partly_lit(7)) // 2]
 sun = explain(coarse, col, row, pcf=7).data["points"][0]["lights"][0]

@@ -189,9 +189,15 @@ assert np.all(renders["depth"][0].face_id[lesson.size // 2, lesson.size // 2] >=
 
 # %% [markdown]
 # ## Exercise 4: without the divide the cube is drawn far too large
-# The clip-space x of a point at distance 3 is about 2.4 times its view-space x; without the
-# divide by w (≈ 3) the cube covers many more pixels — here it fills most of the window.
+# The clip-space x of a point at distance 3 is about 2.4 times its view-space x (the 45° lens);
+# the divide by w ≈ 3 brings it back down. Predict roughly how many times more pixels the cube
+# covers without the divide (1.5, 3, 9?) — then check.
+
+# %%
+my_area_ratio = None
 
 # %%
 right, wrong = renders["divide"]
+ratio = (wrong.face_id >= 0).sum() / (right.face_id >= 0).sum()
+predict("covered pixels, no divide / divide", my_area_ratio, round(float(ratio), 1), tolerance=0.3)
 assert (wrong.face_id >= 0).sum() > 2 * (right.face_id >= 0).sum()

@@ -46,7 +46,7 @@ from raster_edu.raster.rasterize import rasterize
 from raster_edu.render import framebuffer, scene_lighting, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.shade import shading
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.plotting import compare, image_grid
 
 lesson = setup("12")
@@ -65,10 +65,11 @@ def with_subdivisions(scene: dict, subdivisions: int) -> dict:
 # ## Exercise 1: how often the lighting equation runs
 # Shading after visibility lights each mode's points once: flat shading the faces some pixel shows,
 # Gouraud the vertices of those faces, Phong every covered pixel. Count them for a sphere of 80
-# to 327 680 triangles. The Phong count follows the pixels, not the triangles: the sphere covers
-# about the same pixels however finely it is cut. Once triangles are smaller than pixels, flat
-# shading lights one face per pixel, and Gouraud can light *more* points than Phong (each
-# visible face brings three vertices): per-vertex lighting is cheap only for large triangles.
+# to 327 680 triangles. Predict before running: for the finest sphere, which mode evaluates the
+# lighting equation most often — flat, gouraud or phong?
+
+# %%
+my_busiest_mode = None
 
 # %%
 counts = []
@@ -88,6 +89,14 @@ for subdivisions in (1, 3, 5, 7):
 print(f"{'triangles':>10} {'flat':>8} {'gouraud':>8} {'phong':>8}   (lighting evaluations)")
 for row in counts:
     print(f"{row['triangles']:>10} {row['flat']:>8} {row['gouraud']:>8} {row['phong']:>8}")
+finest = counts[-1]
+predict(
+    "busiest mode at 327 680 triangles", my_busiest_mode, max(("flat", "gouraud", "phong"), key=finest.get)
+)
+# The Phong count follows the pixels, not the triangles: the sphere covers about the same pixels
+# however finely it is cut. Once triangles are smaller than pixels, flat shading lights about one
+# face per pixel, and Gouraud can light more points than Phong (each visible face brings three
+# vertices): per-vertex lighting is cheap only for large triangles.
 phong = [row["phong"] for row in counts]
 assert max(phong) - min(phong) < 0.1 * max(phong)  # ~the same pixels for 1000× the triangles
 assert all(row["flat"] <= min(row["triangles"], row["phong"]) for row in counts)
