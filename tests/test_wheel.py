@@ -73,3 +73,10 @@ def test_lesson_run_render_and_copy_work_from_any_folder(installed):
     assert copied.returncode == 0, copied.stderr
     assert len(list((work / "course").glob("[0-9][0-9]_*.py"))) == len(listed.stdout.splitlines())
     assert len(list((work / "course").glob("*.ipynb"))) == len(listed.stdout.splitlines())
+    # A copied lesson runs where it was copied to (lesson 02 reads an example scene by name).
+    (copy,) = (work / "course").glob("02_*.py")
+    bin_dir, _ = installed
+    environment = {**os.environ, "RASTER_EDU_LESSON_SIZE": "32", "MPLBACKEND": "Agg"}
+    ran_copy = _run([str(bin_dir / "python"), copy.name], work / "course", env=environment)
+    assert ran_copy.returncode == 0, ran_copy.stderr
+    assert list((work / "course" / "lesson_output").glob("02_*.png"))
