@@ -67,7 +67,8 @@ predict("E_ab(p)", my_edge_value, edge_value(1, 1, 5, 2, 2, 4))
 assert edge_value(1, 1, 5, 2, 3, 1.5) == 0  # a point on the line itself: E is exactly 0
 
 # %% [markdown]
-# Now write it yourself: put `def edge(ax, ay, bx, by, px, py)` in a file `edge.py` and run
+# Now write it yourself: `raster-edu exercise start edge-function edge.py` writes a file with
+# `def edge(ax, ay, bx, by, px, py)` to fill in; then run
 # `raster-edu exercise check edge-function edge.py --figure edge.png`. The checker tries your
 # function on 145 inputs (ties on the edge among them), then lets it decide the pixels of the
 # square below and compares them with the rasterizer's.

@@ -136,3 +136,16 @@ def test_a_teacher_can_read_the_reference_solution(capsys):
     assert main(["exercise", "solution", "edge-function"]) == 0
     out = capsys.readouterr().out
     assert "def edge(ax, ay, bx, by, px, py):" in out and "solutions/edge_function.py" in out
+
+
+@pytest.mark.parametrize("name", [name for name, exercise in EXERCISES.items() if exercise.picture])
+def test_every_picture_of_the_reference_matches_itself_and_a_figure_is_written(name, tmp_path):
+    exercise = find(name)
+    good = load_function(exercise, solution_path(exercise))
+    student, reference, exact = picture(name, good, exercise.reference)
+    assert student.shape == reference.shape and np.abs(reference).max() > 0
+    if exact:
+        assert np.array_equal(student, reference)
+    else:
+        np.testing.assert_allclose(student, reference, atol=1e-9)
+    assert check(name, solution_path(exercise), tmp_path / "f.png")[0] and (tmp_path / "f.png").is_file()

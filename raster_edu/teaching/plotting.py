@@ -590,20 +590,24 @@ def annotated_render(panels, title: str | None = None) -> Figure:
 register_notebook_display()
 
 
-def exercise_figure(student: np.ndarray, reference: np.ndarray, exact: bool, title: str) -> Figure:
+def exercise_figure(
+    student: np.ndarray, reference: np.ndarray, exact: bool, title: str, axes_labels=("sample", "value")
+) -> Figure:
     """A student's picture beside the reference and their difference (``raster-edu exercise
     check --figure``). ``exact`` pictures are face ids (coverage: every differing pixel counts);
-    the others are values, ``(n,)`` curves or ``(H, W)`` / ``(H, W, 3)`` images."""
+    the others are values, ``(n,)`` curves (``axes_labels`` names their x and y) or ``(H, W)`` /
+    ``(H, W, 3)`` images."""
     if student.ndim == 1:
         figure = Figure(figsize=(9, 3.6), layout="constrained")
         left, right = figure.subplots(1, 2)
         left.plot(reference, color="black", lw=3, alpha=0.4, label="reference")
         left.plot(student, color="tab:red", label="yours")
-        left.set_xlabel("sample")
+        left.set_xlabel(axes_labels[0])
+        left.set_ylabel(axes_labels[1])
         left.legend()
         right.plot(student - reference, color="tab:red")
         right.set_title(f"yours − reference (max |difference| {np.abs(student - reference).max():.3g})")
-        right.set_xlabel("sample")
+        right.set_xlabel(axes_labels[0])
         figure.suptitle(title)
         return figure
     figure = Figure(figsize=(11, 3.9), layout="constrained")

@@ -273,7 +273,7 @@ EXERCISES = {
             "vector",
             "z + w is the signed distance to the near plane and is linear along the edge; interpolate all "
             "four coordinates (w too) with the t that makes it zero — not the t of z alone",
-            None,
+            "near-clip",
         ),
         Exercise(
             "reflect",

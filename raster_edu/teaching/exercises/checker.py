@@ -136,11 +136,12 @@ def check(name: str, path: str | os.PathLike, figure: str | os.PathLike | None =
         total = len(exercise.cases())
         report = f"{exercise.name}: wrong on case {count} of {total}:\n{failure.describe(exercise)}"
     if figure is not None:
-        from raster_edu.teaching.exercises.pictures import picture
+        from raster_edu.teaching.exercises.pictures import CURVE_AXES, picture
         from raster_edu.teaching.plotting import exercise_figure, save_figure
 
         student, reference, exact = picture(exercise.name, function, exercise.reference)
-        save_figure(exercise_figure(student, reference, exact, exercise.name), figure)
+        labels = CURVE_AXES.get(exercise.name, ("sample", "value"))
+        save_figure(exercise_figure(student, reference, exact, exercise.name, labels), figure)
         report += f"\nwrote {figure}"
     return failure is None, report
 

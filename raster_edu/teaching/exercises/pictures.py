@@ -139,6 +139,28 @@ def _depth_curve(fn) -> np.ndarray:
     return np.array([float(fn(d, 0.1, 100.0)) for d in np.geomspace(0.1, 100.0, 200)])
 
 
+def _near_crossings(fn) -> np.ndarray:
+    """The x of the near-plane crossing of 200 edges from one kept corner to outside corners
+    swept round a circle (their w varies too, so a t computed from z alone misses)."""
+    inside = [0.2, 0.1, 0.5, 1.0]
+    angles = np.linspace(0.0, 2 * np.pi, 200)
+    return np.array(
+        [
+            float(fn(inside, [np.cos(a), np.sin(a), -2.0 - 0.5 * np.sin(a), 0.6 + 0.3 * np.cos(a)])[0])
+            for a in angles
+        ]
+    )
+
+
+# What the axes of the curve pictures mean (x, y).
+CURVE_AXES = {
+    "near-clip": (
+        "edge, its outside corner swept round a circle",
+        "x of the near-plane crossing (clip space)",
+    ),
+    "window-depth": ("distance from the eye, 0.1 to 100 on a log scale", "window depth"),
+}
+
 DRAWINGS = {
     "blinn-phong": _sphere(lambda fn, n: float(fn(n, LIGHT, VIEWER, 32.0))),
     "reflect": _sphere(_phong_from_reflect),
@@ -149,4 +171,5 @@ DRAWINGS = {
     "barycentric": _triangle_weights,
     "perspective-correct": _checker_floor,
     "window-depth": _depth_curve,
+    "near-clip": _near_crossings,
 }
