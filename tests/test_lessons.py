@@ -114,3 +114,20 @@ def test_no_clamp_keeps_the_sum_of_the_terms():
         assert wrong.max() > 1.05
         if shading != "gouraud":  # Gouraud clamps at the vertices, before blending
             np.testing.assert_allclose(render(scene, shading=shading).color, np.clip(wrong, 0, 1), atol=1e-7)
+
+
+def test_in_a_notebook_a_figure_a_frame_and_show_each_draw_a_png(tmp_path, monkeypatch):
+    nbformat = pytest.importorskip("nbformat")
+    tiny = '{"image": {"width": 24, "height": 16}}'
+    cells = [
+        f"from raster_edu.teaching.plotting import compare\ncompare({tiny}, values=['flat', 'phong'])",
+        f"import raster_edu\nraster_edu.render({tiny})",
+        f"raster_edu.show({tiny}, shading='gouraud')",
+    ]
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source) for source in cells])
+    path = tmp_path / "look.ipynb"
+    nbformat.write(notebook, path)
+    outputs = _execute(path, tmp_path, monkeypatch)
+    results = [output for output in outputs if output.output_type == "execute_result"]
+    assert len(results) == 3 and all("image/png" in output["data"] for output in results)
+    assert results[1]["data"]["text/plain"].startswith("Frame(24×16, ")
