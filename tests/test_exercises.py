@@ -34,6 +34,7 @@ WRONG = {
         "schlick",
         "def fresnel(cos_theta, f0):\n    return f0 + (1 - f0) * (1 - cos_theta) ** 5\n",
     ),
+    "exits instead of answering": ("ggx", "import sys\n\n\ndef ggx(n_dot_h, alpha):\n    sys.exit(0)\n"),
 }
 
 
@@ -99,6 +100,7 @@ def test_coverage_with_the_ties_wrong_differs_on_the_shared_diagonal_only():
         ("import not_a_module\n", "does not import"),
         ("def other():\n    pass\n", "has no function edge(ax, ay, bx, by, px, py)"),
         ("def edge(ax, ay, bx, by):\n    return 0\n", "takes 4 parameters"),
+        ("import sys\nsys.exit(3)\n", "does not import: SystemExit: 3"),
     ],
 )
 def test_a_file_that_cannot_be_graded_is_one_line_and_exit_2(source, message, tmp_path, capsys):

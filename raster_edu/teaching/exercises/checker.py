@@ -66,7 +66,7 @@ def load_function(exercise: Exercise, path: str | os.PathLike):
     module = importlib.util.module_from_spec(spec)
     try:
         spec.loader.exec_module(module)
-    except Exception as error:  # any mistake in a student's file is reported, never raised
+    except (Exception, SystemExit) as error:  # any mistake in a student's file is reported, never raised
         line = getattr(error, "lineno", None)
         where = f" (line {line})" if line else ""
         raise ValueError(
@@ -111,7 +111,7 @@ def grade(exercise: Exercise, function) -> tuple[int, Failure | None]:
         expected = exercise.reference(*arguments)
         try:
             received = function(*arguments)
-        except Exception as error:  # the student's code raising is a wrong answer, shown as such
+        except (Exception, SystemExit) as error:  # the student's code raising is a wrong answer
             received = f"raised {type(error).__name__}" + (f": {error}" if str(error) else "")
         if not _agrees(exercise.kind, expected, received):
             return count, Failure(arguments, expected, received)
