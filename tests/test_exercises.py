@@ -151,3 +151,13 @@ def test_every_picture_of_the_reference_matches_itself_and_a_figure_is_written(n
     else:
         np.testing.assert_allclose(student, reference, atol=1e-9)
     assert check(name, solution_path(exercise), tmp_path / "f.png")[0] and (tmp_path / "f.png").is_file()
+
+
+def test_an_endless_loop_is_stopped_with_one_line(tmp_path, capsys, monkeypatch):
+    from raster_edu.teaching.exercises import checker
+
+    monkeypatch.setattr(checker, "TIME_LIMIT_S", 1)
+    path = tmp_path / "loop.py"
+    path.write_text("def ggx(n_dot_h, alpha):\n    while True:\n        pass\n")
+    assert main(["exercise", "check", "ggx", str(path)]) == 2
+    assert "gave no answer within 1 s" in capsys.readouterr().err

@@ -8,10 +8,14 @@ when the file does not import or lacks the function.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import inspect
 import os
+import signal
 import sys
+import threading
+from collections.abc import Iterator
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -22,6 +26,28 @@ from raster_edu.core.images import atomic_path
 from raster_edu.teaching.exercises.catalogue import EXERCISES, Exercise
 
 TOLERANCE = 1e-9  # relative to the size of the answer (and absolute below 1)
+TIME_LIMIT_S = 60  # for all the cases together: a correct answer takes well under a second
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: int, what: str) -> Iterator[None]:
+    """Stop a student's function that never returns (an endless loop), where the platform allows
+    it (POSIX, main thread); elsewhere run without a limit."""
+    usable = hasattr(signal, "SIGALRM") and threading.current_thread() is threading.main_thread()
+    if not usable:
+        yield
+        return
+
+    def stop(_signum, _frame):
+        raise TimeoutError(f"{what}: no answer after {seconds} s (an endless loop?)")
+
+    previous = signal.signal(signal.SIGALRM, stop)
+    signal.alarm(seconds)
+    try:
+        yield
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 @dataclass(frozen=True)
@@ -111,6 +137,10 @@ def grade(exercise: Exercise, function) -> tuple[int, Failure | None]:
         expected = exercise.reference(*arguments)
         try:
             received = function(*arguments)
+        except TimeoutError:
+            raise ValueError(
+                f"exercise check: {exercise.function} gave no answer within {TIME_LIMIT_S} s"
+            ) from None
         except (Exception, SystemExit) as error:  # the student's code raising is a wrong answer
             received = f"raised {type(error).__name__}" + (f": {error}" if str(error) else "")
         if not _agrees(exercise.kind, expected, received):
@@ -128,8 +158,9 @@ def check(name: str, path: str | os.PathLike, figure: str | os.PathLike | None =
     """Grade ``path`` on exercise ``name``; ``(correct, report)``. With ``figure`` also draw the
     student's version beside the reference with the difference (written even when it is wrong)."""
     exercise = find(name)
-    function = load_function(exercise, path)
-    count, failure = grade(exercise, function)
+    with _time_limit(TIME_LIMIT_S, f"exercise check: {Path(path).name}"):
+        function = load_function(exercise, path)
+        count, failure = grade(exercise, function)
     if failure is None:
         report = f"{exercise.name}: correct on all {count} cases"
     else:
