@@ -173,7 +173,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="scene TOML file")
     p.add_argument("-o", "--out", required=True, help="figure file to write (PNG, PDF, SVG)")
     p.add_argument("--vary", default="shading", help="what to vary: shading, model or a dotted scene key")
-    p.add_argument("--values", help="values separated by ; (default for shading: lambert;gouraud;phong)")
+    p.add_argument("--values", help="values separated by ; (default for shading: flat;gouraud;phong)")
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
     p.add_argument(
         "--match", action="store_true", help="with --vary model: match the highlight widths across models"
