@@ -72,8 +72,8 @@ def test_defaults_make_a_complete_scene():
     assert scene.build_mesh().faces.shape[1] == 3
 
 
-def test_flat_is_an_alias_of_lambert():
-    assert load_scene({"render": {"shading": "flat"}}).render["shading"] == "lambert"
+def test_lambert_is_an_accepted_old_name_of_flat():
+    assert load_scene({"render": {"shading": "lambert"}}).render["shading"] == "flat"
 
 
 def test_mesh_file_is_relative_to_the_scene(tmp_path):

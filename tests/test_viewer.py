@@ -31,7 +31,7 @@ def test_lambert_makes_every_face_one_colour(viewer):
     face_id = render(viewer.scene).face_id
     assert max(colours_per_face(viewer.image, face_id)) > 1  # phong varies inside a face
     viewer.widgets["shading"].set_active(0)
-    assert viewer.scene.render["shading"] == "lambert"
+    assert viewer.scene.render["shading"] == "flat"
     assert max(colours_per_face(viewer.image, face_id)) == 1
 
 

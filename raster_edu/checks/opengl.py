@@ -118,7 +118,7 @@ class ReferenceRenderer:
         geometry = transform_mesh(self.scene)
         corners = geometry.faces.reshape(-1)
         clip = geometry.vertices_clip[corners]
-        if self.scene.render["shading"] == "lambert":
+        if self.scene.render["shading"] == "flat":
             tri = geometry.vertices_world[geometry.faces]
             centroid = tri.mean(axis=1)
             normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
@@ -247,7 +247,7 @@ class ReferenceRenderer:
 
         render = self.scene.render
         values = {
-            "shading": {"lambert": 0, "gouraud": 1, "phong": 2}[render["shading"]],
+            "shading": {"flat": 0, "gouraud": 1, "phong": 2}[render["shading"]],
             "affine": render["interpolation"] == "affine",
             "eye": tuple(lighting.eye),
             "view_dir": tuple(lighting.view_dir),

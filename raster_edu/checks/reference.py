@@ -200,7 +200,7 @@ def render(scene, **overrides) -> Frame:
     w = bary[covered][:, :, None]
     mode = scene.render["shading"]
     color = np.zeros((height, width, 3))
-    if mode == "lambert":
+    if mode == "flat":
         tri = geometry.vertices_world[geometry.faces]
         centroid = tri.mean(axis=1)
         normal = _unit(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]))

@@ -7,9 +7,9 @@ here first, then to the module that implements it.
 
 from __future__ import annotations
 
-# Shading modes: the accepted spelling -> the mode. "flat" is the name a person reads; "lambert"
-# (the name of the first releases) stays accepted.
-SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", "phong": "phong"}
+# Shading modes: the accepted spelling -> the mode. "flat" is the mode's name; "lambert" (its name
+# in the first releases, easily confused with the Lambert reflection model) stays accepted.
+SHADING_MODES = {"flat": "flat", "lambert": "flat", "gouraud": "gouraud", "phong": "phong"}
 
 RASTERIZERS = ("barycentric", "scanline")
 INTERPOLATIONS = ("perspective", "affine")

@@ -265,10 +265,10 @@ def shade_fragments(
     face_id, bary = fragments.face_id, fragments.bary
     height = face_id.shape[0]
     color = np.empty(face_id.shape + (3,))  # every kernel below writes every pixel
-    if mode in ("lambert", "gouraud"):
+    if mode in ("flat", "gouraud"):
         visible_faces = np.zeros(len(faces), dtype=np.bool_)
         visible_faces[face_id[face_id >= 0]] = True
-    if mode == "lambert":
+    if mode == "flat":
         ids = np.flatnonzero(visible_faces).astype(np.int32)  # int32 like face_id: one compile
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)

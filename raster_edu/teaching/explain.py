@@ -49,7 +49,7 @@ OUTPUT_WORDS = {
     "normals": "the normal as a colour, (N + 1)/2",
 }
 WHERE_SHADED = {
-    "lambert": "once per face, at its centroid, with the geometric face normal",
+    "flat": "once per face, at its centroid, with the geometric face normal",
     "gouraud": "at the three vertices; the pixel blends their clamped colours",
     "phong": "at the pixel, with interpolated position and renormalised normal",
 }
@@ -196,7 +196,7 @@ def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict
     lighting = scene_lighting(scene, geometry)
     mode = scene.render["shading"]
     vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
-    if mode == "lambert":
+    if mode == "flat":
         p, n = centroid_and_normal(vertices, faces, face)
         data["points"] = [evaluate_point("face centroid", p, n, lighting, scene)]
         return np.asarray(data["points"][0]["shaded"])

@@ -33,7 +33,7 @@ MESHES = {
     "Hose": {"primitive": "hose"},
     "Teapot": {"primitive": "teapot", "subdivisions": 6, "scale": 0.45, "translate": [0.0, -0.3, 0.0]},
 }
-SHADINGS = ("lambert", "gouraud", "phong")
+SHADINGS = ("flat", "gouraud", "phong")
 # Radio label → render output (raster_edu.shade.views).
 OUTPUTS = {"colour": "color", "normals": "normals", **{name: name for name in COMPONENTS}}
 COLORS = {
