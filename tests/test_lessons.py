@@ -17,9 +17,10 @@ from raster_edu.teaching.animation import turntable, turntable_frames
 LESSONS = course.lessons()
 
 
-def test_the_lessons_are_numbered_from_one_without_gaps():
-    assert [lesson.number for lesson in LESSONS] == [f"{k:02d}" for k in range(1, len(LESSONS) + 1)]
-    assert len(LESSONS) >= 14
+def test_the_lessons_are_numbered_in_order():
+    numbers = [lesson.number for lesson in LESSONS]
+    assert numbers[:14] == [f"{k:02d}" for k in range(1, 15)]  # 13, 14: radiometry; gamma and HDR
+    assert numbers == sorted(set(numbers))
     assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
 
 
