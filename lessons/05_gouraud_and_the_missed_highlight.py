@@ -71,10 +71,20 @@ assert by_hand < 1e-3  # practically no highlight at any corner
 
 # %% [markdown]
 # ## Exercise 2: the centre pixel
-# At the centre R = V exactly, so Phong shading gets the full `ks` there; Gouraud only blends the
-# (dull) corner colours. The difference is about `ks = 0.8` in every channel that is not clamped.
+# At the centre R = V exactly. Predict the specular factor Phong shading evaluates at the centre
+# pixel, then compare the two modes' centre pixels.
 
 # %%
+my_centre_specular = None
+
+# %%
+centre_factor = explain(square, centre, centre, shading="phong").data["points"][0]["lights"][0][
+    "specular_factor"
+]
+# (to ±0.05: the pixel's centre is half a pixel from the square's, where R = V exactly)
+predict("Phong's specular factor at the centre", my_centre_specular, round(centre_factor, 3), 0.05)
+# Phong gets the full ks there; Gouraud only blends the (dull) corner colours: the difference is
+# about ks = 0.8 in every channel that is not clamped.
 phong = render(square, shading="phong").color[centre, centre]
 gouraud = render(square, shading="gouraud").color[centre, centre]
 print("centre pixel, phong:", phong, "gouraud:", gouraud)

@@ -121,10 +121,12 @@ assert sun["N.L"] > 0.7 and sun["shadow"] == 0.0
 # %% [markdown]
 # ## Exercise 4: shadow acne, and the bias that cures it
 # A sphere cannot shadow the side that faces the light, so any shadow there is an error. Without
-# a bias each point is compared with its own depth, rounded to the map's texel grid, and loses
-# about half the time: stripes ("acne"). A constant bias helps where the light hits the surface
-# head-on; near the terminator the depth changes fast across one texel, which only the
-# slope-scaled term `slope · texel · tan θ` follows.
+# a bias each point is compared with its own depth, rounded to the map's texel grid. Predict
+# first: roughly what fraction of the lit side comes out wrongly shadowed — almost none, a
+# quarter, about half, or all of it?
+
+# %%
+my_acne_fraction = None
 
 # %%
 sphere = {
@@ -136,6 +138,10 @@ views = shadow_acne(sphere, biases=[(0.0, 0.0), (0.02, 0.0), (0.005, 1.0)])
 lesson.save(
     image_grid([[v.color for v in views]], [[f"bias {v.bias}: {v.fraction:.0%} acne" for v in views]]), "acne"
 )
+predict("acne without a bias (to ±0.2)", my_acne_fraction, round(views[0].fraction, 2), tolerance=0.2)
+# Stripes ("acne") where the rounding loses. A constant bias helps where the light hits the
+# surface head-on; near the terminator the depth changes fast across one texel, which only the
+# slope-scaled term `slope · texel · tan θ` follows.
 assert views[0].fraction > 0.2 > views[1].fraction > views[2].fraction
 
 # %% [markdown]

@@ -181,9 +181,15 @@ print(f"{negative_share:.0%} of the visible sphere would get negative diffuse li
 assert 0.3 < negative_share < 0.7
 
 # %% [markdown]
-# ## Exercise 3: a depth buffer cleared to the near plane draws nothing
+# ## Exercise 3: a depth buffer cleared to the near plane
+# The depth test keeps a fragment only if it is nearer (LESS) than what the buffer holds. With
+# the buffer cleared to 0 instead of 1, predict how many of the cube's pixels get drawn.
 
 # %%
+my_drawn_pixels = None
+
+# %%
+predict("pixels drawn", my_drawn_pixels, int((renders["depth"][1].face_id >= 0).sum()))
 assert np.all(renders["depth"][1].face_id == -1)
 assert np.all(renders["depth"][0].face_id[lesson.size // 2, lesson.size // 2] >= 0)
 

@@ -132,7 +132,10 @@ lesson.save(
 # %% [markdown]
 # ## Exercise 3: the thread count does not change the image
 # Render with every chunk run on the calling thread alone, then with all threads, and compare
-# the bytes.
+# the bytes. Predict first: how many pixels differ?
+
+# %%
+my_differing_pixels = None
 
 # %%
 together = render(scene)
@@ -142,6 +145,8 @@ try:
     alone = render(scene)
 finally:
     workers.thread_count = all_threads
+differing = int(np.count_nonzero(np.any(alone.color != together.color, axis=2)))
+predict("pixels that differ between 1 thread and all", my_differing_pixels, differing)
 for name in ("color", "depth", "face_id"):
     assert np.array_equal(getattr(alone, name), getattr(together, name)), name
 print(f"1 thread and {workers.thread_count()} threads: the same image, bit for bit")
