@@ -161,3 +161,17 @@ def test_an_endless_loop_is_stopped_with_one_line(tmp_path, capsys, monkeypatch)
     path.write_text("def ggx(n_dot_h, alpha):\n    while True:\n        pass\n")
     assert main(["exercise", "check", "ggx", str(path)]) == 2
     assert "gave no answer within 1 s" in capsys.readouterr().err
+
+
+def test_an_edge_function_a_hair_off_on_ties_passes_the_cases_but_not_the_coverage(tmp_path, capsys):
+    # Off by 1e-12 everywhere: within the scalar tolerance, but every tie on the diagonal is lost.
+    path = tmp_path / "residue.py"
+    path.write_text(
+        "def edge(ax, ay, bx, by, px, py):\n"
+        "    return (bx - ax) * (py - ay) - (by - ay) * (px - ax) - 1e-12\n"
+    )
+    assert main(["exercise", "check", "edge-function", str(path)]) == 1
+    err = capsys.readouterr().err
+    assert (
+        "right on all 145 cases, but 8 pixel(s) of the split square differ" in err and "yours no face" in err
+    )

@@ -24,6 +24,7 @@ import numpy as np
 
 from raster_edu.core.images import atomic_path
 from raster_edu.teaching.exercises.catalogue import EXERCISES, Exercise
+from raster_edu.teaching.exercises.pictures import COVERAGE, CURVE_AXES, picture
 
 TOLERANCE = 1e-9  # relative to the size of the answer (and absolute below 1)
 TIME_LIMIT_S = 60  # for all the cases together: a correct answer takes well under a second
@@ -154,27 +155,61 @@ def solution_path(exercise: Exercise) -> Path:
     return Path(str(resources.files("raster_edu.teaching.exercises.solutions").joinpath(name)))
 
 
+def _face(face_id) -> str:
+    return f"face {int(face_id)}" if face_id >= 0 else "no face"
+
+
+def _coverage_failure(exercise: Exercise, drawn, count: int) -> str | None:
+    """Why a coverage exercise that got every case right still draws other pixels than the
+    rasterizer (say, a rounding residue instead of an exact 0 on a tie), or None."""
+    student, reference, _ = drawn
+    differ = np.argwhere(student != reference)
+    if not len(differ):
+        return None
+    row, col = differ[0]
+    return (
+        f"{exercise.name}: right on all {count} cases, but {len(differ)} pixel(s) of the split square "
+        f"differ from the rasterizer's;\n  the first, column {col}, row {row} from the top: the rasterizer "
+        f"gives {_face(reference[row, col])}, yours {_face(student[row, col])}\n  hint: {exercise.hint}"
+    )
+
+
 def check(name: str, path: str | os.PathLike, figure: str | os.PathLike | None = None) -> tuple[bool, str]:
-    """Grade ``path`` on exercise ``name``; ``(correct, report)``. With ``figure`` also draw the
+    """Grade ``path`` on exercise ``name``; ``(correct, report)``. A coverage exercise must also
+    decide every pixel of its picture as the rasterizer does. With ``figure`` also draw the
     student's version beside the reference with the difference (written even when it is wrong)."""
     exercise = find(name)
+    drawn = None
     with _time_limit(TIME_LIMIT_S, f"exercise check: {Path(path).name}"):
         function = load_function(exercise, path)
         count, failure = grade(exercise, function)
-    if failure is None:
-        report = f"{exercise.name}: correct on all {count} cases"
-    else:
+        if (failure is None and exercise.name in COVERAGE) or figure is not None:
+            try:
+                drawn = picture(exercise.name, function, exercise.reference)
+            except TimeoutError:
+                raise ValueError(
+                    f"exercise check: {exercise.function} gave no answer within {TIME_LIMIT_S} s"
+                ) from None
+            except (Exception, SystemExit) as error:  # raised on an input outside the cases
+                raised = f"{type(error).__name__}: {error}"
+                raise ValueError(
+                    f"exercise check: {exercise.function} raised {raised} while drawing"
+                ) from None
+    if failure is not None:
         total = len(exercise.cases())
         report = f"{exercise.name}: wrong on case {count} of {total}:\n{failure.describe(exercise)}"
+    else:
+        report = _coverage_failure(exercise, drawn, count) if exercise.name in COVERAGE else None
+        report = report or f"{exercise.name}: correct on all {count} cases"
+    correct = report.startswith(f"{exercise.name}: correct")
     if figure is not None:
-        from raster_edu.teaching.exercises.pictures import CURVE_AXES, picture
         from raster_edu.teaching.plotting import exercise_figure, save_figure
 
-        student, reference, exact = picture(exercise.name, function, exercise.reference)
+        student, reference, exact = drawn
         labels = CURVE_AXES.get(exercise.name, ("sample", "value"))
         save_figure(exercise_figure(student, reference, exact, exercise.name, labels), figure)
         report += f"\nwrote {figure}"
-    return failure is None, report
+    return correct, report
 
 
 def template(exercise: Exercise, filename: str = "FILE.py") -> str:

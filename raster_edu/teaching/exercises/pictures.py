@@ -18,6 +18,7 @@ from raster_edu.render import render, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.shade.reflection import halfway
 
+COVERAGE = ("edge-function", "top-left")  # graded on their pictures too: 0 differing pixels
 SPLIT_SQUARE = {
     "image": {"width": 8, "height": 8},
     "camera": {"projection": "orthographic"},
