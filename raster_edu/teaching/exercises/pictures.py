@@ -16,7 +16,6 @@ import numpy as np
 from raster_edu.raster.edges import SUBPIXEL, edge_bias, edge_value, window_coordinates
 from raster_edu.render import render, transform_mesh
 from raster_edu.scene.schema import load_scene
-from raster_edu.shade.reflection import halfway
 
 COVERAGE = ("edge-function", "top-left")  # graded on their pictures too: 0 differing pixels
 SPLIT_SQUARE = {
@@ -32,7 +31,7 @@ SPHERE = {
 }
 LIGHT = np.array([0.5, 0.6, 0.62]) / np.linalg.norm([0.5, 0.6, 0.62])
 VIEWER = np.array([0.0, 0.0, 1.0])  # the orthographic camera looks down −z
-HALF = np.array(halfway(LIGHT, VIEWER))
+HALF = (LIGHT + VIEWER) / np.linalg.norm(LIGHT + VIEWER)  # plain numpy: no kernel compiles at import
 
 
 def coverage(edge, is_top_left) -> np.ndarray:
