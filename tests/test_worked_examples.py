@@ -14,6 +14,7 @@ from PIL import Image
 from raster_edu import load_scene, render
 from raster_edu.cli import main
 from raster_edu.shade import reflection
+from raster_edu.teaching.explain import explain
 from worked_examples import (
     EXAMPLES,
     ambient_diffuse,
@@ -22,6 +23,7 @@ from worked_examples import (
     material_parameters,
     phong_triangle,
     phong_vs_blinn,
+    raycast_sphere,
     view_triangle,
 )
 from worked_examples.evaluate import window_positions
@@ -489,8 +491,10 @@ def test_figure_writes_a_png(tmp_path, capsys):
     assert f"wrote {out}" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("name", sorted(EXAMPLES))
-def test_every_example_draws_its_figure_with_the_marked_points(name, tmp_path, capsys):
+@pytest.mark.parametrize(
+    "name", sorted(name for name, module in EXAMPLES.items() if hasattr(module, "views"))
+)
+def test_every_example_with_views_draws_its_figure_with_the_marked_points(name, tmp_path, capsys):
     out = tmp_path / f"{name}.png"
     assert main(["example", name, "--figure", str(out)]) == 0, capsys.readouterr().err
     with Image.open(out) as image:
@@ -502,3 +506,41 @@ def test_the_half_vector_can_be_more_than_90_degrees_from_the_normal():
     assert case["N_dot_L"] < 0 and case["angle_N_H_deg"] == pytest.approx(160.0)
     assert any("160°" in note for note in phong_vs_blinn.solve()["notes"])
     assert main(["example", "phong-vs-blinn", "--json"]) == 0
+
+
+def test_figure_for_an_example_without_geometry_is_an_error(tmp_path, capsys):
+    without = sorted(name for name, module in EXAMPLES.items() if not hasattr(module, "views"))
+    if not without:
+        pytest.skip("every example has views")
+    out = tmp_path / "none.png"
+    assert main(["example", without[0], "--figure", str(out)]) == 2
+    assert "has no geometry" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_raycast_sphere_solves_the_quadratic_and_lights_the_hit_like_the_tracer():
+    solution = raycast_sphere.solve()
+    distance = np.sqrt(30.0)  # |E − centre| for E = (1, 2, 5)
+    assert solution["t_near"] == pytest.approx(distance - 1.0)
+    assert solution["t_far"] == pytest.approx(distance + 1.0)
+    assert solution["discriminant"] == pytest.approx(1.0)  # r² for a ray through the centre
+    assert solution["t_tracer"] == pytest.approx(solution["t_near"], rel=1e-12)
+    np.testing.assert_allclose(solution["normal"], -solution["d"], atol=1e-12)
+    np.testing.assert_allclose(solution["hit"], np.array([1.0, 2.0, 5.0]) / distance, atol=1e-12)
+    terms = solution["renderer_terms"]
+    np.testing.assert_allclose(terms[0], solution["ambient"], atol=1e-12)
+    np.testing.assert_allclose(terms[1], solution["diffuse"], atol=1e-12)
+    np.testing.assert_allclose(terms[2], solution["specular"], atol=1e-12)
+    assert 0 < solution["N_dot_L"] < 1 and solution["specular"][0] > 0
+    # The ray tracer at the image's centre pixel traces this very ray.
+    tree = json.loads(explain(raycast_sphere.scene(), 16, 16).to_json())
+    primary = tree["rays"][0]
+    assert primary["hit"]["t"] == pytest.approx(solution["t_near"] - primary_offset(primary), abs=1e-9)
+    np.testing.assert_allclose(primary["hit"]["point"], solution["hit"], atol=1e-9)
+    np.testing.assert_allclose(primary["hit"]["local"], solution["color"], atol=1e-9)
+    np.testing.assert_allclose(tree["color"], solution["color_renderer"], atol=1e-6)
+
+
+def primary_offset(primary) -> float:
+    """How far from the eye a primary ray starts: on the near plane (0.1 along the view axis)."""
+    return float(np.linalg.norm(np.array(primary["origin"]) - np.array([1.0, 2.0, 5.0])))
