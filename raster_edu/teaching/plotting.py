@@ -1,14 +1,19 @@
 """Figures with matplotlib — the one module of the package that imports it (with the viewer).
 
 Every function returns a :class:`matplotlib.figure.Figure` built without pyplot's global state,
-so it works under the Agg backend, in scripts and in Jupyter (where a Figure displays itself).
+so it works under the Agg backend and in scripts. Jupyter draws a Figure only through pyplot's
+inline backend, so when this module is imported inside a notebook kernel it teaches IPython to
+show any Figure as a PNG (:func:`register_notebook_display`); a cell ending in a Figure then
+shows it, and :func:`show_in_notebook` shows one from the middle of a cell.
 The images come from :func:`raster_edu.render`; the curves from the reflection models
 themselves (:func:`raster_edu.shade.reflection.reflection_factors`), never from a copy of an equation.
 """
 
 from __future__ import annotations
 
+import io
 import os
+import sys
 import textwrap
 
 import numpy as np
@@ -17,9 +22,10 @@ from matplotlib.ticker import MaxNLocator
 from tqdm.auto import tqdm
 
 from raster_edu.core.images import atomic_path
+from raster_edu.raster import clipping
 from raster_edu.raster.edges import SUBPIXEL, window_coordinates
-from raster_edu.raster.rasterize import rasterize
-from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
+from raster_edu.raster.rasterize import classify, rasterize
+from raster_edu.render import Frame, apply_overrides, render, scene_lighting, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.scene.validation import as_int
 from raster_edu.shade.lighting import M_KD, M_KS, M_PARAMS
@@ -28,7 +34,7 @@ from raster_edu.teaching.energy import directional_albedo
 from raster_edu.teaching.matching import LOBES, model_lobe, switch_model
 
 DEFAULT_VALUES = {
-    "shading": ["lambert", "gouraud", "phong"],
+    "shading": ["flat", "gouraud", "phong"],
     # One of each family: diffuse only, the empirical lobes, a microfacet model, rough diffuse.
     "model": ["lambert", "phong", "blinn-phong", "gaussian", "cook-torrance", "oren-nayar"],
 }
@@ -302,15 +308,15 @@ def sweep_grid(scene, key: str, values, rows: str = "model", row_values=None, **
 
 def tessellation_errors(scene, subdivisions=range(0, 6)) -> dict:
     """Mean absolute error of flat and Gouraud shading against Phong on icospheres of growing
-    triangle count. Returns ``{"triangles": [...], "lambert": [...], "gouraud": [...]}``."""
+    triangle count. Returns ``{"triangles": [...], "flat": [...], "gouraud": [...]}``."""
     scene = load_scene(scene)
-    result: dict = {"triangles": [], "lambert": [], "gouraud": []}
+    result: dict = {"triangles": [], "flat": [], "gouraud": []}
     for level in tqdm(list(subdivisions), desc="tessellation", leave=False):
         variant = scene.with_values({"mesh": {"primitive": "icosphere", "subdivisions": level}})
         phong = render(variant, shading="phong")
         covered = phong.face_id >= 0
         result["triangles"].append(len(variant.build_mesh().faces))
-        for mode in ("lambert", "gouraud"):
+        for mode in ("flat", "gouraud"):
             error = np.abs(render(variant, shading=mode).color - phong.color)[covered]
             result[mode].append(float(error.mean()))
     return result
@@ -336,7 +342,7 @@ def tessellation_sweep(scene, subdivisions=range(0, 6), **overrides) -> Figure:
     errors = tessellation_errors(apply_overrides(load_scene(scene), overrides), subdivisions)
     figure = Figure(figsize=(5.5, 4), layout="constrained")
     ax = figure.subplots()
-    for mode, marker in (("lambert", "o"), ("gouraud", "s")):
+    for mode, marker in (("flat", "o"), ("gouraud", "s")):
         ax.loglog(errors["triangles"], errors[mode], marker=marker, label=f"{mode} vs phong")
     ax.set_xlabel("triangles in the sphere")
     ax.set_ylabel("mean |difference| per covered pixel")
@@ -346,12 +352,20 @@ def tessellation_sweep(scene, subdivisions=range(0, 6), **overrides) -> Figure:
     return figure
 
 
-def brdf_lobe(scene, model: str, incidence_deg: float = 45.0, samples: int = 361) -> tuple:
-    """Reflected amount ``kd·diffuse + ks·specular`` in the plane of incidence.
+LOBE_PARTS = {"specular": "ks·specular", "diffuse": "kd·diffuse", "both": "kd·diffuse + ks·specular"}
+
+
+def brdf_lobe(
+    scene, model: str, incidence_deg: float = 45.0, samples: int = 361, part: str = "both"
+) -> tuple:
+    """Reflected amount in the plane of incidence: ``kd·diffuse + ks·specular`` (``part="both"``),
+    or one of the two terms (``"specular"``, ``"diffuse"``).
 
     Returns ``(angles, values)``: outgoing angles from the normal in radians, in ``[−π/2, π/2]``
     (positive on the mirror side), for light arriving ``incidence_deg`` from the normal.
     """
+    if part not in LOBE_PARTS:
+        raise ValueError(f"brdf_lobe.part: {part!r} is not one of {', '.join(LOBE_PARTS)}")
     scene = load_scene(scene).with_values({"render.model": model})
     material = scene_lighting(scene).material
     theta_i = np.radians(incidence_deg)
@@ -359,32 +373,45 @@ def brdf_lobe(scene, model: str, incidence_deg: float = 45.0, samples: int = 361
     l = np.array([-np.sin(theta_i), 0.0, np.cos(theta_i)])
     angles = np.linspace(-np.pi / 2, np.pi / 2, samples)
     values = np.empty(samples)
+    kd = material[M_KD] if part != "specular" else 0.0
+    ks = material[M_KS] if part != "diffuse" else 0.0
     for k, theta_o in enumerate(angles):
         v = np.array([np.sin(theta_o), 0.0, np.cos(theta_o)])
         diffuse, specular = reflection_factors(MODELS[model], n, l, v, material[M_PARAMS:])
-        values[k] = material[M_KD] * diffuse + material[M_KS] * specular
+        values[k] = kd * diffuse + ks * specular
     return angles, values
 
 
-def brdf_figure(scene, models=("phong", "blinn-phong"), incidence_deg: float = 45.0, **overrides) -> Figure:
-    """For each model: its lobe (polar, plane of incidence) above its render of the scene."""
+def brdf_figure(
+    scene, models=("phong", "blinn-phong"), incidence_deg: float = 45.0, part: str = "specular", **overrides
+) -> Figure:
+    """For each model: its lobe (polar, plane of incidence; ``part`` as in :func:`brdf_lobe`)
+    above its render of the scene. All lobes share one radial scale, so their sizes compare; the
+    angle ticks read degrees from the normal on either side (the light's side to the left)."""
     scene = apply_overrides(load_scene(scene), overrides)
-    figure = Figure(figsize=(3.6 * len(models), 7.0), layout="constrained")
-    for k, model in enumerate(models):
+    lobes = [brdf_lobe(scene, model, incidence_deg, part=part) for model in models]
+    top = max(float(values.max()) for _, values in lobes) * 1.05 or 1.0
+    figure = Figure(figsize=(3.6 * len(models), 7.4), layout="constrained")
+    for k, (model, (angles, values)) in enumerate(zip(models, lobes)):
         polar = figure.add_subplot(2, len(models), k + 1, projection="polar")
-        angles, values = brdf_lobe(scene, model, incidence_deg)
-        polar.plot(angles, values, color="tab:red")
-        polar.plot([-np.radians(incidence_deg)] * 2, [0, values.max()], color="gold", label="to light")
+        polar.plot(angles, values, color="tab:red", label=LOBE_PARTS[part])
+        polar.plot([-np.radians(incidence_deg)] * 2, [0, top], color="gold", lw=2, label="to the light")
         polar.set_theta_zero_location("N")
         polar.set_thetamin(-90)
         polar.set_thetamax(90)
-        polar.set_title(f"{model}, light at {incidence_deg:g}°")
+        # Positive angles (the mirror side) to the right, ticks in degrees from N on both sides.
+        polar.set_theta_direction(-1)
+        ticks = range(-90, 91, 45)
+        polar.set_thetagrids(ticks, labels=[f"{abs(t)}°" for t in ticks])
+        polar.set_ylim(0, top)
         polar.yaxis.set_major_locator(MaxNLocator(3))  # few radial labels: they share one line
         polar.tick_params(axis="y", labelsize="x-small")
-        polar.legend(loc="lower left", fontsize="small")
+        polar.set_title(f"{model}\nlight {incidence_deg:g}° from N (left)", fontsize="medium")
+        polar.legend(loc="lower center", bbox_to_anchor=(0.5, -0.25), fontsize="small", ncol=2)
         ax = figure.add_subplot(2, len(models), len(models) + k + 1)
         ax.imshow(render(scene.with_values({"render.model": model})).color, interpolation="nearest")
         ax.set_axis_off()
+    figure.suptitle(f"reflected {LOBE_PARTS[part]} against the viewing angle, one radial scale for all")
     return figure
 
 
@@ -425,15 +452,19 @@ def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figu
     return figure
 
 
-def coverage_figure(scene, **overrides) -> Figure:
+def coverage_figure(scene, title: str | None = None, **overrides) -> Figure:
     """The pixel grid with the window-space triangles drawn over it and every pixel centre
-    coloured by the face the rasterizer gave it — for small images (a few dozen pixels)."""
+    coloured by the face the rasterizer gave it — for small images (a few dozen pixels).
+
+    Centres that lie exactly on an edge (an edge function of 0: the ties of the top-left rule)
+    are ringed in red; each still belongs to exactly one triangle.
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     width, height = scene.size
     geometry = transform_mesh(scene)
     fragments = rasterize(geometry.vertices_clip, geometry.faces, width, height)
     x, y, _, _ = window_coordinates(geometry.vertices_clip, width, height)
-    figure = Figure(figsize=(6, 6 * height / width), layout="constrained")
+    figure = Figure(figsize=(6, 6 * height / width + 0.5), layout="constrained")
     ax = figure.subplots()
     palette = np.array(
         [[0.85, 0.85, 0.85], *[np.roll([0.9, 0.45, 0.1], k) for k in range(3)], [0.3, 0.6, 0.3]]
@@ -445,15 +476,121 @@ def coverage_figure(scene, **overrides) -> Figure:
     for face in geometry.faces:
         corners = np.append(face, face[0])
         ax.plot(x[corners] / SUBPIXEL, y[corners] / SUBPIXEL, color="black", lw=1.2)
-    centres = np.arange(width) + 0.5, np.arange(height) + 0.5
-    cx, cy = np.meshgrid(*centres)
-    ax.scatter(cx, cy[::-1], s=6, c=np.where(ids.ravel() >= 0, "black", "white"), edgecolors="gray", lw=0.3)
+    cx, cy = np.meshgrid(np.arange(width) + 0.5, np.arange(height)[::-1] + 0.5)
+    ax.scatter(cx, cy, s=6, c=np.where(ids.ravel() >= 0, "black", "white"), edgecolors="gray", lw=0.3)
+    ties = _centres_on_an_edge(x, y, geometry.faces, cx * SUBPIXEL, cy * SUBPIXEL)
+    if ties.any():
+        ax.scatter(
+            cx[ties], cy[ties], s=60, facecolors="none", edgecolors="red", lw=1.2, label="centre on an edge"
+        )
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     ax.set_xticks(range(width + 1), minor=True)
     ax.set_yticks(range(height + 1), minor=True)
     ax.grid(True, which="minor", color="gray", lw=0.3)
     ax.set_xlim(0, width)
     ax.set_ylim(0, height)
-    ax.set_title("pixel centres inside a triangle (black dots) take its colour")
+    ax.set_xlabel("window x (pixels)")
+    ax.set_ylabel("window y (pixels, up)")
+    ax.set_title(title or "pixel centres inside a triangle (black dots) take its colour")
+    return figure
+
+
+def _centres_on_an_edge(x, y, faces, px, py) -> np.ndarray:
+    """Which centres (fixed-point ``px``, ``py``) make some edge function exactly 0 within the
+    edge's extent — the ties the top-left rule decides. Integers: the test is exact."""
+    ties = np.zeros(px.shape, dtype=bool)
+    px, py = px.astype(np.int64), py.astype(np.int64)
+    for face in faces:
+        for a, b in ((face[0], face[1]), (face[1], face[2]), (face[2], face[0])):
+            value = (x[b] - x[a]) * (py - y[a]) - (y[b] - y[a]) * (px - x[a])
+            inside = (np.minimum(x[a], x[b]) <= px) & (px <= np.maximum(x[a], x[b]))
+            inside &= (np.minimum(y[a], y[b]) <= py) & (py <= np.maximum(y[a], y[b]))
+            ties |= (value == 0) & inside
+    return ties
+
+
+def clipping_top_view(scene, **overrides) -> Figure:
+    """The scene's triangles seen from above in view space (the camera at the origin looking
+    along −z, drawn upwards): faces drawn whole, faces rejected, and the pieces the clipper keeps
+    of the faces it cuts, with the view volume's sides, the guard band and the near plane. Two
+    panels: the whole mesh, and a close-up of the eye (where the near plane cuts)."""
+    scene = apply_overrides(load_scene(scene), overrides)
+    geometry = transform_mesh(scene)
+    projection = scene.projection_matrix()
+    to_view = np.linalg.inv(projection)
+    verdict = classify(geometry.vertices_clip, geometry.faces)
+    cut = np.flatnonzero(verdict == clipping.CLIP).astype(np.int32)
+    pieces_clip, _, _ = clipping.clip_faces(
+        geometry.vertices_clip, geometry.faces, cut, clipping.NEAR_AND_GUARD
+    )
+    vertices_view = geometry.vertices_clip @ to_view.T
+    pieces_view = pieces_clip @ to_view.T
+    figure = Figure(figsize=(11, 5.4), layout="constrained")
+    extent = float(np.abs(vertices_view[:, [0, 2]]).max()) * 1.05
+    near = scene.camera["near"]
+    for ax, half in zip(figure.subplots(1, 2), (extent, 12 * near)):
+        styles = {clipping.DRAW: ("tab:green", 0.35), clipping.REJECT: ("lightgray", 0.0)}
+        for face, kind in zip(geometry.faces, verdict):
+            corners = vertices_view[np.append(face, face[0])]
+            colour, alpha = styles.get(kind, ("tab:orange", 0.0))
+            ax.plot(
+                corners[:, 0],
+                corners[:, 2],
+                color=colour,
+                lw=0.8,
+                linestyle="--" if kind == clipping.CLIP else "-",
+            )
+            if alpha:
+                ax.fill(corners[:, 0], corners[:, 2], color=colour, alpha=alpha, lw=0)
+        for k in range(0, len(pieces_view), 3):
+            ax.fill(
+                pieces_view[k : k + 3, 0], pieces_view[k : k + 3, 2], color="tab:orange", alpha=0.5, lw=0.5
+            )
+        depth = np.array([0.0, -2 * half])
+        for sign in (-1, 1):
+            ax.plot(sign * -depth / projection[0, 0], depth, color="black", lw=1)
+            ax.plot(
+                sign * clipping.GUARD * -depth / projection[0, 0], depth, color="black", lw=0.8, linestyle=":"
+            )
+        near_half = near / projection[0, 0]
+        ax.plot([-near_half, near_half], [-near, -near], color="red", lw=2)
+        ax.plot(0, 0, marker="o", color="black")
+        ax.set_xlim(-half, half)
+        ax.set_ylim(-half, half)
+        ax.set_aspect("equal")
+        ax.set_xlabel("view x")
+        ax.set_ylabel("view z (the camera looks up the page, along −z)")
+    figure.axes[0].set_title(
+        "from above: drawn (green), rejected (grey),\ncut (dashed orange) and the kept pieces (orange)"
+    )
+    figure.axes[1].set_title(
+        "close to the eye: the near plane (red);\nsolid: the view volume's sides, dotted: the guard band in x"
+    )
+    return figure
+
+
+def normals_figure(scene, **overrides) -> Figure:
+    """The unit normals Phong shading uses at each pixel as colours, ``(N + 1)/2`` (x → red,
+    y → green, z → blue), beside a key: the colour of every direction of the hemisphere that
+    faces the camera (+z), seen from the camera."""
+    scene = apply_overrides(load_scene(scene), overrides)
+    image = render(
+        scene.with_values({"render.shading": "phong", "image.background": [0.0, 0.0, 0.0]}), output="normals"
+    ).color
+    figure = Figure(figsize=(9.0, 4.6), layout="constrained")
+    left, right = figure.subplots(1, 2, width_ratios=[1.4, 1])
+    left.imshow(image, interpolation="nearest")
+    left.set_title("interpolated unit normals N as colours (N + 1)/2")
+    left.set_axis_off()
+    side = np.linspace(-1.0, 1.0, 201)
+    x, y = np.meshgrid(side, side[::-1])
+    inside = x * x + y * y <= 1.0
+    z = np.sqrt(np.clip(1.0 - x * x - y * y, 0.0, 1.0))
+    key = np.where(inside[..., None], (np.stack([x, y, z], axis=-1) + 1.0) / 2.0, 1.0)
+    right.imshow(key, extent=(-1, 1, -1, 1), interpolation="nearest")
+    right.set_xlabel("N.x  (red: 0 at −1, 1 at +1)")
+    right.set_ylabel("N.y  (green)")
+    right.set_title("key: the normals facing the camera\n(blue = N.z, largest at the centre)")
     return figure
 
 
@@ -486,6 +623,57 @@ def buffers_figure(frame, title: str = "") -> Figure:
     axes[2].set_title("face id")
     for ax in axes:
         ax.set_axis_off()
+    return figure
+
+
+def _notebook_shell():
+    """The running IPython kernel's shell, or None in a script or a terminal IPython (where a
+    PNG cannot be shown). IPython is looked up, never imported: scripts do not pay for it."""
+    ipython = sys.modules.get("IPython")
+    shell = ipython.get_ipython() if ipython is not None else None
+    return shell if getattr(shell, "kernel", None) is not None else None
+
+
+def figure_png(figure: Figure, dpi: int = 100) -> bytes:
+    """The figure rendered to PNG bytes, as :func:`save_figure` would write it."""
+    buffer = io.BytesIO()
+    figure.savefig(buffer, dpi=dpi, format="png")
+    return buffer.getvalue()
+
+
+def register_notebook_display() -> bool:
+    """In a notebook kernel, show every :class:`Figure` as a PNG (True if there is a kernel)."""
+    shell = _notebook_shell()
+    if shell is not None:
+        shell.display_formatter.formatters["image/png"].for_type(Figure, figure_png)
+    return shell is not None
+
+
+def show_in_notebook(figure: Figure) -> None:
+    """Display ``figure`` in the current cell's output when running in a notebook; a no-op in a
+    script."""
+    if register_notebook_display():
+        from IPython.display import display
+
+        display(figure)
+
+
+def show(what, title: str | None = None, **overrides) -> Figure:
+    """A one-line look at a render: ``raster_edu.show("teapot", shading="gouraud")``.
+
+    ``what`` is a :class:`raster_edu.Frame` or anything :func:`raster_edu.render` accepts (a
+    scene, a dict, a TOML path or an example scene's name; ``overrides`` go to render). Returns
+    the image in a Figure with its pixel axes (column from the left, row from the top, as
+    ``frame.color[row, col]``), so a notebook cell ending in ``show(...)`` draws it.
+    """
+    frame = what if isinstance(what, Frame) else render(what, **overrides)
+    height, width = frame.face_id.shape
+    figure = Figure(figsize=(5.0, 5.0 * min(height / width, 1.5) + 0.4), layout="constrained")
+    ax = figure.subplots()
+    ax.imshow(frame.color, interpolation="nearest")
+    ax.set_xlabel("column")
+    ax.set_ylabel("row")
+    ax.set_title(title or repr(frame), fontsize="small")
     return figure
 
 
@@ -557,4 +745,58 @@ def annotated_render(panels, title: str | None = None) -> Figure:
         ax.set_axis_off()
     if title:
         figure.suptitle(title)
+    return figure
+
+
+register_notebook_display()
+
+
+def exercise_figure(
+    student: np.ndarray, reference: np.ndarray, exact: bool, title: str, axes_labels=("sample", "value")
+) -> Figure:
+    """A student's picture beside the reference and their difference (``raster-edu exercise
+    check --figure``). ``exact`` pictures are face ids (coverage: every differing pixel counts);
+    the others are values, ``(n,)`` curves (``axes_labels`` names their x and y) or ``(H, W)`` /
+    ``(H, W, 3)`` images."""
+    if student.ndim == 1:
+        figure = Figure(figsize=(9, 3.6), layout="constrained")
+        left, right = figure.subplots(1, 2)
+        left.plot(reference, color="black", lw=3, alpha=0.4, label="reference")
+        left.plot(student, color="tab:red", label="yours")
+        left.set_xlabel(axes_labels[0])
+        left.set_ylabel(axes_labels[1])
+        left.legend()
+        right.plot(student - reference, color="tab:red")
+        right.set_title(f"yours − reference (max |difference| {np.abs(student - reference).max():.3g})")
+        right.set_xlabel(axes_labels[0])
+        figure.suptitle(title)
+        return figure
+    figure = Figure(figsize=(11, 3.9), layout="constrained")
+    axes = figure.subplots(1, 3)
+    if exact:
+        differ = student != reference
+        shown = [np.where(ids >= 0, ids % 10, np.nan) for ids in (student, reference)]
+        for ax, image, name in zip(axes, shown, ("yours", "the rasterizer's")):
+            ax.imshow(image, cmap="tab10", vmin=0, vmax=9, interpolation="nearest")
+            ax.set_title(f"{name}: face per pixel")
+        axes[2].imshow(differ, cmap="Reds", vmin=0, vmax=1, interpolation="nearest")
+        axes[2].set_title(f"{int(differ.sum())} differing pixels")
+    else:
+        difference = np.abs(student - reference)
+        if difference.ndim == 3:
+            difference = difference.max(axis=2)
+        limit = max(float(np.abs(reference).max()), float(np.abs(student).max()), 1e-12)
+        for ax, image, name in zip(axes, (student, reference), ("yours", "reference")):
+            ax.imshow(
+                np.clip(image / limit, 0, 1),
+                cmap="gray" if image.ndim == 2 else None,
+                interpolation="nearest",
+            )
+            ax.set_title(name)
+        heat = axes[2].imshow(difference, cmap="magma", interpolation="nearest")
+        axes[2].set_title(f"|difference|, max {difference.max():.3g}")
+        figure.colorbar(heat, ax=axes[2], shrink=0.8)
+    for ax in axes:
+        ax.set_axis_off()
+    figure.suptitle(title)
     return figure
