@@ -337,7 +337,26 @@ def _cached_file(path: str, mtime: float) -> meshes.Mesh:
 def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     """A validated :class:`Scene` from a TOML file path, the name of an example scene that ships
     with the package (``"teapot"``; :func:`raster_edu.scene.bundled.bundled_scenes`), a dict, or
-    a Scene (returned as is). A file of that name in the current folder comes first."""
+    a Scene (returned as is). A file of that name in the current folder comes first.
+
+    Parameters
+    ----------
+    source : str, os.PathLike, Mapping or Scene
+        A ``.toml`` scene file, a bundled scene's name, a dict of the same shape (``{}`` is the
+        default scene), or a Scene.
+    base_dir : str or os.PathLike, optional
+        The folder mesh files are found in (default: the scene file's folder, or ``"."``).
+
+    Returns
+    -------
+    Scene
+        Every key present, every value checked.
+
+    Raises
+    ------
+    ValueError
+        For an unknown key or a bad value, naming the key (``material.shininess: -1.0 must be >= 0``).
+    """
     if isinstance(source, Scene):
         return source
     if isinstance(source, str) and not os.path.exists(source) and bundled_scene(source) is not None:

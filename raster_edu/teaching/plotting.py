@@ -308,7 +308,15 @@ def sweep_grid(scene, key: str, values, rows: str = "model", row_values=None, **
 
 def tessellation_errors(scene, subdivisions=range(0, 6)) -> dict:
     """Mean absolute error of flat and Gouraud shading against Phong on icospheres of growing
-    triangle count. Returns ``{"triangles": [...], "flat": [...], "gouraud": [...]}``."""
+    triangle count. Returns ``{"triangles": [...], "flat": [...], "gouraud": [...]}``.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    subdivisions : iterable of int, default range(0, 6)
+        Icosphere subdivision levels.
+    """
     scene = load_scene(scene)
     result: dict = {"triangles": [], "flat": [], "gouraud": []}
     for level in tqdm(list(subdivisions), desc="tessellation", leave=False):
@@ -363,6 +371,19 @@ def brdf_lobe(
 
     Returns ``(angles, values)``: outgoing angles from the normal in radians, in ``[−π/2, π/2]``
     (positive on the mirror side), for light arriving ``incidence_deg`` from the normal.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    model : str
+        A reflection model's name.
+    incidence_deg : float, default 45.0
+        The light's angle from the normal.
+    samples : int, default 361
+        Outgoing angles sampled.
+    part : str, default "both"
+        ``"both"``, ``"diffuse"`` or ``"specular"``: which term to trace.
     """
     if part not in LOBE_PARTS:
         raise ValueError(f"brdf_lobe.part: {part!r} is not one of {', '.join(LOBE_PARTS)}")
@@ -387,7 +408,26 @@ def brdf_figure(
 ) -> Figure:
     """For each model: its lobe (polar, plane of incidence; ``part`` as in :func:`brdf_lobe`)
     above its render of the scene. All lobes share one radial scale, so their sizes compare; the
-    angle ticks read degrees from the normal on either side (the light's side to the left)."""
+    angle ticks read degrees from the normal on either side (the light's side to the left).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    models : sequence of str, default ("phong", "blinn-phong")
+        One column per reflection model.
+    incidence_deg : float, default 45.0
+        The light's angle from the normal for the lobes.
+    part : str, default "specular"
+        Which term the lobes show (as for :func:`brdf_lobe`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     lobes = [brdf_lobe(scene, model, incidence_deg, part=part) for model in models]
     top = max(float(values.max()) for _, values in lobes) * 1.05 or 1.0
@@ -458,6 +498,20 @@ def coverage_figure(scene, title: str | None = None, **overrides) -> Figure:
 
     Centres that lie exactly on an edge (an edge function of 0: the ties of the top-left rule)
     are ringed in red; each still belongs to exactly one triangle.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    title : str, optional
+        The figure's title.
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     width, height = scene.size
@@ -513,7 +567,20 @@ def clipping_top_view(scene, **overrides) -> Figure:
     """The scene's triangles seen from above in view space (the camera at the origin looking
     along −z, drawn upwards): faces drawn whole, faces rejected, and the pieces the clipper keeps
     of the faces it cuts, with the view volume's sides, the guard band and the near plane. Two
-    panels: the whole mesh, and a close-up of the eye (where the near plane cuts)."""
+    panels: the whole mesh, and a close-up of the eye (where the near plane cuts).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     geometry = transform_mesh(scene)
     projection = scene.projection_matrix()
@@ -572,7 +639,20 @@ def clipping_top_view(scene, **overrides) -> Figure:
 def normals_figure(scene, **overrides) -> Figure:
     """The unit normals Phong shading uses at each pixel as colours, ``(N + 1)/2`` (x → red,
     y → green, z → blue), beside a key: the colour of every direction of the hemisphere that
-    faces the camera (+z), seen from the camera."""
+    faces the camera (+z), seen from the camera.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     image = render(
         scene.with_values({"render.shading": "phong", "image.background": [0.0, 0.0, 0.0]}), output="normals"
