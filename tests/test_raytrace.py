@@ -47,6 +47,42 @@ def test_primary_visibility_depth_and_colour_match_the_rasterizer_on_the_benchma
     assert faces >= 0.999 and depth >= 0.999 and color >= 0.999
 
 
+def test_visibility_matches_on_a_scene_of_several_objects():
+    material = {"color": [0.6, 0.6, 0.3], "ks": 0.4}
+    scene = {
+        **{k: v for k, v in bench_scene(256).items() if k not in ("mesh", "material")},
+        "camera": {"eye": [0.4, 1.2, 4.0]},
+        "objects": [
+            {"primitive": "teapot", "scale": 0.5, "translate": [-0.6, 0.0, 0.0], "material": material},
+            {"primitive": "cube", "size": 0.8, "translate": [0.7, 0.0, -0.3], "material": material},
+            {"primitive": "icosphere", "subdivisions": 4, "radius": 0.4, "translate": [0.1, 0.5, 0.8]},
+        ],
+    }
+    scene["objects"][2]["material"] = material
+    rastered = raster_edu.render(scene)
+    traced = raster_edu.render(scene, method="raytrace")
+    assert set(np.unique(traced.object_id)) == {-1, 0, 1, 2}
+    assert (traced.object_id == rastered.object_id).mean() >= 0.999
+    faces, depth, color = agreement(traced, rastered)
+    assert faces >= 0.995 and depth >= 0.995 and color >= 0.995
+
+
+def test_objects_may_be_analytic_shapes_with_their_own_materials():
+    scene = {
+        **{k: v for k, v in bench_scene(96).items() if k not in ("mesh", "material")},
+        "objects": [
+            {"shape": "plane", "translate": [0.0, -0.5, 0.0], "material": {"reflectivity": 0.5}},
+            {"shape": "sphere", "radius": 0.5, "material": {"color": [0.2, 0.8, 0.2], "model": "lambert"}},
+        ],
+        "render": {"method": "raytrace"},
+    }
+    frame = raster_edu.render(scene)
+    assert set(np.unique(frame.object_id)) == {-1, 0, 1}
+    assert set(np.unique(frame.face_id)) == {-1, 0}  # one id per analytic shape
+    sphere = frame.object_id == 1
+    assert frame.color[sphere][:, 1].mean() > 2 * frame.color[sphere][:, 0].mean()  # green
+
+
 @pytest.mark.parametrize("mesh", [{"primitive": "torus_knot"}, {"primitive": "teapot"}])
 def test_visibility_matches_with_an_orthographic_camera_and_other_meshes(mesh):
     scene = {
@@ -92,8 +128,7 @@ def test_a_mirror_shows_what_rasterizing_the_mirrored_object_shows():
     scene = raster_edu.load_scene(base)
     objects = mirror_objects(scene, scene.build_mesh())
     color, fragments = trace_scene(scene, objects)
-    plane_id = int(fragments.face_id.max())
-    on_mirror = fragments.face_id == plane_id
+    on_mirror = fragments.face_id == 0  # the plane is the first object: face id 0
     mirrored = {
         **base,
         "mesh": {**base["mesh"], "translate": [0.0, -0.7, 0.0], "scale": [1.0, -1.0, 1.0]},

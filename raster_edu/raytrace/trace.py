@@ -13,12 +13,11 @@ from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.optics import FRESNEL_EXACT, FRESNEL_SCHLICK
-from raster_edu.raytrace.tracer import LOG_WIDTH, RAY_WIDTH, trace_rows
+from raster_edu.raytrace.tracer import G_FACE, LOG_WIDTH, RAY_WIDTH, trace_rows
 from raster_edu.raytrace.world import TracedObject, World, build_world, scene_objects
 from raster_edu.scene.schema import Scene, light_output_index
 from raster_edu.shade import views
 from raster_edu.shade.lighting import OUT_COLOR, OUT_RADIANCE, pack_lights
-from raster_edu.shade.reflection import MODELS
 
 ROW_CHUNK = 4  # image rows per unit of parallel work (a ray costs more than a fragment)
 SCRATCH_ROW = 16  # doubles per row of the lighting scratch: chunks never share a cache line
@@ -52,7 +51,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
     world = build_world(scene_objects(scene) if objects is None else objects, render["model"])
     output = views.kernel_output(render, clamp)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(render["output"]))
-    lighting = (MODELS[render["model"]], ambient, lights, output, bool(render["shadows"]))
+    lighting = (ambient, lights, output, bool(render["shadows"]))
     k = int(round(np.sqrt(render["samples"])))
     options = (
         k,
@@ -98,7 +97,12 @@ def trace_scene(scene: Scene, objects: list[TracedObject] | None = None, clamp: 
     (color, depth, face_id, bary), _ = _run(
         tracing, range(scene.size[1]), 0, scene.size[0], np.zeros((0, LOG_WIDTH))
     )
-    return color, Fragments(face_id, depth, bary)
+    return color, Fragments(frame_ids(tracing.world, face_id), depth, bary)
+
+
+def frame_ids(world: World, face_id: np.ndarray) -> np.ndarray:
+    """Kernel face ids (−1: nothing) as the frame's face ids (:attr:`World.frame_ids`)."""
+    return np.where(face_id >= 0, world.frame_ids[np.maximum(face_id, 0)], -1).astype(np.int32)
 
 
 def trace_pixel(scene: Scene, column: int, row: int, objects: list[TracedObject] | None = None):
@@ -112,5 +116,9 @@ def trace_pixel(scene: Scene, column: int, row: int, objects: list[TracedObject]
     if not (0 <= column < width and 0 <= row < height):
         raise ValueError(f"pixel: ({column}, {row}) is outside the {width}x{height} image")
     log = np.zeros((MAX_LOG, LOG_WIDTH))
-    (color, depth, face_id, bary), rays = _run(prepare(scene, objects), range(row, row + 1), column, 1, log)
-    return log[: min(rays, MAX_LOG)], color, Fragments(face_id, depth, bary)
+    tracing = prepare(scene, objects)
+    (color, depth, face_id, bary), rays = _run(tracing, range(row, row + 1), column, 1, log)
+    log = log[: min(rays, MAX_LOG)]
+    hit = log[:, G_FACE] >= 0
+    log[hit, G_FACE] = tracing.world.frame_ids[log[hit, G_FACE].astype(np.int64)]
+    return log, color, Fragments(frame_ids(tracing.world, face_id), depth, bary)

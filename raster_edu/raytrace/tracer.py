@@ -33,7 +33,7 @@ from numba import njit
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.optics import fresnel_weight, mirror, refract
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, transmittance, window_depth
-from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_REFLECTIVITY, O_TRANSPARENCY
+from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_MODEL, O_REFLECTIVITY, O_TRANSPARENCY
 from raster_edu.shade.lighting import add_light, ambient_term, light_sample, output_of_terms
 from raster_edu.shade.reflection import dot
 
@@ -72,9 +72,10 @@ def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
 
     A shadow ray starts a hair off the surface (``offset``, on the light's side of the true
     surface) so that it does not hit the surface it starts on."""
-    model, ambient, lights, output, shadows_on = lighting
-    materials, offset = world[12], world[15]
+    ambient, lights, output, shadows_on = lighting
+    materials, optics, offset = world[12], world[13], world[15]
     material = materials[row]
+    model = int(optics[row, O_MODEL])  # each object may have its own reflection model
     ambient_term(material, ambient, terms)
     for i in range(lights.shape[0]):
         light = lights[i]

@@ -14,6 +14,10 @@ SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", 
 RASTERIZERS = ("barycentric", "scanline")
 INTERPOLATIONS = ("perspective", "affine")
 TONE_MAPPINGS = ("none", "reinhard")
+# How the picture is made: the rasterizer's local lighting, or global illumination by radiosity.
+METHODS = ("raster", "radiosity", "raytrace")
+RADIOSITY_SOLVERS = ("gauss-seidel", "progressive")
+RADIOSITY_DISPLAYS = ("gouraud", "flat")
 
 # Reflection models: name -> the id the kernels switch on (raster_edu.shade.reflection).
 MODELS = {
@@ -51,8 +55,6 @@ DISTRIBUTIONS = {"beckmann": 0, "ggx": 1}
 GEOMETRIES = {"cook-torrance": 0, "smith-ggx": 1}
 DENOMINATORS = {"pi": 0, "four": 1}
 
-# How a frame is made: the rasterizer, or rays (raster_edu.raytrace).
-METHODS = ("raster", "raytrace")
 # The ray tracer's Fresnel weight of a transparent surface (raster_edu.shade.microfacet).
 FRESNEL = ("exact", "schlick")
 # Analytic shapes a [mesh] table may be (raster_edu.scene.shapes).
