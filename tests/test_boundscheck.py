@@ -31,6 +31,12 @@ SUBSET = [
     "tests/test_shadows.py",
     "tests/test_views.py",
     "tests/test_reflection.py::test_every_model_renders_in_every_shading_mode",
+    # the ray tracer: the BVH build and traversal, mirrors, glass, shadow rays, several objects
+    "tests/test_bvh.py",
+    "tests/test_raytrace.py::test_a_mirror_shows_what_rasterizing_the_mirrored_object_shows",
+    "tests/test_raytrace.py::test_total_internal_reflection_starts_at_the_critical_angle",
+    "tests/test_raytrace.py::test_supersampling_is_deterministic_and_smooths_the_outline",
+    "tests/test_raytrace.py::test_objects_may_be_analytic_shapes_with_their_own_materials",
 ]
 
 

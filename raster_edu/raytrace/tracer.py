@@ -56,14 +56,15 @@ LOG_WIDTH = 43
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
-def _unit_hash(a, b, c):
-    """A number in [0, 1) from three integers (SplitMix64's mixer): the jitter of a sample, the
-    same on every run."""
-    x = np.uint64(a) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(b) * np.uint64(0xBF58476D1CE4E5B9)
-    x = (x + np.uint64(c)) ^ (x >> np.uint64(31))
-    x = x * np.uint64(0x94D049BB133111EB)
-    x = x ^ (x >> np.uint64(29))
-    return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
+def _unit_hash(pixel, sample, axis):
+    """A number in [0, 1) from a pixel, a sample and an axis: the jitter of a sample, the same on
+    every run. A 32-bit integer mixer (shift-xor-multiply twice); every product stays below
+    2⁶⁴, so nothing overflows, compiled or not."""
+    x = np.uint64((pixel * 64 + sample) * 2 + axis) & np.uint64(0xFFFFFFFF)
+    x = ((x >> np.uint64(16)) ^ x) * np.uint64(0x45D9F3B) & np.uint64(0xFFFFFFFF)
+    x = ((x >> np.uint64(16)) ^ x) * np.uint64(0x45D9F3B) & np.uint64(0xFFFFFFFF)
+    x = (x >> np.uint64(16)) ^ x
+    return np.float64(x) * (1.0 / 4294967296.0)
 
 
 @helper(_nrt=False)
