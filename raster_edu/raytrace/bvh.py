@@ -19,6 +19,10 @@ against ``n`` triangle tests for a leaf. Trying every triangle as a plane would 
 Nodes are numbered so that an inner node's two children sit next to each other; each node is a
 box and two integers: ``first`` (a leaf: its first triangle slot; an inner node: its left
 child, the right one is ``first + 1``) and ``count`` (a leaf: its triangles, > 0; inner: 0).
+All eight numbers of a node share one float32 row of 32 bytes (the integers are exact in float32
+below 2²⁴, above any node count the scene limits allow), and a pair of children starts at an
+even row: the two boxes a traversal step tests, and where each leads, are one 64-byte cache
+line — one memory read per step instead of three.
 Triangles are reordered so that each leaf's are consecutive; ``triangles`` stores each one as
 ``v0, e1 = v1 − v0, e2 = v2 − v0`` (float32: half the memory traffic), the form the ray test
 reads.
@@ -52,24 +56,34 @@ MISS = -1
 class Bvh:
     """The hierarchy over ``n`` triangles (``N ≤ 2n − 1`` nodes).
 
-    bounds : (N, 6) float32, each node's box ``(min xyz, max xyz)``
-    first : (N,) int32, leaf: first triangle slot; inner node: left child (right = first + 1)
-    count : (N,) int32, leaf: its number of triangles (> 0); inner node: 0
+    nodes : (N, 8) float32, each node's box ``(min xyz, max xyz)``, then ``first`` (leaf: first
+        triangle slot; inner node: left child, right = first + 1) and ``count`` (leaf: its
+        triangles, > 0; inner node: 0; −1: row 1, a pad that aligns the child pairs)
     triangles : (n, 9) float32, triangle slot → ``v0, e1, e2`` (world space)
     face_of_slot : (n,) int32, triangle slot → the face it is
     depth : levels from the root to the deepest leaf (1: the root is a leaf); a traversal
         stack of ``depth`` entries never overflows (:func:`traversal_stack`)
     """
 
-    bounds: np.ndarray
-    first: np.ndarray
-    count: np.ndarray
+    nodes: np.ndarray
     triangles: np.ndarray
     face_of_slot: np.ndarray
     depth: int
 
+    @property
+    def bounds(self) -> np.ndarray:
+        return self.nodes[:, :6]
+
+    @property
+    def first(self) -> np.ndarray:
+        return self.nodes[:, 6].astype(np.int32)
+
+    @property
+    def count(self) -> np.ndarray:
+        return self.nodes[:, 7].astype(np.int32)
+
     def kernel_args(self) -> tuple:
-        return self.bounds, self.first, self.count, self.triangles, self.face_of_slot
+        return self.nodes, self.triangles, self.face_of_slot
 
 
 def traversal_stack(bvh: Bvh, chunks: int = 1) -> np.ndarray:
@@ -110,17 +124,19 @@ def _build(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
     m = len(faces)
     boxes = np.empty((m, 9))
     _triangle_boxes(vertices, faces, boxes)
-    nodes = max(1, 2 * m - 1)
+    nodes = 2 * m + 1  # 2m − 1 nodes and the pad row
     bounds = np.zeros((nodes, 6))
     first = np.zeros(nodes, dtype=np.int32)
     count = np.zeros(nodes, dtype=np.int32)
+    count[1:2] = -1  # the pad (no row at all for an empty mesh)
     order = np.arange(m, dtype=np.int32)
     used, depth = _build_nodes(boxes, order, bounds, first, count) if m else (0, 0)  # no triangles: no root
     triangles = np.empty((m, 9), dtype=np.float32)
     _slot_triangles(vertices, faces, order, triangles)
-    return Bvh(
-        _outward_float32(bounds[:used]), first[:used].copy(), count[:used].copy(), triangles, order, depth
-    )
+    packed = np.empty((used, 8), dtype=np.float32)
+    packed[:, :6] = _outward_float32(bounds[:used])
+    packed[:, 6], packed[:, 7] = first[:used], count[:used]
+    return Bvh(packed, triangles, order, depth)
 
 
 def _outward_float32(bounds: np.ndarray) -> np.ndarray:
@@ -210,7 +226,7 @@ def _build_nodes(boxes, order, bounds, first, count):
     m = len(order)
     first[0], count[0] = 0, m
     todo = np.empty((m + 2, 2), dtype=np.int64)  # never more pending nodes than leaves
-    todo[0, 0], todo[0, 1], top, used, depth = 0, 1, 1, 1, 1
+    todo[0, 0], todo[0, 1], top, used, depth = 0, 1, 1, 2, 1  # children pairs from row 2
     work = np.empty((FIRST_BIN + 3 * BINS, 6))  # bin b of axis a: row FIRST_BIN + a·BINS + b
     bin_n = np.empty(3 * BINS, dtype=np.int64)
     right_area = np.empty(BINS)
@@ -352,7 +368,7 @@ def _safe_inverse(x):
 
 
 @helper(_nrt=False)
-def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, shadow, clearance, stack):
+def traverse(nodes, triangles, face_of_slot, o, d, t_min, t_max, shadow, clearance, stack):
     """The nearest hit of the ray ``o + t·d`` with ``t_min < t < t_max`` — or, for a shadow ray,
     how much light passes.
 
@@ -368,13 +384,13 @@ def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, 
     o_inv = (o[0] * inv[0], o[1] * inv[1], o[2] * inv[2])
     near_planes = (0 if inv[0] >= 0.0 else 3, 1 if inv[1] >= 0.0 else 4, 2 if inv[2] >= 0.0 else 5)
     best_face, best_t, best_u, best_v, passed = MISS, t_max, 0.0, 0.0, 1.0
-    if bounds.shape[0] == 0 or _box_entry(bounds, 0, inv, o_inv, near_planes, t_max) == np.inf:
+    if nodes.shape[0] == 0 or _box_entry(nodes, 0, inv, o_inv, near_planes, t_max) == np.inf:
         return best_face, best_t, best_u, best_v, passed
     node, top = 0, 0
     while True:
-        n = count[node]
+        n = int(nodes[node, 7])
         if n > 0:
-            start = first[node]
+            start = int(nodes[node, 6])
             for slot in range(start, start + n):
                 t, u, v = ray_triangle(triangles, slot, o, d, t_min, best_t)
                 if t == np.inf:
@@ -387,9 +403,9 @@ def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, 
                     best_face, best_t, best_u, best_v = face_of_slot[slot], t, u, v
             node = -1
         else:
-            left = first[node]
-            t_left = _box_entry(bounds, left, inv, o_inv, near_planes, best_t)
-            t_right = _box_entry(bounds, left + 1, inv, o_inv, near_planes, best_t)
+            left = int(nodes[node, 6])
+            t_left = _box_entry(nodes, left, inv, o_inv, near_planes, best_t)
+            t_right = _box_entry(nodes, left + 1, inv, o_inv, near_planes, best_t)
             near, far, t_far = left, left + 1, t_right
             if t_right < t_left:
                 near, far, t_far = left + 1, left, t_left

@@ -61,10 +61,8 @@ def nearest_hit(world, o, d, t_min, t_max, stack):
     """``(face, t, u, v)``: the nearest of the triangles (through the BVH), the spheres and the
     planes along ``o + t d`` in ``(t_min, t_max)``; ``face = −1`` if none (face ids as in
     :mod:`raster_edu.raytrace.world`)."""
-    bounds, first, count, triangles, slots, _, _, faces, _, spheres, planes, _, _, _, clearance, _ = world
-    face, t, u, v, _ = traverse(
-        bounds, first, count, triangles, slots, o, d, t_min, t_max, False, clearance, stack
-    )
+    nodes, triangles, slots, _, _, faces, _, spheres, planes, _, _, _, clearance, _ = world
+    face, t, u, v, _ = traverse(nodes, triangles, slots, o, d, t_min, t_max, False, clearance, stack)
     base = faces.shape[0]
     for k in range(spheres.shape[0]):
         hit = hit_sphere(spheres, k, o, d, t_min, t)
@@ -82,25 +80,8 @@ def nearest_hit(world, o, d, t_min, t_max, stack):
 def transmittance(world, o, d, t_max, stack):
     """The share of light that travels from ``o`` along ``d`` for ``t_max``: the product of the
     transparencies of everything in the way (0 at the first opaque surface; 1 if nothing)."""
-    (
-        bounds,
-        first,
-        count,
-        triangles,
-        slots,
-        _,
-        _,
-        _,
-        _,
-        spheres,
-        planes,
-        shape_material,
-        _,
-        optics,
-        clearance,
-        _,
-    ) = world
-    passed = traverse(bounds, first, count, triangles, slots, o, d, 0.0, t_max, True, clearance, stack)[4]
+    nodes, triangles, slots, _, _, _, _, spheres, planes, shape_material, _, optics, clearance, _ = world
+    passed = traverse(nodes, triangles, slots, o, d, 0.0, t_max, True, clearance, stack)[4]
     for k in range(spheres.shape[0]):
         if passed > 0.0 and hit_sphere(spheres, k, o, d, 0.0, t_max) < np.inf:
             passed *= optics[shape_material[k], O_TRANSPARENCY]
@@ -120,9 +101,7 @@ def surface(world, face, o, d, t, u, v, flat):
     plane's its own. ``n_geometric`` is the true surface normal (outward, not yet turned to
     face the ray).
     """
-    _, _, _, _, _, vertices, normals, faces, face_material, spheres, planes, shape_material, _, _, _, _ = (
-        world
-    )
+    _, _, _, vertices, normals, faces, face_material, spheres, planes, shape_material, _, _, _, _ = world
     hit = (o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2])
     if face < faces.shape[0]:
         n_geometric = centroid_and_normal(vertices, faces, face)[1]

@@ -74,7 +74,7 @@ def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
     A shadow ray starts a hair off the surface (``offset``, on the light's side of the true
     surface) so that it does not hit the surface it starts on."""
     ambient, lights, output, shadows_on = lighting
-    materials, optics, offset = world[12], world[13], world[15]
+    materials, optics, offset = world[10], world[11], world[13]
     material = materials[row]
     model = int(optics[row, O_MODEL])  # each object may have its own reflection model
     ambient_term(material, ambient, terms)
@@ -114,7 +114,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
     """
     terms, stack, rays, log, logged = scratch
     max_depth, fresnel, flat, whitted, background = options[1], options[2], options[3], options[4], options[5]
-    optics, offset = world[13], world[15]
+    optics, offset = world[11], world[13]
     top = _push(rays, 0, o, d, (1.0, 1.0, 1.0), 0, -1, -1, PRIMARY)
     color = (0.0, 0.0, 0.0)
     first = (-1, length, 0.0, 0.0)
