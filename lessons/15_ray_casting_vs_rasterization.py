@@ -106,10 +106,17 @@ sphere_scene = scene.with_values({"mesh": {"shape": "sphere", "radius": 0.8}})
 exact, faceted = render(sphere_scene, method="raytrace"), render(sphere_scene)
 outline = (exact.face_id >= 0) != (faceted.face_id >= 0)
 assert outline.mean() < 0.01
+facets = np.abs(exact.color - faceted.color).max(axis=2)
 lesson.save(
     image_grid(
-        [[exact.color, faceted.color, outline.astype(float)]],
-        [["analytic sphere (rays)", "tessellated (rasterizer)", "coverage differs"]],
+        [[exact.color, faceted.color, facets / max(facets.max(), 1e-12)]],
+        [
+            [
+                "analytic sphere (rays)",
+                "tessellated (rasterizer)",
+                f"|difference|, scaled (max {facets.max():.1e}); {outline.sum()} pixels' coverage differs",
+            ]
+        ],
     ),
     "analytic_sphere",
 )
