@@ -387,3 +387,40 @@ def test_the_command_line_renders_and_explains_by_rays(tmp_path):
         text=True,
     ).stdout
     assert "refracted ray" in text and "R = " in text
+
+
+def test_an_area_lights_penumbra_is_as_wide_as_the_geometry_says():
+    # A 1 × 1 light at height H = 3 over an opaque 2 × 2 square at h = 1 over the floor: the
+    # square's edge at x = 1 throws a penumbra of width s·h/(H − h) = 0.5 on the floor, from
+    # x = 1.25 (the whole light hidden) to 1.75 (none of it). With k × k samples at cell centres
+    # the first and last samples are hidden a half cell inside: 0 < lit < 1 on [1.28125, 1.71875).
+    k = 8
+    scene = {
+        "image": {"width": 200, "height": 200},
+        "camera": {"eye": [1.5, 10.0, 0.0], "target": [1.5, 0.0, 0.0], "up": [0.0, 0.0, -1.0]},
+        "objects": [
+            {"shape": "plane", "material": {"ks": 0.0}},
+            {"shape": "plane", "size": 2.0, "translate": [0.0, 1.0, 0.0], "material": {"ks": 0.0}},
+        ],
+        "lights": [
+            {
+                "type": "area",
+                "position": [0.0, 3.0, 0.0],
+                "normal": [0.0, -1.0, 0.0],
+                "up": [0.0, 0.0, 1.0],
+                "size": [1.0, 1.0],
+                "samples": k * k,
+                "attenuation": [1.0, 0.0, 0.0],
+            }
+        ],
+        "render": {"method": "raytrace", "shadows": True, "output": "diffuse"},
+    }
+    scene["camera"].update(projection="orthographic", height=2.0)  # 100 pixels per unit of x
+    shadowed = raster_edu.render(scene).color[100, :, 0]
+    lit = raster_edu.render(scene, shadows=False).color[100, :, 0]
+    x = 0.5 + (np.arange(200) + 0.5) / 100.0  # the floor's x at each column of the middle row
+    floor = x > 1.0  # beyond the square's edge the camera sees the floor
+    partial = floor & (shadowed > 1e-9 * lit) & (shadowed < (1 - 1e-9) * lit)
+    assert x[partial].min() == pytest.approx(1.28125, abs=0.011)
+    assert x[partial].max() == pytest.approx(1.71875, abs=0.011)
+    assert np.all(shadowed[floor & (x < 1.27)] == 0.0) and np.allclose(shadowed[x > 1.73], lit[x > 1.73])
