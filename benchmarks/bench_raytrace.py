@@ -17,7 +17,9 @@ seen from 3 units away at 1024² (one ray per pixel centre, 1 048 576 rays).
 
 Both are timed alternately (median of ``--repeats`` after one warm-up each) so that they see the
 same machine load; ratio = Embree ms / raster_edu ms (above 1: raster_edu is faster). Both give
-the same faces on nearly every pixel (printed).
+the same faces on nearly every pixel (printed). The CPU time per ray (all threads summed) is
+printed too: on a shared, loaded machine it says more about the work each does than the wall
+clock, which depends on how many cores each gets.
 
 Also measured, each in a fresh process with an empty kernel cache (``--probe``): the first
 compile of the ray kernels (the first ``trace_scene`` minus the same call warm), and the BVH
@@ -80,14 +82,16 @@ def time_pair(size: int, repeats: int) -> dict:
     _, rays_hit, faces_hit = intersector.intersects_location(origins, directions, multiple_hits=False)
     theirs_faces = np.full(len(origins), -1)
     theirs_faces[rays_hit] = faces_hit
-    ours, theirs = [], []
+    ours, theirs, ours_cpu, theirs_cpu = [], [], [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         trace_scene(scene)
         ours.append(time.perf_counter() - start)
-        start = time.perf_counter()
+        ours_cpu.append(time.process_time() - cpu)
+        start, cpu = time.perf_counter(), time.process_time()
         intersector.intersects_location(origins, directions, multiple_hits=False)
         theirs.append(time.perf_counter() - start)
+        theirs_cpu.append(time.process_time() - cpu)
     rays = len(origins)
     ms_ours, ms_theirs = 1e3 * float(np.median(ours)), 1e3 * float(np.median(theirs))
     return {
@@ -98,6 +102,9 @@ def time_pair(size: int, repeats: int) -> dict:
         "embree_mrays_s": rays / ms_theirs / 1e3,
         "ratio": ms_theirs / ms_ours,
         "same_face": float(np.mean(ours_faces == theirs_faces)),
+        # CPU seconds per million rays, all threads summed: the work done, less blurred by load
+        "raster_edu_cpu_s_per_mray": float(np.median(ours_cpu)) / rays * 1e6,
+        "embree_cpu_s_per_mray": float(np.median(theirs_cpu)) / rays * 1e6,
     }
 
 
@@ -159,7 +166,9 @@ def main() -> None:
         f"  Embree     {pair['embree_ms']:8.1f} ms  {pair['embree_mrays_s']:5.2f} Mrays/s"
         " (trimesh + embreex)\n"
         f"  ratio {pair['ratio']:.2f}x (target >= 1.5x); "
-        f"same face on {100 * pair['same_face']:.3f} % of pixels"
+        f"same face on {100 * pair['same_face']:.3f} % of pixels\n"
+        f"  CPU time per million rays (all threads): raster_edu {pair['raster_edu_cpu_s_per_mray']:.2f} s, "
+        f"Embree {pair['embree_cpu_s_per_mray']:.2f} s"
     )
     start = run_probe()
     print(
