@@ -73,7 +73,8 @@ def _run(tracing: Tracing, rows: range, col0: int, columns: int, log: np.ndarray
     camera = (tracing.clip_from_world, np.linalg.inv(tracing.clip_from_world), width, height)
     camera = (*camera, rows.start, col0, columns)
     shape = (len(rows), columns)
-    out = (np.zeros(shape + (3,)), np.ones(shape), np.full(shape, -1, dtype=np.int32), np.zeros(shape + (3,)))
+    # the kernel writes every pixel of all four
+    out = (np.empty(shape + (3,)), np.empty(shape), np.empty(shape, dtype=np.int32), np.empty(shape + (3,)))
     chunks = max(1, -(-len(rows) // ROW_CHUNK))
     scratch = (
         np.zeros((chunks, 3, SCRATCH_ROW)),
@@ -102,6 +103,8 @@ def trace_scene(scene: Scene, objects: list[TracedObject] | None = None, clamp: 
 
 def frame_ids(world: World, face_id: np.ndarray) -> np.ndarray:
     """Kernel face ids (−1: nothing) as the frame's face ids (:attr:`World.frame_ids`)."""
+    if np.array_equal(world.frame_ids, np.arange(len(world.frame_ids))):
+        return face_id  # one mesh, or meshes only: the numbering is already the frame's
     return np.where(face_id >= 0, world.frame_ids[np.maximum(face_id, 0)], -1).astype(np.int32)
 
 
