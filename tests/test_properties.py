@@ -174,6 +174,21 @@ def test_render_gives_a_valid_frame_or_a_value_error(data):
 
 
 @SETTINGS
+@given(scenes(), st.sampled_from([0.0, 0.5]), st.sampled_from([0.0, 0.4, 1.0]), st.sampled_from([1, 4]))
+def test_ray_traced_frames_are_valid_too(data, reflectivity, transparency, samples):
+    material = {**data.get("material", {}), "reflectivity": reflectivity, "transparency": transparency}
+    render_table = {**data.get("render", {}), "method": "raytrace", "samples": samples}
+    data = {**data, "material": material, "render": render_table}
+    try:
+        scene = load_scene(data)
+        frame = render(scene)
+    except ValueError as error:
+        assert FIELD.match(str(error)), f"the error does not name a field: {error}"
+        return
+    check_frame(frame, data["image"]["width"], data["image"]["height"], len(scene.build_mesh().faces))
+
+
+@SETTINGS
 @given(scenes(), st.sampled_from(["shading", "model", "rasterizer", "width", "gamma", "cull_backfaces"]))
 def test_bad_override_values_are_value_errors(data, key):
     bad = {
