@@ -1,10 +1,12 @@
-"""The BVH (raster_edu/raytrace/bvh.py): the build keeps every triangle in exactly one leaf inside
-boxes that contain it, and traversal finds exactly the hit a test of every triangle finds."""
+"""The BVH (raster_edu/raytrace/bvh.py, traversal.py): the build keeps every triangle in exactly
+one leaf inside boxes that contain it, and traversal finds exactly the hit a test of every
+triangle finds."""
 
 import numpy as np
 import pytest
 
-from raster_edu.raytrace.bvh import build_bvh, traversal_stack, traverse
+from raster_edu.raytrace.bvh import build_bvh, traversal_stack
+from raster_edu.raytrace.traversal import traverse
 from raster_edu.scene.meshes import icosphere, torus_knot
 
 
