@@ -13,11 +13,12 @@ from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.optics import FRESNEL_EXACT, FRESNEL_SCHLICK
-from raster_edu.raytrace.tracer import G_FACE, LOG_WIDTH, RAY_WIDTH, trace_rows
+from raster_edu.raytrace.tracer import LOG_WIDTH, RAY_WIDTH, trace_rows
 from raster_edu.raytrace.world import TracedObject, World, build_world, scene_objects
 from raster_edu.scene.schema import Scene, light_output_index
 from raster_edu.shade import views
 from raster_edu.shade.lighting import OUT_COLOR, OUT_RADIANCE, pack_lights
+from raster_edu.shade.reflection import MODELS
 
 ROW_CHUNK = 4  # image rows per unit of parallel work (a ray costs more than a fragment)
 SCRATCH_ROW = 16  # doubles per row of the lighting scratch: chunks never share a cache line
@@ -51,7 +52,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
     world = build_world(scene_objects(scene) if objects is None else objects, render["model"])
     output = views.kernel_output(render, clamp)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(render["output"]))
-    lighting = (ambient, lights, output, bool(render["shadows"]))
+    lighting = (MODELS[render["model"]], ambient, lights, output, bool(render["shadows"]))
     k = int(round(np.sqrt(render["samples"])))
     options = (
         k,
@@ -73,8 +74,7 @@ def _run(tracing: Tracing, rows: range, col0: int, columns: int, log: np.ndarray
     camera = (tracing.clip_from_world, np.linalg.inv(tracing.clip_from_world), width, height)
     camera = (*camera, rows.start, col0, columns)
     shape = (len(rows), columns)
-    # the kernel writes every pixel of all four
-    out = (np.empty(shape + (3,)), np.empty(shape), np.empty(shape, dtype=np.int32), np.empty(shape + (3,)))
+    out = (np.zeros(shape + (3,)), np.ones(shape), np.full(shape, -1, dtype=np.int32), np.zeros(shape + (3,)))
     chunks = max(1, -(-len(rows) // ROW_CHUNK))
     scratch = (
         np.zeros((chunks, 3, SCRATCH_ROW)),
@@ -98,14 +98,7 @@ def trace_scene(scene: Scene, objects: list[TracedObject] | None = None, clamp: 
     (color, depth, face_id, bary), _ = _run(
         tracing, range(scene.size[1]), 0, scene.size[0], np.zeros((0, LOG_WIDTH))
     )
-    return color, Fragments(frame_ids(tracing.world, face_id), depth, bary)
-
-
-def frame_ids(world: World, face_id: np.ndarray) -> np.ndarray:
-    """Kernel face ids (−1: nothing) as the frame's face ids (:attr:`World.frame_ids`)."""
-    if np.array_equal(world.frame_ids, np.arange(len(world.frame_ids))):
-        return face_id  # one mesh, or meshes only: the numbering is already the frame's
-    return np.where(face_id >= 0, world.frame_ids[np.maximum(face_id, 0)], -1).astype(np.int32)
+    return color, Fragments(face_id, depth, bary)
 
 
 def trace_pixel(scene: Scene, column: int, row: int, objects: list[TracedObject] | None = None):
@@ -119,9 +112,5 @@ def trace_pixel(scene: Scene, column: int, row: int, objects: list[TracedObject]
     if not (0 <= column < width and 0 <= row < height):
         raise ValueError(f"pixel: ({column}, {row}) is outside the {width}x{height} image")
     log = np.zeros((MAX_LOG, LOG_WIDTH))
-    tracing = prepare(scene, objects)
-    (color, depth, face_id, bary), rays = _run(tracing, range(row, row + 1), column, 1, log)
-    log = log[: min(rays, MAX_LOG)]
-    hit = log[:, G_FACE] >= 0
-    log[hit, G_FACE] = tracing.world.frame_ids[log[hit, G_FACE].astype(np.int64)]
-    return log, color, Fragments(frame_ids(tracing.world, face_id), depth, bary)
+    (color, depth, face_id, bary), rays = _run(prepare(scene, objects), range(row, row + 1), column, 1, log)
+    return log[: min(rays, MAX_LOG)], color, Fragments(face_id, depth, bary)

@@ -33,7 +33,7 @@ from numba import njit
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.optics import fresnel_weight, mirror, refract
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, transmittance, window_depth
-from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_MODEL, O_REFLECTIVITY, O_TRANSPARENCY
+from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_REFLECTIVITY, O_TRANSPARENCY
 from raster_edu.shade.lighting import add_light, ambient_term, light_sample, output_of_terms
 from raster_edu.shade.reflection import dot
 
@@ -56,15 +56,14 @@ LOG_WIDTH = 43
 
 
 @njit(cache=True, no_cfunc_wrapper=True, inline="always")
-def _unit_hash(pixel, sample, axis):
-    """A number in [0, 1) from a pixel, a sample and an axis: the jitter of a sample, the same on
-    every run. A 32-bit integer mixer (shift-xor-multiply twice); every product stays below
-    2⁶⁴, so nothing overflows, compiled or not."""
-    x = np.uint64((pixel * 64 + sample) * 2 + axis) & np.uint64(0xFFFFFFFF)
-    x = ((x >> np.uint64(16)) ^ x) * np.uint64(0x45D9F3B) & np.uint64(0xFFFFFFFF)
-    x = ((x >> np.uint64(16)) ^ x) * np.uint64(0x45D9F3B) & np.uint64(0xFFFFFFFF)
-    x = (x >> np.uint64(16)) ^ x
-    return np.float64(x) * (1.0 / 4294967296.0)
+def unit_hash(a, b, c):
+    """A number in [0, 1) from three integers (SplitMix64's mixer): the jitter of a sample, the
+    same on every run."""
+    x = np.uint64(a) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(b) * np.uint64(0xBF58476D1CE4E5B9)
+    x = (x + np.uint64(c)) ^ (x >> np.uint64(31))
+    x = x * np.uint64(0x94D049BB133111EB)
+    x = x ^ (x >> np.uint64(29))
+    return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
 @helper(_nrt=False)
@@ -73,10 +72,9 @@ def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
 
     A shadow ray starts a hair off the surface (``offset``, on the light's side of the true
     surface) so that it does not hit the surface it starts on."""
-    ambient, lights, output, shadows_on = lighting
-    materials, optics, offset = world[10], world[11], world[13]
+    model, ambient, lights, output, shadows_on = lighting
+    materials, offset = world[12], world[15]
     material = materials[row]
-    model = int(optics[row, O_MODEL])  # each object may have its own reflection model
     ambient_term(material, ambient, terms)
     for i in range(lights.shape[0]):
         light = lights[i]
@@ -114,7 +112,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
     """
     terms, stack, rays, log, logged = scratch
     max_depth, fresnel, flat, whitted, background = options[1], options[2], options[3], options[4], options[5]
-    optics, offset = world[11], world[13]
+    optics, offset = world[13], world[15]
     top = _push(rays, 0, o, d, (1.0, 1.0, 1.0), 0, -1, -1, PRIMARY)
     color = (0.0, 0.0, 0.0)
     first = (-1, length, 0.0, 0.0)
@@ -224,8 +222,8 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                 jx, jy = 0.5, 0.5
                 if k > 1:
                     pixel = row * width + col
-                    jx = (sample % k + _unit_hash(pixel, sample, 0)) * cell
-                    jy = (sample // k + _unit_hash(pixel, sample, 1)) * cell
+                    jx = (sample % k + unit_hash(pixel, sample, 0)) * cell
+                    jy = (sample // k + unit_hash(pixel, sample, 1)) * cell
                 x_ndc = 2.0 * (col + jx) / width - 1.0
                 y_ndc = 2.0 * (window_row + jy) / height - 1.0
                 o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)

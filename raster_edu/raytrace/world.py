@@ -1,14 +1,11 @@
 """What the tracer sees: a list of objects — triangle meshes, spheres, planes, each with its
 material — packed into flat arrays once per render.
 
-A scene's ``[mesh]`` table, or each of its ``[[objects]]``, is one :class:`TracedObject`
-(:func:`scene_objects`); lessons may pass their own lists.
+A scene file today has one object (its ``[mesh]`` table, :func:`scene_objects`); the list is
+built so that scenes of several objects plug in by returning more :class:`TracedObject`.
 
-Face ids: inside the kernels the triangles of all meshes are numbered first, then each sphere,
-then each plane. :attr:`World.frame_ids` maps them to the ids a frame shows: each object's
-faces after those of the objects before it, in object order, an analytic shape taking the first
-id of its range (its tessellation's face count, so that ``[[objects]]`` frames split by
-object as the rasterizer's do).
+Face ids: the triangles of all meshes are numbered first (in object order), then each sphere,
+then each plane, one id each; :attr:`World.face_count` ids in all. A frame's ``face_id`` holds them.
 """
 
 from __future__ import annotations
@@ -18,8 +15,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from raster_edu.raytrace.bvh import Bvh, build_bvh
-from raster_edu.scene import transforms
-from raster_edu.scene.choices import MODELS
 from raster_edu.scene.schema import Scene
 from raster_edu.scene.shapes import plane_axes
 from raster_edu.scene.transforms import normal_matrix, transform_normals, transform_points
@@ -29,8 +24,7 @@ from raster_edu.shade.reflection import material_params
 
 # Columns of a row of World.optics.
 O_REFLECTIVITY, O_TRANSPARENCY, O_IOR, O_F0, O_ABSORPTION = 0, 1, 2, 3, 4  # absorption: 3 values
-O_MODEL = 7  # the reflection model's id (raster_edu.scene.choices.MODELS): objects may differ
-O_WIDTH = 8
+O_WIDTH = 7
 GLASS_IOR = 1.5
 
 
@@ -41,8 +35,6 @@ class TracedObject:
     kind : "mesh", "sphere" or "plane"
     materials : validated material dicts (:func:`raster_edu.scene.materials.validate_material`);
         one, or one per ``face_material`` value for a mesh whose faces differ (a checkerboard)
-    model : its reflection model (None: the scene's ``render.model``)
-    id_count : how many frame face ids it takes (None: its faces, or 1 for a shape)
     mesh: vertices (n, 3), normals (n, 3) unit, faces (m, 3) int — world space
     sphere: centre (3,), radius; plane: point (3,), normal (3,), size (inf: infinite)
     """
@@ -57,8 +49,6 @@ class TracedObject:
     radius: float = 0.0
     normal: np.ndarray | None = None
     size: float = np.inf
-    model: str | None = None
-    id_count: int | None = None
 
 
 @dataclass(frozen=True)
@@ -73,7 +63,6 @@ class World:
     optics : (M, O_WIDTH) reflectivity, transparency, ior, f0, absorption (RGB)
     clearance : (F,) float64 the transparency of each triangle's material (for shadow rays)
     offset : how far a secondary ray starts off its surface (against self-intersection)
-    frame_ids : (F + S + P,) int32 the frame's face id of each kernel face id
     """
 
     bvh: Bvh
@@ -88,7 +77,6 @@ class World:
     optics: np.ndarray
     clearance: np.ndarray
     offset: float
-    frame_ids: np.ndarray
 
     @property
     def face_count(self) -> int:
@@ -112,44 +100,44 @@ class World:
 
 
 def scene_objects(scene: Scene) -> list[TracedObject]:
-    """The scene's ``[mesh]``, or its ``[[objects]]``, as traced objects."""
-    if not scene.objects:
-        return [_traced(scene, scene.mesh, scene.material, None, scene.object_face_counts()[0])]
-    counts = scene.object_face_counts()
-    return [
-        _traced(scene, obj["mesh"], obj["material"], obj["model"], int(count))
-        for obj, count in zip(scene.objects, counts)
-    ]
+    """The scene's objects (its ``[mesh]``, or each of its ``[[objects]]``) as traced objects: a
+    ``shape`` analytically, anything else as its triangles, placed by its model matrix."""
+    return [_traced(scene, spec, material, model) for spec, material, model in scene.placements()]
 
 
-def _traced(scene: Scene, spec: dict, material: dict, reflection: str | None, ids: int) -> TracedObject:
-    """One object: a ``shape`` analytically, anything else as its triangles, placed by its own
-    model matrix."""
-    model = transforms.model_matrix(spec["translate"], spec["rotate_deg"], spec["scale"])
+def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> TracedObject:
     materials = (material,)
     if spec.get("shape") == "sphere":
         scale = abs(float(np.linalg.det(model[:3, :3]))) ** (1.0 / 3.0)  # one factor (validated)
-        centre = model[:3, 3].copy()
-        return TracedObject(
-            "sphere", materials, centre=centre, radius=spec["radius"] * scale, model=reflection, id_count=ids
-        )
+        return TracedObject("sphere", materials, centre=model[:3, 3].copy(), radius=spec["radius"] * scale)
     if spec.get("shape") == "plane":
         scale = abs(float(np.linalg.det(model[:3, :3]))) ** (1.0 / 3.0)
         normal = transform_normals(normal_matrix(model), np.asarray([spec["normal"]], dtype=float))[0]
         size = spec.get("size", np.inf) * scale
-        centre = model[:3, 3].copy()
-        return TracedObject(
-            "plane", materials, centre=centre, normal=normal, size=size, model=reflection, id_count=ids
-        )
-    mesh = scene._mesh_of(spec)
+        return TracedObject("plane", materials, centre=model[:3, 3].copy(), normal=normal, size=size)
+    mesh = scene.mesh_of(spec)
     vertices = transform_points(model, mesh.vertices)[:, :3]  # an affine model: w stays 1
     normals = transform_normals(normal_matrix(model), mesh.normals)
-    return TracedObject(
-        "mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces, model=reflection
-    )
+    return TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces)
 
 
-def optics_row(material: dict, model: str) -> np.ndarray:
+def face_tables(objects: list[TracedObject]) -> tuple[np.ndarray, np.ndarray]:
+    """``(object_of_face, local_face)``, each ``(World.face_count,) int32``: which object a traced
+    face id belongs to and its index within that object (the ids number every mesh's triangles
+    first, in object order, then the spheres, then the planes)."""
+    owner, local = [], []
+    for kind in ("mesh", "sphere", "plane"):
+        for index, obj in enumerate(objects):
+            if obj.kind == kind:
+                count = len(obj.faces) if kind == "mesh" else 1
+                owner.append(np.full(count, index, dtype=np.int32))
+                local.append(np.arange(count, dtype=np.int32))
+    if not owner:
+        return np.zeros(0, dtype=np.int32), np.zeros(0, dtype=np.int32)
+    return np.concatenate(owner), np.concatenate(local)
+
+
+def optics_row(material: dict) -> np.ndarray:
     """A material's :data:`World.optics` row; ``ior`` defaults to the models' own ``f0`` when they
     read one (so both sides of the surface agree), else to glass."""
     if "ior" in material:
@@ -163,7 +151,6 @@ def optics_row(material: dict, model: str) -> np.ndarray:
     row[O_TRANSPARENCY] = material.get("transparency", 0.0)
     row[O_IOR], row[O_F0] = ior, f0_from_ior(ior)
     row[O_ABSORPTION : O_ABSORPTION + 3] = material.get("absorption", (0.0, 0.0, 0.0))
-    row[O_MODEL] = MODELS[model]
     return row
 
 
@@ -172,18 +159,12 @@ def build_world(objects: list[TracedObject], model: str) -> World:
     over all mesh triangles is built once per geometry (:func:`raster_edu.raytrace.bvh.build_bvh`)."""
     materials, optics = [], []
     meshes, spheres, planes, sphere_material, plane_material = [], [], [], [], []
-    mesh_ids, sphere_ids, plane_ids, next_id = [], [], [], 0
     for obj in objects:
         first = len(materials)
-        reflection = obj.model or model
         for material in obj.materials:
             lit = metallic_material(material)
-            materials.append(pack_material(lit, material_params(reflection, lit)))
-            optics.append(optics_row(material, reflection))
-        ids = {"mesh": mesh_ids, "sphere": sphere_ids, "plane": plane_ids}[obj.kind]
-        count = len(obj.faces) if obj.kind == "mesh" else 1
-        ids.append(next_id + np.arange(count))
-        next_id += count if obj.id_count is None else obj.id_count
+            materials.append(pack_material(lit, material_params(model, lit)))
+            optics.append(optics_row(material))
         if obj.kind == "mesh":
             own = np.zeros(len(obj.faces), dtype=np.int32) if obj.face_material is None else obj.face_material
             meshes.append((obj.vertices, obj.normals, obj.faces, first + np.asarray(own, dtype=np.int32)))
@@ -214,7 +195,6 @@ def build_world(objects: list[TracedObject], model: str) -> World:
         optics[face_material, O_TRANSPARENCY] if len(faces) else np.zeros(0),
         # float32 triangles are off by ~1e-7 of the coordinates' size: start well clear of that
         1e-5 * extent,
-        np.concatenate([np.zeros(0, dtype=np.int64), *mesh_ids, *sphere_ids, *plane_ids]).astype(np.int32),
     )
 
 

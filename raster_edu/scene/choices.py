@@ -14,8 +14,9 @@ SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", 
 RASTERIZERS = ("barycentric", "scanline")
 INTERPOLATIONS = ("perspective", "affine")
 TONE_MAPPINGS = ("none", "reinhard")
-# How the picture is made: the rasterizer's local lighting, or global illumination by radiosity.
-METHODS = ("raster", "radiosity", "raytrace")
+# How a frame is made: the rasterizer's local lighting, rays (raster_edu.raytrace), or global
+# illumination by radiosity or path tracing (raster_edu.gi).
+METHODS = ("raster", "raytrace", "radiosity", "pathtrace")
 RADIOSITY_SOLVERS = ("gauss-seidel", "progressive")
 RADIOSITY_DISPLAYS = ("gouraud", "flat")
 

@@ -115,6 +115,10 @@ DEFAULTS: dict = {
         "tone_mapping": "none",
         # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
         "method": "raster",
+        # ambient occlusion (raster_edu.gi.occlusion): rays per point, and the longest one that
+        # counts as hidden (world units)
+        "ao_samples": 64,
+        "ao_distance": 1.0,
         "samples": 1,
         "max_depth": 5,
         "fresnel": "exact",
@@ -133,9 +137,19 @@ DEFAULTS: dict = {
     # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
     "objects": [],
 }
-MAX_PIXEL_SAMPLES = 64  # 8 x 8 rays per pixel
+MAX_PIXEL_SAMPLES = 4096  # 64 x 64 rays per pixel (a path-traced reference takes hundreds)
 MAX_DEPTH = 16  # bounces of reflected and refracted rays
-OUTPUTS = ("color", "ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:N")
+OUTPUTS = (
+    "color",
+    "ambient",
+    "diffuse",
+    "specular",
+    "normals",
+    "depth",
+    "face_id",
+    "ambient_occlusion",
+    "light:N",
+)
 
 
 @dataclass(frozen=True)
@@ -218,13 +232,26 @@ class Scene:
         applied, so :meth:`model_matrix` is the identity), faces in object order."""
         if self.objects:
             return merge_meshes([self.object_mesh(i) for i in range(len(self.objects))])
-        return self._mesh_of(self.mesh)
+        return self.mesh_of(self.mesh)
+
+    def placements(self) -> list[tuple[dict, dict, np.ndarray]]:
+        """``(mesh table, material, model matrix)`` of every object (the one ``[mesh]`` of a
+        one-object scene, or each ``[[objects]]`` table), in order."""
+        if not self.objects:
+            return [(self.mesh, self.material, self.model_matrix())]
+        return [
+            (
+                o["mesh"],
+                o["material"],
+                transforms.model_matrix(o["mesh"]["translate"], o["mesh"]["rotate_deg"], o["mesh"]["scale"]),
+            )
+            for o in self.objects
+        ]
 
     def object_mesh(self, index: int) -> meshes.Mesh:
         """Object ``index`` of a ``[[objects]]`` scene, in world space."""
-        spec = self.objects[index]["mesh"]
-        mesh = self._mesh_of(spec)
-        model = transforms.model_matrix(spec["translate"], spec["rotate_deg"], spec["scale"])
+        spec, _, model = self.placements()[index]
+        mesh = self.mesh_of(spec)
         return meshes.Mesh(
             transforms.transform_points(model, mesh.vertices)[:, :3],
             mesh.faces,
@@ -235,9 +262,10 @@ class Scene:
         """``(k,) int64``: how many faces each object has (one entry for a one-object scene)."""
         if not self.objects:
             return np.array([len(self.build_mesh().faces)])
-        return np.array([len(self._mesh_of(obj["mesh"]).faces) for obj in self.objects])
+        return np.array([len(self.mesh_of(obj["mesh"]).faces) for obj in self.objects])
 
-    def _mesh_of(self, table: dict) -> meshes.Mesh:
+    def mesh_of(self, table: dict) -> meshes.Mesh:
+        """The object-space mesh a validated mesh table describes (built once and cached)."""
         spec = {k: v for k, v in table.items() if k not in MESH_PLACEMENT}
         if "file" in spec:
             path = os.path.join(self.base_dir, spec["file"])
@@ -386,7 +414,7 @@ def _mesh(table, field: str = "mesh") -> dict:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
     elif "shape" in t:
         shape = shapes.validate_shape(t)
-        check_keys(t, ["shape", *shapes.SHAPE_KEYS[shape["shape"]], *MESH_PLACEMENT], "mesh")
+        check_keys(t, ["shape", *shapes.SHAPE_KEYS[shape["shape"]], *MESH_PLACEMENT], field)
         t = {**t, **shape}
         allowed = set(t)
     else:
@@ -485,6 +513,8 @@ def _ray_options(t: dict) -> dict:
         )
     return {
         "method": as_choice(t["method"], METHODS, "render.method"),
+        "ao_samples": as_int(t["ao_samples"], "render.ao_samples", 1, 4096),
+        "ao_distance": as_number(t["ao_distance"], "render.ao_distance", minimum=0.0, exclusive_minimum=True),
         "samples": samples,
         "max_depth": as_int(t["max_depth"], "render.max_depth", 0, MAX_DEPTH),
         "fresnel": as_choice(t["fresnel"], FRESNEL, "render.fresnel"),
