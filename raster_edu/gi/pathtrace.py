@@ -267,7 +267,7 @@ def path_trace(scene: Scene, progress: bool = True) -> tuple[np.ndarray, np.ndar
     band = 8 * ROW_CHUNK  # rows between progress-bar updates
     chunks = -(-band // ROW_CHUNK)
     scratch = (np.zeros((chunks, 3, SCRATCH_ROW)), traversal_stack(world.bvh, chunks))
-    flat = scene.render["shading"] == "lambert"  # flat: the face normal; else the interpolated one
+    flat = scene.render["shading"] == "flat"  # flat: the face normal; else the interpolated one
     args = (camera, world.kernel_args(), lighting, emitters, k, flat, out, scratch)
     for row0 in tqdm(
         range(0, height, band), desc="path tracing", unit="band", disable=not progress, leave=False
