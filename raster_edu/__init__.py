@@ -9,9 +9,10 @@ from raster_edu.core import jit_cache
 
 jit_cache.configure()
 
+from raster_edu.core.errors import SceneError  # noqa: E402
 from raster_edu.render import Frame, render  # noqa: E402
 from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (after the cache is set up)
 from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
-__all__ = ["Frame", "Mesh", "Scene", "load_mesh", "load_scene", "make_mesh", "render"]
+__all__ = ["Frame", "Mesh", "Scene", "SceneError", "load_mesh", "load_scene", "make_mesh", "render"]
 __version__ = "0.1.0"

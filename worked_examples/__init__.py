@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from types import ModuleType
 
+from raster_edu.core.errors import SceneError
 from worked_examples import (
     ambient_diffuse,
     cook_torrance_point,
@@ -40,5 +41,5 @@ EXAMPLES: dict[str, ModuleType] = {
 def get(name: str) -> ModuleType:
     """The example module called ``name``, or a ValueError listing the names."""
     if name not in EXAMPLES:
-        raise ValueError(f"example: {name!r} is not one of {', '.join(EXAMPLES)}")
+        raise SceneError(f"example: {name!r} is not one of {', '.join(EXAMPLES)}")
     return EXAMPLES[name]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 
+from raster_edu.core.errors import SceneError
 from raster_edu.render import render
 from raster_edu.scene.schema import load_scene
 from worked_examples import EXAMPLES, get, report
@@ -24,7 +25,7 @@ def figure(name: str, path: str | os.PathLike) -> None:
 
     module = get(name)
     if not hasattr(module, "views"):
-        raise ValueError(f"--figure: example {name!r} has no geometry to render")
+        raise SceneError(f"--figure: example {name!r} has no geometry to render")
     panels = []
     for view in module.views():
         scene = load_scene(view.scene)
@@ -39,7 +40,7 @@ def run(name: str | None, as_json: bool = False, figure_path: str | None = None)
     figure, if asked)."""
     if name is None:
         if figure_path:
-            raise ValueError("--figure: name an example to render")
+            raise SceneError("--figure: name an example to render")
         return listing(as_json)
     module = get(name)
     if figure_path:

@@ -23,6 +23,8 @@ name                       what goes wrong                                      
 
 from __future__ import annotations
 
+from raster_edu.core.errors import SceneError
+
 MISTAKES = ("unnormalized_normals", "no_clamp", "depth_cleared_to_near", "no_divide_by_w")
 
 
@@ -33,9 +35,9 @@ def check_mistakes(mistakes) -> frozenset:
     if not isinstance(mistakes, (list, tuple, set, frozenset)) or not all(
         isinstance(m, str) for m in mistakes
     ):
-        raise ValueError(f"render.mistakes: {mistakes!r} must be a list of names from {', '.join(MISTAKES)}")
+        raise SceneError(f"render.mistakes: {mistakes!r} must be a list of names from {', '.join(MISTAKES)}")
     chosen = frozenset(mistakes)
     unknown = sorted(chosen - set(MISTAKES))
     if unknown:
-        raise ValueError(f"render.mistakes: {', '.join(unknown)} not one of {', '.join(MISTAKES)}")
+        raise SceneError(f"render.mistakes: {', '.join(unknown)} not one of {', '.join(MISTAKES)}")
     return chosen

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene.validation import (
     as_choice,
     as_color,
@@ -49,15 +50,15 @@ def validate_lights(value) -> list[dict]:
 
     value : list of Mapping, one per light, each with a ``type`` of :data:`LIGHT_KEYS`
     Returns one plain dict per light (lists, floats, ints), in the scene's order; a bad key or
-    value is a ``ValueError`` naming ``lights[i].<key>``.
+    value is a ``SceneError`` naming ``lights[i].<key>``.
     """
     if not isinstance(value, list):
-        raise ValueError("lights: expected a list of [[lights]] tables")
+        raise SceneError("lights: expected a list of [[lights]] tables")
     lights = []
     for index, table in enumerate(value):
         field = f"lights[{index}]"
         if not isinstance(table, Mapping) or "type" not in table:
-            raise ValueError(f"{field}.type: every light needs a type ({', '.join(LIGHT_KEYS)})")
+            raise SceneError(f"{field}.type: every light needs a type ({', '.join(LIGHT_KEYS)})")
         kind = as_choice(table["type"], LIGHT_KEYS, f"{field}.type")
         check_keys(table, sorted(LIGHT_KEYS[kind]), field)
         t = {**{k: v for k, v in LIGHT_DEFAULTS.items() if k in LIGHT_KEYS[kind]}, **table}
@@ -68,7 +69,7 @@ def validate_lights(value) -> list[dict]:
         }
         for key, what in (("direction", "the direction it travels"), ("position", "a position")):
             if key in LIGHT_KEYS[kind] and key not in t:
-                raise ValueError(f"{field}.{key}: a {kind} light needs {what}")
+                raise SceneError(f"{field}.{key}: a {kind} light needs {what}")
         if "direction" in t:
             light["direction"] = _direction(t["direction"], f"{field}.direction")
         if "position" in t:
@@ -93,7 +94,7 @@ def _attenuation(value, field: str):
         return as_choice(value, ("inverse-square",), field)
     att = as_vector(value, 3, field)
     if np.any(att < 0) or not np.any(att > 0):
-        raise ValueError(f'{field}: {att.tolist()} must be >= 0 and not all zero (or "inverse-square")')
+        raise SceneError(f'{field}: {att.tolist()} must be >= 0 and not all zero (or "inverse-square")')
     return att.tolist()
 
 
@@ -101,24 +102,24 @@ def _cone(t: Mapping, field: str) -> dict:
     inner = as_number(t["inner_deg"], f"{field}.inner_deg", minimum=0.0, maximum=MAX_SPOT_DEG)
     outer = as_number(t["outer_deg"], f"{field}.outer_deg", minimum=0.0, maximum=MAX_SPOT_DEG)
     if outer < inner:
-        raise ValueError(f"{field}.outer_deg: {outer} must be >= inner_deg ({inner})")
+        raise SceneError(f"{field}.outer_deg: {outer} must be >= inner_deg ({inner})")
     return {"inner_deg": inner, "outer_deg": outer}
 
 
 def _panel(t: Mapping, field: str) -> dict:
     """An area light's rectangle: normal, up (not parallel to it), size and a square sample count."""
     if "normal" not in t:
-        raise ValueError(f"{field}.normal: an area light needs the normal of its emitting side")
+        raise SceneError(f"{field}.normal: an area light needs the normal of its emitting side")
     normal = np.asarray(_direction(t["normal"], f"{field}.normal"))
     up = np.asarray(_direction(t["up"], f"{field}.up"))
     if np.linalg.norm(np.cross(normal, up)) < 1e-9 * np.linalg.norm(normal) * np.linalg.norm(up):
-        raise ValueError(f"{field}.up: {up.tolist()} must not be parallel to normal {normal.tolist()}")
+        raise SceneError(f"{field}.up: {up.tolist()} must not be parallel to normal {normal.tolist()}")
     size = as_vector(t["size"], 2, f"{field}.size")
     if np.any(size <= 0):
-        raise ValueError(f"{field}.size: {size.tolist()} must be two positive numbers [width, height]")
+        raise SceneError(f"{field}.size: {size.tolist()} must be two positive numbers [width, height]")
     samples = as_int(t["samples"], f"{field}.samples", 1, MAX_AREA_SAMPLES)
     if round(np.sqrt(samples)) ** 2 != samples:
-        raise ValueError(
+        raise SceneError(
             f"{field}.samples: {samples} must be a square number (1, 4, 9, 16, ...): "
             "the samples are the cells of a k x k grid"
         )

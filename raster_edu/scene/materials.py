@@ -13,6 +13,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS
 from raster_edu.scene.validation import as_choice, as_color, as_direction, as_number, check_keys
 
@@ -52,9 +53,9 @@ def validate_material(table: Mapping, model: str, defaults: Mapping) -> dict:
     for key in table:
         if key in MATERIAL_PARAMETERS and key not in reads:
             used = ", ".join(reads) or "no parameters"
-            raise ValueError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
+            raise SceneError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
     if "f0" in table and "ior" in table:
-        raise ValueError("material.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
+        raise SceneError("material.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
     t = {**copy.deepcopy(defaults), **table}
     material = {
         "color": as_color(t["color"], "material.color").tolist(),

@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.workers import run_chunks
-from raster_edu.scene.validation import as_number, as_vector
+from raster_edu.scene.validation import as_direction, as_number, as_vector
 
 MIN_SCALE = 1e-6
 POINT_CHUNK = 65536  # points per unit of parallel work
@@ -20,7 +21,7 @@ POINT_CHUNK = 65536  # points per unit of parallel work
 def _unit(v: np.ndarray, field: str) -> np.ndarray:
     length = float(np.linalg.norm(v))
     if length == 0.0:
-        raise ValueError(f"{field}: a zero-length vector has no direction")
+        raise SceneError(f"{field}: a zero-length vector has no direction")
     return v / length
 
 
@@ -32,13 +33,18 @@ def look_at(eye, target, up) -> np.ndarray:
     """
     eye = as_vector(eye, 3, "camera.eye")
     target = as_vector(target, 3, "camera.target")
-    up = as_vector(up, 3, "camera.up")
-    if np.array_equal(target, eye):
-        raise ValueError(f"camera.target: {target.tolist()} must differ from camera.eye")
+    up = as_direction(up, "camera.up")
+    # A difference at the level of rounding (eye = 3, target = 3 + 4e-16) has no meaningful
+    # direction: the camera would look wherever the rounding points.
+    if np.linalg.norm(target - eye) <= 1e-9 * max(1.0, float(np.linalg.norm(eye))):
+        raise SceneError(
+            f"camera.target: {target.tolist()} must differ from camera.eye {eye.tolist()} "
+            "by more than rounding (the camera looks from eye towards target)"
+        )
     forward = _unit(target - eye, "camera.target")
     side = np.cross(forward, up)
     if np.linalg.norm(side) < 1e-12 * max(1.0, float(np.linalg.norm(up))):
-        raise ValueError("camera.up: must not be parallel to the viewing direction")
+        raise SceneError("camera.up: must not be parallel to the viewing direction")
     side = _unit(side, "camera.up")
     true_up = np.cross(side, forward)
     view = np.eye(4)
@@ -55,7 +61,7 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.
     of the eye, which is what the perspective divide divides by.
     """
     if not 0.0 < fov_y_deg < 180.0:
-        raise ValueError(f"camera.fov_y: {fov_y_deg} is not an angle in (0, 180) degrees")
+        raise SceneError(f"camera.fov_y: {fov_y_deg} is not an angle in (0, 180) degrees")
     _check_depth_range(near, far, require_positive_near=True)
     f = 1.0 / np.tan(np.radians(fov_y_deg) / 2.0)
     proj = np.zeros((4, 4))
@@ -70,7 +76,7 @@ def perspective(fov_y_deg: float, aspect: float, near: float, far: float) -> np.
 def orthographic(view_height: float, aspect: float, near: float, far: float) -> np.ndarray:
     """View → clip matrix of an orthographic box ``view_height`` world units tall (``glOrtho``)."""
     if not view_height > 0.0:
-        raise ValueError(f"camera.height: {view_height} must be > 0 (view height in world units)")
+        raise SceneError(f"camera.height: {view_height} must be > 0 (view height in world units)")
     _check_depth_range(near, far, require_positive_near=False)
     half_h = view_height / 2.0
     half_w = half_h * aspect
@@ -84,9 +90,9 @@ def orthographic(view_height: float, aspect: float, near: float, far: float) -> 
 
 def _check_depth_range(near: float, far: float, require_positive_near: bool) -> None:
     if require_positive_near and not near > 0.0:
-        raise ValueError(f"camera.near: {near} must be > 0 for a perspective camera")
+        raise SceneError(f"camera.near: {near} must be > 0 for a perspective camera")
     if not far > near:
-        raise ValueError(f"camera.far: {far} must be greater than camera.near ({near})")
+        raise SceneError(f"camera.far: {far} must be greater than camera.near ({near})")
 
 
 def rotation(rotate_deg) -> np.ndarray:
@@ -112,7 +118,7 @@ def model_matrix(translate=(0.0, 0.0, 0.0), rotate_deg=(0.0, 0.0, 0.0), scale=1.
     else:
         scale_xyz = np.full(3, as_number(scale, "mesh.scale"))
     if np.any(np.abs(scale_xyz) < MIN_SCALE) or np.any(np.abs(scale_xyz) > 1.0 / MIN_SCALE):
-        raise ValueError(f"mesh.scale: {scale!r} must have every factor's size within [1e-06, 1e+06]")
+        raise SceneError(f"mesh.scale: {scale!r} must have every factor's size within [1e-06, 1e+06]")
     model = np.eye(4)
     model[:3, :3] = rotation(rotate_deg) @ np.diag(scale_xyz)
     model[:3, 3] = as_vector(translate, 3, "mesh.translate")
@@ -134,7 +140,7 @@ def _checked(array, shape: tuple, field: str) -> np.ndarray:
     array = np.ascontiguousarray(array, dtype=np.float64)
     if array.ndim != len(shape) or any(want not in (-1, got) for want, got in zip(shape, array.shape)):
         expected = "(" + ", ".join("n" if want == -1 else str(want) for want in shape) + ")"
-        raise ValueError(f"{field}: shape {array.shape} must be {expected}")
+        raise SceneError(f"{field}: shape {array.shape} must be {expected}")
     return array
 
 

@@ -18,12 +18,14 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.images import atomic_path
 
 LESSON_DIR = Path(__file__).resolve().parent.parent.parent / "lessons"
 SCENE_DIR = LESSON_DIR.parent / "scenes"
 SIZE_VARIABLE = "RASTER_EDU_LESSON_SIZE"
 OUT_VARIABLE = "RASTER_EDU_LESSON_OUT"
+MIN_SIZE = 24  # the smallest image side every lesson's checks hold at (05 and 12 fail at 16)
 
 
 @dataclass(frozen=True)
@@ -39,7 +41,7 @@ def lessons(folder: str | os.PathLike = LESSON_DIR) -> list[Lesson]:
     """Every lesson in ``folder``, in order."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise ValueError(f"lessons: folder {str(folder)!r} not found (run from a checkout of raster_edu)")
+        raise SceneError(f"lessons: folder {str(folder)!r} not found (run from a checkout of raster_edu)")
     found = []
     for path in sorted(folder.glob("[0-9][0-9]_*.py")):
         heading = re.search(r"^# # (.+)$", path.read_text(encoding="utf-8"), flags=re.MULTILINE)
@@ -55,7 +57,7 @@ def find(number: str | int, folder: str | os.PathLike = LESSON_DIR) -> Lesson:
     for lesson in available:
         if lesson.number == key:
             return lesson
-    raise ValueError(f"lesson: {number!r} not found; lessons are {', '.join(x.number for x in available)}")
+    raise SceneError(f"lesson: {number!r} not found; lessons are {', '.join(x.number for x in available)}")
 
 
 def scene_path(name: str) -> Path:
@@ -83,9 +85,12 @@ class Session:
 
 def setup(number: str, size: int = 256) -> Session:
     """Called at the top of every lesson: ``size`` unless the runner asks for another."""
-    size = int(os.environ.get(SIZE_VARIABLE, size))
-    if size < 16:
-        raise ValueError(f"{SIZE_VARIABLE}: {size} is too small; use at least 16 pixels")
+    text = os.environ.get(SIZE_VARIABLE, str(size)).strip()
+    if not (text.isascii() and text.isdigit()):
+        raise SceneError(f"{SIZE_VARIABLE}: {text[:40]!r} is not a whole number of pixels")
+    size = int(text)
+    if size < MIN_SIZE:
+        raise SceneError(f"{SIZE_VARIABLE}: {size} is too small; use at least {MIN_SIZE} pixels")
     return Session(number, size, Path(os.environ.get(OUT_VARIABLE, "lesson_output")))
 
 

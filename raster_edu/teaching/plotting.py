@@ -16,10 +16,12 @@ from matplotlib.figure import Figure
 from matplotlib.ticker import MaxNLocator
 from tqdm.auto import tqdm
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.images import atomic_path
 from raster_edu.raster.edges import SUBPIXEL, window_coordinates
 from raster_edu.raster.rasterize import rasterize
 from raster_edu.render import apply_overrides, render, scene_lighting, transform_mesh
+from raster_edu.scene.budget import check_kept_frames
 from raster_edu.scene.schema import load_scene
 from raster_edu.scene.validation import as_int
 from raster_edu.shade.lighting import M_KD, M_KS, M_PARAMS
@@ -58,13 +60,14 @@ def compare(
     scene = apply_overrides(load_scene(scene), overrides)
     if values is None:
         if vary not in DEFAULT_VALUES:
-            raise ValueError(f"compare.values: give the values to compare for {vary!r}")
+            raise SceneError(f"compare.values: give the values to compare for {vary!r}")
         values = DEFAULT_VALUES[vary]
-    values = list(values)
+    values = [values] if isinstance(values, str) else list(values)  # "phong" is one value
     if not values:
-        raise ValueError("compare.values: needs at least one value")
+        raise SceneError("compare.values: needs at least one value")
     if match and vary != "model":
-        raise ValueError(f"compare.match: matching is for vary='model', not {vary!r}")
+        raise SceneError(f"compare.match: matching is for vary='model', not {vary!r}")
+    check_kept_frames(scene, len(values) * (2 if differences else 1), "compare.values")
     variants, titles, note = _variants(scene, vary, values, match)
     images = [render(variant).color for variant in variants]
     if not (differences and len(images) > 1):
@@ -80,7 +83,7 @@ def _variants(scene, vary: str, values: list, match: bool) -> tuple[list, list, 
         return [scene.with_values({_key(vary): v}) for v in values], [f"{vary} = {v}" for v in values], None
     source = model_lobe(scene.render["model"], scene.material)
     if source is None:
-        raise ValueError(
+        raise SceneError(
             f"compare.match: the scene's model {scene.render['model']!r} has no highlight lobe to match; "
             f"use one of {', '.join(LOBES)} (or cook-torrance)"
         )
@@ -357,7 +360,7 @@ def save_figure(figure: Figure, path: str | os.PathLike, dpi: int = 100) -> None
     fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower() or "png"
     formats = figure.canvas.get_supported_filetypes()
     if fmt not in formats:
-        raise ValueError(f"output: {os.fspath(path)!r} is not a figure format ({', '.join(sorted(formats))})")
+        raise SceneError(f"output: {os.fspath(path)!r} is not a figure format ({', '.join(sorted(formats))})")
     dpi = as_int(dpi, "figure.dpi", 10, 1200)
     with atomic_path(path) as temporary:
         figure.savefig(temporary, dpi=dpi, format=fmt)
