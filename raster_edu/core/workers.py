@@ -28,8 +28,9 @@ With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply
 from __future__ import annotations
 
 import functools
+import threading
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import ThreadPoolExecutor, wait
 from functools import lru_cache
 
 import numba
@@ -58,29 +59,44 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
     ``kernel`` must write only outputs that belong to its own items (that is what makes the
     result independent of the thread count) and must be compiled with ``nogil=True``.
 
-    The calling thread works too: it and ``threads − 1`` pool threads each take the next chunk
-    from one shared list until none is left. (Taking an item from a list iterator cannot be
-    interrupted by another thread.) One task per thread rather than one per chunk: a render has
-    a few hundred chunks, and handing each to the pool on its own costs milliseconds.
+    The split is fixed before any thread starts: of ``T`` threads, thread ``t`` runs chunks
+    ``t, t + T, t + 2T, ...`` (interleaved, so each gets a share of the expensive rows wherever
+    they are). Nothing is shared between the threads but a stop flag, so this does not rely on
+    the GIL to hand out work. The calling thread is thread 0; one task per thread rather than
+    one per chunk, since handing each of a render's few hundred chunks to the pool on its own
+    costs milliseconds.
+
+    Every thread checks the stop flag between chunks. An exception in any of them (in the
+    calling thread that includes ``KeyboardInterrupt``: Ctrl-C) sets it, so the others finish
+    only the chunk they are in — a chunk is milliseconds of work — and the exception reaches
+    the caller at once instead of after the whole kernel.
     """
     bounds = chunk_bounds(count, max(1, chunk))
     threads = min(thread_count(), len(bounds))
+    stop = threading.Event()
+
+    def work(share: list[tuple[int, int]]) -> None:
+        try:
+            for start, end in share:
+                if stop.is_set():
+                    return
+                kernel(start, end, *args)
+        except BaseException:
+            stop.set()
+            raise
+
     if threads <= 1:
-        for start, stop in bounds:
-            kernel(start, stop, *args)
+        work(bounds)
         return
-    remaining = iter(bounds)
-
-    def work():
-        for start, stop in remaining:
-            kernel(start, stop, *args)
-
-    others = [_pool(threads - 1).submit(work) for _ in range(threads - 1)]
+    others = [_pool(threads - 1).submit(work, bounds[t::threads]) for t in range(1, threads)]
     try:
-        work()
-    finally:
+        work(bounds[0::threads])
         for future in others:
-            future.result()  # waits, and re-raises a kernel's exception here
+            future.result()  # re-raises a kernel's error here
+    except BaseException:  # also Ctrl-C while this thread waits for the others
+        stop.set()
+        wait(others)  # no kernel may still be writing once this returns: a chunk at most
+        raise
 
 
 def helper(function: Callable | None = None, **options) -> Callable:
