@@ -10,9 +10,11 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.scene import budget
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
@@ -68,6 +70,7 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    budget.check_render(scene)
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     fragments = rasterize(
         geometry.vertices_clip,
@@ -88,7 +91,18 @@ def render(scene, mistakes=(), **overrides) -> Frame:
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
-    """The scene with keyword overrides applied (each validated like the scene file's key)."""
+    """The scene with keyword overrides applied, every value checked again.
+
+    Checked again even without overrides: a :class:`Scene`'s dicts can be changed after
+    :func:`load_scene` checked them (``scene.render["pcf"] = 2``), and no renderer (this one, the
+    numpy and OpenGL twins, ``explain``) may draw a value that was never checked.
+    """
+    return scene.with_values(override_keys(overrides))
+
+
+def override_keys(overrides: dict) -> dict:
+    """Keyword overrides as the dotted scene keys they replace: ``shading`` is ``render.shading``,
+    ``width`` is ``image.width`` (the one place that routes them; the command line uses it too)."""
     changes = {}
     for key, value in overrides.items():
         if key in RENDER_OVERRIDES:
@@ -97,9 +111,9 @@ def apply_overrides(scene: Scene, overrides: dict) -> Scene:
             changes[f"image.{key}"] = value
         else:
             allowed = RENDER_OVERRIDES + IMAGE_OVERRIDES
-            hint = did_you_mean(key, allowed)
-            raise ValueError(f"render: unknown override {key!r}{hint}; allowed: {', '.join(allowed)}")
-    return scene.with_values(changes) if changes else scene
+            hint = did_you_mean(str(key), allowed)
+            raise SceneError(f"render: unknown override {key!r}{hint}; allowed: {', '.join(allowed)}")
+    return changes
 
 
 def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
@@ -122,7 +136,7 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     if not np.all(np.isfinite(vertices_clip)):
         # Scene values are bounded (raster_edu.scene.validation.MAX_MAGNITUDE), so this takes an extreme
         # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
-        raise ValueError(
+        raise SceneError(
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )

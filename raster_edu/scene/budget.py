@@ -1,0 +1,90 @@
+"""The memory a command needs, estimated before anything is allocated, against a stated limit.
+
+A scene can ask for far more memory than a machine has (a thousand shadowed lights, a 1024-sample
+area light, twenty 4096² frames in one figure) and every such request is an ordinary-looking
+number in a scene file. So each command first adds up what it will hold at once and refuses,
+in one line naming the field to change, when that passes :func:`memory_limit`:
+
+- a frame while it is drawn: :data:`BYTES_PER_PIXEL` per pixel (depth, face ids, barycentric
+  weights, colours and the shading scratch);
+- shadow maps: :data:`BYTES_PER_SHADOW_TEXEL` per texel of every map (depth and face id while the
+  map is rasterized); a directional or spot light has one map, a point light a cube map of six,
+  an area light a cube map per sample;
+- a finished frame that a command keeps (a figure's panels, a turntable's frames):
+  :data:`BYTES_PER_KEPT_PIXEL` (or what the caller says it keeps);
+- a mesh file while trimesh parses it: :data:`PARSE_BYTES_PER_FILE_BYTE` per byte of the file.
+
+The limit is 4 GiB, or ``RASTER_EDU_MEMORY_LIMIT`` (in GiB) when that is set.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Iterable, Mapping
+
+from raster_edu.core.errors import SceneError
+
+LIMIT_VARIABLE = "RASTER_EDU_MEMORY_LIMIT"
+DEFAULT_LIMIT_GIB = 4.0
+BYTES_PER_PIXEL = 100
+BYTES_PER_SHADOW_TEXEL = 8
+BYTES_PER_KEPT_PIXEL = 24  # colour (3 float32), depth (float32), face id (int32), figure's copy
+PARSE_BYTES_PER_FILE_BYTE = 16
+GIB = 2**30
+
+
+def memory_limit() -> int:
+    """The most bytes a command may plan to hold at once."""
+    text = os.environ.get(LIMIT_VARIABLE, "").strip()
+    if not text:
+        return int(DEFAULT_LIMIT_GIB * GIB)
+    try:
+        gib = float(text)
+    except ValueError:
+        gib = math.nan
+    if not (math.isfinite(gib) and gib > 0):
+        raise SceneError(f"{LIMIT_VARIABLE}: {text[:40]!r} must be a positive number of GiB")
+    return int(gib * GIB)
+
+
+def check_memory(needed: float, field: str, what: str) -> None:
+    """Refuse, naming ``field``, when ``needed`` bytes (for ``what``) pass the limit."""
+    limit = memory_limit()
+    if needed > limit:
+        raise SceneError(
+            f"{field}: {what} needs about {needed / GIB:.1f} GiB, more than the memory limit of "
+            f"{limit / GIB:.1f} GiB (set {LIMIT_VARIABLE} in GiB to allow more)"
+        )
+
+
+def shadow_map_count(lights: Iterable[Mapping]) -> int:
+    """How many square maps the shadow pass renders for ``lights`` (validated light dicts)."""
+    per_type = {"directional": 1, "spot": 1, "point": 6}
+    return sum(6 * x["samples"] if x["type"] == "area" else per_type.get(x["type"], 0) for x in lights)
+
+
+def check_render(scene) -> None:
+    """Refuse a render whose frame and shadow maps together pass the limit."""
+    width, height = scene.size
+    frame = width * height * BYTES_PER_PIXEL
+    maps = shadow_map_count(scene.lights) if scene.render["shadows"] else 0
+    size = scene.render["shadow_map_size"]
+    shadows = maps * size * size * BYTES_PER_SHADOW_TEXEL
+    if shadows:
+        what = f"{maps:,} shadow maps of {size}x{size} (and the {width}x{height} frame)"
+        check_memory(frame + shadows, "render.shadows", what)
+    check_memory(frame, "image", f"a {width}x{height} frame")
+
+
+def check_kept_frames(scene, count: int, field: str, bytes_per_pixel: float = BYTES_PER_KEPT_PIXEL) -> None:
+    """Refuse a command that keeps ``count`` finished frames of ``scene``'s size, plus one being drawn."""
+    width, height = scene.size
+    needed = width * height * (count * bytes_per_pixel + BYTES_PER_PIXEL)
+    check_memory(needed, field, f"{count} frames of {width}x{height}")
+
+
+def check_mesh_file(path: str, size_bytes: int) -> None:
+    """Refuse a mesh file whose parsing would pass the limit."""
+    what = f"reading {path!r} ({size_bytes / 2**20:,.0f} MiB)"
+    check_memory(size_bytes * PARSE_BYTES_PER_FILE_BYTE, "mesh.file", what)
