@@ -7,11 +7,14 @@ seen from outside) and ``normals (n, 3) float64`` (unit vertex normals).
 from __future__ import annotations
 
 import os
+import re
 from dataclasses import dataclass
 
 import numpy as np
 
-from raster_edu.scene.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size
+from raster_edu.core.errors import SceneError
+from raster_edu.scene.budget import check_mesh_file
+from raster_edu.scene.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size, check_regular_file
 
 
 @dataclass(frozen=True)
@@ -39,31 +42,40 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
     """Validate arrays and build a :class:`Mesh`.
 
     Missing normals become area-weighted ones; so do given normals of zero length, which have no
-    direction to shade with.
+    direction to shade with. Where even the area-weighted normal is zero (the faces around a
+    vertex cancel, as the two faces of a double-sided sheet do), see :func:`split_unshaded_corners`.
     """
     vertices = _number_array(vertices, f"{field}.vertices")
     if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) == 0:
-        raise ValueError(f"{field}.vertices: shape {vertices.shape} must be (n, 3) with n >= 1")
+        raise SceneError(f"{field}.vertices: shape {vertices.shape} must be (n, 3) with n >= 1")
     if not np.all(np.isfinite(vertices)):
-        raise ValueError(f"{field}.vertices: contains NaN or infinite coordinates")
+        raise SceneError(f"{field}.vertices: contains NaN or infinite coordinates")
     if np.any(np.abs(vertices) > MAX_MAGNITUDE):
-        raise ValueError(f"{field}.vertices: coordinates must be within ±{MAX_MAGNITUDE:g}")
+        raise SceneError(f"{field}.vertices: coordinates must be within ±{MAX_MAGNITUDE:g}")
     try:
         faces_raw = np.array(faces)
     except (TypeError, ValueError):
-        raise ValueError(f"{field}.faces: not an array of indices") from None
+        raise SceneError(f"{field}.faces: not an array of indices") from None
     if faces_raw.dtype.kind not in "iuf" and faces_raw.size:
-        raise ValueError(f"{field}.faces: indices must be whole numbers")
+        raise SceneError(f"{field}.faces: indices must be whole numbers")
     if faces_raw.size == 0:
         faces_raw = faces_raw.reshape(0, 3)
     if faces_raw.ndim != 2 or faces_raw.shape[1] != 3:
-        raise ValueError(f"{field}.faces: shape {faces_raw.shape} must be (m, 3)")
+        raise SceneError(f"{field}.faces: shape {faces_raw.shape} must be (m, 3)")
     if faces_raw.dtype.kind not in "iu" and faces_raw.size:
         if faces_raw.dtype.kind != "f" or np.any(faces_raw != np.round(faces_raw)):
-            raise ValueError(f"{field}.faces: indices must be whole numbers")
+            raise SceneError(f"{field}.faces: indices must be whole numbers")
+        # Past 2^(mantissa bits + 1) a float cannot hold every whole number (float16 stores 2049
+        # as 2048), so such an index may already be another vertex's.
+        exact = 2.0 ** (np.finfo(faces_raw.dtype).nmant + 1)
+        if np.max(np.abs(faces_raw)) > exact:
+            raise SceneError(
+                f"{field}.faces: {faces_raw.dtype} indices above {exact:.0f} are not exact "
+                f"(found {np.max(faces_raw):.0f}); give the indices as integers"
+            )
     faces = faces_raw.astype(np.int64)
     if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
-        raise ValueError(
+        raise SceneError(
             f"{field}.faces: index out of range (found {faces.min()}..{faces.max()}, "
             f"{len(vertices)} vertices)"
         )
@@ -74,16 +86,55 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
     else:
         normals = _number_array(normals, f"{field}.normals")
         if normals.shape != vertices.shape:
-            raise ValueError(f"{field}.normals: shape {normals.shape} must match vertices {vertices.shape}")
+            raise SceneError(f"{field}.normals: shape {normals.shape} must match vertices {vertices.shape}")
         if not np.all(np.isfinite(normals)):
-            raise ValueError(f"{field}.normals: contains NaN or infinite values")
+            raise SceneError(f"{field}.normals: contains NaN or infinite values")
         # Scale by the largest component first, so tiny or huge normals do not under/overflow.
         largest = np.max(np.abs(normals), axis=1, keepdims=True)
         normals = _normalize_rows(np.divide(normals, largest, out=np.zeros_like(normals), where=largest > 0))
         missing = ~np.any(normals, axis=1)
         if np.any(missing):
             normals[missing] = area_weighted_normals(vertices, faces)[missing]
-    return Mesh(vertices, faces, normals)
+    return Mesh(*split_unshaded_corners(vertices, faces, normals))
+
+
+def split_unshaded_corners(
+    vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rule for a vertex with no normal: each face that uses it gets its own copy of the
+    vertex, whose normal is that face's normal.
+
+    A vertex's area-weighted normal is zero when the faces around it cancel: the two faces of a
+    double-sided sheet (the same triangle twice, in opposite windings) point in opposite
+    directions. Every shading mode then reads the face normal at such a corner, so flat,
+    Gouraud and Phong shading, the OpenGL and the numpy twins all light the sheet the same way:
+    each side as the face it is. Meshes without such vertices are returned unchanged.
+
+    vertices, normals : (n, 3) float64; faces : (m, 3) int32
+    Returns ``(vertices (n + k, 3), faces (m, 3), normals (n + k, 3))``, ``k`` the number of
+    corners that referred to a vertex with a zero normal (the old vertex stays, unused).
+    """
+    unshaded = ~np.any(normals, axis=1)
+    corners = unshaded[faces] if len(faces) else np.zeros((0, 3), dtype=bool)
+    if not np.any(corners):
+        return vertices, faces, normals
+    face_of_corner = np.nonzero(corners)[0]
+    face_normals = _normalize_rows(_face_cross(vertices, faces[face_of_corner]))
+    faces = faces.copy()
+    new_ids = np.arange(len(vertices), len(vertices) + len(face_of_corner))
+    copied = vertices[faces[corners]]
+    faces[corners] = new_ids
+    return np.concatenate([vertices, copied]), faces, np.concatenate([normals, face_normals])
+
+
+def read_only(mesh: Mesh) -> Mesh:
+    """``mesh`` with its arrays made read-only (in place; returned for chaining).
+
+    Cached meshes are shared by every later render of the same primitive or file; a caller that
+    changed ``vertices`` in place would change all of those images."""
+    for array in (mesh.vertices, mesh.faces, mesh.normals):
+        array.setflags(write=False)
+    return mesh
 
 
 def _number_array(values, field: str) -> np.ndarray:
@@ -92,9 +143,9 @@ def _number_array(values, field: str) -> np.ndarray:
         array = np.array(values, dtype=np.float64)
         kind = np.asarray(values).dtype.kind
     except (TypeError, ValueError):
-        raise ValueError(f"{field}: not an array of numbers") from None
+        raise SceneError(f"{field}: not an array of numbers") from None
     if kind not in "iuf":
-        raise ValueError(f"{field}: not an array of numbers")
+        raise SceneError(f"{field}: not an array of numbers")
     return array
 
 
@@ -125,29 +176,90 @@ def area_weighted_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray
 # Files
 
 
+ARCHIVES = ("zip", "bz2", "tar.bz2", "tar.gz")  # trimesh would unpack them: a 1 MB zip can hold 3 GB
+
+
 def load_mesh(path: str | os.PathLike) -> Mesh:
-    """Read any mesh file trimesh understands (OBJ, PLY, STL, OFF, GLB, ...).
+    """Read any mesh file trimesh understands (OBJ, PLY, STL, OFF, GLB, glTF, ...).
 
     Normals come from the file when it stores one per vertex, otherwise they are area-weighted.
+    Before trimesh sees the file: only a regular file is opened (a FIFO would block), archives
+    are refused (their unpacked size is unknown until unpacked), and the file's size is held
+    against the memory budget (:mod:`raster_edu.scene.budget`). Files the mesh names (glTF
+    buffers and images, an OBJ's ``mtllib``) are opened only if they are regular files too. After
+    it: an OBJ face index 0 (OBJ counts from 1) and a PLY holding fewer faces or vertices than
+    its header declares are errors, not a mesh trimesh made the best of.
     """
     import trimesh  # imported on first use: it takes most of a second
 
     path = os.fspath(path)
-    if not os.path.isfile(path):
-        what = "is a folder, not a file" if os.path.isdir(path) else "does not exist"
-        raise ValueError(f"mesh.file: {path!r} {what}")
-    ext = os.path.splitext(path)[1].lstrip(".").lower()
+    check_regular_file(path, "mesh.file")
+    name = os.path.basename(path).lower()
+    ext = next((a for a in ARCHIVES if name.endswith("." + a)), os.path.splitext(name)[1].lstrip("."))
+    if ext in ARCHIVES:
+        raise SceneError(f"mesh.file: {path!r} is an archive ({ext}); unpack it and name the mesh inside")
     if ext not in trimesh.available_formats():
-        raise ValueError(f"mesh.file: {path!r} has an extension trimesh cannot read ({ext or 'none'})")
+        raise SceneError(f"mesh.file: {path!r} has an extension trimesh cannot read ({ext or 'none'})")
+    check_mesh_file(path, os.path.getsize(path))
+    with open(path, "rb") as handle:
+        data = handle.read()
+    if ext == "obj":
+        _check_obj_indices(data, path)
     try:
-        loaded = trimesh.load(path, force="mesh", process=False)
+        loaded = trimesh.load(
+            trimesh.util.wrap_as_stream(data),
+            file_type=ext,
+            resolver=_regular_file_resolver(trimesh, path),
+            force="mesh",
+            process=False,
+        )
     except Exception as error:  # trimesh raises many kinds for malformed files
-        raise ValueError(f"mesh.file: {path!r} could not be read as {ext.upper()}: {error}") from None
+        raise SceneError(f"mesh.file: {path!r} could not be read as {ext.upper()}: {error}") from None
     if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-        raise ValueError(f"mesh.file: {path!r} holds no triangles")
+        raise SceneError(f"mesh.file: {path!r} holds no triangles")
+    if ext == "ply":
+        _check_ply_counts(data, path, len(loaded.vertices), len(loaded.faces))
     return make_mesh(
         loaded.vertices, loaded.faces, _file_normals(path, ext, len(loaded.vertices)), field="mesh.file"
     )
+
+
+def _regular_file_resolver(trimesh, path: str):
+    """trimesh's resolver for the files a mesh names, refusing any that is not a regular file."""
+
+    class RegularFiles(trimesh.resolvers.FilePathResolver):
+        def absolute(self, name: str):
+            found = super().absolute(name)
+            if found.exists() and not found.is_file():
+                raise ValueError(f"{name!r} is not a regular file (a FIFO, folder or device is never opened)")
+            return found
+
+    return RegularFiles(path)
+
+
+# An OBJ face line with a vertex index of exactly 0: " 0" followed by "/", a space or the line's end.
+_OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t](?:[^\n]*[ \t])?0+(?=[/ \t\r\n]|$)", re.MULTILINE)
+
+
+def _check_obj_indices(data: bytes, path: str) -> None:
+    """OBJ counts vertices from 1 (negative indices count back from the end); 0 names none."""
+    found = _OBJ_ZERO_INDEX.search(data)
+    if found is not None:
+        line = data.count(b"\n", 0, found.start()) + 1
+        raise SceneError(f"mesh.file: {path!r} line {line}: face index 0 (OBJ vertex indices start at 1)")
+
+
+def _check_ply_counts(data: bytes, path: str, vertex_count: int, triangle_count: int) -> None:
+    """A PLY header declares how many vertices and faces follow; a file holding fewer was cut."""
+    header = data[: data.find(b"end_header")]
+    declared = {m.group(1): int(m.group(2)) for m in re.finditer(rb"element[ \t]+(\w+)[ \t]+(\d+)", header)}
+    vertices, faces = declared.get(b"vertex", vertex_count), declared.get(b"face", 0)
+    # Polygons are cut into triangles, so a complete file has at least as many triangles as faces.
+    if vertex_count != vertices or triangle_count < faces:
+        raise SceneError(
+            f"mesh.file: {path!r} declares {vertices} vertices and {faces} faces but holds "
+            f"{vertex_count} and {triangle_count} triangles (a truncated file?)"
+        )
 
 
 def _file_normals(path: str, ext: str, vertex_count: int) -> np.ndarray | None:

@@ -1,7 +1,7 @@
 """Scenes: a TOML file (or a dict of the same shape), validated into a :class:`Scene`.
 
 Every key has a default, so ``load_scene({})`` is a lit icosphere. Unknown keys and bad values
-are a ``ValueError`` naming the key (``material.shininess: -1.0 must be >= 0``).
+are a ``SceneError`` (a ``ValueError``) naming the key (``material.shininess: -1.0 must be >= 0``).
 
 The ``[material]`` table holds the lighting equation's coefficients (``color``,
 ``specular_color``, ``ka``, ``kd``, ``ks``, read by every model) and the parameters of the chosen
@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes, teapot, transforms
 from raster_edu.scene.choices import (
     INTERPOLATIONS,
@@ -37,11 +38,13 @@ from raster_edu.scene.validation import (
     as_bool,
     as_choice,
     as_color,
+    as_direction,
     as_int,
     as_number,
     as_vector,
     check_image_size,
     check_keys,
+    check_regular_file,
 )
 
 try:
@@ -143,7 +146,10 @@ class Scene:
         """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``."""
         data = self.as_dict()
         for dotted, value in changes.items():
-            section, _, key = dotted.partition(".")
+            section, dot, key = dotted.partition(".") if isinstance(dotted, str) else ("", "", "")
+            if not section or (dot and not key):
+                shown = str(dotted)[:80] or "key"
+                raise SceneError(f"{shown}: not a scene key (write section.key, e.g. render.shading)")
             if section not in data:
                 check_keys({section: None}, data, "scene")
             if not key:
@@ -151,7 +157,7 @@ class Scene:
             elif section == "lights":
                 index, _, light_key = key.partition(".")
                 if not index.isdigit() or int(index) >= len(data["lights"]) or not light_key:
-                    raise ValueError(f"{dotted}: name a light as lights.N.key with N < {len(data['lights'])}")
+                    raise SceneError(f"{dotted}: name a light as lights.N.key with N < {len(data['lights'])}")
                 data["lights"][int(index)][light_key] = value
             else:
                 data[section][key] = value
@@ -178,14 +184,17 @@ class Scene:
         return transforms.model_matrix(self.mesh["translate"], self.mesh["rotate_deg"], self.mesh["scale"])
 
     def build_mesh(self) -> meshes.Mesh:
-        """The object-space mesh (primitives and files are built once and cached)."""
+        """The object-space mesh. Primitives and files are built once and cached; the cached
+        arrays are read-only, so no caller can change what later renders see."""
         spec = {k: v for k, v in self.mesh.items() if k not in MESH_PLACEMENT}
         if "file" in spec:
-            path = os.path.join(self.base_dir, spec["file"])
-            return _cached_file(os.path.abspath(path), os.path.getmtime(path) if os.path.exists(path) else 0)
+            path = os.path.abspath(os.path.join(self.base_dir, spec["file"]))
+            return _cached_file(path, _file_version(path))
         if "vertices" in spec:
             return meshes.triangle(spec["vertices"], spec.get("faces"), spec.get("normals"))
-        params = tuple(sorted((k, _freeze(v)) for k, v in spec.items() if k != "primitive"))
+        # The type is part of the key: lru_cache finds True == 1, so a cached subdivisions = 1
+        # would otherwise answer for subdivisions = true (which the primitive rejects).
+        params = tuple(sorted((k, type(v).__name__, _freeze(v)) for k, v in spec.items() if k != "primitive"))
         return _cached_primitive(spec["primitive"], params)
 
 
@@ -207,14 +216,25 @@ def _freeze(value):
     return tuple(value) if isinstance(value, list) else value
 
 
+def _file_version(path: str) -> tuple:
+    """What changes whenever the file at ``path`` does: a file replaced by another (a new inode)
+    or rewritten in place (size, and the change time, which no program can set back — unlike
+    the modification time, which an editor or ``touch -d`` may restore)."""
+    try:
+        info = os.stat(path)
+    except OSError:
+        return ()  # load_mesh reports what is wrong with the path
+    return info.st_dev, info.st_ino, info.st_size, info.st_mtime_ns, info.st_ctime_ns
+
+
 @lru_cache(maxsize=16)
 def _cached_primitive(name: str, params: tuple) -> meshes.Mesh:
-    return PRIMITIVES[name](**dict(params))
+    return meshes.read_only(PRIMITIVES[name](**{key: value for key, _, value in params}))
 
 
 @lru_cache(maxsize=8)
-def _cached_file(path: str, mtime: float) -> meshes.Mesh:
-    return meshes.load_mesh(path)
+def _cached_file(path: str, version: tuple) -> meshes.Mesh:
+    return meshes.read_only(meshes.load_mesh(path))
 
 
 def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
@@ -226,7 +246,7 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
             _read_toml(Path(source)), base_dir=Path(source).parent if base_dir is None else base_dir
         )
     if not isinstance(source, Mapping):
-        raise ValueError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
+        raise SceneError(f"scene: expected a TOML path or a dict, got {type(source).__name__}")
     check_keys(source, DEFAULTS, "scene")
     render = _render(source.get("render", {}))  # first: the model decides the material keys
     scene = Scene(
@@ -240,7 +260,7 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
     )
     index = light_output_index(scene.render["output"])
     if index is not None and index >= len(scene.lights):
-        raise ValueError(
+        raise SceneError(
             f"render.output: {scene.render['output']!r} names no light; the scene has "
             f"{len(scene.lights)} (light:0 .. light:{len(scene.lights) - 1})"
         )
@@ -250,19 +270,27 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
 
 
 def _read_toml(path: Path) -> dict:
-    """The tables of a scene file; a missing, mis-named, unreadable or empty file is a ValueError."""
-    if not path.is_file():
-        raise ValueError(f"scene: file {str(path)!r} does not exist")
+    """The tables of a scene file; a missing, mis-named, unreadable or empty file is a SceneError."""
+    check_regular_file(path, "scene")
     if path.suffix.lower() != ".toml":
-        raise ValueError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")
+        raise SceneError(f"scene: {str(path)!r} is not a scene file (expected a .toml file)")
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as error:
-        raise ValueError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
+        text = path.read_text(encoding="utf-8")
+    except UnicodeDecodeError as error:
+        where = f"{error.reason} at byte {error.start}"
+        raise SceneError(f"scene: {str(path)!r} is not valid TOML: not UTF-8 text ({where})") from None
+    except OSError as error:
+        raise SceneError(f"scene: cannot read {str(path)!r}: {error.strerror or error}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as error:
+        raise SceneError(f"scene: {str(path)!r} is not valid TOML: {error}") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise SceneError(f"scene: {str(path)!r} nests arrays or tables too deeply to read") from None
     if not data:
         # load_scene({}) is the default scene, but an empty *file* is almost always a mistake
         # (a truncated save, the wrong file), so it is not silently rendered as a sphere.
-        raise ValueError(f"scene: {str(path)!r} is empty (expected tables such as [mesh] or [camera])")
+        raise SceneError(f"scene: {str(path)!r} is empty (expected tables such as [mesh] or [camera])")
     return data
 
 
@@ -283,7 +311,8 @@ def _image(table) -> dict:
 
 def _camera(table) -> dict:
     t = _section(table, "camera")
-    cam = {key: as_vector(t[key], 3, f"camera.{key}").tolist() for key in ("eye", "target", "up")}
+    cam = {key: as_vector(t[key], 3, f"camera.{key}").tolist() for key in ("eye", "target")}
+    cam["up"] = as_direction(t["up"], "camera.up").tolist()
     cam["projection"] = as_choice(t["projection"], ("perspective", "orthographic"), "camera.projection")
     # A field of view under a thousandth of a degree or a view narrower than 1e-6 would scale
     # clip coordinates past float32's range.
@@ -296,17 +325,17 @@ def _camera(table) -> dict:
 
 def _mesh(table) -> dict:
     if not isinstance(table, Mapping):
-        raise ValueError("mesh: expected a table of keys")
+        raise SceneError("mesh: expected a table of keys")
     sources = [key for key in ("primitive", "file", "vertices") if key in table]
     if len(sources) > 1:
-        raise ValueError(f"mesh: give only one of primitive, file or vertices (got {', '.join(sources)})")
+        raise SceneError(f"mesh: give only one of primitive, file or vertices (got {', '.join(sources)})")
     t = {**copy.deepcopy(DEFAULTS["mesh"]), **table}
     if sources and sources[0] != "primitive":
         del t["primitive"]
     if "file" in t:
         allowed = {"file", *MESH_PLACEMENT}
         if not isinstance(t["file"], str):
-            raise ValueError(f"mesh.file: {t['file']!r} must be a path string")
+            raise SceneError(f"mesh.file: {t['file']!r} must be a path string")
     elif "vertices" in t:
         allowed = {"vertices", "faces", "normals", *MESH_PLACEMENT}
     else:
@@ -316,7 +345,7 @@ def _mesh(table) -> dict:
         for key in parameters:
             # Every primitive parameter is one number; the primitive itself checks its range.
             if key in t and isinstance(t[key], (list, tuple, Mapping)):
-                raise ValueError(f"mesh.{key}: {t[key]!r} must be a single number")
+                raise SceneError(f"mesh.{key}: {t[key]!r} must be a single number")
     check_keys(t, sorted(allowed), "mesh")
     t["translate"] = as_vector(t["translate"], 3, "mesh.translate").tolist()
     t["rotate_deg"] = as_vector(t["rotate_deg"], 3, "mesh.rotate_deg").tolist()
@@ -351,14 +380,14 @@ def _shadow_bias(value) -> list:
         value = [value, 0.0]
     bias = as_vector(value, 2, "render.shadow_bias")
     if np.any(bias < 0):
-        raise ValueError(f"render.shadow_bias: {bias.tolist()} must be >= 0 ([constant, slope])")
+        raise SceneError(f"render.shadow_bias: {bias.tolist()} must be >= 0 ([constant, slope])")
     return bias.tolist()
 
 
 def _pcf(value) -> int:
     pcf = as_int(value, "render.pcf", 1, 15)
     if pcf % 2 == 0:
-        raise ValueError(f"render.pcf: {pcf} must be odd (a block of pcf x pcf texels centred on the point)")
+        raise SceneError(f"render.pcf: {pcf} must be odd (a block of pcf x pcf texels centred on the point)")
     return pcf
 
 
@@ -368,7 +397,7 @@ def _output(value) -> str:
         return f"light:{int(value[6:])}"
     if value in OUTPUTS[:-1]:
         return value
-    raise ValueError(f"render.output: {value!r} is not one of {', '.join(OUTPUTS)} (N: a light's number)")
+    raise SceneError(f"render.output: {value!r} is not one of {', '.join(OUTPUTS)} (N: a light's number)")
 
 
 def light_output_index(output: str) -> int | None:
