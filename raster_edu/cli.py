@@ -1,15 +1,29 @@
 """The ``raster-edu`` command line.
 
 Each sub-command is one function ``cmd_<name>(args)``; :func:`build_parser` wires them up.
-Bad input of any kind (a scene key, a flag, a missing file) prints one line and exits 2,
-and writes no file.
+
+Exit codes, as documented in the README:
+
+- 0: done (a bare ``raster-edu`` prints the list of commands);
+- 1: a failure while running: an output that could not be written (a full disk, a folder
+  without write permission), some other I/O error;
+- 2: a usage or input mistake (a flag, a scene value, a missing or unreadable input file), told in
+  one line ``raster-edu: error: <field>: ...`` before any work;
+- 130 after Ctrl-C, 143 after SIGTERM, in one line.
+
+A command writes all of its files or none (:func:`raster_edu.core.images.write_all`): nothing is
+changed by a command that fails, and no temporary file is left behind.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import re
+import signal
 import sys
+import threading
+from importlib.metadata import version
 
 from numba.core import event
 
@@ -18,14 +32,28 @@ try:
 except ModuleNotFoundError:  # Python 3.10
     import tomli as tomllib
 
-from raster_edu.core.images import save_npy, save_png
+from raster_edu.core.errors import SceneError
+from raster_edu.core.images import (
+    check_distinct,
+    check_image_path,
+    check_output_path,
+    image_writer,
+    npy_writer,
+    write_all,
+)
 from raster_edu.render import render
-from raster_edu.scene.choices import SHADING_MODES
-from raster_edu.scene.schema import load_scene
+from raster_edu.scene.choices import MODELS, SHADING_MODES
+from raster_edu.scene.schema import OUTPUTS, Scene, load_scene
+
+SIZE = re.compile(r"([0-9]{1,5})[xX]([0-9]{1,5})")
 
 
-class UsageError(ValueError):
+class UsageError(SceneError):
     """A command-line mistake; reported like a bad scene value."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that every ``finally`` (temporary files) still runs."""
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -36,62 +64,77 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"raster-edu: error: {message}\n")
 
 
-def parse_value(text: str):
+def parse_value(text: str, field: str = "--values"):
     """A command-line value as the scene would hold it: a TOML literal (``64``, ``[1, 2, 3]``,
     ``true``) where it is one, else the text itself (``gouraud``)."""
     try:
         return tomllib.loads(f"value = {text}")["value"]
     except tomllib.TOMLDecodeError:
         return text
+    except RecursionError:
+        raise UsageError(f"{field}: {text[:40]!r}... nests arrays or tables too deeply") from None
 
 
-def parse_size(text: str) -> tuple[int, int]:
-    """``"640x480"`` → ``(640, 480)``."""
-    width, sep, height = text.lower().partition("x")
-    if not sep or not width.isdigit() or not height.isdigit():
-        raise UsageError(f"--size: {text!r} must look like WIDTHxHEIGHT, e.g. 512x512")
-    return int(width), int(height)
+def parse_size(text: str, field: str = "--size") -> tuple[int, int]:
+    """``"640x480"`` → ``(640, 480)``: ASCII digits only (``int`` would take ``²`` or ``٣``)."""
+    found = SIZE.fullmatch(text.strip())
+    if found is None or 0 in (width := int(found[1]), height := int(found[2])):
+        raise UsageError(f"{field}: {text[:40]!r} must look like WIDTHxHEIGHT, e.g. 512x512")
+    return width, height
+
+
+def square_side(text: str, field: str = "--size") -> int:
+    """The side of a ``WxH`` size whose width and height agree (lessons render square images)."""
+    width, height = parse_size(text, field)
+    if width != height:
+        raise UsageError(f"{field}: {text!r}: the lessons render square images; give WxW, e.g. 128x128")
+    return width
 
 
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
-    overrides = {}
-    for key in ("shading", "model", "output"):
-        if getattr(args, key, None) is not None:
-            overrides[key] = getattr(args, key)
+    overrides = {
+        key: getattr(args, key) for key in ("shading", "model", "output") if getattr(args, key, None)
+    }
     if getattr(args, "size", None):
         overrides["width"], overrides["height"] = parse_size(args.size)
     return overrides
 
 
-def check_output(path: str | None, flag: str) -> None:
-    """Fail before any work if an output could not be written (so no partial set of files)."""
-    if path is not None and not os.path.isdir(os.path.dirname(os.path.abspath(path))):
-        raise UsageError(f"{flag}: folder of {path!r} does not exist")
+def input_files(scene_path: str, scene: Scene) -> list[str]:
+    """The files a command reads: the scene file and the mesh file it names (never outputs)."""
+    files = [scene_path]
+    if "file" in scene.mesh:
+        files.append(os.path.join(scene.base_dir, scene.mesh["file"]))
+    return files
 
 
 def cmd_render(args) -> None:
-    check_output(args.out, "-o")
-    check_output(args.npy, "--npy")
-    frame = render(load_scene(args.scene), **render_overrides(args))
-    save_png(args.out, frame.color)
+    outputs = {"-o": check_image_path(args.out, "-o")}
     if args.npy:
-        save_npy(args.npy, frame.color)
+        outputs["--npy"] = check_output_path(args.npy, "--npy")
+    scene = load_scene(args.scene)
+    check_distinct(outputs, input_files(args.scene, scene))
+    frame = render(scene, **render_overrides(args))
+    writers = {args.out: image_writer(args.out, frame.color)}
+    if args.npy:
+        writers[args.npy] = npy_writer(frame.color)
+    write_all(writers)
     print(f"wrote {args.out}" + (f" and {args.npy}" if args.npy else ""))
 
 
 def cmd_compare(args) -> None:
     from raster_edu.teaching.plotting import compare, save_figure
 
-    check_output(args.out, "-o")
+    check_output_path(args.out, "-o")
+    if not args.vary.strip():
+        raise UsageError("--vary: give what to vary, e.g. shading, model or material.shininess")
     scene = load_scene(args.scene)
-    overrides = render_overrides(args)
-    if overrides:
-        scene = scene.with_values(
-            {(f"image.{k}" if k in ("width", "height") else f"render.{k}"): v for k, v in overrides.items()}
-        )
+    check_distinct({"-o": args.out}, input_files(args.scene, scene))
     values = [parse_value(v.strip()) for v in args.values.split(";")] if args.values else None
-    figure = compare(scene, vary=args.vary, values=values, differences=args.differences, match=args.match)
+    figure = compare(
+        scene, args.vary, values, differences=args.differences, match=args.match, **render_overrides(args)
+    )
     save_figure(figure, args.out, dpi=args.dpi)
     print(f"wrote {args.out}")
 
@@ -104,9 +147,14 @@ def cmd_explain(args) -> None:
 
 
 def cmd_view(args) -> None:
+    side = max(parse_size(args.size)) if args.size else 256
+    if sys.platform.startswith("linux") and not (
+        os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")
+    ):
+        raise UsageError("view: no display to open a window on (DISPLAY is not set); try raster-edu render")
     from raster_edu.teaching.viewer import open_viewer
 
-    open_viewer(args.scene, size=args.size)
+    open_viewer(args.scene, size=side)
 
 
 def cmd_lesson(args) -> None:
@@ -118,8 +166,15 @@ def cmd_lesson(args) -> None:
         return
     if args.number is None:
         raise UsageError("lesson run: give the lesson number, e.g. raster-edu lesson run 05 (or all)")
+    if not re.fullmatch(r"[0-9]{1,2}|all", args.number):
+        raise UsageError(f"lesson: {args.number[:40]!r} is not a lesson number (e.g. 05) or all")
+    size = square_side(args.size) if args.size else None
+    if size is not None and size < course.MIN_SIZE:
+        raise UsageError(
+            f"--size: {args.size}: the lessons need at least {course.MIN_SIZE}x{course.MIN_SIZE}"
+        )
     if args.number == "all" and not args.export_ipynb:
-        for paths in course.run_all(args.out, size=args.size).values():
+        for paths in course.run_all(args.out, size=size).values():
             for path in paths:
                 print(f"wrote {path}")
         return
@@ -127,15 +182,17 @@ def cmd_lesson(args) -> None:
     if args.export_ipynb:
         print(f"wrote {course.export_ipynb(lesson, args.out)}")
         return
-    for path in course.run(lesson, args.out, size=args.size):
+    for path in course.run(lesson, args.out, size=size):
         print(f"wrote {path}")
 
 
 def cmd_turntable(args) -> None:
-    from raster_edu.teaching.animation import turntable
+    from raster_edu.teaching.animation import check_animation_path, turntable
 
-    overrides = render_overrides(args)
-    turntable(load_scene(args.scene), args.out, frames=args.frames, fps=args.fps, **overrides)
+    check_animation_path(check_output_path(args.out, "-o"), "-o")
+    scene = load_scene(args.scene)
+    check_distinct({"-o": args.out}, input_files(args.scene, scene))
+    turntable(scene, args.out, frames=args.frames, fps=args.fps, **render_overrides(args))
     print(f"wrote {args.out}")
 
 
@@ -148,22 +205,24 @@ def cmd_example(args) -> None:
 
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
-    parser.add_argument("--model", help="override [render] model (reflection model)")
-    parser.add_argument("--size", metavar="WxH", help="override the image size, e.g. 512x512")
-    parser.add_argument(
-        "--output",
-        metavar="VIEW",
-        help="override [render] output: color, ambient, diffuse, specular, normals, depth, face_id, light:N",
-    )
+    parser.add_argument("--model", choices=list(MODELS), help="override [render] model (reflection model)")
+    add_size_flag(parser, "override the image size")
+    parser.add_argument("--output", metavar="VIEW", help=f"override [render] output: {', '.join(OUTPUTS)}")
+
+
+def add_size_flag(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--size WxH``: the same flag, the same meaning, in every sub-command."""
+    parser.add_argument("--size", metavar="WxH", help=f"{what}, WIDTHxHEIGHT in pixels, e.g. 512x512")
 
 
 def build_parser() -> argparse.ArgumentParser:
     parser = OneLineParser(prog="raster-edu", description="An educational software rasterizer.")
-    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    parser.add_argument("--version", action="version", version=f"raster-edu {version('raster_edu')}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
 
-    p = commands.add_parser("render", help="render a scene to a PNG")
+    p = commands.add_parser("render", help="render a scene to an image (PNG, JPEG, WebP, TIFF, ...)")
     p.add_argument("scene", help="scene TOML file")
-    p.add_argument("-o", "--out", required=True, help="PNG file to write")
+    p.add_argument("-o", "--out", required=True, help="image file to write; its extension picks the format")
     p.add_argument("--npy", help="also save the float32 colour array (H, W, 3), row 0 = top")
     add_render_flags(p)
     p.set_defaults(run=cmd_render)
@@ -197,20 +256,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = commands.add_parser("view", help="interactive viewer (matplotlib window with widgets)")
     p.add_argument("scene", nargs="?", help="scene TOML file (default: a lit sphere)")
-    p.add_argument("--size", type=int, default=256, help="image side in pixels (default 256)")
+    add_size_flag(p, "the rendered image's size (default 256x256)")
     p.set_defaults(run=cmd_view)
 
     p = commands.add_parser("lesson", help="list the course lessons, run one or export it as a notebook")
     p.add_argument("action", choices=["list", "run"])
     p.add_argument("number", nargs="?", help="lesson number, e.g. 05, or all")
     p.add_argument("--out", default="lesson_output", help="folder for the figures (default lesson_output)")
-    p.add_argument("--size", type=int, help="image side for the lesson's renders (smaller is faster)")
+    add_size_flag(p, "the lessons' square image size (smaller is faster; at least 24x24)")
     p.add_argument("--export-ipynb", action="store_true", help="write the lesson as a .ipynb into --out")
     p.set_defaults(run=cmd_lesson)
 
-    p = commands.add_parser("turntable", help="an animated GIF of the object spinning about y")
+    p = commands.add_parser("turntable", help="an animation of the object spinning about y (GIF, APNG, WebP)")
     p.add_argument("scene", help="scene TOML file")
-    p.add_argument("-o", "--out", required=True, help="GIF file to write")
+    p.add_argument("-o", "--out", required=True, help="animation to write: .gif, .png (APNG) or .webp")
     p.add_argument("--frames", type=int, default=36, help="frames per turn (default 36)")
     p.add_argument("--fps", type=float, default=12.0, help="frames per second (default 12)")
     add_render_flags(p)
@@ -246,24 +305,43 @@ class CompileNotice(event.Listener):
         pass
 
 
+def _terminate(_signum, _frame) -> None:
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
-    except SystemExit as exit_:  # argparse already printed its one-line usage error
+    except SystemExit as exit_:  # argparse already printed its one-line usage error (or --version)
         return int(exit_.code or 0)
+    if args.command is None:
+        parser.print_help()
+        return 0
     notice = CompileNotice()
     event.register("numba:compile", notice)
+    on_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminate) if on_main_thread else None
     try:
         args.run(args)
     except BrokenPipeError:  # output piped into `head` and closed early: not an error
         sys.stderr.close()
         return 0
-    except (ValueError, OSError) as error:
+    except SceneError as error:
         print(f"raster-edu: error: {error}", file=sys.stderr)
         return 2
+    except OSError as error:
+        where = f"{error.filename!r}: " if error.filename else ""
+        print(f"raster-edu: error: {where}{error.strerror or error}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt as stop:
+        terminated = isinstance(stop, Terminated)
+        print(f"raster-edu: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
+        return 143 if terminated else 130
     finally:
         event.unregister("numba:compile", notice)
+        if on_main_thread:
+            signal.signal(signal.SIGTERM, previous)
     return 0
 
 

@@ -59,7 +59,7 @@ def test_compare_writes_a_figure(scene_file, tmp_path):
     "extra, message",
     [
         (["--size", "big"], "--size"),
-        (["--model", "glossy"], "render.model"),
+        (["--model", "glossy"], "--model: invalid choice: 'glossy' (choose from 'lambert', 'phong'"),
         (["--shading", "toon"], "invalid choice"),
     ],
 )

@@ -43,7 +43,7 @@ def test_cli_lesson_list_run_and_unknown(tmp_path, capsys):
     assert main(["lesson", "list"]) == 0
     listing = capsys.readouterr().out.splitlines()
     assert len(listing) == 12 and listing[4].startswith("05  Lesson 05")
-    assert main(["lesson", "run", "4", "--out", str(tmp_path), "--size", "48"]) == 0
+    assert main(["lesson", "run", "4", "--out", str(tmp_path), "--size", "48x48"]) == 0
     assert (tmp_path / "04_facets.png").is_file()
     assert main(["lesson", "run", "42"]) == 2
     assert "lesson: '42' not found" in capsys.readouterr().err
@@ -64,8 +64,8 @@ def test_turntable_turns_the_object(tmp_path):
     turntable(scene, path, frames=4, fps=10)  # GIF stores centiseconds
     with Image.open(path) as gif:
         assert gif.n_frames == 4 and gif.info["duration"] == 100
-    with pytest.raises(ValueError, match="must end in .gif"):
-        turntable(scene, tmp_path / "spin.png", frames=2)
+    with pytest.raises(ValueError, match=r"must end in \.gif, \.png, \.apng, \.webp"):
+        turntable(scene, tmp_path / "spin.jpg", frames=2)
     assert main(["turntable", "missing.toml", "-o", str(tmp_path / "x.gif")]) == 2
 
 

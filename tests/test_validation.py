@@ -9,9 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from raster_edu import load_mesh, load_scene, make_mesh, render
+from raster_edu import SceneError, load_mesh, load_scene, make_mesh, render
 from raster_edu.cli import main
-from raster_edu.core.images import save_npy, save_png
+from raster_edu.core.images import save_image, save_npy
 from raster_edu.raster.rasterize import rasterize
 from raster_edu.scene.meshes import plane, torus_knot, uv_sphere
 from raster_edu.scene.validation import (
@@ -378,7 +378,7 @@ def test_turntable_checks_frames_fps_and_writes_atomically(tmp_path):
         with pytest.raises(ValueError, match=message):
             turntable(TINY, path, **kwargs)
     with pytest.raises(ValueError, match=r"must end in \.gif"):
-        turntable(TINY, tmp_path / "spin.png", frames=2)
+        turntable(TINY, tmp_path / "spin.jpg", frames=2)
     assert path.read_bytes() == b"precious" and leftovers(tmp_path) == []
     turntable(TINY, path, frames=2)
     assert path.read_bytes()[:6] == b"GIF89a"
@@ -430,12 +430,19 @@ def test_bad_scene_files(tmp_path, name, content, message):
         load_scene(path)
 
 
-def test_missing_scene_file_and_folder(tmp_path):
-    with pytest.raises(ValueError, match=r"scene: file .*nope\.toml' does not exist"):
+def test_a_scene_path_that_is_not_a_file_says_what_it_is(tmp_path):
+    with pytest.raises(SceneError, match=r"^scene: .*nope\.toml' does not exist$") as caught:
         load_scene(tmp_path / "nope.toml")
+    assert caught.value.field == "scene"
     (tmp_path / "dir.toml").mkdir()
-    with pytest.raises(ValueError, match=r"scene: file .*dir\.toml' does not exist"):
+    with pytest.raises(SceneError, match=r"^scene: .*dir\.toml' is a folder, not a file"):
         load_scene(tmp_path / "dir.toml")
+    os.mkfifo(tmp_path / "pipe.toml")  # opening it would block until a writer came
+    with pytest.raises(SceneError, match=r"^scene: .*pipe\.toml' is a FIFO \(named pipe\), not a file"):
+        load_scene(tmp_path / "pipe.toml")
+    os.symlink(tmp_path / "loop.toml", tmp_path / "loop.toml")
+    with pytest.raises(SceneError, match=r"^scene: .*loop\.toml' is a symbolic link that leads nowhere"):
+        load_scene(tmp_path / "loop.toml")
 
 
 # --------------------------------------------------------------------------------------------
@@ -616,12 +623,12 @@ def leftovers(folder):
         (np.full((4, 4, 3), NAN), r"^image: contains NaN"),
     ],
 )
-def test_save_png_refuses_bad_images_and_keeps_the_old_file(tmp_path, image, message):
+def test_save_image_refuses_bad_images_and_keeps_the_old_file(tmp_path, image, message):
     path = tmp_path / "good.png"
-    save_png(path, np.full((2, 2, 3), 0.5))
+    save_image(path, np.full((2, 2, 3), 0.5))
     before = path.read_bytes()
     with pytest.raises(ValueError, match=message):
-        save_png(path, image)
+        save_image(path, image)
     assert path.read_bytes() == before and leftovers(tmp_path) == []
 
 
@@ -638,12 +645,12 @@ def test_a_writer_that_fails_midway_leaves_no_partial_file(tmp_path):
     np.testing.assert_array_equal(np.load(path), np.arange(3.0))
     assert leftovers(tmp_path) == []
     with pytest.raises(ValueError, match=r"^output: folder .* does not exist"):
-        save_png(tmp_path / "missing" / "x.png", np.zeros((2, 2, 3)))
+        save_image(tmp_path / "missing" / "x.png", np.zeros((2, 2, 3)))
 
 
 def test_written_files_have_ordinary_permissions(tmp_path):
     path = tmp_path / "shared.png"
-    save_png(path, np.zeros((2, 2, 3)))
+    save_image(path, np.zeros((2, 2, 3)))
     mask = os.umask(0)
     os.umask(mask)
     assert os.stat(path).st_mode & 0o777 == 0o666 & ~mask
@@ -685,14 +692,17 @@ def scene_file(tmp_path):
 @pytest.mark.parametrize(
     "flags, message",
     [
-        (["--size", "0x0"], "image.width: 0 must be between 1 and 8192"),
-        (["--size", "16x0"], "image.height: 0 must be between 1 and 8192"),
+        (["--size", "0x0"], "--size: '0x0' must look like WIDTHxHEIGHT"),
+        (["--size", "16x0"], "--size: '16x0' must look like WIDTHxHEIGHT"),
         (["--size", "8192x8192"], "image: 8192x8192 is 67,108,864 pixels"),
         (["--size", "99999x16"], "image.width: 99999 must be between 1 and 8192"),
         (["--size=-4x4"], "--size: '-4x4' must look like WIDTHxHEIGHT"),
         (["--size", "16"], "--size: '16' must look like WIDTHxHEIGHT"),
         (["--size", "1.5x2"], "--size: '1.5x2' must look like WIDTHxHEIGHT"),
-        (["--model", "blinn_phong"], "render.model: 'blinn_phong'"),
+        (
+            ["--model", "blinn_phong"],
+            "--model: invalid choice: 'blinn_phong' (choose from 'lambert', 'phong'",
+        ),
         (["--shading", "toon"], "invalid choice: 'toon'"),
         (["--bogus"], "unrecognized arguments: --bogus"),
     ],
@@ -719,7 +729,7 @@ def test_cli_bad_scene_keeps_a_good_output(tmp_path, capsys, content, message):
     scene = tmp_path / "bad.toml"
     scene.write_text(content)
     out = tmp_path / "good.png"
-    save_png(out, np.full((2, 2, 3), 0.25))
+    save_image(out, np.full((2, 2, 3), 0.25))
     before = out.read_bytes()
     assert main(["render", str(scene), "-o", str(out), "--npy", str(tmp_path / "x.npy")]) == 2
     err = capsys.readouterr().err
@@ -730,10 +740,10 @@ def test_cli_bad_scene_keeps_a_good_output(tmp_path, capsys, content, message):
 def test_cli_output_folders_must_exist(scene_file, tmp_path, capsys):
     good = tmp_path / "good.png"
     code = main(["render", str(scene_file), "-o", str(good), "--npy", str(tmp_path / "no" / "x.npy")])
-    assert code == 2 and "--npy: folder of" in capsys.readouterr().err
+    assert code == 2 and "--npy: folder '" in capsys.readouterr().err
     assert not good.exists()  # checked before rendering: no half-written set of outputs
     assert main(["compare", str(scene_file), "-o", str(tmp_path / "no" / "fig.png")]) == 2
-    assert "-o: folder of" in capsys.readouterr().err
+    assert "-o: folder '" in capsys.readouterr().err
 
 
 def test_cli_output_that_is_a_folder(scene_file, tmp_path, capsys):
