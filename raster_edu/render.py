@@ -16,7 +16,7 @@ from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments, rasterize
 from raster_edu.scene import budget
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
-from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
+from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
@@ -82,6 +82,8 @@ def render(scene, mistakes=(), **overrides) -> Frame:
         depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
         divide_by_w="no_divide_by_w" not in mistakes,
     )
+    if fragments.face_id.max(initial=-1) < 0:
+        check_depth_range(geometry.vertices_clip)
     if scene.render["output"] in views.BUFFER_OUTPUTS:
         return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
     clamp = "no_clamp" not in mistakes

@@ -175,6 +175,27 @@ def world_and_clip(model: np.ndarray, clip_from_world: np.ndarray, points: np.nd
     return world, clip
 
 
+def check_depth_range(vertices_clip: np.ndarray) -> None:
+    """For a frame in which nothing was drawn: refuse it when that is the depth buffer's doing.
+
+    Window depth is stored as float32. With a perspective camera a point at distance ``d`` has
+    ``1 − depth ≈ near / d``, so past ``d ≈ 10⁷ · near`` its depth rounds to exactly 1, the
+    cleared depth, and the ``LESS`` test drops every pixel: the mesh is in view yet the frame is
+    empty. That is a SceneError naming the cause rather than a black image.
+    """
+    w = vertices_clip[:, 3]
+    inside = (w > 0) & np.all(np.abs(vertices_clip[:, :3]) <= w[:, None], axis=1)
+    if not np.any(inside):
+        return  # nothing in the view volume: an empty frame is the right answer
+    depth = np.float32((vertices_clip[inside, 2] / w[inside] + 1.0) / 2.0)
+    if np.all(depth >= 1.0):
+        raise SceneError(
+            "camera.near: the mesh is in view but so far away, in units of camera.near, that its "
+            "float32 depth rounds to the far plane and nothing is drawn; raise camera.near or bring "
+            "the camera closer (keep distance / near below about 1e7)"
+        )
+
+
 # Written out as loops rather than ``points @ matrix.T``: for a tall (n, 3) array numpy hands the
 # product to BLAS, which is many times slower than this on a few cores.
 
