@@ -97,9 +97,9 @@ def test_gouraud_blends_the_vertex_colours():
 
 
 def test_pixel_outside_the_image_names_the_field():
-    with pytest.raises(ValueError, match="pixel x"):
+    with pytest.raises(ValueError, match="pixel.x"):
         explain(SPHERE, 48, 0)
-    with pytest.raises(ValueError, match="pixel y"):
+    with pytest.raises(ValueError, match="pixel.y"):
         explain(SPHERE, 0, -1)
 
 

@@ -355,9 +355,9 @@ def test_explain_pixel_is_inside_the_image():
     from raster_edu.teaching.explain import explain
 
     for x, y, message in (
-        (8, 0, r"pixel x.*: 8 must be between 0 and 7"),
-        (0, -1, r"pixel y.*: -1 must be"),
-        (1.5, 0, r"pixel x.*: 1\.5 is not a whole number"),
+        (8, 0, r"pixel\.x: 8 must be between 0 and 7"),
+        (0, -1, r"pixel\.y: -1 must be"),
+        (1.5, 0, r"pixel\.x: 1\.5 is not a whole number"),
         (True, 0, r"is not a whole number"),
     ):
         with pytest.raises(ValueError, match=message):
@@ -768,8 +768,8 @@ def test_cli_in_a_subprocess_prints_no_traceback(tmp_path):
 @pytest.mark.parametrize(
     "pixel, message",
     [
-        (["99", "0"], "pixel x (column): 99 must be between 0 and 15"),
-        (["0", "12"], "pixel y (row from the top): 12 must be between 0 and 11"),
+        (["99", "0"], "pixel.x: 99 must be between 0 and 15"),
+        (["0", "12"], "pixel.y: 12 must be between 0 and 11"),
         (["1.5", "2"], "argument --pixel: invalid int value: '1.5'"),
         (["3"], "argument --pixel: expected 2 arguments"),
     ],

@@ -8,10 +8,11 @@ the driver restarts if it dies or hangs, so a crash of the renderer itself (a se
 unchecked index, an endless loop) is counted rather than ending the run.
 
 A case passes when it renders a valid frame (finite colours in [0, 1], depth in [0, 1] where
-covered and 1 elsewhere, face ids of real faces) or raises ``ValueError`` with a message that
-starts with the field it concerns; through the command line, when it exits 0 with a readable PNG
-of the right size, or exits 2 with one ``raster-edu: error:`` line and leaves the output file
-as it was. Anything else is a crash. The last line is the summary::
+covered and 1 elsewhere, face ids of real faces) or raises a ``SceneError`` whose ``.field``
+names the field it concerns (any other ``ValueError`` is a bug: it is counted as a crash);
+through the command line, when it exits 0 with a readable PNG of the right size, or exits 2 with
+one ``raster-edu: error: <field>: ...`` line and leaves the output file as it was. Anything else
+is a crash. The last line is the summary::
 
     scenes: N, ok: N, errors by kind: {...}, crashes: 0
 """
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import inspect
 import io
 import json
 import os
@@ -32,38 +34,31 @@ from collections import Counter
 
 import numpy as np
 
-from raster_edu.shade import reflection
+from raster_edu.core.errors import SceneError
+from raster_edu.render import IMAGE_OVERRIDES, RENDER_OVERRIDES
+from raster_edu.scene import choices, schema
+from raster_edu.scene.lights import LIGHT_KEYS
+from raster_edu.scene.materials import MATERIAL_PARAMETERS
 
 FIELD = re.compile(r"^-*[a-z_]+(\[\d+\])?(\.[a-z_0-9]+(\[\d+\])?)*: ")
-SECTIONS = ("image", "camera", "mesh", "material", "lights", "render")
-KEYS = {
-    "image": ["width", "height", "background"],
-    "camera": ["eye", "target", "up", "projection", "fov_y", "near", "far", "height"],
-    "mesh": [
-        "primitive",
-        "subdivisions",
-        "radius",
-        "size",
-        "translate",
-        "rotate_deg",
-        "scale",
-        "vertices",
-        "faces",
-    ],
-    "material": ["color", "specular_color", "ka", "kd", "ks", "shininess"],
-    "render": [
-        *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
-        *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
-    ],
-    "lights": [
-        *("type", "color", "intensity", "position", "direction", "attenuation"),
-        *("inner_deg", "outer_deg", "normal", "up", "size", "samples"),
-    ],
-}
-OVERRIDES = [
-    *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma", "width", "height"),
-    *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping", "background"),
-]
+SECTIONS = tuple(schema.DEFAULTS)
+
+
+def schema_keys() -> dict[str, list[str]]:
+    """Every key a scene may hold, per section, as the schema defines them (so a new key is
+    fuzzed as soon as it exists)."""
+    primitive_parameters = {
+        name for build in schema.PRIMITIVES.values() for name in inspect.signature(build).parameters
+    }
+    keys = {section: list(table) for section, table in schema.DEFAULTS.items() if isinstance(table, dict)}
+    keys["mesh"] += sorted(primitive_parameters) + ["file", "vertices", "faces", "normals"]
+    keys["material"] += list(MATERIAL_PARAMETERS)
+    keys["lights"] = sorted(set().union(*LIGHT_KEYS.values()))
+    return keys
+
+
+KEYS = schema_keys()
+OVERRIDES = [*RENDER_OVERRIDES, *IMAGE_OVERRIDES]
 MESH_FORMATS = ["obj", "ply", "stl", "off", "glb"]
 OUTPUTS = ["color"] * 6 + ["ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:0"]
 # Reflection-model parameters over their valid ranges, ends included (ior is the alternative to
@@ -78,9 +73,9 @@ MODEL_PARAMETERS = {
     "alpha_x": lambda rng: float(rng.choice([0.01, rng.uniform(0.01, 1), 1.0])),
     "alpha_y": lambda rng: float(rng.choice([0.01, rng.uniform(0.01, 1), 1.0])),
     "tangent_axis": lambda rng: rng.choice([0.0, 1.0, -1.0, 1e-3], size=3).tolist(),
-    "distribution": lambda rng: str(rng.choice(sorted(reflection.DISTRIBUTIONS))),
-    "geometry": lambda rng: str(rng.choice(sorted(reflection.GEOMETRIES))),
-    "denominator": lambda rng: str(rng.choice(sorted(reflection.DENOMINATORS))),
+    "distribution": lambda rng: str(rng.choice(sorted(choices.DISTRIBUTIONS))),
+    "geometry": lambda rng: str(rng.choice(sorted(choices.GEOMETRIES))),
+    "denominator": lambda rng: str(rng.choice(sorted(choices.DENOMINATORS))),
 }
 
 
@@ -165,14 +160,14 @@ def random_scene(rng: np.random.Generator) -> dict:
                 samples=int(rng.choice([1, 4, 9])),
             )
         lights.append(light)
-    model = str(rng.choice(sorted(reflection.MODELS)))
+    model = str(rng.choice(sorted(choices.MODELS)))
     material = {
         "color": rng.uniform(0, 1, 3).tolist(),
         "ka": float(rng.uniform(0, 1)),
         "kd": float(rng.uniform(0, 1)),
         "ks": float(rng.uniform(0, 1)),
     }
-    for key in reflection.MODEL_KEYS[model]:
+    for key in choices.MODEL_KEYS[model]:
         if key in MODEL_PARAMETERS and rng.random() < 0.6:
             material[key] = MODEL_PARAMETERS[key](rng)
     return {
@@ -367,19 +362,21 @@ def run_case(case: dict, folder: str) -> tuple[str, str]:
         loaded = apply_overrides(loaded, case.get("overrides", {}))
         problem = check_frame(frame, loaded)
         return ("crash", problem) if problem else ("ok", "")
-    except ValueError as error:
-        if not FIELD.match(str(error)):
-            return "crash", f"ValueError without a field: {error}"
-        return "error", error_kind(str(error))
+    except SceneError as error:
+        if not error.field or not FIELD.match(str(error)):
+            return "crash", f"SceneError without a field: {error}"
+        return "error", error_kind(error.field)
+    except ValueError as error:  # bad input is a SceneError; any other ValueError is a bug
+        return "crash", f"ValueError that is not a SceneError: {error}"
     except Exception as error:  # anything else is a bug to report
         return "crash", f"{type(error).__name__}: {error}"
 
 
-def error_kind(message: str) -> str:
-    """The section a message names (``mesh.file`` kept apart from inline meshes)."""
-    if message.startswith("mesh.file"):
+def error_kind(field: str) -> str:
+    """The section a field names (``mesh.file`` kept apart from inline meshes)."""
+    if field.startswith("mesh.file"):
         return "mesh.file"
-    return re.split(r"[.\[:]", message, maxsplit=1)[0]
+    return re.split(r"[.\[:]", field, maxsplit=1)[0]
 
 
 def run_cli(case: dict, scene_path: str, folder: str) -> tuple[str, str]:
@@ -415,7 +412,9 @@ def run_cli(case: dict, scene_path: str, folder: str) -> tuple[str, str]:
     if code != 2 or len(lines) != 1 or not lines[0].startswith("raster-edu: error: "):
         return "crash", f"exit {code}, stderr {lines!r}"
     message = lines[0].removeprefix("raster-edu: error: ")
-    return "error", "cli:" + error_kind(message)
+    if not FIELD.match(message):
+        return "crash", f"CLI error without a field: {message}"
+    return "error", "cli:" + error_kind(message.partition(": ")[0])
 
 
 def worker(seed: int) -> None:

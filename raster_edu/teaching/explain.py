@@ -84,8 +84,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     """
     scene = apply_overrides(load_scene(scene), overrides)
     width, height = scene.size
-    col = as_int(x, "pixel x (column)", 0, width - 1)
-    row = as_int(y, "pixel y (row from the top)", 0, height - 1)
+    col = as_int(x, "pixel.x", 0, width - 1)
+    row = as_int(y, "pixel.y", 0, height - 1)
     geometry = transform_mesh(scene)
     fragments = rasterize(
         geometry.vertices_clip,
