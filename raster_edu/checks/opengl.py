@@ -78,6 +78,9 @@ class ReferenceRenderer:
     """
 
     def __init__(self, scene, **overrides):
+        # The context first: without moderngl (or EGL) it raises OpenGLUnavailable, which the
+        # cross-check tests turn into a skip; importing moderngl first would be an ImportError.
+        ctx = self.ctx = context()
         import moderngl
 
         self.scene = apply_overrides(load_scene(scene), overrides)
@@ -88,7 +91,6 @@ class ReferenceRenderer:
                 f"lights: the OpenGL reference takes at most {MAX_LIGHTS} lights (an area light "
                 f"counts once per sample), not {len(lighting.lights)}"
             )
-        ctx = self.ctx = context()
         self.program = ctx.program(
             vertex_shader=GLSL_VERSION + LIGHTING_GLSL + VERTEX_SHADER,
             fragment_shader=GLSL_VERSION + LIGHTING_GLSL + FRAGMENT_SHADER,
