@@ -5,6 +5,8 @@ frame = raster_edu.render(raster_edu.load_scene("scene.toml"), shading="gouraud"
 frame.color  # (H, W, 3) float32, row 0 = top
 """
 
+from importlib.metadata import version
+
 from raster_edu.core import jit_cache
 
 jit_cache.configure()
@@ -15,4 +17,4 @@ from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (af
 from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
 __all__ = ["Frame", "Mesh", "Scene", "SceneError", "load_mesh", "load_scene", "make_mesh", "render"]
-__version__ = "0.1.0"
+__version__ = version("raster_edu")  # one source: pyproject.toml, through the installed metadata

@@ -110,11 +110,12 @@ def input_files(scene_path: str, scene: Scene) -> list[str]:
 
 
 def cmd_render(args) -> None:
-    outputs = {"-o": check_image_path(args.out, "-o")}
+    outputs = {"-o": check_output_path(args.out, "-o")}
     if args.npy:
         outputs["--npy"] = check_output_path(args.npy, "--npy")
     scene = load_scene(args.scene)
     check_distinct(outputs, input_files(args.scene, scene))
+    check_image_path(args.out, "-o")
     frame = render(scene, **render_overrides(args))
     writers = {args.out: image_writer(args.out, frame.color)}
     if args.npy:
