@@ -65,12 +65,12 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
     if faces_raw.dtype.kind not in "iu" and faces_raw.size:
         if faces_raw.dtype.kind != "f" or np.any(faces_raw != np.round(faces_raw)):
             raise SceneError(f"{field}.faces: indices must be whole numbers")
-        # Past 2^(mantissa bits + 1) a float cannot hold every whole number (float16 stores 2049
-        # as 2048), so such an index may already be another vertex's.
+        # From 2^(mantissa bits + 1) on a float cannot hold every whole number (float16 stores
+        # 2049 as 2048), so such an index may already be another vertex's.
         exact = 2.0 ** (np.finfo(faces_raw.dtype).nmant + 1)
-        if np.max(np.abs(faces_raw)) > exact:
+        if np.max(np.abs(faces_raw)) >= exact:
             raise SceneError(
-                f"{field}.faces: {faces_raw.dtype} indices above {exact:.0f} are not exact "
+                f"{field}.faces: {faces_raw.dtype} indices from {exact:.0f} up are not exact "
                 f"(found {np.max(faces_raw):.0f}); give the indices as integers"
             )
     faces = faces_raw.astype(np.int64)
@@ -237,16 +237,16 @@ def _regular_file_resolver(trimesh, path: str):
     return RegularFiles(path)
 
 
-# An OBJ face line with a vertex index of exactly 0: " 0" followed by "/", a space or the line's end.
-_OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t](?:[^\n]*[ \t])?0+(?=[/ \t\r\n]|$)", re.MULTILINE)
+# An OBJ face line with an index of exactly 0 (vertex, texture or normal: "0", "0/1", "1/0/1").
+_OBJ_ZERO_INDEX = re.compile(rb"^[ \t]*f[ \t][^\n]*?(?<=[ \t/])0+(?=[/ \t\r\n]|$)", re.MULTILINE)
 
 
 def _check_obj_indices(data: bytes, path: str) -> None:
-    """OBJ counts vertices from 1 (negative indices count back from the end); 0 names none."""
+    """OBJ counts from 1 (negative indices count back from the end); an index 0 names nothing."""
     found = _OBJ_ZERO_INDEX.search(data)
     if found is not None:
         line = data.count(b"\n", 0, found.start()) + 1
-        raise SceneError(f"mesh.file: {path!r} line {line}: face index 0 (OBJ vertex indices start at 1)")
+        raise SceneError(f"mesh.file: {path!r} line {line}: face index 0 (OBJ indices start at 1)")
 
 
 def _check_ply_counts(data: bytes, path: str, vertex_count: int, triangle_count: int) -> None:
