@@ -108,3 +108,43 @@ def test_a_helper_answers_from_python_and_from_kernels():
     assert _scaled(5.0, 3.0) == 15.0
     assert _scaled(np.array([1.0, 2.0]), 2.0).tolist() == [2.0, 4.0]  # any types Numba takes
     assert _scaled.__name__ == "_scaled" and _scaled.__doc__ == "A helper for the test below."
+
+
+def test_an_interrupt_stops_every_thread_after_its_current_chunk(monkeypatch):
+    import threading
+    import time
+
+    monkeypatch.setattr(workers, "thread_count", lambda: 2)
+    calls = []
+
+    def slow(start, stop):
+        calls.append(start)
+        if threading.current_thread() is threading.main_thread():
+            raise KeyboardInterrupt  # Ctrl-C during the calling thread's first chunk
+        time.sleep(0.01)
+
+    started = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        workers.run_chunks(slow, 400, 1)
+    # A shared iterator let the other thread work through the remaining ~400 chunks (4 s).
+    assert len(calls) < 10 and time.monotonic() - started < 0.5
+
+
+def test_the_split_is_fixed_before_the_threads_start(monkeypatch):
+    from concurrent.futures import Future
+
+    monkeypatch.setattr(workers, "thread_count", lambda: 3)
+    shares = []
+
+    class RecordingPool:  # runs each task at once, after noting the chunks it was handed
+        def submit(self, work, share):
+            shares.append(list(share))
+            future = Future()
+            future.set_result(work(share))
+            return future
+
+    monkeypatch.setattr(workers, "_pool", lambda threads: RecordingPool())
+    done = []
+    workers.run_chunks(lambda start, stop: done.append(start), 12, 1)
+    assert shares == [[(1, 2), (4, 5), (7, 8), (10, 11)], [(2, 3), (5, 6), (8, 9), (11, 12)]]
+    assert sorted(done) == list(range(12)) and done[-4:] == [0, 3, 6, 9]  # the caller's share
