@@ -168,8 +168,15 @@ def test_huge_coordinates_inside_and_outside_the_view():
 
 def test_a_scaled_up_mesh_far_away_at_the_largest_stated_magnitudes():
     mesh = {"primitive": "icosphere", "subdivisions": 1, "scale": 1e6, "translate": [0, 0, -1e12]}
-    frame = render(scene(mesh, camera={"eye": [0, 0, 0], "target": [0, 0, -1], "far": 1e12}))
+    # In view, but 1e13 near-plane distances away: float32 depth rounds it to the far plane, and
+    # that is said rather than drawn as an empty frame.
+    with pytest.raises(ValueError, match=r"^camera\.near: the mesh is in view but its float32 depth"):
+        render(scene(mesh, camera={"eye": [0, 0, 0], "target": [0, 0, -1], "far": 1e12}))
+    nearer = {**mesh, "translate": [0, 0, -1e11]}
+    camera = {"eye": [0, 0, 0], "target": [0, 0, -1], "near": 1e5, "far": 1e12, "fov_y": 1e-3}
+    frame = render(scene(nearer, camera=camera))
     assert_sane(frame)
+    assert np.any(frame.face_id >= 0)
 
 
 def test_an_empty_view():

@@ -105,7 +105,7 @@ def test_a_cached_value_does_not_answer_for_one_of_another_type():
 
 def test_a_mesh_lost_to_the_depth_buffer_is_an_error_not_a_black_frame():
     far_away = {"fov_y": 1e-3, "far": 1e12, "eye": [0.0, 0.0, 1e11]}
-    with pytest.raises(SceneError, match=r"^camera\.near: the mesh is in view but so far away"):
+    with pytest.raises(SceneError, match=r"^camera\.near: the mesh is in view but its float32 depth rounds"):
         render({**SMALL, "mesh": {"primitive": "icosphere", "scale": 1e6}, "camera": far_away})
     # Looking away from the mesh is an empty frame, and that is right.
     frame = render({**SMALL, "camera": {"eye": [0, 0, 3], "target": [0, 0, 6]}})

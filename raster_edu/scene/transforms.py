@@ -190,9 +190,9 @@ def check_depth_range(vertices_clip: np.ndarray) -> None:
     depth = np.float32((vertices_clip[inside, 2] / w[inside] + 1.0) / 2.0)
     if np.all(depth >= 1.0):
         raise SceneError(
-            "camera.near: the mesh is in view but so far away, in units of camera.near, that its "
-            "float32 depth rounds to the far plane and nothing is drawn; raise camera.near or bring "
-            "the camera closer (keep distance / near below about 1e7)"
+            "camera.near: the mesh is in view but its float32 depth rounds to the far plane, so "
+            "nothing is drawn; raise camera.near (keep distance / near below about 1e7), move "
+            "camera.far well beyond the mesh, or bring the camera closer"
         )
 
 
