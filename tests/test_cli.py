@@ -280,10 +280,12 @@ def test_size_is_width_x_height_in_every_subcommand():
 # --------------------------------------------------------------------------------------------
 # Ctrl-C and SIGTERM: one line, exit 130 / 143, no temporary file
 
+# Over ten seconds of shading on two cores, in chunks of 16 rows of 512 pixels lit by 64 samples
+# (under a tenth of a second each): long enough to interrupt, short chunks to stop between.
 SLOW_SCENE = """
 [image]
-width = 1024
-height = 1024
+width = 512
+height = 8192
 [mesh]
 primitive = "plane"
 [camera]
@@ -292,7 +294,7 @@ eye = [0.0, 0.0, 2.0]
 type = "area"
 position = [0.0, 0.0, 1.0]
 normal = [0.0, 0.0, -1.0]
-samples = 1024
+samples = 64
 """
 
 
@@ -315,7 +317,7 @@ def test_ctrl_c_stops_a_long_render_within_a_second(tmp_path):
     stopped = time.monotonic() - sent
     lines = [line for line in err.splitlines() if "compiling the kernels" not in line]
     assert process.returncode == 130 and lines == ["raster-edu: interrupted"], err
-    assert stopped < 2.0, f"took {stopped:.2f} s to stop"  # a second, with room for a loaded machine
+    assert stopped < 1.5, f"took {stopped:.2f} s to stop"  # a second, with room for a loaded machine
     assert sorted(p.name for p in tmp_path.iterdir()) == ["slow.toml"]
 
 

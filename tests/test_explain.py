@@ -113,7 +113,7 @@ def test_cli_json_and_text(tmp_path, capsys):
     assert main(["explain", str(path), "--pixel", "0", "0"]) == 0
     assert "no triangle covers this pixel" in capsys.readouterr().out
     assert main(["explain", str(path), "--pixel", "99", "0"]) == 2
-    assert "pixel x" in capsys.readouterr().err
+    assert "pixel.x" in capsys.readouterr().err
 
 
 # A bright Cook-Torrance highlight (values above 1) and a spot light: Reinhard has work to do.
