@@ -41,7 +41,6 @@ from raster_edu.scene.lights import LIGHT_KEYS
 from raster_edu.scene.materials import MATERIAL_PARAMETERS
 
 FIELD = re.compile(r"^-*[a-z_]+(\[\d+\])?(\.[a-z_0-9]+(\[\d+\])?)*: ")
-SECTIONS = tuple(schema.DEFAULTS)
 
 
 def schema_keys() -> dict[str, list[str]]:
@@ -58,6 +57,9 @@ def schema_keys() -> dict[str, list[str]]:
 
 
 KEYS = schema_keys()
+# The sections a case may malform: every table of the schema (a scene of [[objects]] has another
+# shape, which tests/test_scene.py covers).
+SECTIONS = tuple(section for section in schema.DEFAULTS if section in KEYS)
 OVERRIDES = [*RENDER_OVERRIDES, *IMAGE_OVERRIDES]
 MESH_FORMATS = ["obj", "ply", "stl", "off", "glb"]
 OUTPUTS = ["color"] * 6 + ["ambient", "diffuse", "specular", "normals", "depth", "face_id", "light:0"]
@@ -211,11 +213,11 @@ def mutate(rng: np.random.Generator, scene: dict) -> dict:
             scene["lights"] = [{"type": "point", "position": [1, 1, 1]}]
             scene["lights"][0][str(rng.choice(KEYS["lights"]))] = junk(rng)
         else:
-            scene[section][str(rng.choice(KEYS[section]))] = junk(rng)
+            scene.setdefault(section, {})[str(rng.choice(KEYS[section]))] = junk(rng)
     elif action == 1:
         key = str(rng.choice(KEYS[section]))
         typo = key[:-1] if len(key) > 2 and rng.integers(2) else key + "s"
-        target = scene["lights"][0] if section == "lights" else scene[section]
+        target = scene["lights"][0] if section == "lights" else scene.setdefault(section, {})
         target[typo] = 1.0
     elif action == 2:
         scene[section] = junk(rng)

@@ -15,7 +15,35 @@ import numpy as np
 
 from raster_edu.core.errors import SceneError
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS
-from raster_edu.scene.validation import as_choice, as_color, as_direction, as_number, check_keys
+from raster_edu.scene.validation import (
+    as_choice,
+    as_color,
+    as_direction,
+    as_number,
+    as_vector,
+    check_keys,
+)
+
+MAX_LOBES = 4  # Lafortune lobes a material may have (each takes four slots of the kernels' vector)
+# The default Lafortune lobe [-c, -c, c, n] is normalised Phong with n = 20: C·(u∘v) = c (R·V), and
+# c^n = (n + 2)/(2π) makes it the BRDF (n + 2)/(2π) (R·V)^n (raster_edu.shade.reflection.lafortune).
+_C20 = round(((20.0 + 2.0) / (2.0 * np.pi)) ** (1.0 / 20.0), 6)
+DEFAULT_LOBES = [[-_C20, -_C20, _C20, 20.0]]
+
+
+def as_lobes(value, field: str) -> list:
+    """Lafortune lobes: a list of 1 to :data:`MAX_LOBES` entries ``[Cx, Cy, Cz, n]``, ``n ≥ 0``."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
+        raise SceneError(f"{field}: a {type(value).__name__} is not a list of [Cx, Cy, Cz, n] lobes")
+    if not 1 <= len(value) <= MAX_LOBES:
+        raise SceneError(f"{field}: {len(value)} lobes; give 1 to {MAX_LOBES}")
+    lobes = []
+    for i, lobe in enumerate(value):
+        c = as_vector(lobe, 4, f"{field}[{i}]")
+        as_number(float(c[3]), f"{field}[{i}][3] (the exponent n)", minimum=0.0, maximum=10000.0)
+        lobes.append(c.tolist())
+    return lobes
+
 
 # Reflection-model parameters: default and how each is checked. ``ior`` has no default: it is the
 # alternative to ``f0`` (f0 = ((ior − 1)/(ior + 1))²).
@@ -34,39 +62,51 @@ MATERIAL_PARAMETERS: dict = {
     "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
     "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
     "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: as_direction(v, f)),
+    "lobes": (DEFAULT_LOBES, as_lobes),
 }
 
 
-def validate_material(table: Mapping, model: str, defaults: Mapping) -> dict:
+def as_emission(value, field: str) -> list:
+    """Emitted radiance (RGB, ≥ 0, any size: a lamp is far brighter than 1). The global-
+    illumination methods light the scene with it; the rasterizer's local lighting does not."""
+    emission = as_vector(value, 3, field)
+    if np.any(emission < 0):
+        raise SceneError(f"{field}: {emission.tolist()} must be >= 0 in every channel")
+    return emission.tolist()
+
+
+def validate_material(table: Mapping, model: str, defaults: Mapping, section: str = "material") -> dict:
     """The scene's ``[material]`` table, checked for reflection model ``model``.
 
     table : Mapping of the keys the scene file gives
     model : a key of :data:`raster_edu.shade.reflection.MODELS` (``render.model``)
     defaults : the lighting equation's coefficients (``color``, ``specular_color``, ``ka``,
         ``kd``, ``ks``) used where ``table`` leaves them out
-    Returns a plain dict with those coefficients and exactly the parameters ``model`` reads
+    section : the name errors give the table (``objects[2].material`` for an object's)
+    Returns a plain dict with those coefficients, ``emission`` and exactly the parameters ``model`` reads
     (:data:`raster_edu.shade.reflection.MODEL_KEYS`), defaults filled in from
     :data:`MATERIAL_PARAMETERS`.
     """
-    check_keys(table, [*defaults, *MATERIAL_PARAMETERS], "material")
+    check_keys(table, [*defaults, *MATERIAL_PARAMETERS], section)
     reads = MODEL_KEYS[model]
     for key in table:
         if key in MATERIAL_PARAMETERS and key not in reads:
             used = ", ".join(reads) or "no parameters"
-            raise SceneError(f"material.{key}: not used by render.model {model!r} (it reads {used})")
+            raise SceneError(f"{section}.{key}: not used by render.model {model!r} (it reads {used})")
     if "f0" in table and "ior" in table:
-        raise SceneError("material.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
+        raise SceneError(f"{section}.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
     t = {**copy.deepcopy(defaults), **table}
     material = {
-        "color": as_color(t["color"], "material.color").tolist(),
-        "specular_color": as_color(t["specular_color"], "material.specular_color").tolist(),
+        "color": as_color(t["color"], f"{section}.color").tolist(),
+        "specular_color": as_color(t["specular_color"], f"{section}.specular_color").tolist(),
+        "emission": as_emission(t["emission"], f"{section}.emission"),
     }
     for key in ("ka", "kd", "ks"):
-        material[key] = as_number(t[key], f"material.{key}", minimum=0.0)
+        material[key] = as_number(t[key], f"{section}.{key}", minimum=0.0)
     for key in reads:
         default, check = MATERIAL_PARAMETERS[key]
         if key in t or default is not None:
-            value = check(t.get(key, default), f"material.{key}")
+            value = check(t.get(key, default), f"{section}.{key}")
             material[key] = value.tolist() if isinstance(value, np.ndarray) else value
     if "ior" in material:
         del material["f0"]
