@@ -13,7 +13,8 @@ jit_cache.configure()
 
 from raster_edu.core.errors import SceneError  # noqa: E402
 from raster_edu.render import Frame, render  # noqa: E402
-from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (after the cache is set up)
+from raster_edu.scene.mesh_files import load_mesh  # noqa: E402 (after the cache is set up)
+from raster_edu.scene.meshes import Mesh, make_mesh  # noqa: E402
 from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
 __all__ = ["Frame", "Mesh", "Scene", "SceneError", "load_mesh", "load_scene", "make_mesh", "render"]

@@ -66,7 +66,7 @@ def test_a_turntable_of_a_hundred_large_frames_is_refused_up_front(tmp_path, cap
 
 
 def test_a_mesh_file_too_big_to_parse_is_refused(tmp_path, monkeypatch):
-    from raster_edu.scene.meshes import load_mesh
+    from raster_edu.scene.mesh_files import load_mesh
 
     path = tmp_path / "big.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n" + "# padding\n" * 20_000)

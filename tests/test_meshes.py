@@ -5,6 +5,7 @@ import pytest
 import trimesh
 
 from raster_edu.scene import meshes, teapot
+from raster_edu.scene.mesh_files import load_mesh
 
 
 def outward_fraction(mesh):
@@ -85,7 +86,7 @@ def test_load_mesh_formats(tmp_path, ext):
     source = trimesh.creation.icosphere(1)
     path = tmp_path / f"sphere.{ext}"
     source.export(path)
-    mesh = meshes.load_mesh(path)
+    mesh = load_mesh(path)
     assert len(mesh.faces) == len(source.faces)
     np.testing.assert_allclose(np.linalg.norm(mesh.normals, axis=1), 1.0, atol=1e-9)
 
@@ -93,7 +94,7 @@ def test_load_mesh_formats(tmp_path, ext):
 def test_normals_stored_in_an_obj_file_are_used(tmp_path):
     path = tmp_path / "tri.obj"
     path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0.6 0.8\nvn 0 0.6 0.8\nvn 0 0.6 0.8\nf 1//1 2//2 3//3\n")
-    mesh = meshes.load_mesh(path)
+    mesh = load_mesh(path)
     np.testing.assert_allclose(mesh.normals, [[0, 0.6, 0.8]] * 3)
 
 
@@ -103,7 +104,7 @@ def test_an_obj_file_that_is_not_utf8_loads(tmp_path):
     path.write_bytes(
         "# modelé par un étudiant\no pièce\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n".encode("latin-1")
     )
-    mesh = meshes.load_mesh(path)
+    mesh = load_mesh(path)
     assert len(mesh.faces) == 1
     np.testing.assert_allclose(mesh.vertices[1], [1.0, 0.0, 0.0])
 
@@ -121,7 +122,7 @@ def test_bad_mesh_files_are_value_errors(tmp_path, content, ext, message):
     path = tmp_path / f"bad.{ext}"
     path.write_text(content)
     with pytest.raises(ValueError, match=message):
-        meshes.load_mesh(path)
+        load_mesh(path)
 
 
 def test_inline_mesh_validation():

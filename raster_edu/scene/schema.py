@@ -37,6 +37,7 @@ from raster_edu.scene.choices import (
 )
 from raster_edu.scene.lights import validate_lights
 from raster_edu.scene.materials import MATERIAL_PARAMETERS, validate_material
+from raster_edu.scene.mesh_files import load_mesh
 from raster_edu.scene.validation import (
     as_bool,
     as_choice,
@@ -285,7 +286,7 @@ def _cached_primitive(name: str, params: tuple) -> meshes.Mesh:
 
 @lru_cache(maxsize=8)
 def _cached_file(path: str, version: tuple) -> meshes.Mesh:
-    return meshes.read_only(meshes.load_mesh(path))
+    return meshes.read_only(load_mesh(path))
 
 
 def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
