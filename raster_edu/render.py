@@ -85,6 +85,7 @@ def render(scene, mistakes=(), **overrides) -> Frame:
 def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     """The rasterizer's pipeline with local lighting (``render.method = "raster"``)."""
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
+    budget.check_raster_work(geometry.vertices_clip, geometry.faces, *scene.size)
     fragments = rasterize(
         geometry.vertices_clip,
         geometry.faces,

@@ -1,5 +1,6 @@
 """The memory a command needs is estimated first, and refused in one line past the limit."""
 
+import numpy as np
 import pytest
 
 from raster_edu import SceneError, load_scene, render
@@ -73,3 +74,24 @@ def test_a_mesh_file_too_big_to_parse_is_refused(tmp_path, monkeypatch):
     monkeypatch.setenv(budget.LIMIT_VARIABLE, str(100_000 / 2**30))  # ~100 kB
     with pytest.raises(SceneError, match=r"^mesh\.file: reading .*big\.obj' .* needs about"):
         load_mesh(path)
+
+
+def test_millions_of_screen_covering_triangles_are_refused_before_rasterizing():
+    from raster_edu.render import transform_mesh
+
+    # 40,000 copies of one screen-covering triangle: 1e10 pixel tests at 512² (over an hour at
+    # the 2 million triangles of the report); refused in the time it takes to look.
+    count = 40_000
+    corners = np.array([[-10.0, -10.0, 0.0], [10.0, -10.0, 0.0], [0.0, 10.0, 0.0]])
+    vertices = np.tile(corners, (count, 1))
+    faces = np.arange(3 * count).reshape(-1, 3)
+    scene = {"image": {"width": 512, "height": 512}, "mesh": {"vertices": vertices, "faces": faces}}
+    with pytest.raises(SceneError, match=r"^mesh: its 40,000 triangles cover 1\.\d+e\+10 pixels in all"):
+        render(scene)
+    geometry = transform_mesh(load_scene(scene))
+    estimate = budget.raster_work(geometry.vertices_clip, geometry.faces, 512, 512)
+    assert estimate == pytest.approx(count * 513 * 513, rel=1e-6)  # each box: the whole image
+    # A million small triangles are fine: their boxes add up to a few screens.
+    sphere = load_scene({"mesh": {"primitive": "icosphere", "subdivisions": 8}})
+    geometry = transform_mesh(sphere)
+    assert budget.raster_work(geometry.vertices_clip, geometry.faces, 512, 512) < 20 * 512 * 512

@@ -14,6 +14,9 @@ in one line naming the field to change, when that passes :func:`memory_limit`:
   :data:`BYTES_PER_KEPT_PIXEL` (or what the caller says it keeps);
 - a mesh file while trimesh parses it: :data:`PARSE_BYTES_PER_FILE_BYTE` per byte of the file.
 
+Work is bounded too: a mesh whose triangles' bounding boxes cover more than
+:data:`MAX_PIXEL_TESTS` pixels in all is refused before it is rasterized.
+
 The limit is 4 GiB, or ``RASTER_EDU_MEMORY_LIMIT`` (in GiB) when that is set.
 """
 
@@ -23,6 +26,8 @@ import math
 import os
 from collections.abc import Iterable, Mapping
 
+import numpy as np
+
 from raster_edu.core.errors import SceneError
 
 LIMIT_VARIABLE = "RASTER_EDU_MEMORY_LIMIT"
@@ -31,6 +36,10 @@ BYTES_PER_PIXEL = 100
 BYTES_PER_SHADOW_TEXEL = 8
 BYTES_PER_KEPT_PIXEL = 24  # colour (3 float32), depth (float32), face id (int32), figure's copy
 PARSE_BYTES_PER_FILE_BYTE = 16
+# Pixel tests (a pixel inside a triangle's bounding box) one render may ask of the rasterizer:
+# at the 1.5e8 a second two loaded cores manage, about a minute.
+MAX_PIXEL_TESTS = 1e10
+WORK_SAMPLE = 4096  # faces measured to estimate the work (a few milliseconds)
 GIB = 2**30
 
 
@@ -88,3 +97,43 @@ def check_mesh_file(path: str, size_bytes: int) -> None:
     """Refuse a mesh file whose parsing would pass the limit."""
     what = f"reading {path!r} ({size_bytes / 2**20:,.0f} MiB)"
     check_memory(size_bytes * PARSE_BYTES_PER_FILE_BYTE, "mesh.file", what)
+
+
+def raster_work(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: int) -> float:
+    """Pixel tests the rasterizer will make, about: the screen area of every triangle's bounding
+    box, clipped to the image (a triangle with a corner behind the eye counts as the whole image).
+    Measured on every k-th face of at most :data:`WORK_SAMPLE` and scaled up: to pass the bound
+    takes a large share of big triangles, which such a sample sees, and measuring all of a
+    million-triangle mesh would cost a tenth of its render.
+
+    vertices_clip : (n, 4) clip coordinates; faces : (m, 3) vertex indices
+    """
+    stride = max(1, len(faces) // WORK_SAMPLE)
+    sampled = faces[::stride]
+    return _box_area(vertices_clip, sampled, width, height) * (len(faces) / max(1, len(sampled)))
+
+
+def _box_area(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: int) -> float:
+    corners = vertices_clip[faces]  # (k, 3, 4)
+    ahead = corners[:, :, 3] > 0
+    safe_w = np.where(ahead, corners[:, :, 3], 1.0)
+    area = np.ones(len(faces))
+    for axis, side in ((0, width), (1, height)):
+        ndc = np.clip(corners[:, :, axis] / safe_w, -1.0, 1.0)
+        area *= (ndc.max(axis=1) - ndc.min(axis=1)) * (side / 2.0) + 1.0
+    area[~np.all(ahead, axis=1)] = width * height
+    return float(area.sum())
+
+
+def check_raster_work(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: int) -> None:
+    """Refuse a mesh whose triangles together cover more than :data:`MAX_PIXEL_TESTS` pixels (a
+    few million triangles that each cover the screen would rasterize for an hour)."""
+    if len(faces) * width * height <= MAX_PIXEL_TESTS:
+        return  # no triangle tests more than every pixel: this bound is enough, and free
+    work = raster_work(vertices_clip, faces, width, height)
+    if work > MAX_PIXEL_TESTS:
+        raise SceneError(
+            f"mesh: its {len(faces):,} triangles cover {work:.2g} pixels in all at {width}x{height}, "
+            f"more than the {MAX_PIXEL_TESTS:.0e} the rasterizer is given (about a minute of work); "
+            "use fewer or smaller triangles, or a smaller image"
+        )
