@@ -268,9 +268,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--export-ipynb", action="store_true", help="write the lesson as a .ipynb into --out")
     p.set_defaults(run=cmd_lesson)
 
-    p = commands.add_parser("turntable", help="an animation of the object spinning about y (GIF, APNG, WebP)")
+    p = commands.add_parser(
+        "turntable", help="an animation of the object spinning about y (GIF, APNG, WebP, MP4)"
+    )
     p.add_argument("scene", help="scene TOML file")
-    p.add_argument("-o", "--out", required=True, help="animation to write: .gif, .png (APNG) or .webp")
+    p.add_argument("-o", "--out", required=True, help="animation to write: .gif, .png (APNG), .webp or .mp4")
     p.add_argument("--frames", type=int, default=36, help="frames per turn (default 36)")
     p.add_argument("--fps", type=float, default=12.0, help="frames per second (default 12)")
     add_render_flags(p)

@@ -1,9 +1,11 @@
 """A turntable: the object spun once about the vertical axis, saved as an animation.
 
-The format follows the extension: ``.gif``, ``.png`` (animated PNG) or ``.webp``, all written by
-Pillow. Each frame is turned into its 8-bit image as soon as it is rendered, so a turntable holds
-one float frame and the finished 8-bit ones; that total is checked against the memory budget
-(:mod:`raster_edu.scene.budget`) before the first frame is drawn.
+The format follows the extension: ``.gif``, ``.png`` (animated PNG) or ``.webp``, written by
+Pillow, or ``.mp4`` (H.264) with the ``video`` extra (imageio-ffmpeg). Pillow writes an animation
+from all of its frames, so each frame is turned into its 8-bit image as soon as it is rendered
+and a turntable holds one float frame and the finished 8-bit ones; that total is checked against
+the memory budget (:mod:`raster_edu.scene.budget`) before the first frame is drawn. An MP4 is
+streamed to ffmpeg frame by frame and holds none.
 """
 
 from __future__ import annotations
@@ -24,7 +26,13 @@ from raster_edu.scene.validation import as_int, as_number
 
 # Extension -> Pillow format of an animation; a GIF keeps one palette byte per pixel, the others
 # three (RGB).
-ANIMATION_FORMATS = {".gif": ("GIF", 1), ".png": ("PNG", 3), ".apng": ("PNG", 3), ".webp": ("WEBP", 3)}
+ANIMATION_FORMATS = {
+    ".gif": ("GIF", 1),
+    ".png": ("PNG", 3),
+    ".apng": ("PNG", 3),
+    ".webp": ("WEBP", 3),
+    ".mp4": ("MP4", 0),
+}
 
 
 def check_animation_path(path: str | os.PathLike, field: str = "turntable output") -> tuple[str, int]:
@@ -59,6 +67,9 @@ def turntable(scene, path: str | os.PathLike, frames: int = 36, fps: float = 12.
     frames = as_int(frames, "turntable.frames", 1, 3600)
     scene = apply_overrides(load_scene(scene), overrides)
     check_kept_frames(scene, frames, "turntable.frames", bytes_per_pixel=kept_bytes)
+    if kind == "MP4":
+        _write_mp4(scene, path, frames, fps)
+        return
     pictures = [_picture(image, kind) for image in _frames(scene, frames)]
     with atomic_path(path) as temporary:
         pictures[0].save(
@@ -75,3 +86,25 @@ def _picture(image: np.ndarray, kind: str) -> Image.Image:
     """One frame as Pillow will store it (a GIF's frames as 256-colour palette images)."""
     picture = Image.fromarray(to_uint8(image))
     return picture.quantize(256) if kind == "GIF" else picture
+
+
+def _write_mp4(scene, path: str | os.PathLike, frames: int, fps: float) -> None:
+    """Stream the frames to ffmpeg (H.264 in yuv420p, which needs an even width and height)."""
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise SceneError(
+            f"turntable output: {os.fspath(path)!r}: an MP4 needs imageio-ffmpeg "
+            '(pip install -e ".[video]"); .gif, .png and .webp need nothing more'
+        ) from None
+    width, height = scene.size
+    if width % 2 or height % 2:
+        raise SceneError(f"image: {width}x{height}: an MP4 needs an even width and height")
+    with atomic_path(path) as temporary:
+        writer = imageio_ffmpeg.write_frames(temporary, (width, height), fps=fps, macro_block_size=1)
+        writer.send(None)  # starts ffmpeg
+        try:
+            for image in _frames(scene, frames):
+                writer.send(np.ascontiguousarray(to_uint8(image)))
+        finally:
+            writer.close()
