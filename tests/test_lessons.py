@@ -44,7 +44,7 @@ def test_export_ipynb_keeps_the_cells(tmp_path):
 def test_cli_lesson_list_run_and_unknown(tmp_path, capsys):
     assert main(["lesson", "list"]) == 0
     listing = capsys.readouterr().out.splitlines()
-    assert len(listing) == 12 and listing[4].startswith("05  Lesson 05")
+    assert len(listing) == len(LESSONS) and listing[4].startswith("05  Lesson 05")
     assert main(["lesson", "run", "4", "--out", str(tmp_path), "--size", "48x48"]) == 0
     assert (tmp_path / "04_facets.png").is_file()
     assert main(["lesson", "run", "42"]) == 2
