@@ -124,3 +124,13 @@ def test_every_lesson_holds_at_the_smallest_size_it_accepts(tmp_path):
 
     for number in ("05", "12"):  # the two that failed an assertion at 16
         assert course.run(course.find(number), tmp_path, size=course.MIN_SIZE)
+
+
+def test_torrance_sparrow_refuses_a_perfect_mirror():
+    # f0 = 1 meant ior = 2/0: an infinite index, and NaN in every lit pixel (fuzz case 1441).
+    scene = {**SMALL, "render": {"model": "torrance-sparrow"}, "material": {"f0": 1.0}}
+    with pytest.raises(SceneError, match=r"^material\.f0: 1\.0 must be < 1 for torrance-sparrow") as caught:
+        render(scene)
+    assert caught.value.field == "material.f0"
+    frame = render({**scene, "material": {"f0": 0.99}})
+    assert np.all(np.isfinite(frame.color))

@@ -110,4 +110,8 @@ def validate_material(table: Mapping, model: str, defaults: Mapping, section: st
             material[key] = value.tolist() if isinstance(value, np.ndarray) else value
     if "ior" in material:
         del material["f0"]
+    elif model == "torrance-sparrow" and material["f0"] >= 1.0:
+        # Its Fresnel term is the exact dielectric one, through ior = (1 + √f0)/(1 − √f0): a
+        # perfect mirror (f0 = 1) has no finite index.
+        raise SceneError(f"{section}.f0: {material['f0']} must be < 1 for torrance-sparrow (a dielectric)")
     return material
