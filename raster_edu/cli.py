@@ -42,7 +42,7 @@ from raster_edu.core.images import (
     write_all,
 )
 from raster_edu.render import render
-from raster_edu.scene.choices import MODELS, SHADING_MODES
+from raster_edu.scene.choices import METHODS, MODELS, SHADING_MODES
 from raster_edu.scene.schema import OUTPUTS, Scene, load_scene
 
 SIZE = re.compile(r"([0-9]{1,5})[xX]([0-9]{1,5})")
@@ -93,9 +93,8 @@ def square_side(text: str, field: str = "--size") -> int:
 
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
-    overrides = {
-        key: getattr(args, key) for key in ("shading", "model", "output") if getattr(args, key, None)
-    }
+    flags = ("shading", "model", "output", "method")
+    overrides = {key: getattr(args, key) for key in flags if getattr(args, key, None)}
     if getattr(args, "size", None):
         overrides["width"], overrides["height"] = parse_size(args.size)
     return overrides
@@ -207,6 +206,7 @@ def cmd_example(args) -> None:
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", choices=list(MODELS), help="override [render] model (reflection model)")
+    parser.add_argument("--method", choices=METHODS, help="override [render] method: raster or raytrace")
     add_size_flag(parser, "override the image size")
     parser.add_argument("--output", metavar="VIEW", help=f"override [render] output: {', '.join(OUTPUTS)}")
 

@@ -16,9 +16,9 @@ LESSONS = course.lessons()
 
 
 def test_the_lessons_are_numbered_in_order():
-    numbers = [lesson.number for lesson in LESSONS]
-    assert numbers[:12] == [f"{k:02d}" for k in range(1, 13)]
-    assert numbers == sorted(set(numbers))
+    numbers = [int(lesson.number) for lesson in LESSONS]
+    assert numbers == sorted(set(numbers)) and numbers[0] == 1
+    assert set(range(1, 13)) | {15, 16, 17} <= set(numbers)  # 15-17: ray tracing
     assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
 
 

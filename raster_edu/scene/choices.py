@@ -14,8 +14,9 @@ SHADING_MODES = {"lambert": "lambert", "flat": "lambert", "gouraud": "gouraud", 
 RASTERIZERS = ("barycentric", "scanline")
 INTERPOLATIONS = ("perspective", "affine")
 TONE_MAPPINGS = ("none", "reinhard")
-# How the picture is made: the rasterizer's local lighting, or global illumination by radiosity.
-METHODS = ("raster", "radiosity")
+# How a frame is made: the rasterizer's local lighting, rays (raster_edu.raytrace), or global
+# illumination by radiosity or path tracing (raster_edu.gi).
+METHODS = ("raster", "raytrace", "radiosity", "pathtrace")
 RADIOSITY_SOLVERS = ("gauss-seidel", "progressive")
 RADIOSITY_DISPLAYS = ("gouraud", "flat")
 
@@ -54,3 +55,8 @@ MODEL_KEYS = {
 DISTRIBUTIONS = {"beckmann": 0, "ggx": 1}
 GEOMETRIES = {"cook-torrance": 0, "smith-ggx": 1}
 DENOMINATORS = {"pi": 0, "four": 1}
+
+# The ray tracer's Fresnel weight of a transparent surface (raster_edu.shade.microfacet).
+FRESNEL = ("exact", "schlick")
+# Analytic shapes a [mesh] table may be (raster_edu.scene.shapes).
+SHAPES = ("sphere", "plane")
