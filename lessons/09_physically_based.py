@@ -13,18 +13,29 @@
 # Phong's highlight is a good-looking guess. **Physically based** models start from a picture of
 # the surface: a rough surface is a crowd of tiny mirror facets (*microfacets*) tilted at random.
 #
+# A **BRDF** `f(L, V)` says how much of the light arriving from L leaves towards V: the radiance
+# reflected towards V per unit irradiance arriving from L. Its unit is 1/sr (per steradian);
+# lesson 13 builds it up from radiance and irradiance.
+#
 # **Cook-Torrance** (1982) writes the specular BRDF as
 # `ρs = F · D · G / (k (N·V)(N·L))`:
 #
-# * `D` — how many facets face along the half vector H (facets that mirror L into V):
-#   **Beckmann** `exp(−tan²α/m²)/(π m² cos⁴α)` or **GGX** `α²/(π((N·H)²(α² − 1) + 1)²)`, α the
-#   angle between N and H; GGX has longer tails (a glow around the highlight).
+# * `D` — how many facets face along the half vector H (facets that mirror L into V), as a
+#   function of `θh`, the angle between N and H: **Beckmann** `exp(−tan²θh/m²)/(π m² cos⁴θh)`
+#   with `m` the RMS slope of the facets, or **GGX** `α²/(π((N·H)²(α² − 1) + 1)²)` with `α` its
+#   roughness (here α always means the GGX roughness, never an angle). GGX has longer tails (a
+#   glow around the highlight).
 # * `F` — Fresnel: how much a facet reflects at that angle. **Schlick**:
 #   `F = f0 + (1 − f0)(1 − V·H)⁵`, `f0 = ((ior − 1)/(ior + 1))²` (0.04 for glass).
-# * `G` — masking and shadowing: facets hidden from the viewer or the light by other facets.
-# * `k` — the course document prints `π`; the derivation from the microfacet picture gives `4`
-#   (Walter et al. 2007), the form every modern renderer uses. `[material] denominator`
-#   chooses.
+# * `G` — masking and shadowing: the fraction of facets neither hidden from the viewer nor
+#   shadowed from the light by other facets. Cook and Torrance's V-groove form is
+#   `G = min(1, 2(N·H)(N·V)/(V·H), 2(N·H)(N·L)/(V·H))`; `geometry = "smith-ggx"` chooses Smith's.
+# * `k` — **4**, from the microfacet picture: with D normalised so that `∫ D cos θh dω = 1` (as
+#   here), turning a density of half vectors into a density of outgoing directions costs a factor
+#   `dω_h/dω_o = 1/(4 V·H)`, and the 4 lands in the denominator (Walter et al. 2007 derive it).
+#   The course document prints `π`, as Cook and Torrance's paper did with a D normalised
+#   differently; paired with the normalised D used here, the π form is 4/π ≈ 1.27 times too
+#   bright. `[material] denominator` chooses, so the difference can be seen.
 #
 # **Oren-Nayar** (1994) does the same for *diffuse* facets: a rough matte surface (clay, the
 # moon) looks flatter than Lambert predicts. Its roughness `σ` is the spread of facet slopes in
@@ -47,7 +58,7 @@ from raster_edu.shade.microfacet import (
     schlick_fresnel,
 )
 from raster_edu.shade.reflection import cook_torrance_brdf
-from raster_edu.teaching.course import scene_path, setup
+from raster_edu.teaching.course import predict, scene_path, setup
 from raster_edu.teaching.energy import directional_albedo
 from raster_edu.teaching.matching import match_parameter
 from raster_edu.teaching.plotting import albedo_figure, brdf_figure, compare
@@ -69,18 +80,30 @@ sphere = {
 # grazing angles, where Fresnel takes over.
 
 # %%
-lesson.save(brdf_figure(sphere, models=("lambert", "phong", "cook-torrance", "oren-nayar")), "lobes")
+models = ("lambert", "phong", "cook-torrance", "oren-nayar")
+lesson.save(brdf_figure(sphere, models=models, part="both"), "lobes")
 
 # %% [markdown]
 # ## Beckmann or GGX, π or 4
 # The same roughness (0.25) in both distributions: equal peaks, but GGX's tails spread a haze
 # around the highlight. The document's π in the denominator makes the highlight 4/π ≈ 1.27 times
-# brighter than the modern 4 — not a different shape, a different scale.
+# brighter than the modern 4 — not a different shape, a different scale. The panels show the
+# specular term alone (`output = "specular"`), with ks chosen so that no pixel reaches 1: a
+# clamped pixel would hide exactly the difference being measured, at the peak.
 
 # %%
 ct = load_scene(sphere).with_values(
-    {"render.model": "cook-torrance", "material.roughness": 0.25, "material.f0": 0.2}
+    {
+        "render.model": "cook-torrance",
+        "render.output": "specular",
+        "material.roughness": 0.25,
+        "material.f0": 0.2,
+        "material.ks": 0.6,
+    }
 )
+for variant in ("ggx", "beckmann"):
+    brightest = render(ct.with_values({"material.distribution": variant, "material.denominator": "pi"}))
+    assert brightest.color.max() < 1.0  # nothing clamps, so the differences are the models'
 lesson.save(
     compare(ct, vary="material.distribution", values=["beckmann", "ggx"], differences=True), "beckmann_ggx"
 )
@@ -88,15 +111,20 @@ lesson.save(compare(ct, vary="material.denominator", values=["four", "pi"], diff
 
 # %% [markdown]
 # ## Exercise 1: Cook-Torrance at normal incidence, by hand
-# With N = L = V, H = N too: α = 0, so Beckmann's `D = 1/(π m²)`; every G term is 1; and
-# `F = f0` (V·H = 1). So `ρs = f0 / (4 π m²)` with the modern denominator and `f0 / (π² m²)` with
-# the document's. For m = 0.3 and f0 = 0.04: `0.04/(4π·0.09) = 0.03537` and `0.04/(π²·0.09) = 0.04503`.
+# With N = L = V, H = N too: θh = 0, every G term is 1, and F = f0 (V·H = 1). Work out D, then
+# ρs with the modern 4, for m = 0.3 and f0 = 0.04 (4 decimals), and predict the ratio of the
+# document's π form to it.
+
+# %%
+my_rho_four, my_ratio_pi_to_four = None, None
 
 # %%
 n = np.array([0.0, 0.0, 1.0])
 m, f0 = 0.3, 0.04
 four = cook_torrance_brdf(n, n, n, m, f0, D_BECKMANN, G_COOK_TORRANCE, DENOM_FOUR)
 pi_form = cook_torrance_brdf(n, n, n, m, f0, D_BECKMANN, G_COOK_TORRANCE, DENOM_PI)
+predict("ρs with the 4", my_rho_four, round(float(four), 4), 1e-4)
+predict("π form / 4 form", my_ratio_pi_to_four, round(float(pi_form / four), 4), 1e-3)
 assert np.isclose(four, f0 / (4 * np.pi * m * m)) and abs(four - 0.03537) < 1e-5
 assert np.isclose(pi_form, f0 / (np.pi**2 * m * m)) and abs(pi_form - 0.04503) < 1e-5
 assert np.isclose(pi_form / four, 4 / np.pi)
@@ -105,10 +133,16 @@ assert np.isclose(cook_torrance_brdf(n, n, n, m, f0, D_GGX, G_COOK_TORRANCE, DEN
 
 # %% [markdown]
 # ## Exercise 2: Fresnel
-# Glass (ior 1.5) reflects `((1.5 − 1)/(1.5 + 1))² = 0.04` head-on; at grazing incidence every
-# surface becomes a mirror (F → 1); halfway, at 60°, Schlick gives `0.04 + 0.96·0.5⁵ = 0.07`.
+# Glass has ior 1.5. Predict how much it reflects head-on (f0), and with Schlick at 60° from the
+# normal (cos θ = 0.5). At grazing incidence, every surface becomes a mirror (F → 1).
+# (`raster-edu exercise check schlick FILE.py` grades your own Fresnel function.)
 
 # %%
+my_f0_glass, my_fresnel_60 = None, None
+
+# %%
+predict("f0 of glass", my_f0_glass, round(f0_from_ior(1.5), 4))
+predict("Schlick at 60°", my_fresnel_60, round(float(schlick_fresnel(0.5, 0.04)), 4), 1e-3)
 assert np.isclose(f0_from_ior(1.5), 0.04)
 assert schlick_fresnel(1.0, 0.04) == 0.04 and schlick_fresnel(0.0, 0.04) == 1.0
 assert np.isclose(schlick_fresnel(0.5, 0.04), 0.04 + 0.96 / 32)
@@ -116,7 +150,11 @@ assert np.isclose(schlick_fresnel(0.5, 0.04), 0.04 + 0.96 / 32)
 # %% [markdown]
 # ## Oren-Nayar: rough diffuse
 # `scenes/oren_nayar.toml`: a clay sphere lit from near the camera. As σ grows the disc looks
-# flatter — its rim almost as bright as its centre, as the full moon looks.
+# flatter: at σ = 1 the rim is as bright as the centre, the flat look of the full moon. Two
+# things in the figure are the model's, not the moon's: the whole disc gets *darker* as σ grows,
+# and at σ = 1 the centre is even a little darker than the ring around it. The model here is
+# Oren and Nayar's *qualitative* one, without the light the facets pass to each other
+# (interreflection), which would give some of that energy back.
 
 # %%
 clay = load_scene(scene_path("oren_nayar.toml")).with_values(
@@ -128,7 +166,7 @@ lesson.save(compare(clay, vary="material.sigma", values=[0.0, 0.4, 1.0]), "oren_
 # ## Exercise 3: σ = 0 is Lambert, exactly
 # `A = 1 − 0.5 σ²/(σ² + 0.33) = 1` and `B = 0.45 σ²/(σ² + 0.09) = 0` at σ = 0, so the factor
 # is `N·L` — the render is Lambert's, bit for bit. With σ = 1 the rim is brighter relative to the
-# centre.
+# centre: about as bright as the centre (measured two pixels inside the lit edge of the middle row).
 
 # %%
 smooth_clay = render(clay.with_values({"material.sigma": 0.0})).color
@@ -144,7 +182,8 @@ def rim_to_centre(image):
 
 
 rough_clay = render(clay.with_values({"material.sigma": 1.0})).color
-assert rim_to_centre(rough_clay) > rim_to_centre(smooth_clay) + 0.1
+print(f"rim/centre: Lambert {rim_to_centre(smooth_clay):.2f}, σ = 1 {rim_to_centre(rough_clay):.2f}")
+assert rim_to_centre(rough_clay) > max(rim_to_centre(smooth_clay) + 0.3, 0.85)
 
 # %% [markdown]
 # ## Energy conservation: the directional albedo
@@ -186,13 +225,20 @@ lesson.save(albedo_figure(entries, angles_deg=range(0, 90, 10), **quick), "albed
 
 # %% [markdown]
 # ## Exercise 4: plain Phong breaks the rule, the normalised forms keep it
-# Phong with n = 0 has specular factor 1 wherever the light is above the surface; its albedo is
-# `∫ cos θ_V dω / (π cos θ_i) = 1/cos θ_i` — 2 at 60°. At normal incidence and n = 8 it is
-# `2/(8 + 2) = 0.2`.
+# Phong with n = 0 has specular factor 1 wherever the light is above the surface. Its BRDF is
+# `factor / (π cos θ_i)` (lesson 13): predict its albedo for light at 60° — is it at most 1? — and,
+# harder, its albedo at normal incidence for n = 8.
+
+# %%
+my_albedo_n0_60, my_albedo_n8_0 = None, None
 
 # %%
 mirror_white = {"kd": 0.0, "ks": 1.0}
-assert np.isclose(directional_albedo("phong", 60.0, {"shininess": 0.0, **mirror_white}, **quick).total, 2.0)
+phong_n0 = directional_albedo("phong", 60.0, {"shininess": 0.0, **mirror_white}, **quick).total
+phong_n8 = directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}, **quick).total
+predict("Phong n = 0 at 60°", my_albedo_n0_60, round(phong_n0, 3), 1e-2)  # 1/cos θ_i
+predict("Phong n = 8 head-on", my_albedo_n8_0, round(phong_n8, 3), 1e-2)  # 2/(n + 2)
+assert np.isclose(phong_n0, 2.0)
 assert np.isclose(
     directional_albedo("phong", 0.0, {"shininess": 8.0, **mirror_white}, **quick).total, 0.2, rtol=1e-3
 )
@@ -250,13 +296,17 @@ lesson.save(
 
 # %% [markdown]
 # ## Exercise 6: matching by hand
-# Blinn-Phong's `cosⁿ δ` falls to ½ at `δ = acos(2^(−1/n))` — 11.9° for n = 32. Phong's lobe is
-# `cosⁿ ψ` with ψ ≈ 2δ, so the matching Phong exponent solves `cosⁿ(2δ) = ½`:
-# `n = −ln 2 / ln cos(2δ)` ≈ 7.8. The rule of thumb says 32/4 = 8.
+# Blinn-Phong's `cosⁿ δ` falls to ½ at `δ = acos(2^(−1/n))`. Phong's lobe is `cosⁿ ψ` with
+# ψ ≈ 2δ, so the matching Phong exponent solves `cosⁿ(2δ) = ½`. Predict it for Blinn n = 32: is
+# it exactly the rule of thumb's 32/4 = 8, a little less, or a little more?
+
+# %%
+my_phong_exponent = None
 
 # %%
 delta = np.arccos(2 ** (-1 / 32))
 by_hand = -np.log(2) / np.log(np.cos(2 * delta))
+predict("the matched Phong exponent", my_phong_exponent, round(float(by_hand), 2), 1e-2)
 assert abs(np.degrees(delta) - 11.9) < 0.05
 assert np.isclose(match_parameter(32.0, "blinn-phong", "phong").value, by_hand)
 assert match_parameter(32.0, "blinn-phong", "phong", method="classic").value == 8.0

@@ -20,10 +20,11 @@
 
 # %%
 import numpy as np
+from matplotlib.figure import Figure
 
 from raster_edu import render
 from raster_edu.scene.meshes import plane
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.explain import explain
 from raster_edu.teaching.plotting import compare, component_grid, image_grid, render_component
 from raster_edu.teaching.shadow_views import shadow_acne, shadow_map_image
@@ -88,19 +89,19 @@ stage = {
     "render": {"shadows": True, "shadow_map_size": 256},
 }
 depth_seen_by_sun = shadow_map_image(stage, 1)
-lesson.save(
-    image_grid(
-        [
-            [
-                render(stage, shadows=False).color,
-                render(stage).color,
-                np.repeat(depth_seen_by_sun[..., None], 3, -1),
-            ]
-        ],
-        [["shadows off", "shadows on", "sun's depth (dark = near)"]],
-    ),
-    "shadow_map",
-)
+figure = Figure(figsize=(10.5, 3.8), layout="constrained")
+axes = figure.subplots(1, 3)
+for ax, image, title in zip(
+    axes, (render(stage, shadows=False).color, render(stage).color), ("shadows off", "shadows on")
+):
+    ax.imshow(image, interpolation="nearest")
+    ax.set_title(title)
+shown = axes[2].imshow(depth_seen_by_sun, cmap="gray", vmin=0.0, vmax=1.0, interpolation="nearest")
+axes[2].set_title("the shadow map: depth seen by the sun")
+figure.colorbar(shown, ax=axes[2], shrink=0.85, label="light-space depth (0 = nearest the sun)")
+for ax in axes:
+    ax.set_axis_off()
+lesson.save(figure, "shadow_map")
 
 # %% [markdown]
 # ## Exercise 3: a point in full shadow gets only ambient light
@@ -120,10 +121,12 @@ assert sun["N.L"] > 0.7 and sun["shadow"] == 0.0
 # %% [markdown]
 # ## Exercise 4: shadow acne, and the bias that cures it
 # A sphere cannot shadow the side that faces the light, so any shadow there is an error. Without
-# a bias each point is compared with its own depth, rounded to the map's texel grid, and loses
-# about half the time: stripes ("acne"). A constant bias helps where the light hits the surface
-# head-on; near the terminator the depth changes fast across one texel, which only the
-# slope-scaled term `slope · texel · tan θ` follows.
+# a bias each point is compared with its own depth, rounded to the map's texel grid. Predict
+# first: roughly what fraction of the lit side comes out wrongly shadowed — almost none, a
+# quarter, about half, or all of it?
+
+# %%
+my_acne_fraction = None
 
 # %%
 sphere = {
@@ -135,6 +138,10 @@ views = shadow_acne(sphere, biases=[(0.0, 0.0), (0.02, 0.0), (0.005, 1.0)])
 lesson.save(
     image_grid([[v.color for v in views]], [[f"bias {v.bias}: {v.fraction:.0%} acne" for v in views]]), "acne"
 )
+predict("acne without a bias (to ±0.2)", my_acne_fraction, round(views[0].fraction, 2), tolerance=0.2)
+# Stripes ("acne") where the rounding loses. A constant bias helps where the light hits the
+# surface head-on; near the terminator the depth changes fast across one texel, which only the
+# slope-scaled term `slope · texel · tan θ` follows.
 assert views[0].fraction > 0.2 > views[1].fraction > views[2].fraction
 
 # %% [markdown]
@@ -149,15 +156,24 @@ assert views[0].fraction > 0.2 > views[1].fraction > views[2].fraction
 # The block reaches (pcf − 1)/2 texels away, where a tilted floor is that many texels' slope
 # deeper: the slope bias grows with it, to about (pcf + 1)/2 (4 for pcf = 7), or the block
 # shadows the floor itself.
-coarse = {**stage, "render": {"shadows": True, "shadow_map_size": 64, "shadow_bias": [0.002, 4.0]}}
+# The stage is turned 30° about the vertical so that the lid's edges cross the map's texel grid
+# at a slant: an edge lined up with the grid casts a straight shadow edge and hides the staircase.
+coarse = {
+    **stage,
+    "mesh": {**stage["mesh"], "rotate_deg": [0.0, 0.0, 30.0]},
+    "render": {"shadows": True, "shadow_map_size": 64, "shadow_bias": [0.002, 4.0]},
+}
 pcf_values = [1, 3, 7]
 lesson.save(compare(coarse, vary="pcf", values=pcf_values), "pcf")
 
 # %% [markdown]
 # ## Exercise 5: PCF makes partly lit pixels, in steps of 1/pcf²
-# Count the floor pixels that are neither fully lit nor in full shadow: with pcf = 1 there are
-# none; they grow with the block. At such a pixel `explain` reports the fraction of the block
-# that passed, a multiple of 1/49 for pcf = 7.
+# Count the floor pixels that are neither fully lit nor in full shadow. Predict first: how many
+# are there with pcf = 1? And at such a pixel with pcf = 7, the fraction of the block that passed
+# is a multiple of what?
+
+# %%
+my_partly_lit_at_pcf_1, my_step_at_pcf_7 = None, None
 
 # %%
 lit_floor = render(coarse, shadows=False).color
@@ -172,6 +188,8 @@ def partly_lit(pcf):
 
 counts = [len(partly_lit(pcf)) for pcf in pcf_values]
 print("partly lit pixels for pcf 1, 3, 7:", counts)
+predict("partly lit pixels at pcf = 1", my_partly_lit_at_pcf_1, counts[0])
+predict("the step of the lit fraction at pcf = 7", my_step_at_pcf_7, 1 / 49, 1e-3)
 assert counts[0] == 0 and counts[0] < counts[1] < counts[2]
 row, col = partly_lit(7)[len(partly_lit(7)) // 2]
 sun = explain(coarse, col, row, pcf=7).data["points"][0]["lights"][0]

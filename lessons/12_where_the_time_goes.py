@@ -8,17 +8,24 @@
 # ---
 
 # %% [markdown]
-# # Lesson 12: where the time goes — deferred shading, binning and threads
+# # Lesson 12: where the time goes — a visibility buffer, binning and threads
 #
 # A frame costs something per vertex (the transforms), per triangle (clipping, setup, finding
 # the pixels it covers) and per pixel (the depth test, interpolation, the lighting equation).
 # A million-triangle mesh on a million-pixel image has both in plenty, so how a rasterizer
 # organises its work decides how fast it is. raster_edu does three things:
 #
-# - **Deferred shading.** It rasterizes first, keeping only the nearest face and its weights at
-#   each pixel, and lights afterwards. A *forward* renderer lights every fragment that passes
-#   the depth test at the moment it is drawn, including the ones a nearer triangle later
-#   covers; here every visible pixel is lit exactly once.
+# - **A visibility buffer (shading after visibility).** It rasterizes first, keeping only the
+#   nearest face's id and its barycentric weights at each pixel, and lights afterwards. A
+#   *forward* renderer lights every fragment that passes the depth test at the moment it is
+#   drawn, including the ones a nearer triangle later covers; here every visible pixel is lit
+#   exactly once. This is often loosely called deferred shading, but it is not the classic
+#   **G-buffer** kind: a G-buffer stores the *attributes* (position, normal, material) of the
+#   nearest fragment at every pixel, several floats each, and lighting reads them back. A
+#   visibility buffer stores only *which* triangle and *where* in it, and the shading pass
+#   fetches the vertices and interpolates the attributes itself — less memory per pixel, at the
+#   price of interpolating again when shading (raster_edu's `Fragments`: `face_id`, `bary`,
+#   `depth`).
 # - **Binning.** The image is cut into bands of rows, and each band gets the list of triangles
 #   that reach into it, in the mesh's order. Bands share no pixel, so they can be drawn at the
 #   same time, each by one thread.
@@ -39,7 +46,7 @@ from raster_edu.raster.rasterize import rasterize
 from raster_edu.render import framebuffer, scene_lighting, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.shade import shading
-from raster_edu.teaching.course import setup
+from raster_edu.teaching.course import predict, setup
 from raster_edu.teaching.plotting import compare, image_grid
 
 lesson = setup("12")
@@ -56,12 +63,13 @@ def with_subdivisions(scene: dict, subdivisions: int) -> dict:
 
 # %% [markdown]
 # ## Exercise 1: how often the lighting equation runs
-# Deferred shading lights each mode's points once: flat shading the faces some pixel shows,
+# Shading after visibility lights each mode's points once: flat shading the faces some pixel shows,
 # Gouraud the vertices of those faces, Phong every covered pixel. Count them for a sphere of 80
-# to 327 680 triangles. The Phong count follows the pixels, not the triangles: the sphere covers
-# about the same pixels however finely it is cut. Once triangles are smaller than pixels, flat
-# shading lights one face per pixel, and Gouraud can light *more* points than Phong (each
-# visible face brings three vertices): per-vertex lighting is cheap only for large triangles.
+# to 327 680 triangles. Predict before running: for the finest sphere, which mode evaluates the
+# lighting equation most often — flat, gouraud or phong?
+
+# %%
+my_busiest_mode = None
 
 # %%
 counts = []
@@ -81,6 +89,14 @@ for subdivisions in (1, 3, 5, 7):
 print(f"{'triangles':>10} {'flat':>8} {'gouraud':>8} {'phong':>8}   (lighting evaluations)")
 for row in counts:
     print(f"{row['triangles']:>10} {row['flat']:>8} {row['gouraud']:>8} {row['phong']:>8}")
+finest = counts[-1]
+predict(
+    "busiest mode at 327 680 triangles", my_busiest_mode, max(("flat", "gouraud", "phong"), key=finest.get)
+)
+# The Phong count follows the pixels, not the triangles: the sphere covers about the same pixels
+# however finely it is cut. Once triangles are smaller than pixels, flat shading lights about one
+# face per pixel, and Gouraud can light more points than Phong (each visible face brings three
+# vertices): per-vertex lighting is cheap only for large triangles.
 phong = [row["phong"] for row in counts]
 assert max(phong) - min(phong) < 0.1 * max(phong)  # ~the same pixels for 1000× the triangles
 assert all(row["flat"] <= min(row["triangles"], row["phong"]) for row in counts)
@@ -116,7 +132,10 @@ lesson.save(
 # %% [markdown]
 # ## Exercise 3: the thread count does not change the image
 # Render with every chunk run on the calling thread alone, then with all threads, and compare
-# the bytes.
+# the bytes. Predict first: how many pixels differ?
+
+# %%
+my_differing_pixels = None
 
 # %%
 together = render(scene)
@@ -126,6 +145,8 @@ try:
     alone = render(scene)
 finally:
     workers.thread_count = all_threads
+differing = int(np.count_nonzero(np.any(alone.color != together.color, axis=2)))
+predict("pixels that differ between 1 thread and all", my_differing_pixels, differing)
 for name in ("color", "depth", "face_id"):
     assert np.array_equal(getattr(alone, name), getattr(together, name)), name
 print(f"1 thread and {workers.thread_count()} threads: the same image, bit for bit")

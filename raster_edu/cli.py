@@ -25,8 +25,6 @@ import sys
 import threading
 from importlib.metadata import version
 
-from numba.core import event
-
 try:
     import tomllib
 except ModuleNotFoundError:  # Python 3.10
@@ -160,6 +158,9 @@ def cmd_view(args) -> None:
 def cmd_lesson(args) -> None:
     from raster_edu.teaching import course
 
+    if args.action == "copy":
+        course.cmd_lesson_copy(args)
+        return
     if args.action == "list":
         for lesson in course.lessons():
             print(f"{lesson.number}  {lesson.title}")
@@ -232,7 +233,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scene", help="scene TOML file")
     p.add_argument("-o", "--out", required=True, help="figure file to write (PNG, PDF, SVG)")
     p.add_argument("--vary", default="shading", help="what to vary: shading, model or a dotted scene key")
-    p.add_argument("--values", help="values separated by ; (default for shading: lambert;gouraud;phong)")
+    p.add_argument("--values", help="values separated by ; (default for shading: flat;gouraud;phong)")
     p.add_argument("--differences", action="store_true", help="add difference heatmaps")
     p.add_argument(
         "--match", action="store_true", help="with --vary model: match the highlight widths across models"
@@ -260,9 +261,15 @@ def build_parser() -> argparse.ArgumentParser:
     add_size_flag(p, "the rendered image's size (default 256x256)")
     p.set_defaults(run=cmd_view)
 
-    p = commands.add_parser("lesson", help="list the course lessons, run one or export it as a notebook")
-    p.add_argument("action", choices=["list", "run"])
-    p.add_argument("number", nargs="?", help="lesson number, e.g. 05, or all")
+    p = commands.add_parser(
+        "lesson",
+        help="list the course lessons, run one, export it as a notebook, or copy them all to a folder",
+    )
+    p.add_argument("action", choices=["list", "run", "copy"])
+    p.add_argument(
+        "number", nargs="?", help="run: lesson number, e.g. 05, or all; copy: the folder to copy into"
+    )
+    p.add_argument("--ipynb", action="store_true", help="copy: also write each lesson as a notebook")
     p.add_argument("--out", default="lesson_output", help="folder for the figures (default lesson_output)")
     add_size_flag(p, "the lessons' square image size (smaller is faster; at least 24x24)")
     p.add_argument("--export-ipynb", action="store_true", help="write the lesson as a .ipynb into --out")
@@ -283,29 +290,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true", help="print the solution as JSON")
     p.add_argument("--figure", metavar="PNG", help="also render the example's scene to this figure")
     p.set_defaults(run=cmd_example)
+
+    from raster_edu.teaching.exercises.checker import add_parser as add_exercise_parser
+
+    add_exercise_parser(commands)
     return parser
-
-
-class CompileNotice(event.Listener):
-    """Says once, on stderr, that Numba has started compiling: the first run of a version (or
-    after an edit) compiles the kernels for about ten seconds, which should not look like a hang.
-    Numba reports no compile when it loads a kernel from its cache."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.said = False
-
-    def on_start(self, _event) -> None:
-        if not self.said:
-            self.said = True
-            print(
-                "raster-edu: compiling the kernels (about 10 s the first time; they are cached)",
-                file=sys.stderr,
-                flush=True,
-            )
-
-    def on_end(self, _event) -> None:
-        pass
 
 
 def _terminate(_signum, _frame) -> None:
@@ -321,12 +310,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.command is None:
         parser.print_help()
         return 0
-    notice = CompileNotice()
-    event.register("numba:compile", notice)
     on_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _terminate) if on_main_thread else None
     try:
-        args.run(args)
+        code = args.run(args)  # None is success; a command may return 1 (exercise check: wrong)
     except BrokenPipeError:  # output piped into `head` and closed early: not an error
         sys.stderr.close()
         return 0
@@ -342,10 +329,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"raster-edu: {'terminated' if terminated else 'interrupted'}", file=sys.stderr)
         return 143 if terminated else 130
     finally:
-        event.unregister("numba:compile", notice)
         if on_main_thread:
             signal.signal(signal.SIGTERM, previous)
-    return 0
+    return code or 0
 
 
 if __name__ == "__main__":

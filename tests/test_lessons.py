@@ -1,6 +1,8 @@
-"""Every lesson runs headless at a small size, checks its own exercises and writes its figures."""
+"""Every lesson runs as a notebook at a small size, checks its own exercises, writes its figures
+and shows every one of them in the notebook."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -18,14 +20,38 @@ LESSONS = course.lessons()
 def test_the_lessons_are_numbered_in_order():
     numbers = [int(lesson.number) for lesson in LESSONS]
     assert numbers == sorted(set(numbers)) and numbers[0] == 1
-    assert set(range(1, 13)) | {15, 16, 17} <= set(numbers)  # 15-17: ray tracing
+    assert set(range(1, 15)) | {15, 16, 17} <= set(numbers)  # 13, 14: radiometry, HDR; 15-17: ray tracing
     assert all(lesson.title.startswith(f"Lesson {lesson.number}:") for lesson in LESSONS)
 
 
+def _saves(lesson) -> int:
+    """How many figures the lesson's source saves (one ``lesson.save(`` call each)."""
+    return len(re.findall(r"^\s*lesson\.save\(", lesson.path.read_text(encoding="utf-8"), flags=re.MULTILINE))
+
+
+def _execute(notebook_path, out, monkeypatch):
+    """Run a notebook in a fresh kernel (which inherits this process's environment)."""
+    nbclient = pytest.importorskip("nbclient")
+    nbformat = pytest.importorskip("nbformat")
+    monkeypatch.setenv(course.SIZE_VARIABLE, "48")
+    monkeypatch.setenv(course.OUT_VARIABLE, str(out))
+    notebook = nbformat.read(notebook_path, as_version=4)
+    client = nbclient.NotebookClient(notebook, timeout=600, resources={"metadata": {"path": str(out)}})
+    client.execute()
+    return [output for cell in notebook.cells if cell.cell_type == "code" for output in cell.outputs]
+
+
 @pytest.mark.parametrize("lesson", LESSONS, ids=[lesson.path.stem for lesson in LESSONS])
-def test_lesson_runs_and_writes_real_figures(lesson, tmp_path):
-    written = course.run(lesson, tmp_path, size=64)
-    assert written, "a lesson must save at least one figure"
+def test_lesson_as_a_notebook_shows_and_writes_every_figure(lesson, tmp_path, monkeypatch):
+    outputs = _execute(course.export_ipynb(lesson, tmp_path), tmp_path, monkeypatch)
+    shown = [output for output in outputs if "image/png" in output.get("data", {})]
+    assert _saves(lesson) >= 1, "a lesson must save at least one figure"
+    assert len(shown) >= _saves(lesson)
+    assert not [output for output in outputs if output.output_type == "error"]
+    stderr = "".join(output.get("text", "") for output in outputs if output.get("name") == "stderr")
+    assert "Warning" not in stderr and "Traceback" not in stderr, stderr
+    written = sorted(tmp_path.glob(f"{lesson.number}_*.png"))
+    assert len(written) == _saves(lesson)
     for path in written:
         with Image.open(path) as image:
             pixels = np.asarray(image.convert("L"))
@@ -89,3 +115,20 @@ def test_no_clamp_keeps_the_sum_of_the_terms():
         assert wrong.max() > 1.05
         if shading != "gouraud":  # Gouraud clamps at the vertices, before blending
             np.testing.assert_allclose(render(scene, shading=shading).color, np.clip(wrong, 0, 1), atol=1e-7)
+
+
+def test_in_a_notebook_a_figure_a_frame_and_show_each_draw_a_png(tmp_path, monkeypatch):
+    nbformat = pytest.importorskip("nbformat")
+    tiny = '{"image": {"width": 24, "height": 16}}'
+    cells = [
+        f"from raster_edu.teaching.plotting import compare\ncompare({tiny}, values=['flat', 'phong'])",
+        f"import raster_edu\nraster_edu.render({tiny})",
+        f"raster_edu.show({tiny}, shading='gouraud')",
+    ]
+    notebook = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(source) for source in cells])
+    path = tmp_path / "look.ipynb"
+    nbformat.write(notebook, path)
+    outputs = _execute(path, tmp_path, monkeypatch)
+    results = [output for output in outputs if output.output_type == "execute_result"]
+    assert len(results) == 3 and all("image/png" in output["data"] for output in results)
+    assert results[1]["data"]["text/plain"].startswith("Frame(24×16, ")

@@ -431,7 +431,9 @@ def test_bad_scene_files(tmp_path, name, content, message):
 
 
 def test_a_scene_path_that_is_not_a_file_says_what_it_is(tmp_path):
-    with pytest.raises(SceneError, match=r"^scene: .*nope\.toml' does not exist$") as caught:
+    with pytest.raises(
+        SceneError, match=r"^scene: file .*nope\.toml' does not exist \(example scenes"
+    ) as caught:
         load_scene(tmp_path / "nope.toml")
     assert caught.value.field == "scene"
     (tmp_path / "dir.toml").mkdir()

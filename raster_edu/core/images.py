@@ -94,6 +94,13 @@ def to_uint8(image: np.ndarray) -> np.ndarray:
     return np.round(np.clip(image, 0.0, 1.0) * 255.0).astype(np.uint8)
 
 
+def png_bytes(image: np.ndarray) -> bytes:
+    """An ``(H, W, 3)`` float image (row 0 = top) encoded as 8-bit PNG, in memory."""
+    buffer = io.BytesIO()
+    Image.fromarray(to_uint8(image)).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
 def image_writer(path: str | os.PathLike, image: np.ndarray) -> Writer:
     """A :data:`Writer` of an ``(H, W, 3)`` float image (row 0 = top), 8-bit, in the format of
     ``path``'s extension."""
