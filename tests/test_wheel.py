@@ -63,7 +63,7 @@ def test_lesson_run_render_and_copy_work_from_any_folder(installed):
     _, work = installed
     listed = _raster_edu(installed, "lesson", "list")
     assert listed.returncode == 0 and listed.stdout.startswith("01  Lesson 01"), listed.stderr
-    ran = _raster_edu(installed, "lesson", "run", "01", "--out", "figures", "--size", "32")
+    ran = _raster_edu(installed, "lesson", "run", "01", "--out", "figures", "--size", "32x32")
     assert ran.returncode == 0, ran.stderr
     assert list((work / "figures").glob("01_*.png"))
     for name in ("teapot", "area_light_shadows"):  # the second reads a mesh file beside the scene
