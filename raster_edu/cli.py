@@ -207,7 +207,7 @@ def cmd_example(args) -> None:
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", choices=list(MODELS), help="override [render] model (reflection model)")
-    parser.add_argument("--method", choices=METHODS, help="override [render] method: raster or raytrace")
+    parser.add_argument("--method", choices=METHODS, help=f"override [render] method: {', '.join(METHODS)}")
     add_size_flag(parser, "override the image size")
     parser.add_argument("--output", metavar="VIEW", help=f"override [render] output: {', '.join(OUTPUTS)}")
 

@@ -47,6 +47,42 @@ def test_primary_visibility_depth_and_colour_match_the_rasterizer_on_the_benchma
     assert faces >= 0.999 and depth >= 0.999 and color >= 0.999
 
 
+def test_visibility_matches_on_a_scene_of_several_objects():
+    material = {"color": [0.6, 0.6, 0.3], "ks": 0.4}
+    scene = {
+        **{k: v for k, v in bench_scene(256).items() if k not in ("mesh", "material")},
+        "camera": {"eye": [0.4, 1.2, 4.0]},
+        "objects": [
+            {"primitive": "teapot", "scale": 0.5, "translate": [-0.6, 0.0, 0.0], "material": material},
+            {"primitive": "cube", "size": 0.8, "translate": [0.7, 0.0, -0.3], "material": material},
+            {"primitive": "icosphere", "subdivisions": 4, "radius": 0.4, "translate": [0.1, 0.5, 0.8]},
+        ],
+    }
+    scene["objects"][2]["material"] = material
+    rastered = raster_edu.render(scene)
+    traced = raster_edu.render(scene, method="raytrace")
+    assert set(np.unique(traced.object_id)) == {-1, 0, 1, 2}
+    assert (traced.object_id == rastered.object_id).mean() >= 0.999
+    faces, depth, color = agreement(traced, rastered)
+    assert faces >= 0.995 and depth >= 0.995 and color >= 0.995
+
+
+def test_objects_may_be_analytic_shapes_with_materials_of_their_own():
+    scene = {
+        **{k: v for k, v in bench_scene(96).items() if k not in ("mesh", "material")},
+        "objects": [
+            {"shape": "plane", "translate": [0.0, -0.5, 0.0], "material": {"reflectivity": 0.5}},
+            {"shape": "sphere", "radius": 0.5, "material": {"color": [0.2, 0.8, 0.2]}},
+        ],
+        "render": {"method": "raytrace"},
+    }
+    frame = raster_edu.render(scene)
+    assert set(np.unique(frame.object_id)) == {-1, 0, 1}
+    assert set(np.unique(frame.face_id)) == {-1, 0}  # one id per analytic shape
+    sphere = frame.object_id == 1
+    assert frame.color[sphere][:, 1].mean() > 2 * frame.color[sphere][:, 0].mean()  # green
+
+
 @pytest.mark.parametrize("mesh", [{"primitive": "torus_knot"}, {"primitive": "teapot"}])
 def test_visibility_matches_with_an_orthographic_camera_and_other_meshes(mesh):
     scene = {
@@ -92,7 +128,7 @@ def test_a_mirror_shows_what_rasterizing_the_mirrored_object_shows():
     scene = raster_edu.load_scene(base)
     objects = mirror_objects(scene, scene.build_mesh())
     color, fragments = trace_scene(scene, objects)
-    plane_id = int(fragments.face_id.max())
+    plane_id = int(fragments.face_id.max())  # the tracer numbers planes after the triangles
     on_mirror = fragments.face_id == plane_id
     mirrored = {
         **base,
@@ -352,3 +388,40 @@ def test_the_command_line_renders_and_explains_by_rays(tmp_path):
         text=True,
     ).stdout
     assert "refracted ray" in text and "R = " in text
+
+
+def test_an_area_lights_penumbra_is_as_wide_as_the_geometry_says():
+    # A 1 × 1 light at height H = 3 over an opaque 2 × 2 square at h = 1 over the floor: the
+    # square's edge at x = 1 throws a penumbra of width s·h/(H − h) = 0.5 on the floor, from
+    # x = 1.25 (the whole light hidden) to 1.75 (none of it). With k × k samples at cell centres
+    # the first and last samples are hidden a half cell inside: 0 < lit < 1 on [1.28125, 1.71875).
+    k = 8
+    scene = {
+        "image": {"width": 200, "height": 200},
+        "camera": {"eye": [1.5, 10.0, 0.0], "target": [1.5, 0.0, 0.0], "up": [0.0, 0.0, -1.0]},
+        "objects": [
+            {"shape": "plane", "material": {"ks": 0.0}},
+            {"shape": "plane", "size": 2.0, "translate": [0.0, 1.0, 0.0], "material": {"ks": 0.0}},
+        ],
+        "lights": [
+            {
+                "type": "area",
+                "position": [0.0, 3.0, 0.0],
+                "normal": [0.0, -1.0, 0.0],
+                "up": [0.0, 0.0, 1.0],
+                "size": [1.0, 1.0],
+                "samples": k * k,
+                "attenuation": [1.0, 0.0, 0.0],
+            }
+        ],
+        "render": {"method": "raytrace", "shadows": True, "output": "diffuse"},
+    }
+    scene["camera"].update(projection="orthographic", height=2.0)  # 100 pixels per unit of x
+    shadowed = raster_edu.render(scene).color[100, :, 0]
+    lit = raster_edu.render(scene, shadows=False).color[100, :, 0]
+    x = 0.5 + (np.arange(200) + 0.5) / 100.0  # the floor's x at each column of the middle row
+    floor = x > 1.0  # beyond the square's edge the camera sees the floor
+    partial = floor & (shadowed > 1e-9 * lit) & (shadowed < (1 - 1e-9) * lit)
+    assert x[partial].min() == pytest.approx(1.28125, abs=0.011)
+    assert x[partial].max() == pytest.approx(1.71875, abs=0.011)
+    assert np.all(shadowed[floor & (x < 1.27)] == 0.0) and np.allclose(shadowed[x > 1.73], lit[x > 1.73])
