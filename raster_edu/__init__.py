@@ -6,13 +6,17 @@ frame.color  # (H, W, 3) float32, row 0 = top
 raster_edu.show("teapot")  # a Figure of the render (in Jupyter: drawn in the cell)
 """
 
+from importlib.metadata import version
+
 from raster_edu.core import compile_notice, jit_cache
 
 jit_cache.configure()
 compile_notice.install()
 
+from raster_edu.core.errors import SceneError  # noqa: E402
 from raster_edu.render import Frame, render  # noqa: E402
-from raster_edu.scene.meshes import Mesh, load_mesh, make_mesh  # noqa: E402 (after the cache is set up)
+from raster_edu.scene.mesh_files import load_mesh  # noqa: E402 (after the cache is set up)
+from raster_edu.scene.meshes import Mesh, make_mesh  # noqa: E402
 from raster_edu.scene.schema import Scene, load_scene  # noqa: E402
 
 
@@ -24,5 +28,5 @@ def show(what, title: str | None = None, **overrides):
     return show_figure(what, title, **overrides)
 
 
-__all__ = ["Frame", "Mesh", "Scene", "load_mesh", "load_scene", "make_mesh", "render", "show"]
-__version__ = "0.1.0"
+__all__ = ["Frame", "Mesh", "Scene", "SceneError", "load_mesh", "load_scene", "make_mesh", "render", "show"]
+__version__ = version("raster_edu")  # one source: pyproject.toml, through the installed metadata

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.images import png_bytes
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import run_chunks
@@ -20,8 +21,9 @@ from raster_edu.raster.rasterize import Fragments, rasterize
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_faces
 from raster_edu.raytrace.world import scene_objects
+from raster_edu.scene import budget
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
-from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
+from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
@@ -113,6 +115,7 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    budget.check_render(scene)
     if scene.render["output"] == "ambient_occlusion":  # geometry only: the same for every method
         ao, fragments = occlusion_view(scene)
         frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
@@ -138,6 +141,7 @@ def render(scene, mistakes=(), **overrides) -> Frame:
 def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     """The rasterizer's pipeline with local lighting (``render.method = "raster"``)."""
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
+    budget.check_raster_work(geometry.vertices_clip, geometry.faces, *scene.size)
     fragments = rasterize(
         geometry.vertices_clip,
         geometry.faces,
@@ -148,6 +152,8 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
         depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
         divide_by_w="no_divide_by_w" not in mistakes,
     )
+    if fragments.face_id.max(initial=-1) < 0:
+        check_depth_range(geometry.vertices_clip)
     if scene.render["output"] in views.BUFFER_OUTPUTS:
         return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
     clamp = "no_clamp" not in mistakes
@@ -162,7 +168,7 @@ def check_one_material(scene: Scene) -> None:
     first = scene.objects[0] if scene.objects else None
     for index, obj in enumerate(scene.objects[1:], start=1):
         if obj["material"] != first["material"] or obj["model"] != first["model"]:
-            raise ValueError(
+            raise SceneError(
                 f"objects[{index}].material: differs from objects[0].material, and render.method "
                 "'raster' shades one material per image so far; give the objects one material, "
                 "or use render.method = 'radiosity'"
@@ -198,7 +204,7 @@ def check_one_model(scene: Scene) -> None:
     """The ray tracer shades every object with ``render.model`` so far."""
     for index, obj in enumerate(scene.objects):
         if obj["model"] != scene.render["model"]:
-            raise ValueError(
+            raise SceneError(
                 f"objects[{index}].material.model: {obj['model']!r} differs from render.model "
                 f"{scene.render['model']!r}; render.method {scene.render['method']!r} shades every object "
                 "with render.model so far"
@@ -206,7 +212,18 @@ def check_one_model(scene: Scene) -> None:
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
-    """The scene with keyword overrides applied (each validated like the scene file's key)."""
+    """The scene with keyword overrides applied, every value checked again.
+
+    Checked again even without overrides: a :class:`Scene`'s dicts can be changed after
+    :func:`load_scene` checked them (``scene.render["pcf"] = 2``), and no renderer (this one, the
+    numpy and OpenGL twins, ``explain``) may draw a value that was never checked.
+    """
+    return scene.with_values(override_keys(overrides))
+
+
+def override_keys(overrides: dict) -> dict:
+    """Keyword overrides as the dotted scene keys they replace: ``shading`` is ``render.shading``,
+    ``width`` is ``image.width`` (the one place that routes them; the command line uses it too)."""
     changes = {}
     for key, value in overrides.items():
         if key in RENDER_OVERRIDES:
@@ -215,9 +232,9 @@ def apply_overrides(scene: Scene, overrides: dict) -> Scene:
             changes[f"image.{key}"] = value
         else:
             allowed = RENDER_OVERRIDES + IMAGE_OVERRIDES
-            hint = did_you_mean(key, allowed)
-            raise ValueError(f"render: unknown override {key!r}{hint}; allowed: {', '.join(allowed)}")
-    return scene.with_values(changes) if changes else scene
+            hint = did_you_mean(str(key), allowed)
+            raise SceneError(f"render: unknown override {key!r}{hint}; allowed: {', '.join(allowed)}")
+    return changes
 
 
 def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
@@ -240,7 +257,7 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
     if not np.all(np.isfinite(vertices_clip)):
         # Scene values are bounded (raster_edu.scene.validation.MAX_MAGNITUDE), so this takes an extreme
         # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
-        raise ValueError(
+        raise SceneError(
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )

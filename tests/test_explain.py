@@ -97,9 +97,9 @@ def test_gouraud_blends_the_vertex_colours():
 
 
 def test_pixel_outside_the_image_names_the_field():
-    with pytest.raises(ValueError, match="pixel x"):
+    with pytest.raises(ValueError, match="pixel.x"):
         explain(SPHERE, 48, 0)
-    with pytest.raises(ValueError, match="pixel y"):
+    with pytest.raises(ValueError, match="pixel.y"):
         explain(SPHERE, 0, -1)
 
 
@@ -113,7 +113,7 @@ def test_cli_json_and_text(tmp_path, capsys):
     assert main(["explain", str(path), "--pixel", "0", "0"]) == 0
     assert "no triangle covers this pixel" in capsys.readouterr().out
     assert main(["explain", str(path), "--pixel", "99", "0"]) == 2
-    assert "pixel x" in capsys.readouterr().err
+    assert "pixel.x" in capsys.readouterr().err
 
 
 # A bright Cook-Torrance highlight (values above 1) and a spot light: Reinhard has work to do.

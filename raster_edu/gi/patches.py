@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes, transforms
 from raster_edu.scene.schema import Scene
 
@@ -113,7 +114,7 @@ def make_patches(scene: Scene) -> Patches:
     areas = [_triangle_areas(part.vertices, part.faces) for part in parts]
     total = float(sum(a.sum() for a in areas))
     if total <= 0.0:
-        raise ValueError("objects: the surfaces have no area to cut into patches")
+        raise SceneError("objects: the surfaces have no area to cut into patches")
     target = scene.radiosity["patches"]
     vertices, faces, object_id, reflectance, emission, source = [], [], [], [], [], []
     offset = face_offset = 0
@@ -129,7 +130,7 @@ def make_patches(scene: Scene) -> Patches:
         object_id.append(np.full(len(f), index, dtype=np.int32))
         rho = material["kd"] * np.asarray(material["color"], dtype=float)
         if np.any(rho >= 1.0):
-            raise ValueError(
+            raise SceneError(
                 f"{_material_field(scene, index)}: kd · color = {rho.round(4).tolist()} must stay below 1 "
                 "in every channel (a surface cannot reflect more light than it receives)"
             )

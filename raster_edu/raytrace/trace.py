@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
@@ -45,7 +46,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
     """
     render = scene.render
     if render["shading"] == "gouraud":
-        raise ValueError(
+        raise SceneError(
             "render.shading: 'gouraud' interpolates vertex colours across a triangle, which a ray "
             "tracer does not do; use 'phong' (lit at every hit) or 'flat' with render.method = 'raytrace'"
         )

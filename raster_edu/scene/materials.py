@@ -13,6 +13,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS
 from raster_edu.scene.validation import (
     as_choice,
@@ -33,9 +34,9 @@ DEFAULT_LOBES = [[-_C20, -_C20, _C20, 20.0]]
 def as_lobes(value, field: str) -> list:
     """Lafortune lobes: a list of 1 to :data:`MAX_LOBES` entries ``[Cx, Cy, Cz, n]``, ``n ≥ 0``."""
     if isinstance(value, (str, bytes)) or not isinstance(value, (list, tuple)):
-        raise ValueError(f"{field}: a {type(value).__name__} is not a list of [Cx, Cy, Cz, n] lobes")
+        raise SceneError(f"{field}: a {type(value).__name__} is not a list of [Cx, Cy, Cz, n] lobes")
     if not 1 <= len(value) <= MAX_LOBES:
-        raise ValueError(f"{field}: {len(value)} lobes; give 1 to {MAX_LOBES}")
+        raise SceneError(f"{field}: {len(value)} lobes; give 1 to {MAX_LOBES}")
     lobes = []
     for i, lobe in enumerate(value):
         c = as_vector(lobe, 4, f"{field}[{i}]")
@@ -80,14 +81,14 @@ def validate_trace_material(table: Mapping, section: str = "material") -> dict:
         if key in table:
             checked[key] = as_number(table[key], f"{section}.{key}", minimum=0.0, maximum=1.0)
     if checked.get("reflectivity", 0.0) + checked.get("transparency", 0.0) > 1.0:
-        raise ValueError(
+        raise SceneError(
             f"{section}.transparency: reflectivity {checked['reflectivity']} + transparency "
             f"{checked['transparency']} must not exceed 1 (the rest is the local colour's weight)"
         )
     if "absorption" in table:
         absorption = as_vector(table["absorption"], 3, f"{section}.absorption")
         if np.any(absorption < 0):
-            raise ValueError(f"{section}.absorption: {absorption.tolist()} must be >= 0 (per unit length)")
+            raise SceneError(f"{section}.absorption: {absorption.tolist()} must be >= 0 (per unit length)")
         checked["absorption"] = absorption.tolist()
     if "ior" in table:
         checked["ior"] = as_number(table["ior"], f"{section}.ior", minimum=1.0)
@@ -99,7 +100,7 @@ def as_emission(value, field: str) -> list:
     illumination methods light the scene with it; the rasterizer's local lighting does not."""
     emission = as_vector(value, 3, field)
     if np.any(emission < 0):
-        raise ValueError(f"{field}: {emission.tolist()} must be >= 0 in every channel")
+        raise SceneError(f"{field}: {emission.tolist()} must be >= 0 in every channel")
     return emission.tolist()
 
 
@@ -120,9 +121,9 @@ def validate_material(table: Mapping, model: str, defaults: Mapping, section: st
     for key in table:
         if key in MATERIAL_PARAMETERS and key not in reads and key not in TRACE_PARAMETERS:
             used = ", ".join(reads) or "no parameters"
-            raise ValueError(f"{section}.{key}: not used by render.model {model!r} (it reads {used})")
+            raise SceneError(f"{section}.{key}: not used by render.model {model!r} (it reads {used})")
     if "f0" in table and "ior" in table:
-        raise ValueError(f"{section}.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
+        raise SceneError(f"{section}.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
     t = {**copy.deepcopy(defaults), **table}
     material = {
         "color": as_color(t["color"], f"{section}.color").tolist(),
@@ -139,4 +140,8 @@ def validate_material(table: Mapping, model: str, defaults: Mapping, section: st
     material.update(validate_trace_material(t, section))
     if "ior" in material:
         material.pop("f0", None)
+    elif model == "torrance-sparrow" and material.get("f0", 0.0) >= 1.0:
+        # Its Fresnel term is the exact dielectric one, through ior = (1 + √f0)/(1 − √f0): a
+        # perfect mirror (f0 = 1) has no finite index.
+        raise SceneError(f"{section}.f0: {material['f0']} must be < 1 for torrance-sparrow (a dielectric)")
     return material

@@ -1,4 +1,5 @@
-"""Triangle meshes: the :class:`Mesh` record, loading files with trimesh, and the primitives.
+"""Triangle meshes: the :class:`Mesh` record, its checks, and the primitives (files are read by
+:mod:`raster_edu.scene.mesh_files`).
 
 A mesh is three arrays: ``vertices (n, 3) float64``, ``faces (m, 3) int32`` (counter-clockwise
 seen from outside) and ``normals (n, 3) float64`` (unit vertex normals).
@@ -6,11 +7,11 @@ seen from outside) and ``normals (n, 3) float64`` (unit vertex normals).
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size
 
 
@@ -39,31 +40,40 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
     """Validate arrays and build a :class:`Mesh`.
 
     Missing normals become area-weighted ones; so do given normals of zero length, which have no
-    direction to shade with.
+    direction to shade with. Where even the area-weighted normal is zero (the faces around a
+    vertex cancel, as the two faces of a double-sided sheet do), see :func:`split_unshaded_corners`.
     """
     vertices = _number_array(vertices, f"{field}.vertices")
     if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) == 0:
-        raise ValueError(f"{field}.vertices: shape {vertices.shape} must be (n, 3) with n >= 1")
+        raise SceneError(f"{field}.vertices: shape {vertices.shape} must be (n, 3) with n >= 1")
     if not np.all(np.isfinite(vertices)):
-        raise ValueError(f"{field}.vertices: contains NaN or infinite coordinates")
+        raise SceneError(f"{field}.vertices: contains NaN or infinite coordinates")
     if np.any(np.abs(vertices) > MAX_MAGNITUDE):
-        raise ValueError(f"{field}.vertices: coordinates must be within ±{MAX_MAGNITUDE:g}")
+        raise SceneError(f"{field}.vertices: coordinates must be within ±{MAX_MAGNITUDE:g}")
     try:
         faces_raw = np.array(faces)
     except (TypeError, ValueError):
-        raise ValueError(f"{field}.faces: not an array of indices") from None
+        raise SceneError(f"{field}.faces: not an array of indices") from None
     if faces_raw.dtype.kind not in "iuf" and faces_raw.size:
-        raise ValueError(f"{field}.faces: indices must be whole numbers")
+        raise SceneError(f"{field}.faces: indices must be whole numbers")
     if faces_raw.size == 0:
         faces_raw = faces_raw.reshape(0, 3)
     if faces_raw.ndim != 2 or faces_raw.shape[1] != 3:
-        raise ValueError(f"{field}.faces: shape {faces_raw.shape} must be (m, 3)")
+        raise SceneError(f"{field}.faces: shape {faces_raw.shape} must be (m, 3)")
     if faces_raw.dtype.kind not in "iu" and faces_raw.size:
         if faces_raw.dtype.kind != "f" or np.any(faces_raw != np.round(faces_raw)):
-            raise ValueError(f"{field}.faces: indices must be whole numbers")
+            raise SceneError(f"{field}.faces: indices must be whole numbers")
+        # From 2^(mantissa bits + 1) on a float cannot hold every whole number (float16 stores
+        # 2049 as 2048), so such an index may already be another vertex's.
+        exact = 2.0 ** (np.finfo(faces_raw.dtype).nmant + 1)
+        if np.max(np.abs(faces_raw)) >= exact:
+            raise SceneError(
+                f"{field}.faces: {faces_raw.dtype} indices from {exact:.0f} up are not exact "
+                f"(found {np.max(faces_raw):.0f}); give the indices as integers"
+            )
     faces = faces_raw.astype(np.int64)
     if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
-        raise ValueError(
+        raise SceneError(
             f"{field}.faces: index out of range (found {faces.min()}..{faces.max()}, "
             f"{len(vertices)} vertices)"
         )
@@ -74,16 +84,55 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
     else:
         normals = _number_array(normals, f"{field}.normals")
         if normals.shape != vertices.shape:
-            raise ValueError(f"{field}.normals: shape {normals.shape} must match vertices {vertices.shape}")
+            raise SceneError(f"{field}.normals: shape {normals.shape} must match vertices {vertices.shape}")
         if not np.all(np.isfinite(normals)):
-            raise ValueError(f"{field}.normals: contains NaN or infinite values")
+            raise SceneError(f"{field}.normals: contains NaN or infinite values")
         # Scale by the largest component first, so tiny or huge normals do not under/overflow.
         largest = np.max(np.abs(normals), axis=1, keepdims=True)
         normals = _normalize_rows(np.divide(normals, largest, out=np.zeros_like(normals), where=largest > 0))
         missing = ~np.any(normals, axis=1)
         if np.any(missing):
             normals[missing] = area_weighted_normals(vertices, faces)[missing]
-    return Mesh(vertices, faces, normals)
+    return Mesh(*split_unshaded_corners(vertices, faces, normals))
+
+
+def split_unshaded_corners(
+    vertices: np.ndarray, faces: np.ndarray, normals: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The rule for a vertex with no normal: each face that uses it gets its own copy of the
+    vertex, whose normal is that face's normal.
+
+    A vertex's area-weighted normal is zero when the faces around it cancel: the two faces of a
+    double-sided sheet (the same triangle twice, in opposite windings) point in opposite
+    directions. Every shading mode then reads the face normal at such a corner, so flat,
+    Gouraud and Phong shading, the OpenGL and the numpy twins all light the sheet the same way:
+    each side as the face it is. Meshes without such vertices are returned unchanged.
+
+    vertices, normals : (n, 3) float64; faces : (m, 3) int32
+    Returns ``(vertices (n + k, 3), faces (m, 3), normals (n + k, 3))``, ``k`` the number of
+    corners that referred to a vertex with a zero normal (the old vertex stays, unused).
+    """
+    unshaded = ~np.any(normals, axis=1)
+    corners = unshaded[faces] if len(faces) else np.zeros((0, 3), dtype=bool)
+    if not np.any(corners):
+        return vertices, faces, normals
+    face_of_corner = np.nonzero(corners)[0]
+    face_normals = _normalize_rows(_face_cross(vertices, faces[face_of_corner]))
+    faces = faces.copy()
+    new_ids = np.arange(len(vertices), len(vertices) + len(face_of_corner))
+    copied = vertices[faces[corners]]
+    faces[corners] = new_ids
+    return np.concatenate([vertices, copied]), faces, np.concatenate([normals, face_normals])
+
+
+def read_only(mesh: Mesh) -> Mesh:
+    """``mesh`` with its arrays made read-only (in place; returned for chaining).
+
+    Cached meshes are shared by every later render of the same primitive or file; a caller that
+    changed ``vertices`` in place would change all of those images."""
+    for array in (mesh.vertices, mesh.faces, mesh.normals):
+        array.setflags(write=False)
+    return mesh
 
 
 def _number_array(values, field: str) -> np.ndarray:
@@ -92,9 +141,9 @@ def _number_array(values, field: str) -> np.ndarray:
         array = np.array(values, dtype=np.float64)
         kind = np.asarray(values).dtype.kind
     except (TypeError, ValueError):
-        raise ValueError(f"{field}: not an array of numbers") from None
+        raise SceneError(f"{field}: not an array of numbers") from None
     if kind not in "iuf":
-        raise ValueError(f"{field}: not an array of numbers")
+        raise SceneError(f"{field}: not an array of numbers")
     return array
 
 
@@ -119,60 +168,6 @@ def area_weighted_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray
     for corner in range(3):
         np.add.at(summed, faces[:, corner], cross)
     return _normalize_rows(summed)
-
-
-# ---------------------------------------------------------------------------------------------
-# Files
-
-
-def load_mesh(path: str | os.PathLike) -> Mesh:
-    """Read any mesh file trimesh understands (OBJ, PLY, STL, OFF, GLB, ...).
-
-    Normals come from the file when it stores one per vertex, otherwise they are area-weighted.
-    """
-    import trimesh  # imported on first use: it takes most of a second
-
-    path = os.fspath(path)
-    if not os.path.isfile(path):
-        what = "is a folder, not a file" if os.path.isdir(path) else "does not exist"
-        raise ValueError(f"mesh.file: {path!r} {what}")
-    ext = os.path.splitext(path)[1].lstrip(".").lower()
-    if ext not in trimesh.available_formats():
-        raise ValueError(f"mesh.file: {path!r} has an extension trimesh cannot read ({ext or 'none'})")
-    try:
-        loaded = trimesh.load(path, force="mesh", process=False)
-    except Exception as error:  # trimesh raises many kinds for malformed files
-        raise ValueError(f"mesh.file: {path!r} could not be read as {ext.upper()}: {error}") from None
-    if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-        raise ValueError(f"mesh.file: {path!r} holds no triangles")
-    return make_mesh(
-        loaded.vertices, loaded.faces, _file_normals(path, ext, len(loaded.vertices)), field="mesh.file"
-    )
-
-
-def _file_normals(path: str, ext: str, vertex_count: int) -> np.ndarray | None:
-    """Per-vertex normals stored in the file, if any.
-
-    ``trimesh.load`` recomputes normals when it builds the mesh, so the format loader's own
-    output is read for them; they are used only when they line up with the loaded vertices.
-    """
-    import trimesh
-
-    loader = trimesh.exchange.load.mesh_loaders.get(ext)
-    if loader is None or ext not in ("obj", "ply", "off"):
-        return None
-    try:
-        with open(path, "rb") as handle:
-            kwargs = loader(handle, file_type=ext)
-    except Exception:
-        return None
-    geometries = list(kwargs.get("geometry", {}).values()) if "geometry" in kwargs else [kwargs]
-    if len(geometries) != 1:
-        return None
-    normals = geometries[0].get("vertex_normals")
-    if normals is None or np.shape(normals) != (vertex_count, 3):
-        return None
-    return np.asarray(normals, dtype=np.float64)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -18,6 +18,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes
 from raster_edu.scene.choices import SHAPES
 from raster_edu.scene.validation import as_choice, as_direction, as_number
@@ -33,7 +34,7 @@ def validate_shape(table: Mapping) -> dict:
     checked: dict = {"shape": shape}
     scale = table.get("scale", 1.0)
     if isinstance(scale, (list, tuple)) and len({abs(float(x)) for x in scale}) > 1:
-        raise ValueError(f"mesh.scale: {scale!r} would stretch the {shape}; a shape takes one factor")
+        raise SceneError(f"mesh.scale: {scale!r} would stretch the {shape}; a shape takes one factor")
     if shape == "sphere":
         checked["radius"] = as_number(table.get("radius", 1.0), "mesh.radius", 0.0, exclusive_minimum=True)
     else:

@@ -24,6 +24,7 @@ from pathlib import Path
 import numpy as np
 from tqdm.auto import tqdm
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.images import atomic_path
 from raster_edu.scene.bundled import course_folder
 
@@ -31,6 +32,7 @@ LESSON_DIR = course_folder("lessons")
 SCENE_DIR = course_folder("scenes")
 SIZE_VARIABLE = "RASTER_EDU_LESSON_SIZE"
 OUT_VARIABLE = "RASTER_EDU_LESSON_OUT"
+MIN_SIZE = 24  # the smallest image side every lesson's checks hold at (05 and 12 fail at 16)
 
 
 @dataclass(frozen=True)
@@ -46,7 +48,7 @@ def lessons(folder: str | os.PathLike = LESSON_DIR) -> list[Lesson]:
     """Every lesson in ``folder``, in order."""
     folder = Path(folder)
     if not folder.is_dir():
-        raise ValueError(f"lessons: folder {str(folder)!r} not found")
+        raise SceneError(f"lessons: folder {str(folder)!r} not found")
     found = []
     for path in sorted(folder.glob("[0-9][0-9]_*.py")):
         heading = re.search(r"^# # (.+)$", path.read_text(encoding="utf-8"), flags=re.MULTILINE)
@@ -62,7 +64,7 @@ def find(number: str | int, folder: str | os.PathLike = LESSON_DIR) -> Lesson:
     for lesson in available:
         if lesson.number == key:
             return lesson
-    raise ValueError(f"lesson: {number!r} not found; lessons are {', '.join(x.number for x in available)}")
+    raise SceneError(f"lesson: {number!r} not found; lessons are {', '.join(x.number for x in available)}")
 
 
 def scene_path(name: str) -> Path:
@@ -110,9 +112,12 @@ def predict(question: str, guess, actual, tolerance: float = 1e-6) -> bool | Non
 
 def setup(number: str, size: int = 256) -> Session:
     """Called at the top of every lesson: ``size`` unless the runner asks for another."""
-    size = int(os.environ.get(SIZE_VARIABLE, size))
-    if size < 16:
-        raise ValueError(f"{SIZE_VARIABLE}: {size} is too small; use at least 16 pixels")
+    text = os.environ.get(SIZE_VARIABLE, str(size)).strip()
+    if not (text.isascii() and text.isdigit()):
+        raise SceneError(f"{SIZE_VARIABLE}: {text[:40]!r} is not a whole number of pixels")
+    size = int(text)
+    if size < MIN_SIZE:
+        raise SceneError(f"{SIZE_VARIABLE}: {size} is too small; use at least {MIN_SIZE} pixels")
     return Session(number, size, Path(os.environ.get(OUT_VARIABLE, "lesson_output")))
 
 
@@ -154,7 +159,7 @@ def _jupytext():
     try:
         import jupytext
     except ModuleNotFoundError:
-        raise ValueError("notebooks: jupytext is not installed; pip install 'raster_edu[notebook]'") from None
+        raise SceneError("notebooks: jupytext is not installed; pip install 'raster_edu[notebook]'") from None
     return jupytext
 
 
@@ -178,7 +183,7 @@ def copy(folder: str | os.PathLike, notebooks: bool = False) -> tuple[list[Path]
     """
     folder = Path(folder)
     if folder.exists() and not folder.is_dir():
-        raise ValueError(f"lesson copy: {str(folder)!r} is a file, not a folder")
+        raise SceneError(f"lesson copy: {str(folder)!r} is a file, not a folder")
     jupytext = _jupytext() if notebooks else None  # before writing anything
     folder.mkdir(parents=True, exist_ok=True)
     written, kept = [], []
@@ -200,7 +205,7 @@ def copy(folder: str | os.PathLike, notebooks: bool = False) -> tuple[list[Path]
 def cmd_lesson_copy(args) -> None:
     """``raster-edu lesson copy DIR [--ipynb]``."""
     if args.number is None:
-        raise ValueError(
+        raise SceneError(
             "lesson copy: give the folder to copy the lessons into, e.g. raster-edu lesson copy course"
         )
     written, kept = copy(args.number, notebooks=args.ipynb)

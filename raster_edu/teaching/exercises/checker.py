@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.images import atomic_path
 from raster_edu.teaching.exercises.catalogue import EXERCISES, Exercise
 from raster_edu.teaching.exercises.pictures import COVERAGE, CURVE_AXES, picture
@@ -79,7 +80,7 @@ def _show(value) -> str:
 def find(name: str) -> Exercise:
     """The exercise called ``name``; a ValueError listing them all otherwise."""
     if name not in EXERCISES:
-        raise ValueError(f"exercise: {name!r} is not an exercise; exercises are {', '.join(EXERCISES)}")
+        raise SceneError(f"exercise: {name!r} is not an exercise; exercises are {', '.join(EXERCISES)}")
     return EXERCISES[name]
 
 
@@ -88,7 +89,7 @@ def load_function(exercise: Exercise, path: str | os.PathLike):
     missing, does not import, lacks the function or gives it other parameters is a ValueError."""
     path = Path(path)
     if not path.is_file():
-        raise ValueError(f"exercise check: file {str(path)!r} does not exist")
+        raise SceneError(f"exercise check: file {str(path)!r} does not exist")
     spec = importlib.util.spec_from_file_location(f"student_{path.stem}", path)
     module = importlib.util.module_from_spec(spec)
     try:
@@ -96,12 +97,12 @@ def load_function(exercise: Exercise, path: str | os.PathLike):
     except (Exception, SystemExit) as error:  # any mistake in a student's file is reported, never raised
         line = getattr(error, "lineno", None)
         where = f" (line {line})" if line else ""
-        raise ValueError(
+        raise SceneError(
             f"exercise check: {path.name} does not import{where}: {type(error).__name__}: {error}"
         ) from None
     function = getattr(module, exercise.function, None)
     if not callable(function):
-        raise ValueError(
+        raise SceneError(
             f"exercise check: {path.name} has no function "
             f"{exercise.function}({', '.join(exercise.parameters)})"
         )
@@ -110,7 +111,7 @@ def load_function(exercise: Exercise, path: str | os.PathLike):
     except (TypeError, ValueError):
         count = len(exercise.parameters)
     if count != len(exercise.parameters):
-        raise ValueError(
+        raise SceneError(
             f"exercise check: {exercise.function} in {path.name} takes {count} parameters; "
             "the exercise asks for "
             f"{len(exercise.parameters)}: {exercise.function}({', '.join(exercise.parameters)})"
@@ -139,7 +140,7 @@ def grade(exercise: Exercise, function) -> tuple[int, Failure | None]:
         try:
             received = function(*arguments)
         except TimeoutError:
-            raise ValueError(
+            raise SceneError(
                 f"exercise check: {exercise.function} gave no answer within {TIME_LIMIT_S} s"
             ) from None
         except (Exception, SystemExit) as error:  # the student's code raising is a wrong answer
@@ -187,12 +188,12 @@ def check(name: str, path: str | os.PathLike, figure: str | os.PathLike | None =
             try:
                 drawn = picture(exercise.name, function, exercise.reference)
             except TimeoutError:
-                raise ValueError(
+                raise SceneError(
                     f"exercise check: {exercise.function} gave no answer within {TIME_LIMIT_S} s"
                 ) from None
             except (Exception, SystemExit) as error:  # raised on an input outside the cases
                 raised = f"{type(error).__name__}: {error}"
-                raise ValueError(
+                raise SceneError(
                     f"exercise check: {exercise.function} raised {raised} while drawing"
                 ) from None
     if failure is not None:
@@ -229,7 +230,7 @@ def start(name: str, path: str | os.PathLike) -> Path:
     exercise = find(name)
     path = Path(path)
     if path.exists():
-        raise ValueError(f"exercise start: {str(path)!r} already exists; choose another name")
+        raise SceneError(f"exercise start: {str(path)!r} already exists; choose another name")
     with atomic_path(path) as temporary:
         Path(temporary).write_text(template(exercise, path.name), encoding="utf-8")
     return path
@@ -245,7 +246,7 @@ def cmd_exercise(args) -> int:
         return 0
     if args.action == "solution":
         if args.name is None:
-            raise ValueError(
+            raise SceneError(
                 "exercise solution: name the exercise, e.g. raster-edu exercise solution edge-function"
             )
         path = solution_path(find(args.name))
@@ -253,18 +254,18 @@ def cmd_exercise(args) -> int:
         return 0
     if args.action == "start":
         if args.name is None or args.file is None:
-            raise ValueError(
+            raise SceneError(
                 "exercise start: give the exercise and a new file, e.g. raster-edu exercise start ggx ggx.py"
             )
         print(f"wrote {start(args.name, args.file)}")
         return 0
     if args.name is None or args.file is None:
-        raise ValueError(
+        raise SceneError(
             "exercise check: give the exercise and your file, "
             "e.g. raster-edu exercise check edge-function edge.py"
         )
     if args.figure is not None and not os.path.isdir(os.path.dirname(os.path.abspath(args.figure))):
-        raise ValueError(f"--figure: folder of {args.figure!r} does not exist")
+        raise SceneError(f"--figure: folder of {args.figure!r} does not exist")
     correct, report = check(args.name, args.file, args.figure)
     print(report, file=sys.stdout if correct else sys.stderr)
     return 0 if correct else 1
