@@ -1,6 +1,7 @@
 """``render()``: the whole pipeline, top to bottom.
 
-mesh → model/view/projection → clip → rasterize (z-buffer) → shade → framebuffer
+mesh → model/view/projection → clip → window coordinates → triangle setup → binning →
+coverage and depth (visibility buffer) → resolve and shade → framebuffer
 """
 
 from __future__ import annotations
@@ -8,11 +9,15 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from raster_edu.core.mistakes import check_mistakes
-from raster_edu.core.workers import run_chunks
-from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.core.workers import kernel, run_chunks
+from raster_edu.raster.binning import bin_triangles
+from raster_edu.raster.clipping import clip_mesh
+from raster_edu.raster.coverage import coverage_and_depth
+from raster_edu.raster.edges import window_coordinates
+from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, check_clip_input, resolve
+from raster_edu.raster.setup import setup_triangles
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
@@ -20,7 +25,7 @@ from raster_edu.shade import views
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
 from raster_edu.shade.microfacet import metallic_material
 from raster_edu.shade.reflection import MODELS, material_params
-from raster_edu.shade.shading import ROW_CHUNK, Lighting, shade_fragments
+from raster_edu.shade.shading import Lighting, shade_fragments
 from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 
 RENDER_OVERRIDES = (
@@ -68,23 +73,30 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     """
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
+    options = scene.render
+    width, height = scene.size
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
-    fragments = rasterize(
-        geometry.vertices_clip,
-        geometry.faces,
-        *scene.size,
-        rasterizer=scene.render["rasterizer"],
-        interpolation=scene.render["interpolation"],
-        cull_backfaces=scene.render["cull_backfaces"],
+    vertices_clip, faces = check_clip_input(geometry.vertices_clip, geometry.faces)
+    clipped = clip_mesh(vertices_clip, faces)
+    window = window_coordinates(clipped.vertices_clip, width, height, "no_divide_by_w" not in mistakes)
+    triangles = setup_triangles(clipped, window, width, height, options["cull_backfaces"])
+    bins = bin_triangles(triangles, height)
+    buffer = coverage_and_depth(
+        triangles,
+        bins,
+        window,
+        width,
+        height,
+        scanline=options["rasterizer"] == "scanline",
         depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
-        divide_by_w="no_divide_by_w" not in mistakes,
     )
-    if scene.render["output"] in views.BUFFER_OUTPUTS:
-        return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
+    visibility = Visibility(buffer, triangles, window, options["interpolation"] == "perspective")
+    if options["output"] in views.BUFFER_OUTPUTS:
+        return framebuffer(views.buffer_image(options["output"], resolve(visibility)), visibility, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
-    color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
-    return framebuffer(color, fragments, scene, clamp=clamp)
+    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
+    return framebuffer(color, visibility, scene, clamp=clamp)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -184,31 +196,41 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     return np.power(linear, 1.0 / gamma)
 
 
-def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene, clamp: bool = True) -> Frame:
+def framebuffer(color: np.ndarray, visibility: Visibility, scene: Scene, clamp: bool = True) -> Frame:
     """Tone mapping (views of light only), the background where nothing was drawn, then gamma
     (views of light only; the background is linear too). The depth view shows the whole depth
-    buffer, so it gets no background.
+    buffer, so it gets no background. The Frame's face ids and float32 depth are read off the
+    visibility buffer in the same pass.
 
     ``clamp=False`` is the ``no_clamp`` mistake: values outside [0, 1] stay in the frame."""
     output = scene.render["output"]
     is_light = output not in views.DATA_OUTPUTS
     if is_light:
         color = views.tone_map(color, scene.render["tone_mapping"])
-    drawn = fragments.face_id if output != "depth" else np.zeros_like(fragments.face_id)
-    linear = np.empty(color.shape, dtype=np.float32)
+    height, width = visibility.buffer.depth.shape
+    linear = np.empty((height, width, 3), dtype=np.float32)
+    face_id = np.empty((height, width), dtype=np.int32)
+    depth = np.empty((height, width), dtype=np.float32)
     background = np.asarray(scene.image["background"], dtype=np.float64)
-    run_chunks(_background_and_clamp, len(color), ROW_CHUNK, color, drawn, background, clamp, linear)
+    run_chunks(
+        _frame_rows, height, ROW_CHUNK, color, visibility, background, output != "depth", clamp, linear, face_id, depth
+    )
     color = encode_gamma(linear, scene.render["gamma"]) if is_light else linear
-    return Frame(color.astype(np.float32, copy=False), fragments.depth.astype(np.float32), fragments.face_id)
+    return Frame(color.astype(np.float32, copy=False), depth, face_id)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def _background_and_clamp(start, stop, color, face_id, background, clamp, out):
-    """Rows ``[start, stop)`` of the linear frame: the background where ``face_id`` is −1, else the
-    colour clamped to [0, 1] (unless ``clamp`` is off), as float32 — one pass instead of numpy's
+@kernel
+def _frame_rows(start, stop, color, visibility, background, with_background, clamp, out_color, out_face, out_depth):
+    """Image rows ``[start, stop)`` of the frame: the background where no triangle was drawn
+    (if ``with_background``), else the colour clamped to [0, 1] (unless ``clamp`` is off), as
+    float32; the source face id and the float32 depth beside it — one pass instead of numpy's
     where, clip and astype."""
+    clipped_tri_id, depth, source = visibility.buffer.clipped_tri_id, visibility.buffer.depth, visibility.triangles.source
     for row in range(start, stop):
         for col in range(color.shape[1]):
+            t = clipped_tri_id[row, col]
+            out_face[row, col] = source[t] if t >= 0 else -1
+            out_depth[row, col] = depth[row, col]
             for c in range(3):
-                value = color[row, col, c] if face_id[row, col] >= 0 else background[c]
-                out[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value
+                value = color[row, col, c] if t >= 0 or not with_background else background[c]
+                out_color[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value

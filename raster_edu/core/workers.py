@@ -16,10 +16,15 @@ half the time of Phong shading. Such a kernel may not allocate; it gets scratch 
 Every kernel is also compiled with ``no_cfunc_wrapper=True``. Numba would otherwise build, for
 each compiled function, a second C-callable entry point that only serves to pass the function
 as a value to other compiled code — which the package never does; leaving it out takes about a
-tenth off the first compile. Functions that kernels call are decorated with :func:`helper`:
-inside kernels they are built without the Python-callable wrapper too, while Python callers
-get a separate, wrapped build (``njit(no_cpython_wrapper=True)`` alone would crash the
-interpreter if Python ever called it).
+tenth off the first compile.
+
+So there are exactly two ways to compile a function, both defined here with their flags:
+
+- :func:`kernel`: what :func:`run_chunks` calls with ``(start, stop, ...)`` — no GIL, no
+  reference counting, cached on disk;
+- :func:`helper`: every function that kernels call. Inside kernels it is built without the
+  Python-callable wrapper; Python callers get a separate, wrapped build
+  (``njit(no_cpython_wrapper=True)`` alone would crash the interpreter if Python ever called it).
 
 The thread count is Numba's (``NUMBA_NUM_THREADS``, by default the number of cores).
 With ``NUMBA_DISABLE_JIT=1`` the kernels are plain Python and the threads simply take turns.
@@ -83,7 +88,20 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
             future.result()  # waits, and re-raises a kernel's exception here
 
 
-def helper(function: Callable | None = None, **options) -> Callable:
+# The flags of every compiled function, in one place (see the module docstring).
+COMPILE_FLAGS = {"cache": True, "no_cfunc_wrapper": True, "_nrt": False}
+KERNEL_FLAGS = {**COMPILE_FLAGS, "nogil": True}
+
+
+def kernel(function: Callable) -> Callable:
+    """``@kernel``: a function :func:`run_chunks` calls with ``(start, stop, *args)``.
+
+    Compiled without the GIL (threads run it at the same time) and without reference counting,
+    so it may not allocate: it receives its outputs and any scratch space."""
+    return njit(**KERNEL_FLAGS)(function)
+
+
+def helper(function: Callable) -> Callable:
     """``@helper``: a function that kernels call and that Python code may call too.
 
     Numba gives every compiled function a wrapper that converts Python objects to machine
@@ -95,12 +113,11 @@ def helper(function: Callable | None = None, **options) -> Callable:
     - from Python it is an ordinary function that calls a second, fully wrapped ``njit`` build,
       compiled (and cached) the first time Python calls it with those argument types.
 
-    ``options`` (such as ``_nrt=False``) apply to both builds. Without JIT
-    (``NUMBA_DISABLE_JIT=1``) the Python build is the plain function.
+    Both builds run without reference counting, like the kernels that call them: a helper may
+    return numbers and tuples, not new arrays. Without JIT (``NUMBA_DISABLE_JIT=1``) the Python
+    build is the plain function.
     """
-    if function is None:
-        return functools.partial(helper, **options)
-    python_build = njit(cache=True, no_cfunc_wrapper=True, **options)(function)
+    python_build = njit(**COMPILE_FLAGS)(function)
 
     @functools.wraps(function)
     def call(*args, **kwargs):
@@ -110,6 +127,5 @@ def helper(function: Callable | None = None, **options) -> Callable:
     def kernel_build(*args, **kwargs):
         return function
 
-    # Kernels run without reference counting (see above), so the builds they call do too.
-    overload(call, jit_options={"no_cfunc_wrapper": True, "_nrt": False, **options})(kernel_build)
+    overload(call, jit_options={"no_cfunc_wrapper": True, "_nrt": False})(kernel_build)
     return call

@@ -12,12 +12,17 @@ of the original face, so attributes are interpolated from the original mesh, not
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
-from numba import njit
+
+from raster_edu.core.workers import helper, kernel, run_chunks
 
 GUARD = 8.0  # guard band, in multiples of the viewport half-size
 
 DRAW, REJECT, CLIP = 0, 1, 2
+VERTEX_CHUNK = 32768  # vertices per unit of parallel work
+FACE_CHUNK = 32768  # faces per unit of parallel work
 
 # Planes as dot((x, y, z, w), plane) >= 0 keeps a point.
 NEAR_AND_GUARD = np.array(
@@ -42,7 +47,7 @@ VIEW_VOLUME = np.array(
 )
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def _outside_bits(x, y, z, w, planes):
     """Bit ``p`` set where the point ``(x, y, z, w)`` is outside plane ``p``."""
     bits = 0
@@ -53,7 +58,7 @@ def _outside_bits(x, y, z, w, planes):
     return bits
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out_view, out_clip):
     """Cohen–Sutherland style outcodes of vertices ``[start, stop)``: one bit per plane that the
     vertex is outside of, for the view volume and for the near plane plus guard band.
@@ -65,7 +70,7 @@ def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out
         out_clip[i] = _outside_bits(x, y, z, w, near_and_guard)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def classify_faces(start, stop, faces, code_view, code_clip, out_class):
     """Mark faces ``[start, stop)`` REJECT (all corners outside one view-volume plane: the AND of
     their outcodes is not 0), CLIP (some corner outside the near plane or the guard band: the OR
@@ -80,7 +85,7 @@ def classify_faces(start, stop, faces, code_view, code_clip, out_class):
             out_class[f] = DRAW
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def _clip_polygon(poly, count, plane, out):
     """One Sutherland–Hodgman pass of a polygon of ``count`` rows ``(x, y, z, w, b0, b1, b2)``
     against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.
@@ -125,7 +130,7 @@ def clip_faces(vertices_clip, faces, face_ids, planes):
     return out_vertices[:written], out_weights[:written], out_source[: written // 3]
 
 
-@njit(cache=True, no_cfunc_wrapper=True, _nrt=False)
+@helper
 def _clip_and_fan(vertices_clip, faces, face_ids, planes, polygons, out_vertices, out_weights, out_source):
     """:func:`clip_faces` with its arrays given; returns how many output corners it wrote."""
     poly, scratch = polygons[0], polygons[1]
@@ -152,3 +157,57 @@ def _clip_and_fan(vertices_clip, faces, face_ids, planes, polygons, out_vertices
             out_source[written // 3] = f
             written += 3
     return written
+
+
+class ClippedMesh(NamedTuple):
+    """The triangles left to draw after clipping, and the vertices they use.
+
+    vertices_clip : (n + k, 4) float64 the mesh's n clip-space vertices, then the k the clipper made
+    tri_corners : (t, 3) int32 corner indices into ``vertices_clip``, mesh order, then the cut pieces
+    tri_source : (t,) int32 the mesh face each triangle comes from
+    clip_weights : (k, 3) float64 barycentric weights of each made vertex in its source face
+    first_clipped : int n, the index of the first made vertex
+    """
+
+    vertices_clip: np.ndarray
+    tri_corners: np.ndarray
+    tri_source: np.ndarray
+    clip_weights: np.ndarray
+    first_clipped: int
+
+
+def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """``(m,) int8`` verdict per face: :data:`DRAW`, :data:`REJECT` or :data:`CLIP` (validated inputs)."""
+    code_view = np.empty(len(vertices_clip), dtype=np.int32)
+    code_clip = np.empty(len(vertices_clip), dtype=np.int32)
+    run_chunks(
+        vertex_outcodes, len(vertices_clip), VERTEX_CHUNK, vertices_clip, VIEW_VOLUME, NEAR_AND_GUARD,
+        code_view, code_clip,
+    )
+    verdict = np.empty(len(faces), dtype=np.int8)
+    run_chunks(classify_faces, len(faces), FACE_CHUNK, faces, code_view, code_clip, verdict)
+    return verdict
+
+
+def clip_mesh(vertices_clip: np.ndarray, faces: np.ndarray) -> ClippedMesh:
+    """Keep the faces that need nothing, drop the invisible ones, cut the rest into new triangles.
+
+    ``vertices_clip`` (n, 4) float64 and ``faces`` (m, 3) int32 are validated inputs
+    (:func:`raster_edu.raster.rasterize.check_clip_input`)."""
+    n_original = len(vertices_clip)
+    verdict = classify(vertices_clip, faces)
+    if DRAW == 0 and not verdict.any():  # all DRAW, the usual case: no index lists, no copies
+        return ClippedMesh(
+            vertices_clip, faces, np.arange(len(faces), dtype=np.int32), np.empty((0, 3)), n_original
+        )
+    drawn = np.flatnonzero(verdict == DRAW).astype(np.int32)
+    cut = np.flatnonzero(verdict == CLIP).astype(np.int32)
+    new_clip, new_weights, new_source = clip_faces(vertices_clip, faces, cut, NEAR_AND_GUARD)
+    new_corners = (n_original + np.arange(len(new_clip), dtype=np.int32)).reshape(-1, 3)
+    return ClippedMesh(
+        np.concatenate([vertices_clip, new_clip]),
+        np.concatenate([faces[drawn], new_corners]),
+        np.concatenate([drawn, new_source]),
+        new_weights,
+        n_original,
+    )

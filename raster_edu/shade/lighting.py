@@ -26,10 +26,9 @@ Lights
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
-
 from raster_edu.core.workers import helper
-from raster_edu.shade.reflection import dot, normalize, reflection_factors
+from raster_edu.core.vec import dot, normalize
+from raster_edu.shade.reflection import reflection_factors
 from raster_edu.shade.shadows import light_views, visibility
 
 # Light types (ambient lights are summed into one I_a before kernels run).
@@ -151,7 +150,7 @@ def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
     return np.concatenate([head, params]).astype(np.float64)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
@@ -162,7 +161,7 @@ def light_direction(light, p):
     return normalize(to_light), distance
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def attenuation(light, distance):
     """Distance falloff ``1 / (c + l·d + q·d²)`` of a positioned light; 1 for a directional light.
 
@@ -209,7 +208,7 @@ def spot_factor(light, l):
     return 1.0
 
 
-@helper(_nrt=False)
+@helper
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 
@@ -224,7 +223,7 @@ def light_sample(light, p, n, v, material, model):
     return l, distance, attenuation(light, distance), spot_factor(light, l), diffuse, specular
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def light_shadow(light, p, n, l, shadows):
     """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup).
 
@@ -235,7 +234,7 @@ def light_shadow(light, p, n, l, shadows):
     return visibility(shadows, int(light[L_SHADOW]), int(light[L_SHADOW + 1]), p, n, l)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
@@ -258,7 +257,7 @@ def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
             out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, output, terms):
     """What ``output`` asks for at one point (an ``OUT_*`` id), as ``(r, g, b)``:
 
@@ -284,9 +283,8 @@ def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, outpu
     )
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
 def shade(p, n, v, material, model, ambient, lights, shadows, output, terms=None):
-    """:func:`shade_with_scratch`, allocating the scratch array when none is given."""
+    """:func:`shade_with_scratch` from Python, allocating the scratch array when none is given."""
     if terms is None:
         terms = np.empty((3, 3))
     return shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, output, terms)

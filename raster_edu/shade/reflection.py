@@ -5,8 +5,8 @@ examples, the explain-a-pixel trace and the lessons all call these functions.
 
 Every vector argument is a unit vector in world space, a ``(3,) float64`` array or a 3-tuple:
 ``n`` the surface normal, ``l`` towards the light, ``v`` towards the viewer. The vector helpers
-return 3-tuples, not arrays: inside a compiled kernel a tuple lives in registers, while every new
-array is a heap allocation — at a million pixels that is the difference between 60 ms and 700 ms.
+(``dot``, ``normalize``, ``reflect``, ``halfway``) live in :mod:`raster_edu.core.vec` and return
+3-tuples, not arrays (see there why).
 Each model returns two dimensionless factors that the lighting equation
 (:func:`raster_edu.shade.lighting.light_terms`) multiplies by ``kd · C`` and ``ks · S``::
 
@@ -28,8 +28,8 @@ The functions are Numba-compiled but callable from plain Python with numpy array
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from raster_edu.core.vec import cross, dot, halfway, normalize, reflect
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
 from raster_edu.shade.microfacet import (
@@ -64,44 +64,6 @@ P_ALPHA_X = 8
 P_ALPHA_Y = 9
 P_TANGENT_AXIS = 10  # 3 values
 N_PARAMS = 13
-
-
-@helper
-def dot(a, b):
-    """``a · b`` of two ``(3,)`` vectors."""
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-
-
-@helper
-def normalize(a):
-    """``a / |a|`` as a 3-tuple; the zero vector stays zero (a degenerate input has no direction)."""
-    length = np.sqrt(dot(a, a))
-    if length == 0.0:
-        return (0.0, 0.0, 0.0)
-    # One division and three products: a division takes several times as long as a product,
-    # and a Phong pixel normalises four vectors. (The result can differ from a / |a| in the
-    # last bit.)
-    inverse = 1.0 / length
-    return (a[0] * inverse, a[1] * inverse, a[2] * inverse)
-
-
-@helper
-def cross(a, b):
-    """``a × b`` as a 3-tuple."""
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-@helper
-def reflect(l, n):
-    """Mirror direction of ``l`` about ``n``, as a 3-tuple: ``R = 2 (N·L) N − L``."""
-    twice = 2.0 * dot(n, l)
-    return (twice * n[0] - l[0], twice * n[1] - l[1], twice * n[2] - l[2])
-
-
-@helper
-def halfway(l, v):
-    """Blinn's half vector ``H = normalize(L + V)`` (a 3-tuple), midway between light and viewer."""
-    return normalize((l[0] + v[0], l[1] + v[1], l[2] + v[2]))
 
 
 @helper
@@ -318,7 +280,7 @@ def cook_torrance(n, l, v, params):
     return np.pi * rho_s * max(dot(n, l), 0.0)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def reflection_factors(model, n, l, v, params):
     """``(diffuse, specular)`` factors of ``model`` (an id from :data:`MODELS`).
 

@@ -13,31 +13,30 @@ point interpolated at each pixel.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
-from raster_edu.core.workers import helper, run_chunks
-from raster_edu.raster.rasterize import Fragments
+from raster_edu.core.vec import cross, dot, normalize, subtract
+from raster_edu.core.workers import helper, kernel, run_chunks
+from raster_edu.raster.rasterize import Visibility, source_weights
 from raster_edu.scene.choices import SHADING_MODES
 from raster_edu.shade.lighting import shade_with_scratch
-from raster_edu.shade.reflection import dot, normalize
+from raster_edu.shade.shadows import ShadowLookup
 
 ROW_CHUNK = 16  # image rows per unit of parallel work
 ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
 SCRATCH_ROW = 16  # doubles per row of a chunk's scratch (see _scratch)
 
 
-@dataclass(frozen=True)
-class Lighting:
+class Lighting(NamedTuple):
     """Everything the lighting equation needs besides the surface point.
 
     eye : (3,) camera position; view_dir : (3,) unit viewing direction
     orthographic : True makes the viewer infinitely far (V = −view_dir everywhere)
     material : packed material vector (:func:`raster_edu.shade.lighting.pack_material`)
     model : reflection model id; ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
-    shadows : the shadow maps' kernel tuple (:meth:`raster_edu.shade.shadows.ShadowMaps.kernel_args`)
+    shadows : the shadow maps' lookup record (:meth:`raster_edu.shade.shadows.ShadowMaps.kernel_args`)
     output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.shade.lighting`
     """
 
@@ -48,29 +47,16 @@ class Lighting:
     model: int
     ambient: np.ndarray
     lights: np.ndarray
-    shadows: tuple
+    shadows: ShadowLookup
     output: int
 
-    def kernel_args(self):
-        return (
-            self.eye,
-            self.view_dir,
-            self.orthographic,
-            self.material,
-            self.model,
-            self.ambient,
-            self.lights,
-            self.shadows,
-            self.output,
-        )
 
-
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def view_vector(p, eye, view_dir, orthographic):
     """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
     if orthographic:
         return (-view_dir[0], -view_dir[1], -view_dir[2])
-    return normalize((eye[0] - p[0], eye[1] - p[1], eye[2] - p[2]))
+    return normalize(subtract(eye, p))
 
 
 @helper
@@ -78,13 +64,10 @@ def centroid_and_normal(vertices, faces, f):
     """Centroid of face ``f`` and its unit geometric normal ``(b − a) × (c − a)`` (3-tuples)."""
     a, b, c = vertices[faces[f, 0]], vertices[faces[f, 1]], vertices[faces[f, 2]]
     centroid = ((a[0] + b[0] + c[0]) / 3.0, (a[1] + b[1] + c[1]) / 3.0, (a[2] + b[2] + c[2]) / 3.0)
-    u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
-    w = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
-    cross = (u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0])
-    return centroid, normalize(cross)
+    return centroid, normalize(cross(subtract(b, a), subtract(c, a)))
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper
 def _blend(values, a, b, c, bary):
     """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
     return (
@@ -110,11 +93,11 @@ def interpolated_point(vertices, normals, faces, f, bary):
 
 # The kernels below each handle the items [start, stop) of a split made by
 # raster_edu.core.workers.run_chunks: faces, vertices, or image rows. They are compiled without
-# reference counting (_nrt=False, see raster_edu.core.workers), so they allocate nothing: the
-# lighting kernels take ``scratch``, one array per chunk for light_terms (see _scratch).
+# reference counting (see raster_edu.core.workers), so they allocate nothing: the lighting
+# kernel takes ``scratch``, one array per chunk for light_terms (see _scratch).
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals):
     """Flat shading's inputs: centroid and unit geometric normal of faces ``face_ids[start:stop]``."""
     for k in range(start, stop):
@@ -123,70 +106,64 @@ def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals)
         out_normals[k, 0], out_normals[k, 1], out_normals[k, 2] = n
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def shade_rows(
-    start,
-    stop,
-    per_pixel,
-    face_id,
-    bary,
-    points,
-    normals,
-    faces,
-    eye,
-    view_dir,
-    orthographic,
-    material,
-    model,
-    ambient,
-    lights,
-    shadows,
-    output,
-    out,
-    scratch,
-    chunk,
-):
+@kernel
+def shade_rows(start, stop, per_pixel, visibility, points, normals, faces, lighting, out, scratch, chunk):
     """The lighting equation for rows ``[start, stop)`` of ``out``, an ``(rows, columns, 3)`` array.
 
-    - ``per_pixel`` (Phong): ``out`` is the image. At a covered pixel the surface point and
-      normal are interpolated from the corners of face ``face_id[row, col]`` (rows of ``faces``
-      index ``points`` and ``normals``, the mesh's vertices) with weights ``bary[row, col]``;
-      uncovered pixels get 0.
+    - ``per_pixel`` (Phong): ``out`` is the image. At a pixel of the visibility buffer that
+      shows a triangle, the weights of its source face are resolved (``source_weights``) and
+      the surface point and normal interpolated from the face's corners (rows of ``faces``
+      index ``points`` and ``normals``, the mesh's vertices); other pixels get 0.
     - otherwise (flat shading, Gouraud): ``out`` has one column and row ``i`` is the point
       ``points[i]`` with unit normal ``normals[i]`` (face centroids with face normals, or the
-      mesh's vertices); ``face_id``, ``bary`` and ``faces`` are not read.
+      mesh's vertices); ``visibility`` and ``faces`` are not read.
 
     One kernel for all three modes: the lighting code is inlined into the kernel that calls it,
     and compiling it into a second kernel took a tenth of the first compile. ``scratch`` has
     one slot per ``chunk`` rows (see :func:`_scratch`).
     """
     terms = scratch[start // chunk]
+    clipped_tri_id = visibility.buffer.clipped_tri_id
+    height = clipped_tri_id.shape[0]
     for row in range(start, stop):
         for col in range(out.shape[1]):
             if per_pixel:
-                f = face_id[row, col]
-                if f < 0:
+                t = clipped_tri_id[row, col]
+                if t < 0:
                     out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
                     continue
-                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
-                p, n = interpolated_point(points, normals, faces, f, w)
+                w = source_weights(
+                    visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
+                )
+                p, n = interpolated_point(points, normals, faces, visibility.triangles.source[t], w)
             else:
                 # Tuples either way: one compiled version of the lighting code.
                 p = (points[row, 0], points[row, 1], points[row, 2])
                 n = (normals[row, 0], normals[row, 1], normals[row, 2])
-            v = view_vector(p, eye, view_dir, orthographic)
+            v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
             out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
-                p, n, v, material, model, ambient, lights, shadows, output, terms
+                p,
+                n,
+                v,
+                lighting.material,
+                lighting.model,
+                lighting.ambient,
+                lighting.lights,
+                lighting.shadows,
+                lighting.output,
+                terms,
             )
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def fill_face_colors(start, stop, face_id, face_color, out):
+@kernel
+def fill_face_colors(start, stop, visibility, face_color, out):
     """Flat shading's second half: each pixel takes its face's colour."""
+    clipped_tri_id = visibility.buffer.clipped_tri_id
     for row in range(start, stop):
-        for col in range(face_id.shape[1]):
-            f = face_id[row, col]
-            if f >= 0:
+        for col in range(out.shape[1]):
+            t = clipped_tri_id[row, col]
+            if t >= 0:
+                f = visibility.triangles.source[t]
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = (
                     face_color[f, 0],
                     face_color[f, 1],
@@ -196,19 +173,36 @@ def fill_face_colors(start, stop, face_id, face_color, out):
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def interpolate_vertex_colors(start, stop, face_id, bary, faces, vertex_color, out):
+@kernel
+def interpolate_vertex_colors(start, stop, visibility, faces, vertex_color, out):
     """Gouraud's second half: each pixel blends its face's three vertex colours."""
+    clipped_tri_id = visibility.buffer.clipped_tri_id
+    height = clipped_tri_id.shape[0]
     for row in range(start, stop):
-        for col in range(face_id.shape[1]):
-            f = face_id[row, col]
-            if f >= 0:
-                w = (bary[row, col, 0], bary[row, col, 1], bary[row, col, 2])
+        for col in range(out.shape[1]):
+            t = clipped_tri_id[row, col]
+            if t >= 0:
+                w = source_weights(
+                    visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
+                )
+                f = visibility.triangles.source[t]
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = _blend(
                     vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], w
                 )
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
+
+
+@kernel
+def mark_visible_faces(start, stop, visibility, out_visible):
+    """``out_visible[f] = True`` for every source face some pixel of rows ``[start, stop)`` shows
+    (several chunks may write True to one face: the same value, whoever writes it)."""
+    clipped_tri_id = visibility.buffer.clipped_tri_id
+    for row in range(start, stop):
+        for col in range(clipped_tri_id.shape[1]):
+            t = clipped_tri_id[row, col]
+            if t >= 0:
+                out_visible[visibility.triangles.source[t]] = True
 
 
 def _scratch(count: int, chunk: int) -> np.ndarray:
@@ -222,68 +216,62 @@ def _scratch(count: int, chunk: int) -> np.ndarray:
     return np.empty((max(1, -(-count // chunk)), 3, SCRATCH_ROW))
 
 
-def _shade_points(points, normals, fragments: Fragments, faces, lighting: Lighting) -> np.ndarray:
+def _shade_rows(per_pixel, visibility, points, normals, faces, lighting, out, chunk) -> None:
+    """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
+    scratch = _scratch(len(out), chunk)
+    run_chunks(shade_rows, len(out), chunk, per_pixel, visibility, points, normals, faces, lighting, out, scratch, chunk)
+
+
+def _shade_points(points, normals, visibility: Visibility, faces, lighting: Lighting) -> np.ndarray:
     """``(k, 3)`` colours of the lighting equation at ``(k, 3)`` points with unit normals."""
     colors = np.empty((len(points), 3))
     points, normals = np.ascontiguousarray(points), np.ascontiguousarray(normals)
-    _shade_rows(False, fragments, points, normals, faces, lighting, colors.reshape(-1, 1, 3), ITEM_CHUNK)
+    _shade_rows(False, visibility, points, normals, faces, lighting, colors.reshape(-1, 1, 3), ITEM_CHUNK)
     return colors
 
 
-def _shade_rows(per_pixel, fragments, points, normals, faces, lighting, out, chunk) -> None:
-    """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
-    run_chunks(
-        shade_rows,
-        len(out),
-        chunk,
-        per_pixel,
-        fragments.face_id,
-        fragments.bary,
-        points,
-        normals,
-        faces,
-        *lighting.kernel_args(),
-        out,
-        _scratch(len(out), chunk),
-        chunk,
-    )
+def visible_faces(visibility: Visibility, face_count: int) -> np.ndarray:
+    """``(face_count,) bool``: which source faces some pixel shows."""
+    out = np.zeros(face_count, dtype=np.bool_)
+    height = len(visibility.buffer.clipped_tri_id)
+    run_chunks(mark_visible_faces, height, ROW_CHUNK, visibility, out)
+    return out
 
 
 def shade_fragments(
     mode: str,
-    fragments: Fragments,
+    visibility: Visibility,
     vertices_world: np.ndarray,
     normals_world: np.ndarray,
     faces: np.ndarray,
     lighting: Lighting,
 ) -> np.ndarray:
-    """Colour every covered pixel in shading ``mode``; returns ``(H, W, 3) float64`` (0 elsewhere).
+    """Colour every pixel that shows a triangle in shading ``mode``; returns ``(H, W, 3) float64``
+    (0 elsewhere).
 
-    Only faces and vertices that some pixel shows are lit (deferred shading): a million-triangle
-    mesh costs no more to light than the pixels it covers.
+    Only faces and vertices that some pixel shows are lit, and each pixel is resolved once
+    (deferred shading): a million-triangle mesh costs no more to light than the pixels it covers.
     """
-    face_id, bary = fragments.face_id, fragments.bary
-    height = face_id.shape[0]
-    color = np.empty(face_id.shape + (3,))  # every kernel below writes every pixel
+    height, width = visibility.buffer.clipped_tri_id.shape
+    color = np.empty((height, width, 3))  # every kernel below writes every pixel
     if mode in ("lambert", "gouraud"):
-        visible_faces = np.zeros(len(faces), dtype=np.bool_)
-        visible_faces[face_id[face_id >= 0]] = True
+        shown = visible_faces(visibility, len(faces))
     if mode == "lambert":
-        ids = np.flatnonzero(visible_faces).astype(np.int32)  # int32 like face_id: one compile
+        ids = np.flatnonzero(shown).astype(np.int32)
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
-        face_color[ids] = _shade_points(points, normals, fragments, faces, lighting)
-        run_chunks(fill_face_colors, height, ROW_CHUNK, face_id, face_color, color)
+        face_color[ids] = _shade_points(points, normals, visibility, faces, lighting)
+        run_chunks(fill_face_colors, height, ROW_CHUNK, visibility, face_color, color)
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
-        visible_vertices[faces[visible_faces].ravel()] = True
+        visible_vertices[faces[shown].ravel()] = True
         ids = np.flatnonzero(visible_vertices)
         vertex_color = np.zeros((len(vertices_world), 3))
-        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], fragments, faces, lighting)
-        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, face_id, bary, faces, vertex_color, color)
+        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], visibility, faces, lighting)
+        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, visibility, faces, vertex_color, color)
     elif mode == "phong":
-        _shade_rows(True, fragments, vertices_world, normals_world, faces, lighting, color, ROW_CHUNK)
+        _shade_rows(True, visibility, vertices_world, normals_world, faces, lighting, color, ROW_CHUNK)
     else:
         raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
     return color

@@ -1,0 +1,139 @@
+"""Coverage and depth: which pixels each triangle covers, and which triangle is nearest at each.
+
+Two rasterizers give identical coverage:
+
+- ``barycentric`` walks each triangle's box of pixel centres and tests the three edge functions;
+- ``scanline`` works out, row by row, the exact span between the left and right edges and
+  fills it. Both use the same integer edge values, so they agree pixel for pixel.
+
+The output is a *visibility buffer*: per pixel only the window depth and the id of the nearest
+(clipped) triangle. Nothing else is interpolated here; barycentric weights are worked out later,
+once per visible pixel, by whoever needs them (:mod:`raster_edu.raster.rasterize`), instead of
+for every fragment that a nearer one later overwrites.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from raster_edu.core.workers import helper, kernel, run_chunks
+from raster_edu.raster.binning import BAND, Bins
+from raster_edu.raster.edges import HALF, SUBPIXEL, WindowVertices, ceil_div, edge_bias, edge_value, floor_div
+from raster_edu.raster.setup import Triangles
+
+BAND_CHUNK = 2  # bands per unit of parallel work in drawing
+
+
+class VisibilityBuffer(NamedTuple):
+    """The z-buffer and what it kept, one entry per pixel (row 0 = top).
+
+    depth : (H, W) float64 window depth in [0, 1] of the nearest fragment (the clear value where
+        nothing was drawn: 1, the far plane)
+    clipped_tri_id : (H, W) int32 its triangle in :class:`raster_edu.raster.setup.Triangles`, or −1
+    """
+
+    depth: np.ndarray
+    clipped_tri_id: np.ndarray
+
+
+@helper
+def depth_test(t, w0, w1, w2, area2, z0, z1, z2, window_row, col, height, depth, clipped_tri_id):
+    """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
+    beyond the far plane.
+
+    Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
+    computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
+    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
+    z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
+    image_row = height - 1 - window_row
+    if z < depth[image_row, col] and z <= 1.0:
+        depth[image_row, col] = z
+        clipped_tri_id[image_row, col] = t
+
+
+@helper
+def _span(e_at_0, step, lo, hi):
+    """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
+    if step > 0:
+        lo = max(lo, ceil_div(-e_at_0, step))
+    elif step < 0:
+        hi = min(hi, floor_div(e_at_0, -step))
+    elif e_at_0 < 0:
+        return lo, lo - 1
+    return lo, hi
+
+
+@helper
+def rasterize_band(band, tris, triangles, window, width, height, scanline, out):
+    """Rasterize the listed triangles into the window rows of one band, in list order."""
+    band_row_lo = band * BAND
+    band_row_hi = min(band_row_lo + BAND, height) - 1
+    x, y, z = window.x_fixed, window.y_fixed, window.z_window
+    for t in tris:
+        a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
+        x0, y0, x1, y1, x2, y2 = x[a], y[a], x[b], y[b], x[c], y[c]
+        z0, z1, z2 = z[a], z[b], z[c]
+        area2 = triangles.area2[t]
+        i0, i1 = triangles.box[t, 0], triangles.box[t, 1]
+        j0, j1 = max(triangles.box[t, 2], band_row_lo), min(triangles.box[t, 3], band_row_hi)
+        # w_k is the edge opposite corner k; stepping one pixel right adds step_k.
+        bias0 = edge_bias(x1, y1, x2, y2)
+        bias1 = edge_bias(x2, y2, x0, y0)
+        bias2 = edge_bias(x0, y0, x1, y1)
+        step0 = -(y2 - y1) * SUBPIXEL
+        step1 = -(y0 - y2) * SUBPIXEL
+        step2 = -(y1 - y0) * SUBPIXEL
+        for j in range(j0, j1 + 1):
+            py = j * SUBPIXEL + HALF
+            e0 = edge_value(x1, y1, x2, y2, HALF, py)  # at the centre of column 0
+            e1 = edge_value(x2, y2, x0, y0, HALF, py)
+            e2 = edge_value(x0, y0, x1, y1, HALF, py)
+            lo, hi = i0, i1
+            if scanline:
+                # The span is where all three edge tests pass along this row: no test per pixel.
+                lo, hi = _span(e0 + bias0, step0, lo, hi)
+                lo, hi = _span(e1 + bias1, step1, lo, hi)
+                lo, hi = _span(e2 + bias2, step2, lo, hi)
+            for i in range(lo, hi + 1):
+                w0 = e0 + step0 * i
+                w1 = e1 + step1 * i
+                w2 = e2 + step2 * i
+                if scanline or (w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0):
+                    depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, out.depth, out.clipped_tri_id)
+
+
+@kernel
+def draw_bands(start, stop, bins, triangles, window, width, height, scanline, depth_clear, out):
+    """Bands ``[start, stop)``: clear the band's rows of ``out`` (a :class:`VisibilityBuffer`),
+    then rasterize its triangles in list order. No two bands share a pixel, so the buffer is the
+    same for any number of threads. (Clearing here rather than with np.full keeps that work
+    parallel and the rows hot in cache for the triangles that follow.)"""
+    for band in range(start, stop):
+        # Window rows [lo, hi) of the band are image rows [H - hi, H - lo).
+        window_row_lo = band * BAND
+        window_row_hi = min(window_row_lo + BAND, height)
+        out.depth[height - window_row_hi : height - window_row_lo] = depth_clear  # the far plane, 1.0
+        out.clipped_tri_id[height - window_row_hi : height - window_row_lo] = -1
+        tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
+        rasterize_band(band, tris, triangles, window, width, height, scanline, out)
+
+
+def coverage_and_depth(
+    triangles: Triangles,
+    bins: Bins,
+    window: WindowVertices,
+    width: int,
+    height: int,
+    scanline: bool = False,
+    depth_clear: float = 1.0,
+) -> VisibilityBuffer:
+    """The visibility buffer of the binned triangles: depth test LESS against a buffer cleared
+    to ``depth_clear`` (1.0, the far plane; 0.0 is the ``depth_cleared_to_near`` mistake)."""
+    out = VisibilityBuffer(np.empty((height, width)), np.empty((height, width), dtype=np.int32))
+    bands = len(bins.offsets) - 1
+    run_chunks(
+        draw_bands, bands, BAND_CHUNK, bins, triangles, window, width, height, scanline, float(depth_clear), out
+    )
+    return out
