@@ -213,19 +213,35 @@ def framebuffer(color: np.ndarray, visibility: Visibility, scene: Scene, clamp: 
     depth = np.empty((height, width), dtype=np.float32)
     background = np.asarray(scene.image["background"], dtype=np.float64)
     run_chunks(
-        _frame_rows, height, ROW_CHUNK, color, visibility, background, output != "depth", clamp, linear, face_id, depth
+        _frame_rows,
+        height,
+        ROW_CHUNK,
+        color,
+        visibility,
+        background,
+        output != "depth",
+        clamp,
+        linear,
+        face_id,
+        depth,
     )
     color = encode_gamma(linear, scene.render["gamma"]) if is_light else linear
     return Frame(color.astype(np.float32, copy=False), depth, face_id)
 
 
 @kernel
-def _frame_rows(start, stop, color, visibility, background, with_background, clamp, out_color, out_face, out_depth):
+def _frame_rows(
+    start, stop, color, visibility, background, with_background, clamp, out_color, out_face, out_depth
+):
     """Image rows ``[start, stop)`` of the frame: the background where no triangle was drawn
     (if ``with_background``), else the colour clamped to [0, 1] (unless ``clamp`` is off), as
     float32; the source face id and the float32 depth beside it — one pass instead of numpy's
     where, clip and astype."""
-    clipped_tri_id, depth, source = visibility.buffer.clipped_tri_id, visibility.buffer.depth, visibility.triangles.source
+    clipped_tri_id, depth, source = (
+        visibility.buffer.clipped_tri_id,
+        visibility.buffer.depth,
+        visibility.triangles.source,
+    )
     for row in range(start, stop):
         for col in range(color.shape[1]):
             t = clipped_tri_id[row, col]

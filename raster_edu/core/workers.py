@@ -101,7 +101,7 @@ def kernel(function: Callable) -> Callable:
     return njit(**KERNEL_FLAGS)(function)
 
 
-def helper(function: Callable) -> Callable:
+def helper(function: Callable | None = None, *, inline: bool = False) -> Callable:
     """``@helper``: a function that kernels call and that Python code may call too.
 
     Numba gives every compiled function a wrapper that converts Python objects to machine
@@ -116,7 +116,15 @@ def helper(function: Callable) -> Callable:
     Both builds run without reference counting, like the kernels that call them: a helper may
     return numbers and tuples, not new arrays. Without JIT (``NUMBA_DISABLE_JIT=1``) the Python
     build is the plain function.
+
+    ``@helper(inline=True)`` pastes the function into each caller before compiling it. A call to
+    a compiled function passes every array argument as a block of seven machine words, so a
+    per-pixel helper that takes many arrays (the lights, the material, the shadow maps) is
+    inlined; the rest are small calls that LLVM may inline by itself, compiled once for all
+    their callers (inlining everything made the first compile several times longer).
     """
+    if function is None:
+        return functools.partial(helper, inline=inline)
     python_build = njit(**COMPILE_FLAGS)(function)
 
     @functools.wraps(function)
@@ -127,5 +135,6 @@ def helper(function: Callable) -> Callable:
     def kernel_build(*args, **kwargs):
         return function
 
-    overload(call, jit_options={"no_cfunc_wrapper": True, "_nrt": False})(kernel_build)
+    jit_options = {"no_cfunc_wrapper": True, "_nrt": False}
+    overload(call, jit_options=jit_options, inline="always" if inline else "never")(kernel_build)
     return call

@@ -85,7 +85,7 @@ def classify_faces(start, stop, faces, code_view, code_clip, out_class):
             out_class[f] = DRAW
 
 
-@helper
+@helper(inline=True)
 def _clip_polygon(poly, count, plane, out):
     """One Sutherland–Hodgman pass of a polygon of ``count`` rows ``(x, y, z, w, b0, b1, b2)``
     against ``plane``; writes the kept polygon to ``out`` and returns its vertex count.
@@ -181,8 +181,14 @@ def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:
     code_view = np.empty(len(vertices_clip), dtype=np.int32)
     code_clip = np.empty(len(vertices_clip), dtype=np.int32)
     run_chunks(
-        vertex_outcodes, len(vertices_clip), VERTEX_CHUNK, vertices_clip, VIEW_VOLUME, NEAR_AND_GUARD,
-        code_view, code_clip,
+        vertex_outcodes,
+        len(vertices_clip),
+        VERTEX_CHUNK,
+        vertices_clip,
+        VIEW_VOLUME,
+        NEAR_AND_GUARD,
+        code_view,
+        code_clip,
     )
     verdict = np.empty(len(faces), dtype=np.int8)
     run_chunks(classify_faces, len(faces), FACE_CHUNK, faces, code_view, code_clip, verdict)

@@ -23,7 +23,7 @@ from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.edges import HALF, SUBPIXEL, WindowVertices, ceil_div, edge_bias, edge_value, floor_div
 from raster_edu.raster.setup import Triangles
 
-BAND_CHUNK = 2  # bands per unit of parallel work in drawing
+BAND_CHUNK = 4  # bands per unit of parallel work in drawing (each call of a kernel costs ~20 µs)
 
 
 class VisibilityBuffer(NamedTuple):
@@ -38,7 +38,7 @@ class VisibilityBuffer(NamedTuple):
     clipped_tri_id: np.ndarray
 
 
-@helper
+@helper(inline=True)
 def depth_test(t, w0, w1, w2, area2, z0, z1, z2, window_row, col, height, depth, clipped_tri_id):
     """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
     beyond the far plane.
@@ -134,6 +134,16 @@ def coverage_and_depth(
     out = VisibilityBuffer(np.empty((height, width)), np.empty((height, width), dtype=np.int32))
     bands = len(bins.offsets) - 1
     run_chunks(
-        draw_bands, bands, BAND_CHUNK, bins, triangles, window, width, height, scanline, float(depth_clear), out
+        draw_bands,
+        bands,
+        BAND_CHUNK,
+        bins,
+        triangles,
+        window,
+        width,
+        height,
+        scanline,
+        float(depth_clear),
+        out,
     )
     return out

@@ -81,19 +81,19 @@ def window_coordinates(
     return out
 
 
-@helper
+@helper(inline=True)
 def floor_div(a, b):
     """``floor(a / b)`` for integers with ``b > 0`` (exact, unlike float division)."""
     return a // b
 
 
-@helper
+@helper(inline=True)
 def ceil_div(a, b):
     """``ceil(a / b)`` for integers with ``b > 0``."""
     return -((-a) // b)
 
 
-@helper
+@helper(inline=True)
 def triangle_setup(x_fixed, y_fixed, corners, cull_backfaces):
     """Fixed-point corners of one triangle, in counter-clockwise order.
 
@@ -113,7 +113,7 @@ def triangle_setup(x_fixed, y_fixed, corners, cull_backfaces):
     return x_fixed[a], y_fixed[a], x_fixed[b], y_fixed[b], x_fixed[c], y_fixed[c], area2, False
 
 
-@helper
+@helper(inline=True)
 def edge_bias(xa, ya, xb, yb):
     """0 for a top or left edge, −1 otherwise: ``E + bias ≥ 0`` is the top-left inclusion test.
 
@@ -129,13 +129,13 @@ def edge_bias(xa, ya, xb, yb):
     return -1
 
 
-@helper
+@helper(inline=True)
 def edge_value(xa, ya, xb, yb, px, py):
     """The edge function ``E_ab(p) = (b − a) × (p − a)``: > 0 left of a → b, 0 on the line."""
     return (xb - xa) * (py - ya) - (yb - ya) * (px - xa)
 
 
-@helper
+@helper(inline=True)
 def bounding_box(x0, y0, x1, y1, x2, y2, width, window_row_lo, window_row_hi):
     """Pixel columns and window rows whose centres can lie inside the triangle, clamped to the
     columns ``[0, width)`` and the window rows ``[window_row_lo, window_row_hi]``."""

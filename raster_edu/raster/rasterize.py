@@ -26,7 +26,7 @@ from raster_edu.raster.setup import Triangles, setup_triangles
 from raster_edu.scene.choices import INTERPOLATIONS, RASTERIZERS
 from raster_edu.scene.validation import as_number, check_image_size
 
-ROW_CHUNK = 16  # image rows per unit of parallel work
+ROW_CHUNK = 32  # image rows per unit of parallel work (each call of a kernel costs ~20 µs)
 # The largest clip coordinate accepted: float32's range, the precision of a GPU vertex stage.
 MAX_CLIP = float(np.finfo(np.float32).max)
 
@@ -60,7 +60,7 @@ class Visibility(NamedTuple):
     perspective: bool
 
 
-@helper
+@helper(inline=True)
 def source_weights(triangles, window, perspective, t, col, window_row):
     """Barycentric weights ``(b0, b1, b2)`` of the source face's corners at the centre of pixel
     ``col``, ``window_row``, for triangle ``t`` of the setup record.
@@ -106,7 +106,11 @@ def resolve_rows(start, stop, visibility, out):
             t = clipped_tri_id[image_row, col]
             if t < 0:
                 out.face_id[image_row, col] = -1
-                out.bary[image_row, col, 0], out.bary[image_row, col, 1], out.bary[image_row, col, 2] = 0, 0, 0
+                out.bary[image_row, col, 0], out.bary[image_row, col, 1], out.bary[image_row, col, 2] = (
+                    0,
+                    0,
+                    0,
+                )
                 continue
             out.face_id[image_row, col] = visibility.triangles.source[t]
             out.bary[image_row, col, 0], out.bary[image_row, col, 1], out.bary[image_row, col, 2] = (

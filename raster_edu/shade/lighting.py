@@ -26,8 +26,9 @@ Lights
 from __future__ import annotations
 
 import numpy as np
-from raster_edu.core.workers import helper
+
 from raster_edu.core.vec import dot, normalize
+from raster_edu.core.workers import helper
 from raster_edu.shade.reflection import reflection_factors
 from raster_edu.shade.shadows import light_views, visibility
 
@@ -150,7 +151,7 @@ def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
     return np.concatenate([head, params]).astype(np.float64)
 
 
-@helper
+@helper(inline=True)
 def light_direction(light, p):
     """``(L, distance)``: unit vector from ``p`` towards the light, and how far away it is
     (``inf`` for a directional light, whose ``L = −direction`` is the same everywhere)."""
@@ -158,10 +159,13 @@ def light_direction(light, p):
         return (-light[L_DIRECTION], -light[L_DIRECTION + 1], -light[L_DIRECTION + 2]), np.inf
     to_light = (light[L_POSITION] - p[0], light[L_POSITION + 1] - p[1], light[L_POSITION + 2] - p[2])
     distance = np.sqrt(dot(to_light, to_light))
-    return normalize(to_light), distance
+    if distance == 0.0:  # p is on the light: no direction (as normalize answers)
+        return (0.0, 0.0, 0.0), distance
+    inverse = 1.0 / distance  # normalize(to_light) without taking the square root again
+    return (to_light[0] * inverse, to_light[1] * inverse, to_light[2] * inverse), distance
 
 
-@helper
+@helper(inline=True)
 def attenuation(light, distance):
     """Distance falloff ``1 / (c + l·d + q·d²)`` of a positioned light; 1 for a directional light.
 
@@ -176,7 +180,7 @@ def attenuation(light, distance):
     return 1.0 / max(c + lin * distance + quad * distance * distance, MIN_FALLOFF)
 
 
-@helper
+@helper(inline=True)
 def cone_falloff(cos_angle, cos_inner, cos_outer):
     """A spot light's cone: 1 for ``cos θ ≥ cos(inner)``, 0 for ``cos θ ≤ cos(outer)``, and between
     them the smoothstep ``t²(3 − 2t)`` of ``t = (cos θ − cos outer) / (cos inner − cos outer)``,
@@ -189,13 +193,13 @@ def cone_falloff(cos_angle, cos_inner, cos_outer):
     return t * t * (3.0 - 2.0 * t)
 
 
-@helper
+@helper(inline=True)
 def axis_dot(light, l):
     """``direction · l``: the light's axis (spot) or panel normal (area sample) against ``l``."""
     return light[L_DIRECTION] * l[0] + light[L_DIRECTION + 1] * l[1] + light[L_DIRECTION + 2] * l[2]
 
 
-@helper
+@helper(inline=True)
 def spot_factor(light, l):
     """How strongly a light emits towards the point that sees it in direction ``l``: the cone
     falloff of a spot, the emission cosine ``max(n_panel · −L, 0)`` of an area-light sample, 1
@@ -223,7 +227,7 @@ def light_sample(light, p, n, v, material, model):
     return l, distance, attenuation(light, distance), spot_factor(light, l), diffuse, specular
 
 
-@helper
+@helper(inline=True)
 def light_shadow(light, p, n, l, shadows):
     """The fraction of ``light`` that reaches ``p`` past the mesh (its shadow map lookup).
 
@@ -234,7 +238,7 @@ def light_shadow(light, p, n, l, shadows):
     return visibility(shadows, int(light[L_SHADOW]), int(light[L_SHADOW + 1]), p, n, l)
 
 
-@helper
+@helper(inline=True)
 def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
     """The three terms of the lighting equation at one point, unclamped.
 
@@ -257,7 +261,7 @@ def light_terms(p, n, v, material, model, ambient, lights, shadows, out):
             out[2, c] += scale * material[M_KS] * material[M_SPECULAR + c] * specular
 
 
-@helper
+@helper(inline=True)
 def shade_with_scratch(p, n, v, material, model, ambient, lights, shadows, output, terms):
     """What ``output`` asks for at one point (an ``OUT_*`` id), as ``(r, g, b)``:
 

@@ -67,6 +67,26 @@ N_PARAMS = 13
 
 
 @helper
+def cosine_power(cosine, shininess):
+    """``max(cosine, 0) ^ shininess``, the lobe of the Phong-type highlights.
+
+    A whole exponent up to 1024 (the usual case: 8, 32, 128) is taken by repeated squaring —
+    ten products at most, several times quicker than ``pow`` at every pixel — which differs
+    from ``pow`` only in the last bits. ``0^0`` is 1."""
+    base = max(cosine, 0.0)
+    if shininess != np.floor(shininess) or not 0.0 <= shininess <= 1024.0:
+        return base**shininess
+    result = 1.0
+    k = int(shininess)
+    while k > 0:
+        if k & 1:
+            result *= base
+        base *= base
+        k >>= 1
+    return result
+
+
+@helper
 def lambert(n, l):
     """Lambert's cosine law, the diffuse factor of every model here: ``max(N·L, 0)``.
 
@@ -85,7 +105,7 @@ def phong(n, l, v, shininess):
     """
     if dot(n, l) <= 0.0:
         return 0.0
-    return max(dot(reflect(l, n), v), 0.0) ** shininess
+    return cosine_power(dot(reflect(l, n), v), shininess)
 
 
 @helper
@@ -97,7 +117,7 @@ def blinn_phong(n, l, v, shininess):
     """
     if dot(n, l) <= 0.0:
         return 0.0
-    return max(dot(n, halfway(l, v)), 0.0) ** shininess
+    return cosine_power(dot(n, halfway(l, v)), shininess)
 
 
 @helper
@@ -164,7 +184,7 @@ def phong_normalized(n, l, v, shininess):
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
         return 0.0
-    return 0.5 * (shininess + 2.0) * max(dot(reflect(l, n), v), 0.0) ** shininess * n_dot_l
+    return 0.5 * (shininess + 2.0) * cosine_power(dot(reflect(l, n), v), shininess) * n_dot_l
 
 
 @helper
@@ -179,7 +199,7 @@ def blinn_phong_normalized(n, l, v, shininess):
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
         return 0.0
-    return 0.125 * (shininess + 8.0) * max(dot(n, halfway(l, v)), 0.0) ** shininess * n_dot_l
+    return 0.125 * (shininess + 8.0) * cosine_power(dot(n, halfway(l, v)), shininess) * n_dot_l
 
 
 @helper
@@ -280,7 +300,7 @@ def cook_torrance(n, l, v, params):
     return np.pi * rho_s * max(dot(n, l), 0.0)
 
 
-@helper
+@helper(inline=True)
 def reflection_factors(model, n, l, v, params):
     """``(diffuse, specular)`` factors of ``model`` (an id from :data:`MODELS`).
 

@@ -24,7 +24,7 @@ from raster_edu.scene.choices import SHADING_MODES
 from raster_edu.shade.lighting import shade_with_scratch
 from raster_edu.shade.shadows import ShadowLookup
 
-ROW_CHUNK = 16  # image rows per unit of parallel work
+ROW_CHUNK = 32  # image rows per unit of parallel work (each call of a kernel costs ~20 µs)
 ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
 SCRATCH_ROW = 16  # doubles per row of a chunk's scratch (see _scratch)
 
@@ -51,7 +51,7 @@ class Lighting(NamedTuple):
     output: int
 
 
-@helper
+@helper(inline=True)
 def view_vector(p, eye, view_dir, orthographic):
     """Unit vector (3-tuple) from surface point ``p`` towards the viewer."""
     if orthographic:
@@ -67,7 +67,7 @@ def centroid_and_normal(vertices, faces, f):
     return centroid, normalize(cross(subtract(b, a), subtract(c, a)))
 
 
-@helper
+@helper(inline=True)
 def _blend(values, a, b, c, bary):
     """``bary[0]·values[a] + bary[1]·values[b] + bary[2]·values[c]`` for rows of 3, as a 3-tuple."""
     return (
@@ -77,7 +77,7 @@ def _blend(values, a, b, c, bary):
     )
 
 
-@helper
+@helper(inline=True)
 def interpolated_point(vertices, normals, faces, f, bary):
     """Position and renormalised normal at barycentric ``bary`` of face ``f`` (the Phong inputs).
 
@@ -219,7 +219,20 @@ def _scratch(count: int, chunk: int) -> np.ndarray:
 def _shade_rows(per_pixel, visibility, points, normals, faces, lighting, out, chunk) -> None:
     """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
     scratch = _scratch(len(out), chunk)
-    run_chunks(shade_rows, len(out), chunk, per_pixel, visibility, points, normals, faces, lighting, out, scratch, chunk)
+    run_chunks(
+        shade_rows,
+        len(out),
+        chunk,
+        per_pixel,
+        visibility,
+        points,
+        normals,
+        faces,
+        lighting,
+        out,
+        scratch,
+        chunk,
+    )
 
 
 def _shade_points(points, normals, visibility: Visibility, faces, lighting: Lighting) -> np.ndarray:
@@ -246,14 +259,15 @@ def shade_fragments(
     faces: np.ndarray,
     lighting: Lighting,
 ) -> np.ndarray:
-    """Colour every pixel that shows a triangle in shading ``mode``; returns ``(H, W, 3) float64``
-    (0 elsewhere).
+    """Colour every pixel that shows a triangle in shading ``mode``; returns ``(H, W, 3) float32``
+    (0 elsewhere). The lighting runs in float64; the colour is stored in float32, the precision
+    of the frame (rounding commutes with the clamp to [0, 1] that follows).
 
     Only faces and vertices that some pixel shows are lit, and each pixel is resolved once
     (deferred shading): a million-triangle mesh costs no more to light than the pixels it covers.
     """
     height, width = visibility.buffer.clipped_tri_id.shape
-    color = np.empty((height, width, 3))  # every kernel below writes every pixel
+    color = np.empty((height, width, 3), dtype=np.float32)  # every kernel below writes every pixel
     if mode in ("lambert", "gouraud"):
         shown = visible_faces(visibility, len(faces))
     if mode == "lambert":
@@ -268,7 +282,9 @@ def shade_fragments(
         visible_vertices[faces[shown].ravel()] = True
         ids = np.flatnonzero(visible_vertices)
         vertex_color = np.zeros((len(vertices_world), 3))
-        vertex_color[ids] = _shade_points(vertices_world[ids], normals_world[ids], visibility, faces, lighting)
+        vertex_color[ids] = _shade_points(
+            vertices_world[ids], normals_world[ids], visibility, faces, lighting
+        )
         run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, visibility, faces, vertex_color, color)
     elif mode == "phong":
         _shade_rows(True, visibility, vertices_world, normals_world, faces, lighting, color, ROW_CHUNK)

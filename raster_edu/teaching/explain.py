@@ -17,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from raster_edu.raster import clipping
+from raster_edu.raster.clipping import classify
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
-from raster_edu.raster.rasterize import Fragments, classify, rasterize
+from raster_edu.raster.rasterize import Fragments, rasterize
 from raster_edu.render import apply_overrides, framebuffer, scene_lighting, transform_mesh
 from raster_edu.scene.schema import Scene, load_scene
 from raster_edu.scene.validation import as_int

@@ -88,5 +88,3 @@ def light_views(kind: str, position, direction, half_angle_deg: float, centre, r
     texel = np.array([0.0, 2.0 * np.tan(np.radians(fov) / 2.0) / size])
     projection = perspective(fov, 1.0, near, far)
     return [LightView(look_at(position, position + d, u), projection, texel, position) for d, u in faces]
-
-

@@ -55,7 +55,13 @@ class ShadowMaps:
     def kernel_args(self) -> ShadowLookup:
         """The record the shading kernels receive (window_depth is for viewing only)."""
         return ShadowLookup(
-            self.distance, self.clip_from_world, self.axis_row, self.texel, self.centre, self.radial, self.settings
+            self.distance,
+            self.clip_from_world,
+            self.axis_row,
+            self.texel,
+            self.centre,
+            self.radial,
+            self.settings,
         )
 
 
@@ -140,5 +146,3 @@ def stack_shadow_maps(
         np.array([is_perspective(v) for v in light_views_list], dtype=np.bool_),
         np.array([float(bias[0]), float(bias[1]), float((pcf - 1) // 2)]),
     )
-
-
