@@ -92,11 +92,13 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     )
     visibility = Visibility(buffer, triangles, window, options["interpolation"] == "perspective")
     if options["output"] in views.BUFFER_OUTPUTS:
-        return framebuffer(views.buffer_image(options["output"], resolve(visibility)), visibility, scene)
+        image = views.buffer_image(options["output"], resolve(visibility))
+        return framebuffer(image, buffer.face_id, buffer.depth, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
-    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
-    return framebuffer(color, visibility, scene, clamp=clamp)
+    precise = options["tone_mapping"] != "none"  # float64 colour for the tone curve
+    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting, precise)
+    return framebuffer(color, buffer.face_id, buffer.depth, scene, clamp=clamp)
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -196,57 +198,49 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     return np.power(linear, 1.0 / gamma)
 
 
-def framebuffer(color: np.ndarray, visibility: Visibility, scene: Scene, clamp: bool = True) -> Frame:
-    """Tone mapping (views of light only), the background where nothing was drawn, then gamma
-    (views of light only; the background is linear too). The depth view shows the whole depth
-    buffer, so it gets no background. The Frame's face ids and float32 depth are read off the
-    visibility buffer in the same pass.
+def framebuffer(
+    color: np.ndarray, face_id: np.ndarray, depth: np.ndarray, scene: Scene, clamp: bool = True
+) -> Frame:
+    """The Frame of shaded ``(H, W, 3)`` colours and the rasterizer's ``(H, W)`` face ids and
+    depth: tone mapping (views of light only), the background where nothing was drawn, then
+    gamma (views of light only; the background is linear too). The depth view shows the whole
+    depth buffer, so it gets no background.
 
     ``clamp=False`` is the ``no_clamp`` mistake: values outside [0, 1] stay in the frame."""
     output = scene.render["output"]
     is_light = output not in views.DATA_OUTPUTS
     if is_light:
         color = views.tone_map(color, scene.render["tone_mapping"])
-    height, width = visibility.buffer.depth.shape
-    linear = np.empty((height, width, 3), dtype=np.float32)
-    face_id = np.empty((height, width), dtype=np.int32)
-    depth = np.empty((height, width), dtype=np.float32)
+    linear = np.empty(color.shape, dtype=np.float32)
+    depth_frame = np.empty(depth.shape, dtype=np.float32)
     background = np.asarray(scene.image["background"], dtype=np.float64)
+    with_background = output != "depth"
     run_chunks(
         _frame_rows,
-        height,
+        len(color),
         ROW_CHUNK,
         color,
-        visibility,
-        background,
-        output != "depth",
-        clamp,
-        linear,
         face_id,
         depth,
+        background,
+        with_background,
+        clamp,
+        linear,
+        depth_frame,
     )
     color = encode_gamma(linear, scene.render["gamma"]) if is_light else linear
-    return Frame(color.astype(np.float32, copy=False), depth, face_id)
+    return Frame(color.astype(np.float32, copy=False), depth_frame, face_id)
 
 
 @kernel
-def _frame_rows(
-    start, stop, color, visibility, background, with_background, clamp, out_color, out_face, out_depth
-):
-    """Image rows ``[start, stop)`` of the frame: the background where no triangle was drawn
-    (if ``with_background``), else the colour clamped to [0, 1] (unless ``clamp`` is off), as
-    float32; the source face id and the float32 depth beside it — one pass instead of numpy's
-    where, clip and astype."""
-    clipped_tri_id, depth, source = (
-        visibility.buffer.clipped_tri_id,
-        visibility.buffer.depth,
-        visibility.triangles.source,
-    )
+def _frame_rows(start, stop, color, face_id, depth, background, with_background, clamp, out_color, out_depth):
+    """Image rows ``[start, stop)`` of the frame: the background where ``face_id`` is −1 (if
+    ``with_background``), else the colour clamped to [0, 1] (unless ``clamp`` is off), as
+    float32, and the depth as float32 — one pass instead of numpy's where, clip and astype."""
     for row in range(start, stop):
         for col in range(color.shape[1]):
-            t = clipped_tri_id[row, col]
-            out_face[row, col] = source[t] if t >= 0 else -1
             out_depth[row, col] = depth[row, col]
+            drawn = face_id[row, col] >= 0 or not with_background
             for c in range(3):
-                value = color[row, col, c] if t >= 0 or not with_background else background[c]
+                value = color[row, col, c] if drawn else background[c]
                 out_color[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value

@@ -60,23 +60,20 @@ def _njit_decorators(names=("njit",)):
                         )
 
 
-def test_every_kernel_is_cached_and_has_no_cfunc_wrapper():
-    found = list(_njit_decorators())
-    assert len(found) > 30  # the walk really saw the kernels
-    assert len(list(_njit_decorators(("helper",)))) > 20  # and the helpers (cached by helper itself)
-    missing = [
-        f"{module}.{name}" for module, name, keys in found if not {"cache", "no_cfunc_wrapper"} <= keys
-    ]
-    assert missing == []
-
-
-def test_no_compiled_function_lacks_its_python_wrapper():
-    # A build without the Python-callable wrapper crashes the interpreter when Python calls it,
-    # so the package never exposes one: kernel-only builds come from workers.helper, whose
-    # module-level name is safe to call from Python.
-    assert [
-        f"{module}.{name}" for module, name, keys in _njit_decorators() if "no_cpython_wrapper" in keys
-    ] == []
+def test_every_compiled_function_is_a_kernel_or_a_helper():
+    # One way to write each kind of compiled function, its flags in workers.py: no bare @njit
+    # anywhere in the package, so no function can miss the cache or keep its cfunc wrapper.
+    # (A build without the Python-callable wrapper would crash the interpreter when Python
+    # calls it; helper's module-level name is always the wrapped build.)
+    assert list(_njit_decorators()) == []
+    kernels = list(_njit_decorators(("kernel",)))
+    helpers = list(_njit_decorators(("helper",)))
+    assert len(kernels) > 15 and len(helpers) > 40  # the walk really saw them
+    assert workers.KERNEL_FLAGS == {**workers.COMPILE_FLAGS, "nogil": True}
+    assert {"cache", "no_cfunc_wrapper", "_nrt"} <= set(workers.COMPILE_FLAGS)
+    # helper takes one option, inline; kernels take none.
+    assert all(keys <= {"inline"} for _, _, keys in helpers)
+    assert all(keys == set() for _, _, keys in kernels)
 
 
 def test_kernel_helpers_answer_from_python():
@@ -106,5 +103,5 @@ def test_a_helper_answers_from_python_and_from_kernels():
     # call of a wrapper-less build would crash the interpreter instead of answering).
     assert _sum_scaled(np.array([1.0, 2.0, 4.0]), 3.0) == 21.0
     assert _scaled(5.0, 3.0) == 15.0
-    assert _scaled(np.array([1.0, 2.0]), 2.0).tolist() == [2.0, 4.0]  # any types Numba takes
+    assert _scaled(np.int64(7), 2) == 14  # any types Numba takes (but no new arrays: no NRT)
     assert _scaled.__name__ == "_scaled" and _scaled.__doc__ == "A helper for the test below."

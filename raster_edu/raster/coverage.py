@@ -32,10 +32,12 @@ class VisibilityBuffer(NamedTuple):
     depth : (H, W) float64 window depth in [0, 1] of the nearest fragment (the clear value where
         nothing was drawn: 1, the far plane)
     clipped_tri_id : (H, W) int32 its triangle in :class:`raster_edu.raster.setup.Triangles`, or −1
+    face_id : (H, W) int32 that triangle's source face (the mesh's face), or −1
     """
 
     depth: np.ndarray
     clipped_tri_id: np.ndarray
+    face_id: np.ndarray
 
 
 @helper(inline=True)
@@ -107,9 +109,10 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, out):
 @kernel
 def draw_bands(start, stop, bins, triangles, window, width, height, scanline, depth_clear, out):
     """Bands ``[start, stop)``: clear the band's rows of ``out`` (a :class:`VisibilityBuffer`),
-    then rasterize its triangles in list order. No two bands share a pixel, so the buffer is the
-    same for any number of threads. (Clearing here rather than with np.full keeps that work
-    parallel and the rows hot in cache for the triangles that follow.)"""
+    then rasterize its triangles in list order and look up the source face of each pixel's
+    triangle. No two bands share a pixel, so the buffer is the same for any number of threads.
+    (Clearing and looking up here rather than with numpy keeps that work parallel and the rows
+    hot in cache.)"""
     for band in range(start, stop):
         # Window rows [lo, hi) of the band are image rows [H - hi, H - lo).
         window_row_lo = band * BAND
@@ -118,6 +121,10 @@ def draw_bands(start, stop, bins, triangles, window, width, height, scanline, de
         out.clipped_tri_id[height - window_row_hi : height - window_row_lo] = -1
         tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
         rasterize_band(band, tris, triangles, window, width, height, scanline, out)
+        for image_row in range(height - window_row_hi, height - window_row_lo):
+            for col in range(width):
+                t = out.clipped_tri_id[image_row, col]
+                out.face_id[image_row, col] = triangles.source[t] if t >= 0 else -1
 
 
 def coverage_and_depth(
@@ -131,7 +138,11 @@ def coverage_and_depth(
 ) -> VisibilityBuffer:
     """The visibility buffer of the binned triangles: depth test LESS against a buffer cleared
     to ``depth_clear`` (1.0, the far plane; 0.0 is the ``depth_cleared_to_near`` mistake)."""
-    out = VisibilityBuffer(np.empty((height, width)), np.empty((height, width), dtype=np.int32))
+    out = VisibilityBuffer(
+        np.empty((height, width)),
+        np.empty((height, width), dtype=np.int32),
+        np.empty((height, width), dtype=np.int32),
+    )
     bands = len(bins.offsets) - 1
     run_chunks(
         draw_bands,

@@ -96,8 +96,8 @@ def source_weights(triangles, window, perspective, t, col, window_row):
 
 @kernel
 def resolve_rows(start, stop, visibility, out):
-    """Image rows ``[start, stop)`` of ``out`` (a :class:`Fragments`): the source face and its
-    barycentric weights at every pixel centre (−1 and zeros where nothing was drawn)."""
+    """Image rows ``[start, stop)`` of ``out.bary`` (``out`` is a :class:`Fragments`): the source
+    face's barycentric weights at every pixel centre (zeros where nothing was drawn)."""
     clipped_tri_id = visibility.buffer.clipped_tri_id
     height, width = clipped_tri_id.shape
     for image_row in range(start, stop):
@@ -123,9 +123,7 @@ def resolve_rows(start, stop, visibility, out):
 def resolve(visibility: Visibility) -> Fragments:
     """The :class:`Fragments` of a visibility buffer: every pixel's face and weights."""
     height, width = visibility.buffer.depth.shape
-    out = Fragments(
-        np.empty((height, width), dtype=np.int32), visibility.buffer.depth, np.empty((height, width, 3))
-    )
+    out = Fragments(visibility.buffer.face_id, visibility.buffer.depth, np.empty((height, width, 3)))
     run_chunks(resolve_rows, height, ROW_CHUNK, visibility, out)
     return out
 
@@ -187,7 +185,28 @@ def visible_surfaces(
     return Visibility(buffer, triangles, window, interpolation == "perspective")
 
 
-def rasterize(vertices_clip: np.ndarray, faces: np.ndarray, width: int, height: int, **options) -> Fragments:
+def rasterize(
+    vertices_clip: np.ndarray,
+    faces: np.ndarray,
+    width: int,
+    height: int,
+    rasterizer: str = "barycentric",
+    interpolation: str = "perspective",
+    cull_backfaces: bool = False,
+    depth_clear: float = 1.0,
+    divide_by_w: bool = True,
+) -> Fragments:
     """Clip, project and rasterize a mesh given in clip space, and resolve every pixel; the
     arguments are those of :func:`visible_surfaces`."""
-    return resolve(visible_surfaces(vertices_clip, faces, width, height, **options))
+    visibility = visible_surfaces(
+        vertices_clip,
+        faces,
+        width,
+        height,
+        rasterizer,
+        interpolation,
+        cull_backfaces,
+        depth_clear,
+        divide_by_w,
+    )
+    return resolve(visibility)

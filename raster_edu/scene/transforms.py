@@ -8,9 +8,8 @@ the camera looks down its own −z axis, and NDC spans [−1, 1] on every axis.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from raster_edu.core.workers import run_chunks
+from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.scene.validation import as_number, as_vector
 
 MIN_SCALE = 1e-6
@@ -173,7 +172,7 @@ def world_and_clip(model: np.ndarray, clip_from_world: np.ndarray, points: np.nd
 # product to BLAS, which is many times slower than this on a few cores.
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def _transform_points(start, stop, matrix, points, out):
     for i in range(start, stop):
         for r in range(4):
@@ -182,7 +181,7 @@ def _transform_points(start, stop, matrix, points, out):
             ) + matrix[r, 3]
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def _transform_normals(start, stop, normal_mat, normals, out):
     for i in range(start, stop):
         x = (
@@ -205,7 +204,7 @@ def _transform_normals(start, stop, normal_mat, normals, out):
         out[i, 0], out[i, 1], out[i, 2] = x * scale, y * scale, z * scale
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def _world_and_clip(start, stop, model, clip_from_world, points, out_world, out_clip):
     for i in range(start, stop):
         for r in range(3):

@@ -27,8 +27,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from raster_edu.core.workers import helper
 from raster_edu.scene.schema import load_scene
 from raster_edu.scene.validation import as_int, as_number
 from raster_edu.shade.microfacet import metallic_material
@@ -48,11 +48,11 @@ class Albedo:
     total: float
 
 
-@njit(cache=True, no_cfunc_wrapper=True)
+@helper
 def _albedo_kernel(model, params, theta_i, mu, weights, n_phi):
     """``(diffuse, specular)`` albedo integrals for light at ``theta_i`` radians (see module doc)."""
-    n = np.array([0.0, 0.0, 1.0])
-    l = np.array([np.sin(theta_i), 0.0, np.cos(theta_i)])
+    n = (0.0, 0.0, 1.0)
+    l = (np.sin(theta_i), 0.0, np.cos(theta_i))
     d_phi = 2.0 * np.pi / n_phi
     diffuse_sum = 0.0
     specular_sum = 0.0
@@ -60,7 +60,7 @@ def _albedo_kernel(model, params, theta_i, mu, weights, n_phi):
         sin_theta = np.sqrt(1.0 - mu[i] * mu[i])
         for j in range(n_phi):
             phi = (j + 0.5) * d_phi
-            v = np.array([sin_theta * np.cos(phi), sin_theta * np.sin(phi), mu[i]])
+            v = (sin_theta * np.cos(phi), sin_theta * np.sin(phi), mu[i])
             diffuse, specular = reflection_factors(model, n, l, v, params)
             diffuse_sum += weights[i] * d_phi * diffuse * mu[i]
             specular_sum += weights[i] * d_phi * specular * mu[i]
