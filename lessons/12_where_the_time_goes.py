@@ -34,8 +34,10 @@ import numpy as np
 from raster_edu import render
 from raster_edu.core import workers
 from raster_edu.raster.binning import BAND, bin_triangles
+from raster_edu.raster.clipping import clip_mesh
 from raster_edu.raster.edges import window_coordinates
-from raster_edu.raster.rasterize import rasterize
+from raster_edu.raster.rasterize import visible_surfaces
+from raster_edu.raster.setup import setup_triangles
 from raster_edu.render import framebuffer, scene_lighting, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.shade import shading
@@ -98,8 +100,9 @@ lesson.save(compare(sphere, vary="mesh.subdivisions", values=[1, 3, 5, 7]), "sam
 scene = load_scene(with_subdivisions(sphere, 5))
 geometry = transform_mesh(scene)
 width, height = scene.size
-x, y, _, _ = window_coordinates(geometry.vertices_clip, width, height)
-offsets, members = bin_triangles(geometry.faces, x, y, width, height, False)
+clipped = clip_mesh(geometry.vertices_clip, geometry.faces)
+window = window_coordinates(clipped.vertices_clip, width, height)
+offsets, members = bin_triangles(setup_triangles(clipped, window, width, height, False), height)
 per_band = np.diff(offsets)
 assert all(np.all(np.diff(members[offsets[b] : offsets[b + 1]]) > 0) for b in range(len(per_band)))
 print(
@@ -163,18 +166,19 @@ def milliseconds(call, repeats: int = 5) -> float:
     return 1000 * (time.perf_counter() - start) / repeats
 
 
-fragments = rasterize(geometry.vertices_clip, geometry.faces, width, height)
+visibility = visible_surfaces(geometry.vertices_clip, geometry.faces, width, height)
 lighting = scene_lighting(scene, geometry)
-color = shading.shade_fragments("phong", fragments, *geometry.shading_args(), lighting)
+color = shading.shade_fragments("phong", visibility, *geometry.shading_args(), lighting)
+buffer = visibility.buffer
 stages = {
     "transforms (per vertex)": lambda: transform_mesh(scene),
-    "rasterize (per triangle and pixel)": lambda: rasterize(
+    "rasterize to the visibility buffer (per triangle and pixel)": lambda: visible_surfaces(
         geometry.vertices_clip, geometry.faces, width, height
     ),
-    "shade (per covered pixel)": lambda: shading.shade_fragments(
-        "phong", fragments, *geometry.shading_args(), lighting
+    "resolve and shade (per covered pixel)": lambda: shading.shade_fragments(
+        "phong", visibility, *geometry.shading_args(), lighting
     ),
-    "framebuffer (per pixel)": lambda: framebuffer(color, fragments, scene),
+    "framebuffer (per pixel)": lambda: framebuffer(color, buffer.face_id, buffer.depth, scene),
 }
 for name, call in stages.items():
-    print(f"{name:>36}: {milliseconds(call):7.2f} ms")
+    print(f"{name:>60}: {milliseconds(call):7.2f} ms")

@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # where an index is most likely to go wrong.
 SUBSET = [
     "tests/test_rasterize.py",
+    "tests/test_reference_stages.py",
     "tests/test_render.py::test_shading_modes_match_the_numpy_reference",
     "tests/test_render.py::test_camera_inside_the_view_of_a_big_floor_clips_at_the_near_plane",
     "tests/test_render.py::test_head_on_and_45_degree_directional_light",

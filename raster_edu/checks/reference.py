@@ -38,19 +38,7 @@ def clip_triangle(corners_clip: np.ndarray) -> list[tuple[np.ndarray, np.ndarray
         return []
     polygon = [(corners_clip[k], np.eye(3)[k]) for k in range(3)]
     for plane in CLIP_PLANES:
-        kept = []
-        for (a, wa), (b, wb) in zip(polygon, polygon[1:] + polygon[:1]):
-            da, db = a @ plane, b @ plane
-            if da >= 0:
-                kept.append((a, wa))
-            if (da >= 0) != (db >= 0):
-                # Interpolate from the inside corner, as the kernel does (watertight crossings).
-                (p, wp, dp), (q, wq, dq) = (
-                    ((a, wa, da), (b, wb, db)) if da >= 0 else ((b, wb, db), (a, wa, da))
-                )
-                t = dp / (dp - dq)
-                kept.append((p + t * (q - p), wp + t * (wq - wp)))
-        polygon = kept
+        polygon = _cut(polygon, plane)
         if not polygon:
             return []
     return [
@@ -60,6 +48,22 @@ def clip_triangle(corners_clip: np.ndarray) -> list[tuple[np.ndarray, np.ndarray
         )
         for k in range(1, len(polygon) - 1)
     ]
+
+
+def _cut(polygon: list, plane: np.ndarray) -> list:
+    """One Sutherland–Hodgman pass: the part of a polygon of ``(clip (4,), weights (3,))``
+    corners on the kept side of ``plane``."""
+    kept = []
+    for (a, wa), (b, wb) in zip(polygon, polygon[1:] + polygon[:1]):
+        da, db = a @ plane, b @ plane
+        if da >= 0:
+            kept.append((a, wa))
+        if (da >= 0) != (db >= 0):
+            # Interpolate from the inside corner, as the kernel does (watertight crossings).
+            (p, wp, dp), (q, wq, dq) = ((a, wa, da), (b, wb, db)) if da >= 0 else ((b, wb, db), (a, wa, da))
+            t = dp / (dp - dq)
+            kept.append((p + t * (q - p), wp + t * (wq - wp)))
+    return kept
 
 
 def rasterize(vertices_clip, faces, width, height, interpolation="perspective", cull_backfaces=False):
@@ -215,3 +219,111 @@ def render(scene, **overrides) -> Frame:
     color[~covered] = scene.image["background"]
     color = encode_gamma(np.clip(color, 0, 1), scene.render["gamma"])
     return Frame(color.astype(np.float32), depth.astype(np.float32), face_id)
+
+
+# Naive twins of the compiled stages, one per kernel stage: slow, obvious numpy, each the oracle
+# of one test in tests/test_reference_stages.py.
+
+
+def naive_clip_faces(vertices_clip: np.ndarray, faces: np.ndarray, face_ids) -> tuple:
+    """Twin of :func:`raster_edu.raster.clipping.clip_faces` (near plane and guard band):
+    ``(vertices (k, 4), weights (k, 3), source (k // 3,))``, face by face with
+    :func:`clip_triangle`'s polygon clipping (no view-volume rejection: the compiled routine
+    cuts every face it is given)."""
+    vertices, weights, source = [], [], []
+    for f in face_ids:
+        polygon = [(vertices_clip[faces[f, k]], np.eye(3)[k]) for k in range(3)]
+        for plane in CLIP_PLANES:
+            polygon = _cut(polygon, plane)
+        for k in range(1, len(polygon) - 1):
+            for corner in (0, k, k + 1):
+                vertices.append(polygon[corner][0])
+                weights.append(polygon[corner][1])
+            source.append(f)
+    return (
+        np.array(vertices).reshape(-1, 4),
+        np.array(weights).reshape(-1, 3),
+        np.array(source, dtype=np.int32),
+    )
+
+
+def naive_triangle_setup(x_fixed, y_fixed, tri_corners, width: int, height: int, cull_backfaces: bool):
+    """Twin of :func:`raster_edu.raster.setup.setup_triangles` for corners with w > 0:
+    ``(corners (t, 3) counter-clockwise, area2 (t,), box (t, 4))`` with area2 = 0 where the
+    triangle draws nothing."""
+    x, y = np.asarray(x_fixed)[tri_corners], np.asarray(y_fixed)[tri_corners]
+    area2 = (x[:, 1] - x[:, 0]) * (y[:, 2] - y[:, 0]) - (x[:, 2] - x[:, 0]) * (y[:, 1] - y[:, 0])
+    clockwise = area2 < 0
+    corners = np.where(clockwise[:, None], tri_corners[:, [0, 2, 1]], tri_corners)
+    area2 = np.where(clockwise & cull_backfaces, 0, np.abs(area2))
+    half = SUBPIXEL // 2
+    box = np.column_stack(
+        [
+            np.maximum(-((half - x.min(axis=1)) // SUBPIXEL), 0),
+            np.minimum((x.max(axis=1) - half) // SUBPIXEL, width - 1),
+            np.maximum(-((half - y.min(axis=1)) // SUBPIXEL), 0),
+            np.minimum((y.max(axis=1) - half) // SUBPIXEL, height - 1),
+        ]
+    )
+    empty = (box[:, 0] > box[:, 1]) | (box[:, 2] > box[:, 3])
+    return corners, np.where(empty, 0, area2), box
+
+
+def naive_bins(area2: np.ndarray, box: np.ndarray, height: int, band: int) -> list[list[int]]:
+    """Twin of :func:`raster_edu.raster.binning.bin_triangles`: for every band of ``band`` window
+    rows, the triangles (in order) that draw something and whose box reaches into it."""
+    bands = -(-height // band)
+    return [
+        [t for t in range(len(area2)) if area2[t] and box[t, 2] < (b + 1) * band and box[t, 3] >= b * band]
+        for b in range(bands)
+    ]
+
+
+def naive_resolve(clipped_tri_id, corners, swapped, x_fixed, y_fixed, inv_w, perspective: bool = True):
+    """Twin of :func:`raster_edu.raster.rasterize.resolve` for unclipped triangles: ``(H, W, 3)``
+    barycentric weights of each pixel's source face (0 where nothing was drawn), from the edge
+    functions of the pixel's triangle at the pixel centre."""
+    height, width = clipped_tri_id.shape
+    bary = np.zeros((height, width, 3))
+    rows, cols = np.nonzero(clipped_tri_id >= 0)
+    t = clipped_tri_id[rows, cols]
+    px = cols * SUBPIXEL + SUBPIXEL // 2
+    py = (height - 1 - rows) * SUBPIXEL + SUBPIXEL // 2
+    c = corners[t]
+    x, y = np.asarray(x_fixed)[c], np.asarray(y_fixed)[c]
+    weights = np.stack(
+        [
+            (x[:, b] - x[:, a]) * (py - y[:, a]) - (y[:, b] - y[:, a]) * (px - x[:, a])
+            for a, b in ((1, 2), (2, 0), (0, 1))
+        ],
+        axis=1,
+    ).astype(float)
+    if perspective:
+        weights *= np.asarray(inv_w)[c]
+    weights /= weights.sum(axis=1, keepdims=True)
+    weights = np.where(swapped[t][:, None], weights[:, [0, 2, 1]], weights)  # back to the face's order
+    bary[rows, cols] = weights
+    return bary
+
+
+def naive_map_visibility(shadows, m: int, p, tan_theta: float) -> float:
+    """Twin of :func:`raster_edu.shade.shadows.map_visibility`: the fraction of the PCF block
+    of shadow map ``m`` (a :class:`raster_edu.shade.shadows.ShadowLookup`) that sees point ``p``."""
+    p = np.asarray(p, dtype=float)
+    size = shadows.distance.shape[1]
+    clip = shadows.clip_from_world[m] @ np.append(p, 1.0)
+    if clip[3] <= 0:
+        return 1.0
+    window = np.clip((clip[:2] / clip[3] + 1) * 0.5 * size, -1.0, size + 1.0)
+    col, row = int(np.floor(window[0])), size - 1 - int(np.floor(window[1]))
+    if shadows.radial[m]:
+        d = np.linalg.norm(p - shadows.centre[m])
+    else:
+        d = shadows.axis_row[m] @ np.append(p, 1.0)
+    constant, slope, radius = shadows.settings
+    bias = constant + slope * (shadows.texel[m, 0] + shadows.texel[m, 1] * d) * tan_theta
+    offsets = np.arange(-int(radius), int(radius) + 1)
+    rows = np.clip(row + offsets, 0, size - 1)
+    cols = np.clip(col + offsets, 0, size - 1)
+    block = shadows.distance[m][np.ix_(rows, cols)]
+    return float(np.mean(d - bias <= block))
