@@ -16,7 +16,7 @@ from raster_edu.raster.binning import bin_triangles
 from raster_edu.raster.clipping import clip_mesh
 from raster_edu.raster.coverage import coverage_and_depth
 from raster_edu.raster.edges import window_coordinates
-from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, check_clip_input, resolve
+from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, resolve
 from raster_edu.raster.setup import setup_triangles
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import normal_matrix, transform_normals, world_and_clip
@@ -76,8 +76,9 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     options = scene.render
     width, height = scene.size
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
-    vertices_clip, faces = check_clip_input(geometry.vertices_clip, geometry.faces)
-    clipped = clip_mesh(vertices_clip, faces)
+    # The scene's mesh was validated when it was built, and transform_mesh checked the clip
+    # coordinates: no need for rasterize()'s checks of arbitrary input.
+    clipped = clip_mesh(geometry.vertices_clip, geometry.faces)
     window = window_coordinates(clipped.vertices_clip, width, height, "no_divide_by_w" not in mistakes)
     triangles = setup_triangles(clipped, window, width, height, options["cull_backfaces"])
     bins = bin_triangles(triangles, height)
@@ -133,7 +134,7 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
         normals_world = transform_normals(normal_matrix(model), mesh.normals)
     else:  # the unnormalized-normals mistake
         normals_world = mesh.normals @ normal_matrix(model).T
-    if not np.all(np.isfinite(vertices_clip)):
+    if not np.isfinite(vertices_clip.sum()):  # one pass: a NaN or inf anywhere makes the sum so
         # Scene values are bounded (raster_edu.scene.validation.MAX_MAGNITUDE), so this takes an extreme
         # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
         raise ValueError(

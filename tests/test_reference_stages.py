@@ -104,3 +104,17 @@ def test_shadow_map_visibility_matches_its_twin():
     twins = [reference.naive_map_visibility(shadows, 0, p, tan) for p, tan in zip(points, slopes)]
     assert len(set(values)) > 2  # lit, shadowed and in between (PCF)
     assert values == twins
+
+
+def test_outcode_comparisons_are_the_plane_tests():
+    from raster_edu.raster.clipping import NEAR_AND_GUARD, VIEW_VOLUME, near_and_guard_bits, view_volume_bits
+
+    rng = np.random.default_rng(1)
+    points = rng.normal(scale=[10.0, 10.0, 2.0, 1.0], size=(4000, 4))
+    points[:1000, 2] = -points[:1000, 3]  # exactly on the near plane
+    points[1000:1500, 0] = 8.0 * points[1000:1500, 3]  # exactly on a guard plane
+    for bits, planes in ((view_volume_bits, VIEW_VOLUME), (near_and_guard_bits, NEAR_AND_GUARD)):
+        outside = points @ planes.T < 0.0
+        expected = (outside * (1 << np.arange(len(planes)))).sum(axis=1)
+        assert [bits(*p) for p in points] == expected.tolist()
+        assert 0 < np.count_nonzero(expected) < len(points)

@@ -47,27 +47,34 @@ VIEW_VOLUME = np.array(
 )
 
 
-@helper
-def _outside_bits(x, y, z, w, planes):
-    """Bit ``p`` set where the point ``(x, y, z, w)`` is outside plane ``p``."""
-    bits = 0
-    for p in range(planes.shape[0]):
-        d = x * planes[p, 0] + y * planes[p, 1] + z * planes[p, 2]
-        if d + w * planes[p, 3] < 0.0:
-            bits |= 1 << p
-    return bits
+@helper(inline=True)
+def view_volume_bits(x, y, z, w):
+    """One bit per plane of :data:`VIEW_VOLUME` that the point ``(x, y, z, w)`` is outside of.
+
+    ``z + w < 0`` and ``z < −w`` are the same test in floating point (when z and −w are within a
+    factor of two their sum is exact, otherwise the sign is plain), so the plane rows' dot
+    products reduce to comparisons."""
+    return (z < -w) | ((z > w) << 1) | ((x > w) << 2) | ((x < -w) << 3) | ((y > w) << 4) | ((y < -w) << 5)
+
+
+@helper(inline=True)
+def near_and_guard_bits(x, y, z, w):
+    """One bit per plane of :data:`NEAR_AND_GUARD` that the point is outside of (``GUARD · w`` is
+    exact: GUARD is a power of two)."""
+    guard = GUARD * w
+    return (z < -w) | ((x > guard) << 1) | ((x < -guard) << 2) | ((y > guard) << 3) | ((y < -guard) << 4)
 
 
 @kernel
-def vertex_outcodes(start, stop, vertices_clip, view_volume, near_and_guard, out_view, out_clip):
+def vertex_outcodes(start, stop, vertices_clip, out_view, out_clip):
     """Cohen–Sutherland style outcodes of vertices ``[start, stop)``: one bit per plane that the
     vertex is outside of, for the view volume and for the near plane plus guard band.
 
     Each vertex is tested once, however many faces share it; faces then only combine bits."""
     for i in range(start, stop):
         x, y, z, w = vertices_clip[i, 0], vertices_clip[i, 1], vertices_clip[i, 2], vertices_clip[i, 3]
-        out_view[i] = _outside_bits(x, y, z, w, view_volume)
-        out_clip[i] = _outside_bits(x, y, z, w, near_and_guard)
+        out_view[i] = view_volume_bits(x, y, z, w)
+        out_clip[i] = near_and_guard_bits(x, y, z, w)
 
 
 @kernel
@@ -180,16 +187,7 @@ def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """``(m,) int8`` verdict per face: :data:`DRAW`, :data:`REJECT` or :data:`CLIP` (validated inputs)."""
     code_view = np.empty(len(vertices_clip), dtype=np.int32)
     code_clip = np.empty(len(vertices_clip), dtype=np.int32)
-    run_chunks(
-        vertex_outcodes,
-        len(vertices_clip),
-        VERTEX_CHUNK,
-        vertices_clip,
-        VIEW_VOLUME,
-        NEAR_AND_GUARD,
-        code_view,
-        code_clip,
-    )
+    run_chunks(vertex_outcodes, len(vertices_clip), VERTEX_CHUNK, vertices_clip, code_view, code_clip)
     verdict = np.empty(len(faces), dtype=np.int8)
     run_chunks(classify_faces, len(faces), FACE_CHUNK, faces, code_view, code_clip, verdict)
     return verdict

@@ -269,7 +269,9 @@ def shade_fragments(
     (deferred shading): a million-triangle mesh costs no more to light than the pixels it covers.
     """
     height, width = visibility.buffer.clipped_tri_id.shape
-    color = np.empty((height, width, 3), dtype=np.float64 if precise else np.float32)  # every kernel below writes every pixel
+    color = np.empty(
+        (height, width, 3), dtype=np.float64 if precise else np.float32
+    )  # every kernel below writes every pixel
     if mode in ("lambert", "gouraud"):
         shown = visible_faces(visibility, len(faces))
     if mode == "lambert":
