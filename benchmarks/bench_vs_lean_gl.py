@@ -174,7 +174,10 @@ def probe(kind: str) -> dict:
             "cpu_s": cpu_seconds(),
         }
     if kind == "rss":
-        raster_edu.render(raster_edu_scene("1.3M", "phong", 1024))
+        # The primitive, not the PLY file: trimesh's parser alone peaks above the renderer.
+        scene = raster_edu_scene("1.3M", "phong", 1024)
+        scene["mesh"] = {"primitive": "icosphere", "subdivisions": TRIANGLE_COUNTS["1.3M"]}
+        raster_edu.render(scene)
         # VmHWM, not getrusage: ru_maxrss survives exec and would report the parent's peak.
         status = Path("/proc/self/status").read_text()
         peak_kb = next(int(line.split()[1]) for line in status.splitlines() if line.startswith("VmHWM:"))
@@ -328,7 +331,7 @@ def main(argv=None) -> int:
     if not args.quick:
         startup(args.startup_runs)
         rss = run_probe("rss")
-        print(f"peak RSS, 1.3M-triangle phong render at 1024² (fresh process): {rss['peak_rss_mb']:.0f} MB")
+        print(f"peak RSS, 1.3M-triangle phong render at 1024² (fresh process, the icosphere primitive: no mesh file parsing): {rss['peak_rss_mb']:.0f} MB")
         one = run_probe("image-hash", NUMBA_NUM_THREADS="1")["sha256"]
         two = run_probe("image-hash", NUMBA_NUM_THREADS="2")["sha256"]
         print(
