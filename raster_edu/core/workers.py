@@ -125,6 +125,10 @@ def helper(function: Callable | None = None, *, inline: bool = False) -> Callabl
     """
     if function is None:
         return functools.partial(helper, inline=inline)
+    if inline:
+        # Numba inlines an njit function into each caller's IR; its Python build is the same
+        # dispatcher (an overload with inline="always" cost several times the compile time).
+        return njit(inline="always", **COMPILE_FLAGS)(function)
     python_build = njit(**COMPILE_FLAGS)(function)
 
     @functools.wraps(function)
@@ -135,6 +139,5 @@ def helper(function: Callable | None = None, *, inline: bool = False) -> Callabl
     def kernel_build(*args, **kwargs):
         return function
 
-    jit_options = {"no_cfunc_wrapper": True, "_nrt": False}
-    overload(call, jit_options=jit_options, inline="always" if inline else "never")(kernel_build)
+    overload(call, jit_options={"no_cfunc_wrapper": True, "_nrt": False})(kernel_build)
     return call
