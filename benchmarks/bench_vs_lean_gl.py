@@ -332,7 +332,8 @@ def main(argv=None) -> int:
         startup(args.startup_runs)
         rss = run_probe("rss")
         print(
-            f"peak RSS, 1.3M-triangle phong render at 1024² (fresh process, the icosphere primitive: no mesh file parsing): {rss['peak_rss_mb']:.0f} MB"
+            f"peak RSS, 1.3M-triangle phong render at 1024² (fresh process, the icosphere primitive): "
+            f"{rss['peak_rss_mb']:.0f} MB"
         )
         one = run_probe("image-hash", NUMBA_NUM_THREADS="1")["sha256"]
         two = run_probe("image-hash", NUMBA_NUM_THREADS="2")["sha256"]
