@@ -8,7 +8,7 @@ worked value and the rendered pixel are the same computation.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,7 +19,7 @@ from raster_edu.scene.transforms import transform_points
 from raster_edu.shade.shading import (
     Lighting,
     centroid_and_normal,
-    interpolate_vertex_colors,
+    face_blend,
     interpolated_point,
 )
 from raster_edu.teaching.explain import evaluate_point
@@ -66,7 +66,7 @@ def point_terms(setup: Setup, p: np.ndarray, n: np.ndarray, model: int | None = 
             f"lights: a worked example needs exactly one non-ambient light, got {len(lighting.lights)}"
         )
     if model is not None:
-        lighting = replace(lighting, model=model)
+        lighting = lighting._replace(model=model)  # Lighting is a NamedTuple
     p = np.asarray(p, dtype=np.float64)
     n = np.asarray(n, dtype=np.float64)
     traced = evaluate_point("point", p, n, lighting, setup.scene)
@@ -111,21 +111,12 @@ def face_modes(setup: Setup, f: int, bary) -> dict:
     g = setup.geometry
     bary = np.asarray(bary, dtype=np.float64)
     centroid, face_normal = (np.asarray(x) for x in centroid_and_normal(g.vertices_world, g.faces, f))
-    blended = np.zeros((1, 1, 3))
-    interpolate_vertex_colors(
-        0,
-        1,
-        np.full((1, 1), f, dtype=np.int32),
-        bary.reshape(1, 1, 3),
-        g.faces,
-        vertex_colors(setup),
-        blended,
-    )
+    blended = np.array(face_blend(vertex_colors(setup), g.faces, f, tuple(bary)))
     p, n = (np.asarray(x) for x in interpolated_point(g.vertices_world, g.normals_world, g.faces, f, bary))
     return {
         "point": p,
         "flat": point_terms(setup, centroid, face_normal)["color"],
-        "gouraud": blended[0, 0],
+        "gouraud": blended,
         "phong": point_terms(setup, p, n)["color"],
     }
 

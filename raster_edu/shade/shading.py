@@ -78,6 +78,13 @@ def _blend(values, a, b, c, bary):
 
 
 @helper(inline=True)
+def face_blend(values, faces, f, bary):
+    """Rows of 3 at the corners of face ``f`` blended with barycentric ``bary`` (a 3-tuple):
+    Gouraud's per-pixel colour from its vertex colours."""
+    return _blend(values, faces[f, 0], faces[f, 1], faces[f, 2], bary)
+
+
+@helper(inline=True)
 def interpolated_point(vertices, normals, faces, f, bary):
     """Position and renormalised normal at barycentric ``bary`` of face ``f`` (the Phong inputs).
 
@@ -186,9 +193,7 @@ def interpolate_vertex_colors(start, stop, visibility, faces, vertex_color, out)
                     visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
                 )
                 f = visibility.triangles.source[t]
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = _blend(
-                    vertex_color, faces[f, 0], faces[f, 1], faces[f, 2], w
-                )
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = face_blend(vertex_color, faces, f, w)
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
