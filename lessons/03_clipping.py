@@ -28,7 +28,7 @@ import numpy as np
 
 from raster_edu import render
 from raster_edu.raster import clipping
-from raster_edu.raster.rasterize import classify
+from raster_edu.raster.clipping import classify
 from raster_edu.render import transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.teaching.course import setup
