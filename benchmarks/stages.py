@@ -81,7 +81,7 @@ def stage_times(scene, repeats: int, clock=time.perf_counter) -> dict[str, float
             *geometry.shading_args(),
             lighting,
         )
-        timed("framebuffer", framebuffer, color, buffer.face_id, buffer.depth, scene)
+        timed("framebuffer", framebuffer, color, buffer, scene)
         timed("render", raster_edu.render, scene)
         if repeat == 0:  # the warm-up
             samples.clear()

@@ -178,7 +178,7 @@ stages = {
     "resolve and shade (per covered pixel)": lambda: shading.shade_fragments(
         "phong", visibility, *geometry.shading_args(), lighting
     ),
-    "framebuffer (per pixel)": lambda: framebuffer(color, buffer.face_id, buffer.depth, scene),
+    "framebuffer (per pixel)": lambda: framebuffer(color, buffer, scene),
 }
 for name, call in stages.items():
     print(f"{name:>60}: {milliseconds(call):7.2f} ms")

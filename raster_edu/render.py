@@ -86,28 +86,22 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     scene = apply_overrides(load_scene(scene), overrides)
     if scene.render["output"] == "ambient_occlusion":  # geometry only: the same for every method
         ao, fragments = occlusion_view(scene)
-        frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments.face_id, fragments.depth, scene)
+        frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
         check_one_model(scene)
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
         if scene.render["output"] in views.BUFFER_OUTPUTS:
             color = views.buffer_image(scene.render["output"], fragments)
-        frame = framebuffer(
-            color, fragments.face_id, fragments.depth, scene, clamp="no_clamp" not in mistakes
-        )
+        frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
         check_one_model(scene)
         color, _, fragments = path_trace(scene)
-        return split_objects(
-            framebuffer(color, fragments.face_id, fragments.depth, scene), *traced_face_tables(scene)
-        )
+        return split_objects(framebuffer(color, fragments, scene), *traced_face_tables(scene))
     if scene.render["method"] == "radiosity":
         color, fragments = radiosity_image(scene)
-        return split_objects(
-            framebuffer(color, fragments.face_id, fragments.depth, scene), *face_tables(scene)
-        )
+        return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
     check_one_material(scene)
     return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
 
@@ -135,12 +129,12 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     visibility = Visibility(buffer, triangles, window, options["interpolation"] == "perspective")
     if options["output"] in views.BUFFER_OUTPUTS:
         image = views.buffer_image(options["output"], resolve(visibility))
-        return framebuffer(image, buffer.face_id, buffer.depth, scene)
+        return framebuffer(image, buffer, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
     precise = options["tone_mapping"] != "none"  # float64 colour for the tone curve
     color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting, precise)
-    return framebuffer(color, buffer.face_id, buffer.depth, scene, clamp=clamp)
+    return framebuffer(color, buffer, scene, clamp=clamp)
 
 
 def check_one_material(scene: Scene) -> None:
@@ -294,15 +288,16 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     return np.power(linear, 1.0 / gamma)
 
 
-def framebuffer(
-    color: np.ndarray, face_id: np.ndarray, depth: np.ndarray, scene: Scene, clamp: bool = True
-) -> Frame:
-    """The Frame of shaded ``(H, W, 3)`` colours and the rasterizer's ``(H, W)`` face ids and
-    depth: tone mapping (views of light only), the background where nothing was drawn, then
-    gamma (views of light only; the background is linear too). The depth view shows the whole
-    depth buffer, so it gets no background.
+def framebuffer(color: np.ndarray, fragments, scene: Scene, clamp: bool = True) -> Frame:
+    """The Frame of shaded ``(H, W, 3)`` colours and what the rasterizer found: ``fragments`` is
+    any record with ``face_id`` and ``depth`` (H, W) arrays — a
+    :class:`raster_edu.raster.coverage.VisibilityBuffer` or a
+    :class:`raster_edu.raster.rasterize.Fragments`. Tone mapping (views of light only), the
+    background where nothing was drawn, then gamma (views of light only; the background is
+    linear too). The depth view shows the whole depth buffer, so it gets no background.
 
     ``clamp=False`` is the ``no_clamp`` mistake: values outside [0, 1] stay in the frame."""
+    face_id, depth = fragments.face_id, fragments.depth
     output = scene.render["output"]
     is_light = output not in views.DATA_OUTPUTS
     if is_light:

@@ -327,7 +327,7 @@ def _final(linear: np.ndarray, face: int, scene: Scene) -> list:
     run on a one-pixel frame (tone mapping, background where ``face`` is −1, clamp, gamma)."""
     one_pixel = Fragments(np.full((1, 1), face, dtype=np.int32), np.ones((1, 1)), np.zeros((1, 1, 3)))
     color = np.asarray(linear, dtype=np.float64).reshape(1, 1, 3)
-    return framebuffer(color, one_pixel.face_id, one_pixel.depth, scene).color[0, 0].tolist()
+    return framebuffer(color, one_pixel, scene).color[0, 0].tolist()
 
 
 def _framebuffer_steps(scene: Scene) -> str:

@@ -94,7 +94,7 @@ def _ray(index: int, row: np.ndarray) -> dict:
 def explain_ray(scene: Scene, col: int, row: int) -> RayExplanation:
     """The ray tree of image pixel ``(col, row)`` (row 0 = top) of a validated scene."""
     log, traced, fragments = trace_pixel(scene, col, row)
-    frame = framebuffer(traced, fragments.face_id, fragments.depth, scene)
+    frame = framebuffer(traced, fragments, scene)
     rays = [_ray(i, r) for i, r in enumerate(log)]
     face = int(fragments.face_id[0, 0])
     data = {
