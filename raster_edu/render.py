@@ -132,8 +132,7 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
         return framebuffer(image, buffer, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
-    precise = options["tone_mapping"] != "none"  # float64 colour for the tone curve
-    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting, precise)
+    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
     return framebuffer(color, buffer, scene, clamp=clamp)
 
 

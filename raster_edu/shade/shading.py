@@ -263,20 +263,18 @@ def shade_fragments(
     normals_world: np.ndarray,
     faces: np.ndarray,
     lighting: Lighting,
-    precise: bool = False,
 ) -> np.ndarray:
-    """Colour every pixel that shows a triangle in shading ``mode``; returns ``(H, W, 3)`` (0
-    elsewhere). The lighting runs in float64; the colour is stored in float32, the precision of
-    the frame (rounding commutes with the clamp to [0, 1] that follows). Colour that tone mapping
-    compresses before the clamp needs ``precise=True``: float64.
+    """Colour every pixel that shows a triangle in shading ``mode``; returns ``(H, W, 3) float64``
+    (0 elsewhere).
 
     Only faces and vertices that some pixel shows are lit, and each pixel is resolved once
     (deferred shading): a million-triangle mesh costs no more to light than the pixels it covers.
+    The colour stays float64, the dtype of the per-point colours of flat and Gouraud shading: a
+    float32 image would compile the lighting kernel a second time (1.6 s of the first compile)
+    to save ~2 ms a frame.
     """
     height, width = visibility.buffer.clipped_tri_id.shape
-    color = np.empty(
-        (height, width, 3), dtype=np.float64 if precise else np.float32
-    )  # every kernel below writes every pixel
+    color = np.empty((height, width, 3))  # every kernel below writes every pixel
     if mode in ("lambert", "gouraud"):
         shown = visible_faces(visibility, len(faces))
     if mode == "lambert":
