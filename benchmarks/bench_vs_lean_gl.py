@@ -142,6 +142,15 @@ def cpu_seconds() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
+def primitive_scene(label: str, mode: str, size: int) -> dict:
+    """The benchmark scene with the icosphere built by raster_edu instead of read from a PLY file:
+    the probes measure the renderer, not trimesh's import and parser (whose peak memory alone
+    is above the renderer's)."""
+    scene = raster_edu_scene(label, mode, size)
+    scene["mesh"] = {"primitive": "icosphere", "subdivisions": TRIANGLE_COUNTS[label]}
+    return scene
+
+
 def probe(kind: str) -> dict:
     start = time.perf_counter()
     import raster_edu
@@ -156,14 +165,14 @@ def probe(kind: str) -> dict:
                 {},
                 {"rasterizer": "scanline", "interpolation": "affine", "cull_backfaces": True, "gamma": 2.2},
             ):
-                raster_edu.render(raster_edu_scene("20k", mode, 64), **extra)
-        clipped = raster_edu_scene("20k", "phong", 64)
+                raster_edu.render(primitive_scene("20k", mode, 64), **extra)
+        clipped = primitive_scene("20k", "phong", 64)
         clipped["camera"].update(eye=[0.0, 0.0, 1.05], near=0.2, projection="orthographic")
         raster_edu.render(clipped, gamma="srgb")
-        raster_edu.render(raster_edu_scene("20k", "phong", 64), shadows=True)
+        raster_edu.render(primitive_scene("20k", "phong", 64), shadows=True)
         return {"import_s": imported - start, "total_s": time.perf_counter() - start, "cpu_s": cpu_seconds()}
     if kind == "warm":
-        raster_edu.render(raster_edu_scene("20k", "phong", 1024))
+        raster_edu.render(primitive_scene("20k", "phong", 1024))
         total = time.perf_counter() - start
         hashing = time.perf_counter()
         raster_edu.core.jit_cache.source_hash()
@@ -174,10 +183,7 @@ def probe(kind: str) -> dict:
             "cpu_s": cpu_seconds(),
         }
     if kind == "rss":
-        # The primitive, not the PLY file: trimesh's parser alone peaks above the renderer.
-        scene = raster_edu_scene("1.3M", "phong", 1024)
-        scene["mesh"] = {"primitive": "icosphere", "subdivisions": TRIANGLE_COUNTS["1.3M"]}
-        raster_edu.render(scene)
+        raster_edu.render(primitive_scene("1.3M", "phong", 1024))
         # VmHWM, not getrusage: ru_maxrss survives exec and would report the parent's peak.
         status = Path("/proc/self/status").read_text()
         peak_kb = next(int(line.split()[1]) for line in status.splitlines() if line.startswith("VmHWM:"))
@@ -185,7 +191,7 @@ def probe(kind: str) -> dict:
     if kind == "image-hash":
         digest = hashlib.sha256()
         for mode in MODES:
-            frame = raster_edu.render(raster_edu_scene("320k", mode, 512))
+            frame = raster_edu.render(primitive_scene("320k", mode, 512))
             for array in (frame.color, frame.depth, frame.face_id):
                 digest.update(np.ascontiguousarray(array).tobytes())
         return {"sha256": digest.hexdigest()[:16]}
