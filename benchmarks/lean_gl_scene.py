@@ -27,7 +27,7 @@ EYE, TARGET, UP = (0.0, 0.0, 3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0)
 FOV_Y, NEAR, FAR = 45.0, 0.1, 100.0
 LIGHT_POSITION, LIGHT_COLOR = (2.0, 2.0, 3.0), (1.0, 1.0, 1.0)
 BASE_COLOR, KA, KD, KS, SHININESS, AMBIENT = (0.8, 0.3, 0.2), 0.1, 0.7, 0.5, 32.0, 1.0
-RASTER_EDU_MODE = {"flat": "lambert", "gouraud": "gouraud", "phong": "phong"}
+RASTER_EDU_MODE = {"flat": "flat", "gouraud": "gouraud", "phong": "phong"}
 
 
 @functools.lru_cache(maxsize=4)

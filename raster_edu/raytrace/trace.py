@@ -58,7 +58,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
         k,
         int(render["max_depth"]),
         FRESNEL_EXACT if render["fresnel"] == "exact" else FRESNEL_SCHLICK,
-        render["shading"] == "lambert",
+        render["shading"] == "flat",
         output in (OUT_COLOR, OUT_RADIANCE),  # a term or normal view shows the first hit only
         np.asarray(scene.image["background"], dtype=np.float64),
         ROW_CHUNK,

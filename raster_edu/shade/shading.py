@@ -275,9 +275,9 @@ def shade_fragments(
     """
     height, width = visibility.buffer.clipped_tri_id.shape
     color = np.empty((height, width, 3))  # every kernel below writes every pixel
-    if mode in ("lambert", "gouraud"):
+    if mode in ("flat", "gouraud"):
         shown = visible_faces(visibility, len(faces))
-    if mode == "lambert":
+    if mode == "flat":
         ids = np.flatnonzero(shown).astype(np.int32)
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
