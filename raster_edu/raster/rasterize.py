@@ -19,12 +19,27 @@ import numpy as np
 
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import Bins, bin_triangles
-from raster_edu.raster.clipping import clip_mesh
+from raster_edu.raster.clipping import classify, clip_mesh
 from raster_edu.raster.coverage import VisibilityBuffer, coverage_and_depth
 from raster_edu.raster.edges import HALF, SUBPIXEL, WindowVertices, edge_value, window_coordinates
 from raster_edu.raster.setup import Triangles, setup_triangles
 from raster_edu.scene.choices import INTERPOLATIONS, RASTERIZERS
 from raster_edu.scene.validation import as_number, check_image_size
+
+# classify (raster_edu.raster.clipping) is the clip stage's verdict per face; lessons and plots
+# reach it here, beside the other stages.
+__all__ = [
+    "Fragments",
+    "ROW_CHUNK",
+    "Visibility",
+    "check_clip_input",
+    "classify",
+    "rasterize",
+    "resolve",
+    "resolve_rows",
+    "source_weights",
+    "visible_surfaces",
+]
 
 ROW_CHUNK = 32  # image rows per unit of parallel work (each call of a kernel costs ~20 µs)
 # The largest clip coordinate accepted: float32's range, the precision of a GPU vertex stage.
