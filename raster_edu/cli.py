@@ -150,7 +150,7 @@ def cmd_example(args) -> None:
 def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", help="override [render] model (reflection model)")
-    parser.add_argument("--method", choices=METHODS, help="override [render] method: raster or raytrace")
+    parser.add_argument("--method", choices=METHODS, help=f"override [render] method: {', '.join(METHODS)}")
     parser.add_argument("--size", metavar="WxH", help="override the image size, e.g. 512x512")
     parser.add_argument(
         "--output",
