@@ -60,6 +60,26 @@ def compare(
     gives every model the highlight parameter whose lobe is as wide as the scene's own
     (:func:`raster_edu.teaching.matching.switch_model`); each panel names its value and the figure says how
     they were matched. ``overrides`` are render's (``width=128``).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    vary : str, default "shading"
+        What changes from panel to panel.
+    values : sequence, optional
+        Its values (default for ``shading``: lambert, gouraud, phong; for ``model``: every model).
+    differences : bool, default False
+        Add the row of signed luminance differences.
+    match : bool, default False
+        Match highlight widths across models (``vary="model"`` only).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     if values is None:
@@ -124,7 +144,24 @@ def _difference_row(figure: Figure, axes, images, values) -> None:
 
 def image_grid(images, titles=None, cell: float = 3.0, suptitle: str | None = None) -> Figure:
     """Images in rows and columns: ``images[r][c]`` is an ``(H, W, 3)`` or ``(H, W)`` array
-    (or None for an empty cell), ``titles[r][c]`` its title."""
+    (or None for an empty cell), ``titles[r][c]`` its title.
+
+    Parameters
+    ----------
+    images : sequence of sequences of (H, W, 3) or (H, W) ndarray or None
+        The rows of images.
+    titles : sequence of sequences of str, optional
+        A title per image.
+    cell : float, default 3.0
+        The width of one cell in inches.
+    suptitle : str, optional
+        A title over the whole grid.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     rows, cols = len(images), max(len(row) for row in images)
     wrapped = [[_wrapped(title, cell) for title in row] for row in titles] if titles else None
     # Room for the tallest title of each row (about 0.2 inch a line) and for the suptitle.
@@ -163,6 +200,18 @@ def render_component(scene, component: str) -> np.ndarray:
 
     The renderer's own ``output`` view (:mod:`raster_edu.shade.views`): the term alone, evaluated
     where the shading mode evaluates the lighting, clamped to [0, 1] only in the framebuffer.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    component : str
+        ``"ambient"``, ``"diffuse"``, ``"specular"`` or ``"color"``.
+
+    Returns
+    -------
+    (H, W, 3) float32 ndarray
+        The term's image, row 0 at the top.
     """
     if component != "color" and component not in COMPONENTS:
         raise ValueError(f"component: {component!r} is not one of color, {', '.join(COMPONENTS)}")
@@ -170,7 +219,22 @@ def render_component(scene, component: str) -> np.ndarray:
 
 
 def component_grid(scene, shadings=("phong",), **overrides) -> Figure:
-    """ambient | diffuse | specular | total, one row per shading mode."""
+    """ambient | diffuse | specular | total, one row per shading mode.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    shadings : sequence of str, default ("phong",)
+        One row per shading mode.
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     names = [*COMPONENTS, "color"]
     images, titles = [], []
@@ -182,7 +246,20 @@ def component_grid(scene, shadings=("phong",), **overrides) -> Figure:
 
 
 def light_grid(scene, **overrides) -> Figure:
-    """Each light alone (with the ambient light) and all together: lights add up."""
+    """Each light alone (with the ambient light) and all together: lights add up.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     ambient = [light for light in scene.lights if light["type"] == "ambient"]
     others = [light for light in scene.lights if light["type"] != "ambient"]
@@ -197,7 +274,28 @@ def light_grid(scene, **overrides) -> Figure:
 
 def sweep_grid(scene, key: str, values, rows: str = "model", row_values=None, **overrides) -> Figure:
     """One row per value of ``rows`` (default: the reflection model), one column per value of
-    ``key`` — e.g. shininess or roughness sweeps for Phong and Blinn-Phong."""
+    ``key`` — e.g. shininess or roughness sweeps for Phong and Blinn-Phong.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    key : str
+        The scene key swept across the columns (``"material.shininess"``).
+    values : sequence
+        Its values.
+    rows : str, default "model"
+        The key that changes from row to row.
+    row_values : sequence, optional
+        Its values (default: Phong and Blinn-Phong for ``model``).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     row_values = list(row_values or [scene.render["model"]])
     images, titles = [], []
@@ -210,7 +308,15 @@ def sweep_grid(scene, key: str, values, rows: str = "model", row_values=None, **
 
 def tessellation_errors(scene, subdivisions=range(0, 6)) -> dict:
     """Mean absolute error of flat and Gouraud shading against Phong on icospheres of growing
-    triangle count. Returns ``{"triangles": [...], "flat": [...], "gouraud": [...]}``."""
+    triangle count. Returns ``{"triangles": [...], "flat": [...], "gouraud": [...]}``.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    subdivisions : iterable of int, default range(0, 6)
+        Icosphere subdivision levels.
+    """
     scene = load_scene(scene)
     result: dict = {"triangles": [], "flat": [], "gouraud": []}
     for level in tqdm(list(subdivisions), desc="tessellation", leave=False):
@@ -225,7 +331,22 @@ def tessellation_errors(scene, subdivisions=range(0, 6)) -> dict:
 
 
 def tessellation_sweep(scene, subdivisions=range(0, 6), **overrides) -> Figure:
-    """The error of flat and Gouraud against Phong as the triangle count grows (log-log)."""
+    """The error of flat and Gouraud against Phong as the triangle count grows (log-log).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    subdivisions : iterable of int, default range(0, 6)
+        Icosphere subdivision levels.
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     errors = tessellation_errors(apply_overrides(load_scene(scene), overrides), subdivisions)
     figure = Figure(figsize=(5.5, 4), layout="constrained")
     ax = figure.subplots()
@@ -250,6 +371,19 @@ def brdf_lobe(
 
     Returns ``(angles, values)``: outgoing angles from the normal in radians, in ``[−π/2, π/2]``
     (positive on the mirror side), for light arriving ``incidence_deg`` from the normal.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    model : str
+        A reflection model's name.
+    incidence_deg : float, default 45.0
+        The light's angle from the normal.
+    samples : int, default 361
+        Outgoing angles sampled.
+    part : str, default "both"
+        ``"both"``, ``"diffuse"`` or ``"specular"``: which term to trace.
     """
     if part not in LOBE_PARTS:
         raise ValueError(f"brdf_lobe.part: {part!r} is not one of {', '.join(LOBE_PARTS)}")
@@ -274,7 +408,26 @@ def brdf_figure(
 ) -> Figure:
     """For each model: its lobe (polar, plane of incidence; ``part`` as in :func:`brdf_lobe`)
     above its render of the scene. All lobes share one radial scale, so their sizes compare; the
-    angle ticks read degrees from the normal on either side (the light's side to the left)."""
+    angle ticks read degrees from the normal on either side (the light's side to the left).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    models : sequence of str, default ("phong", "blinn-phong")
+        One column per reflection model.
+    incidence_deg : float, default 45.0
+        The light's angle from the normal for the lobes.
+    part : str, default "specular"
+        Which term the lobes show (as for :func:`brdf_lobe`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     lobes = [brdf_lobe(scene, model, incidence_deg, part=part) for model in models]
     top = max(float(values.max()) for _, values in lobes) * 1.05 or 1.0
@@ -309,6 +462,20 @@ def albedo_figure(entries, angles_deg=range(0, 90, 5), **albedo_options) -> Figu
     :func:`raster_edu.teaching.energy.directional_albedo`'s ``total`` (``albedo_options`` go to it, e.g.
     ``n_theta=64``). The dashed line at 1 is energy conservation: a curve above it reflects more
     than arrives.
+
+    Parameters
+    ----------
+    entries : sequence of (str, str, dict)
+        ``(label, model, material)`` per curve.
+    angles_deg : iterable of float, default range(0, 90, 5)
+        The light's angles from the normal.
+    **albedo_options
+        Passed to :func:`raster_edu.teaching.energy.directional_albedo`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     angles = [float(a) for a in angles_deg]
     figure = Figure(figsize=(6.4, 5.2), layout="constrained")
@@ -331,6 +498,20 @@ def coverage_figure(scene, title: str | None = None, **overrides) -> Figure:
 
     Centres that lie exactly on an edge (an edge function of 0: the ties of the top-left rule)
     are ringed in red; each still belongs to exactly one triangle.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    title : str, optional
+        The figure's title.
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     scene = apply_overrides(load_scene(scene), overrides)
     width, height = scene.size
@@ -386,7 +567,20 @@ def clipping_top_view(scene, **overrides) -> Figure:
     """The scene's triangles seen from above in view space (the camera at the origin looking
     along −z, drawn upwards): faces drawn whole, faces rejected, and the pieces the clipper keeps
     of the faces it cuts, with the view volume's sides, the guard band and the near plane. Two
-    panels: the whole mesh, and a close-up of the eye (where the near plane cuts)."""
+    panels: the whole mesh, and a close-up of the eye (where the near plane cuts).
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     geometry = transform_mesh(scene)
     projection = scene.projection_matrix()
@@ -445,7 +639,20 @@ def clipping_top_view(scene, **overrides) -> Figure:
 def normals_figure(scene, **overrides) -> Figure:
     """The unit normals Phong shading uses at each pixel as colours, ``(N + 1)/2`` (x → red,
     y → green, z → blue), beside a key: the colour of every direction of the hemisphere that
-    faces the camera (+z), seen from the camera."""
+    faces the camera (+z), seen from the camera.
+
+    Parameters
+    ----------
+    scene : Scene, dict, str or os.PathLike
+        The scene (as for :func:`raster_edu.render`).
+    **overrides
+        Render overrides for every panel (``width=128``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     scene = apply_overrides(load_scene(scene), overrides)
     image = render(
         scene.with_values({"render.shading": "phong", "image.background": [0.0, 0.0, 0.0]}), output="normals"
@@ -468,7 +675,20 @@ def normals_figure(scene, **overrides) -> Figure:
 
 
 def buffers_figure(frame, title: str = "") -> Figure:
-    """A frame's colour, depth buffer and face-id buffer side by side."""
+    """A frame's colour, depth buffer and face-id buffer side by side.
+
+    Parameters
+    ----------
+    frame : Frame
+        A rendered frame (:func:`raster_edu.render`).
+    title : str, optional
+        The colour panel's title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
+    """
     depth = np.where(frame.face_id >= 0, frame.depth, np.nan)
     figure = Figure(figsize=(10, 3.6), layout="constrained")
     axes = figure.subplots(1, 3)
@@ -541,6 +761,15 @@ def save_figure(figure: Figure, path: str | os.PathLike, dpi: int = 100) -> None
     """Write a figure atomically (no partial file if saving fails).
 
     ``dpi`` is at most 1200: beyond that a figure of a few inches needs gigabytes of pixels.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+        The figure to write.
+    path : str or os.PathLike
+        The file; its extension picks the format (PNG, PDF, SVG, ...).
+    dpi : int, default 100
+        Resolution in dots per inch.
     """
     fmt = os.path.splitext(os.fspath(path))[1].lstrip(".").lower() or "png"
     formats = figure.canvas.get_supported_filetypes()
@@ -558,6 +787,18 @@ def annotated_render(panels, title: str | None = None) -> Figure:
     ``(H, W, 3)`` (row 0 = top), ``points_xy`` is ``(k, 2)`` image coordinates (column, row, as
     :meth:`matplotlib.axes.Axes.imshow` places pixel centres on integers) and ``labels`` the ``k``
     texts written beside the markers (for example a vertex name and its worked value).
+
+    Parameters
+    ----------
+    panels : sequence of ((H, W, 3) ndarray, (k, 2) ndarray, sequence of str, str)
+        ``(image, points_xy, labels, panel_title)`` per panel.
+    title : str, optional
+        A title over the panels.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure (attached to no window; save it with :func:`save_figure`).
     """
     panels = list(panels)
     if not panels:
