@@ -1,6 +1,7 @@
 """``render()``: the whole pipeline, top to bottom.
 
-mesh → model/view/projection → clip → rasterize (z-buffer) → shade → framebuffer
+mesh → model/view/projection → clip → window coordinates → triangle setup → binning →
+coverage and depth (visibility buffer) → resolve and shade → framebuffer
 """
 
 from __future__ import annotations
@@ -8,16 +9,20 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from raster_edu.core.errors import SceneError
 from raster_edu.core.images import png_bytes
 from raster_edu.core.mistakes import check_mistakes
-from raster_edu.core.workers import run_chunks
+from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.gi.occlusion import occlusion_view
 from raster_edu.gi.pathtrace import path_trace
 from raster_edu.gi.radiosity import radiosity_image
-from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.raster.binning import bin_triangles
+from raster_edu.raster.clipping import clip_mesh
+from raster_edu.raster.coverage import coverage_and_depth
+from raster_edu.raster.edges import window_coordinates
+from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, resolve
+from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_faces
 from raster_edu.raytrace.world import scene_objects
@@ -29,7 +34,7 @@ from raster_edu.shade import views
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
 from raster_edu.shade.microfacet import metallic_material
 from raster_edu.shade.reflection import MODELS, material_params
-from raster_edu.shade.shading import ROW_CHUNK, Lighting, shade_fragments
+from raster_edu.shade.shading import Lighting, shade_fragments
 from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 
 RENDER_OVERRIDES = (
@@ -140,26 +145,35 @@ def render(scene, mistakes=(), **overrides) -> Frame:
 
 def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     """The rasterizer's pipeline with local lighting (``render.method = "raster"``)."""
+    options = scene.render
+    width, height = scene.size
     geometry = transform_mesh(scene, renormalize="unnormalized_normals" not in mistakes)
     budget.check_raster_work(geometry.vertices_clip, geometry.faces, *scene.size)
-    fragments = rasterize(
-        geometry.vertices_clip,
-        geometry.faces,
-        *scene.size,
-        rasterizer=scene.render["rasterizer"],
-        interpolation=scene.render["interpolation"],
-        cull_backfaces=scene.render["cull_backfaces"],
+    # The scene's mesh was validated when it was built, and transform_mesh checked the clip
+    # coordinates: no need for rasterize()'s checks of arbitrary input.
+    clipped = clip_mesh(geometry.vertices_clip, geometry.faces)
+    window = window_coordinates(clipped.vertices_clip, width, height, "no_divide_by_w" not in mistakes)
+    triangles = setup_triangles(clipped, window, width, height, options["cull_backfaces"])
+    bins = bin_triangles(triangles, height)
+    buffer = coverage_and_depth(
+        triangles,
+        bins,
+        window,
+        width,
+        height,
+        scanline=options["rasterizer"] == "scanline",
         depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
-        divide_by_w="no_divide_by_w" not in mistakes,
     )
-    if fragments.face_id.max(initial=-1) < 0:
+    if buffer.face_id.max(initial=-1) < 0:
         check_depth_range(geometry.vertices_clip)
-    if scene.render["output"] in views.BUFFER_OUTPUTS:
-        return framebuffer(views.buffer_image(scene.render["output"], fragments), fragments, scene)
+    visibility = Visibility(buffer, triangles, window, options["interpolation"] == "perspective")
+    if options["output"] in views.BUFFER_OUTPUTS:
+        image = views.buffer_image(options["output"], resolve(visibility))
+        return framebuffer(image, buffer, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
-    color = shade_fragments(scene.render["shading"], fragments, *geometry.shading_args(), lighting)
-    return framebuffer(color, fragments, scene, clamp=clamp)
+    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
+    return framebuffer(color, buffer, scene, clamp=clamp)
 
 
 def check_one_material(scene: Scene) -> None:
@@ -177,8 +191,11 @@ def check_one_material(scene: Scene) -> None:
 
 def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """``(object_of_face, local_face)`` for the rasterizer's face ids: the objects' faces merged
-    in object order (:meth:`Scene.build_mesh`)."""
+    in object order (:meth:`Scene.build_mesh`); ``(None, None)`` for one object, whose face ids
+    need no translation (two full-frame passes saved)."""
     counts = scene.object_face_counts()
+    if len(counts) == 1:
+        return None, None
     owner = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     return owner, (np.arange(counts.sum()) - np.repeat(starts, counts)).astype(np.int32)
@@ -191,6 +208,8 @@ def traced_face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
 
 def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarray) -> Frame:
     """The frame with ``face_id`` counted within each object and ``object_id`` filled in."""
+    if object_of_face is None:  # one object: its face ids are the frame's, its id is 0
+        return Frame(frame.color, frame.depth, frame.face_id, np.minimum(frame.face_id, 0))
     drawn = frame.face_id >= 0
     ids = frame.face_id[drawn]
     object_id = np.full(frame.face_id.shape, -1, dtype=np.int32)
@@ -254,7 +273,7 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
         normals_world = transform_normals(normal_matrix(model), mesh.normals)
     else:  # the unnormalized-normals mistake
         normals_world = mesh.normals @ normal_matrix(model).T
-    if not np.all(np.isfinite(vertices_clip)):
+    if not np.isfinite(vertices_clip.sum()):  # one pass: a NaN or inf anywhere makes the sum so
         # Scene values are bounded (raster_edu.scene.validation.MAX_MAGNITUDE), so this takes an extreme
         # mix of them, e.g. a narrow field of view on a far, scaled-up mesh.
         raise SceneError(
@@ -319,31 +338,50 @@ def encode_gamma(linear: np.ndarray, gamma) -> np.ndarray:
     return np.power(linear, 1.0 / gamma)
 
 
-def framebuffer(color: np.ndarray, fragments: Fragments, scene: Scene, clamp: bool = True) -> Frame:
-    """Tone mapping (views of light only), the background where nothing was drawn, then gamma
-    (views of light only; the background is linear too). The depth view shows the whole depth
-    buffer, so it gets no background.
+def framebuffer(color: np.ndarray, fragments, scene: Scene, clamp: bool = True) -> Frame:
+    """The Frame of shaded ``(H, W, 3)`` colours and what the rasterizer found: ``fragments`` is
+    any record with ``face_id`` and ``depth`` (H, W) arrays — a
+    :class:`raster_edu.raster.coverage.VisibilityBuffer` or a
+    :class:`raster_edu.raster.rasterize.Fragments`. Tone mapping (views of light only), the
+    background where nothing was drawn, then gamma (views of light only; the background is
+    linear too). The depth view shows the whole depth buffer, so it gets no background.
 
     ``clamp=False`` is the ``no_clamp`` mistake: values outside [0, 1] stay in the frame."""
+    face_id, depth = fragments.face_id, fragments.depth
     output = scene.render["output"]
     is_light = output not in views.DATA_OUTPUTS
     if is_light:
         color = views.tone_map(color, scene.render["tone_mapping"])
-    drawn = fragments.face_id if output != "depth" else np.zeros_like(fragments.face_id)
     linear = np.empty(color.shape, dtype=np.float32)
+    depth_frame = np.empty(depth.shape, dtype=np.float32)
     background = np.asarray(scene.image["background"], dtype=np.float64)
-    run_chunks(_background_and_clamp, len(color), ROW_CHUNK, color, drawn, background, clamp, linear)
+    with_background = output != "depth"
+    run_chunks(
+        _frame_rows,
+        len(color),
+        ROW_CHUNK,
+        color,
+        face_id,
+        depth,
+        background,
+        with_background,
+        clamp,
+        linear,
+        depth_frame,
+    )
     color = encode_gamma(linear, scene.render["gamma"]) if is_light else linear
-    return Frame(color.astype(np.float32, copy=False), fragments.depth.astype(np.float32), fragments.face_id)
+    return Frame(color.astype(np.float32, copy=False), depth_frame, face_id)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
-def _background_and_clamp(start, stop, color, face_id, background, clamp, out):
-    """Rows ``[start, stop)`` of the linear frame: the background where ``face_id`` is −1, else the
-    colour clamped to [0, 1] (unless ``clamp`` is off), as float32 — one pass instead of numpy's
-    where, clip and astype."""
+@kernel
+def _frame_rows(start, stop, color, face_id, depth, background, with_background, clamp, out_color, out_depth):
+    """Image rows ``[start, stop)`` of the frame: the background where ``face_id`` is −1 (if
+    ``with_background``), else the colour clamped to [0, 1] (unless ``clamp`` is off), as
+    float32, and the depth as float32 — one pass instead of numpy's where, clip and astype."""
     for row in range(start, stop):
         for col in range(color.shape[1]):
+            out_depth[row, col] = depth[row, col]
+            drawn = face_id[row, col] >= 0 or not with_background
             for c in range(3):
-                value = color[row, col, c] if face_id[row, col] >= 0 else background[c]
-                out[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value
+                value = color[row, col, c] if drawn else background[c]
+                out_color[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value

@@ -21,6 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 # where an index is most likely to go wrong.
 SUBSET = [
     "tests/test_rasterize.py",
+    "tests/test_reference_stages.py",
     "tests/test_render.py::test_shading_modes_match_the_numpy_reference",
     "tests/test_render.py::test_camera_inside_the_view_of_a_big_floor_clips_at_the_near_plane",
     "tests/test_render.py::test_head_on_and_45_degree_directional_light",
@@ -50,9 +51,9 @@ def test_boundscheck_is_in_force(tmp_path):
     # The switch itself, on one of the package's own kernels: the depth test called for a window
     # row outside the image raises instead of writing past the buffer.
     probe = (
-        "import numpy as np\nfrom raster_edu.raster.rasterize import _depth_test\n"
+        "import numpy as np\nfrom raster_edu.raster.coverage import depth_test\n"
         "depth, tri = np.ones((4, 4)), np.full((4, 4), -1, dtype=np.int32)\n"
-        "try:\n    _depth_test(0, 1, 1, 1, 3, 0.5, 0.5, 0.5, -10, 2, 4, depth, tri)\n"
+        "try:\n    depth_test(0, 1, 1, 1, 3, 0.5, 0.5, 0.5, -10, 2, 4, depth, tri)\n"
         "except IndexError:\n    print('checked')\n"
     )
     result = subprocess.run(

@@ -23,7 +23,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from raster_edu.gi.patches import Patches
-from raster_edu.raster.rasterize import rasterize
+from raster_edu.raster.rasterize import visible_surfaces
 from raster_edu.scene.transforms import look_at, perspective
 
 
@@ -61,7 +61,7 @@ def hemicube_views(patches: Patches, i: int, resolution: int, near: float, far: 
     views = []
     for forward, up in ((normal, b), (t, normal), (-t, normal), (b, normal), (-b, normal)):
         clip = points @ (projection @ look_at(centre, centre + forward, up)).T
-        views.append(rasterize(clip, patches.faces, resolution, resolution).face_id)
+        views.append(visible_surfaces(clip, patches.faces, resolution, resolution).buffer.face_id)
     return views
 
 

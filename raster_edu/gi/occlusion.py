@@ -24,9 +24,8 @@ measures describe the same pixels whatever ``render.method`` drew the frame.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from raster_edu.core.workers import run_chunks
+from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.gi.pathtrace import cosine_direction
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
@@ -70,7 +69,7 @@ def visible_points(scene: Scene) -> tuple[np.ndarray, np.ndarray, Fragments]:
     return world[..., :3] / world[..., 3:], normals, fragments
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def _ao_rows(start, stop, world, points, normals, drawn, samples, distance, offset, out, stacks):
     """Rows ``[start, stop)`` of the ray-traced AO: the share of ``samples`` cosine-weighted rays
     that travel ``distance`` without meeting a surface."""
@@ -127,7 +126,7 @@ def occlusion_view(scene: Scene, samples: int | None = None, distance: float | N
     return out, fragments
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def _ssao_rows(start, stop, clip_from_world, points, normals, drawn, depth, samples, distance, out):
     """Rows ``[start, stop)`` of screen-space AO: sample points in the cosine-weighted hemisphere
     (at a spread of radii up to ``distance``) compared with the depth buffer."""

@@ -29,10 +29,9 @@ same on every run and for any thread count. Alongside the mean, each pixel's sta
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from tqdm.auto import tqdm
 
-from raster_edu.core.workers import helper, run_chunks
+from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, window_depth
@@ -74,7 +73,7 @@ def brdf_cosine(model, material, n, l, v):
     )
 
 
-@helper(_nrt=False)
+@helper
 def emitter_sample(world, emitters, u0, u1, u2, p, stack):
     """Next-event estimation towards the emissive triangles: ``(l, radiance, pdf_solid_angle)``
     of one point chosen by power, or a zero pdf when it is hidden or faces away."""
@@ -112,7 +111,7 @@ def emitter_sample(world, emitters, u0, u1, u2, p, stack):
     return l, (emission[row, 0], emission[row, 1], emission[row, 2]), pdf_area * distance2 / cos_light
 
 
-@helper(_nrt=False)
+@helper
 def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack):
     """The radiance one path from the eye brings back, and its first hit ``(rgb, face, t, u, v)``."""
     model = lighting[0]
@@ -182,7 +181,7 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
     return total, first[0], first[1], first[2], first[3]
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def path_rows(start, stop, row0, camera, world, lighting, emitters, k, flat, out, scratch):
     """Image rows ``[row0 + start, row0 + stop)``: each pixel's mean radiance over ``k × k``
     stratified paths, its squared standard error, and the centre ray's depth, face and

@@ -29,9 +29,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from tqdm.auto import tqdm
 
+from raster_edu.core.workers import helper
 from raster_edu.gi.hemicube import form_factors
 from raster_edu.gi.patches import Patches, make_patches
 from raster_edu.raster.rasterize import Fragments, rasterize
@@ -105,7 +105,7 @@ def residual(form: np.ndarray, patches: Patches, radiance: np.ndarray) -> float:
     return float(np.abs(patches.emission + patches.reflectance * (form @ radiance) - radiance).max())
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+@helper
 def _gauss_seidel_sweep(form, emission, reflectance, radiance):
     """One in-place sweep ``L_i ← E_i + ρ_i Σ_j F_ij L_j`` in patch order; the largest change."""
     change = 0.0
@@ -140,7 +140,7 @@ def gauss_seidel(form, patches: Patches, tolerance: float, max_iterations: int, 
     return radiance, np.array(residuals), np.zeros_like(radiance)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+@helper
 def _shoot(form, areas, reflectance, radiance, unshot, steps, tolerance):
     """Up to ``steps`` shots, each from the patch with the most unshot power; returns how many
     were taken (fewer when every patch's unshot radiance is below ``tolerance``)."""

@@ -38,7 +38,6 @@ import hashlib
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from raster_edu.core.workers import helper
 
@@ -115,7 +114,11 @@ def _build(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
     first = np.zeros(nodes, dtype=np.int32)
     count = np.zeros(nodes, dtype=np.int32)
     order = np.arange(m, dtype=np.int32)
-    used, depth = _build_nodes(boxes, order, bounds, first, count) if m else (0, 0)  # no triangles: no root
+    # Scratch for the builder (helpers run without reference counting: they allocate nothing).
+    todo = np.empty((m + 2, 2), dtype=np.int64)  # never more pending nodes than leaves
+    work = np.empty((FIRST_BIN + 3 * BINS, 6))  # bin b of axis a: row FIRST_BIN + a·BINS + b
+    scratch = (todo, work, np.empty(3 * BINS, dtype=np.int64), np.empty(BINS), np.empty(3))
+    used, depth = _build_nodes(boxes, order, bounds, first, count, *scratch) if m else (0, 0)  # no root
     triangles = np.empty((m, 9), dtype=np.float32)
     _slot_triangles(vertices, faces, order, triangles)
     return Bvh(
@@ -133,7 +136,7 @@ def _outward_float32(bounds: np.ndarray) -> np.ndarray:
     return rounded
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+@helper
 def _triangle_boxes(vertices, faces, boxes):
     """Each face's box and centroid, one row ``(min xyz, max xyz, centroid xyz)`` together: the
     build reads all three for a triangle at once."""
@@ -144,7 +147,7 @@ def _triangle_boxes(vertices, faces, boxes):
             boxes[f, 6 + a] = (x + y + z) / 3.0
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
+@helper
 def _slot_triangles(vertices, faces, order, triangles):
     """``v0, e1, e2`` of each triangle slot (the faces in leaf order)."""
     for slot in range(order.shape[0]):
@@ -156,14 +159,14 @@ def _slot_triangles(vertices, faces, order, triangles):
             triangles[slot, 6 + a] = vertices[faces[f, 2], a] - v0
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _empty(boxes, row):
     """Make ``boxes[row]`` the empty box (min +inf, max −inf), which any growth replaces."""
     for k in range(3):
         boxes[row, k], boxes[row, 3 + k] = np.inf, -np.inf
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _grow(boxes, row, other, other_row):
     """Grow the box ``boxes[row]`` (min xyz, max xyz) to contain the box ``other[other_row, :6]``."""
     for k in range(3):
@@ -171,7 +174,7 @@ def _grow(boxes, row, other, other_row):
         boxes[row, 3 + k] = max(boxes[row, 3 + k], other[other_row, 3 + k])
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _grow_to_centroid(boxes, row, triangle_boxes, t):
     """Grow the box ``boxes[row]`` to contain triangle ``t``'s centroid."""
     for k in range(3):
@@ -179,7 +182,7 @@ def _grow_to_centroid(boxes, row, triangle_boxes, t):
         boxes[row, 3 + k] = max(boxes[row, 3 + k], triangle_boxes[t, 6 + k])
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _area(boxes, row):
     """Surface area of the box ``boxes[row]`` (0 for an empty one, min above max)."""
     dx = boxes[row, 3] - boxes[row, 0]
@@ -189,7 +192,7 @@ def _area(boxes, row):
     return 2.0 * (dx * dy + dy * dz + dz * dx)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _bin_of(boxes, t, a, c_lo, scale):
     """Which of the BINS slabs along axis ``a`` triangle ``t``'s centroid falls in."""
     return min(int((boxes[t, 6 + a] - c_lo) * scale), BINS - 1)
@@ -199,8 +202,8 @@ def _bin_of(boxes, t, a, c_lo, scale):
 NODE, CENTROIDS, SIDE, FIRST_BIN = 0, 1, 2, 3
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True)
-def _build_nodes(boxes, order, bounds, first, count):
+@helper
+def _build_nodes(boxes, order, bounds, first, count, todo, work, bin_n, right_area, scale):
     """Split nodes top-down (a stack of nodes still to split, with their levels); returns the
     number of nodes and the tree's depth.
 
@@ -209,12 +212,7 @@ def _build_nodes(boxes, order, bounds, first, count):
     """
     m = len(order)
     first[0], count[0] = 0, m
-    todo = np.empty((m + 2, 2), dtype=np.int64)  # never more pending nodes than leaves
     todo[0, 0], todo[0, 1], top, used, depth = 0, 1, 1, 1, 1
-    work = np.empty((FIRST_BIN + 3 * BINS, 6))  # bin b of axis a: row FIRST_BIN + a·BINS + b
-    bin_n = np.empty(3 * BINS, dtype=np.int64)
-    right_area = np.empty(BINS)
-    scale = np.empty(3)
     while top > 0:
         top -= 1
         node, level = todo[top, 0], todo[top, 1]
@@ -288,7 +286,7 @@ def _build_nodes(boxes, order, bounds, first, count):
     return used, depth
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _box_entry(bounds, node, inv, o_inv, near_planes, t_max):
     """Where the ray ``o + t·d`` enters the node's box, or inf if it misses it or enters beyond
     ``t_max`` (the slab test: the overlap of three ``t`` intervals).
@@ -314,7 +312,7 @@ def _box_entry(bounds, node, inv, o_inv, near_planes, t_max):
     return near
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def ray_triangle(tri, slot, o, d, t_min, t_max):
     """Möller-Trumbore: ``(t, u, v)`` where ``o + t·d = v0 + u·e1 + v·e2`` with ``u, v ≥ 0,
     u + v ≤ 1`` and ``t_min < t < t_max``; ``t = inf`` otherwise. Both faces count as hits.
@@ -342,7 +340,7 @@ def ray_triangle(tri, slot, o, d, t_min, t_max):
     return t, u, v
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _safe_inverse(x):
     """``1/x``, a component nearer zero than 1e-30 taken as ±1e-30 (so the slab test gets ±1e30
     instead of a division by zero, and ``plane · inv`` stays far from overflow)."""
@@ -351,7 +349,7 @@ def _safe_inverse(x):
     return 1.0 / x
 
 
-@helper(_nrt=False)
+@helper
 def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, shadow, clearance, stack):
     """The nearest hit of the ray ``o + t·d`` with ``t_min < t < t_max`` — or, for a shadow ray,
     how much light passes.

@@ -8,7 +8,6 @@ functions here unpack the parts they read.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.bvh import traverse
@@ -18,7 +17,7 @@ from raster_edu.shade.reflection import dot, normalize
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _unproject(world_from_clip, x_ndc, y_ndc, z_ndc):
     """The world point at NDC ``(x, y, z)``: ``world_from_clip · (x, y, z, 1)``, divided by w."""
     m = world_from_clip
@@ -56,7 +55,7 @@ def window_depth(clip_from_world, p):
     return min(max(0.5 * z / w + 0.5, 0.0), 1.0)
 
 
-@helper(_nrt=False)
+@helper
 def nearest_hit(world, o, d, t_min, t_max, stack):
     """``(face, t, u, v)``: the nearest of the triangles (through the BVH), the spheres and the
     planes along ``o + t d`` in ``(t_min, t_max)``; ``face = −1`` if none (face ids as in
@@ -78,7 +77,7 @@ def nearest_hit(world, o, d, t_min, t_max, stack):
     return face, t, u, v
 
 
-@helper(_nrt=False)
+@helper
 def transmittance(world, o, d, t_max, stack):
     """The share of light that travels from ``o`` along ``d`` for ``t_max``: the product of the
     transparencies of everything in the way (0 at the first opaque surface; 1 if nothing)."""
@@ -110,7 +109,7 @@ def transmittance(world, o, d, t_max, stack):
     return passed
 
 
-@helper(_nrt=False)
+@helper
 def surface(world, face, o, d, t, u, v, flat):
     """What lies at a hit: ``(p, n, n_geometric, material row)``.
 

@@ -28,9 +28,8 @@ is the pixel centre. ``depth``, ``face_id`` and the barycentrics come from the c
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
-from raster_edu.core.workers import helper
+from raster_edu.core.workers import helper, kernel
 from raster_edu.raytrace.optics import fresnel_weight, mirror, refract
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, transmittance, window_depth
 from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_REFLECTIVITY, O_TRANSPARENCY
@@ -55,7 +54,7 @@ G_ADDED = 40  # 3 values: what this ray added to the pixel
 LOG_WIDTH = 43
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def unit_hash(a, b, c):
     """A number in [0, 1) from three integers (SplitMix64's mixer): the jitter of a sample, the
     same on every run."""
@@ -66,7 +65,7 @@ def unit_hash(a, b, c):
     return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@helper(_nrt=False)
+@helper
 def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
     """The lighting equation at a hit (the ``output`` view of it), with shadow rays if on.
 
@@ -90,7 +89,7 @@ def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
     return output_of_terms(output, n, terms)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def _push(rays, top, o, d, w, depth, medium, parent, kind):
     for k in range(3):
         rays[top, R_ORIGIN + k], rays[top, R_DIRECTION + k], rays[top, R_WEIGHT + k] = o[k], d[k], w[k]
@@ -103,7 +102,7 @@ def _push(rays, top, o, d, w, depth, medium, parent, kind):
     return top + 1
 
 
-@helper(_nrt=False)
+@helper
 def trace_tree(world, lighting, options, o, d, length, sample, scratch):
     """The colour one primary ray brings back, and its first hit: ``(rgb, face, t, u, v)``.
 
@@ -195,7 +194,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
     return color, first[0], first[1], first[2], first[3]
 
 
-@njit(cache=True, no_cfunc_wrapper=True, nogil=True, _nrt=False)
+@kernel
 def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     """Rows ``[start, stop)`` of ``out``: every pixel's colour, window depth, face and barycentrics.
 

@@ -5,8 +5,8 @@ examples, the explain-a-pixel trace and the lessons all call these functions.
 
 Every vector argument is a unit vector in world space, a ``(3,) float64`` array or a 3-tuple:
 ``n`` the surface normal, ``l`` towards the light, ``v`` towards the viewer. The vector helpers
-return 3-tuples, not arrays: inside a compiled kernel a tuple lives in registers, while every new
-array is a heap allocation — at a million pixels that is the difference between 60 ms and 700 ms.
+(``dot``, ``normalize``, ``reflect``, ``halfway``) live in :mod:`raster_edu.core.vec` and return
+3-tuples, not arrays (see there why).
 Each model returns two dimensionless factors that the lighting equation
 (:func:`raster_edu.shade.lighting.light_terms`) multiplies by ``kd · C`` and ``ks · S``::
 
@@ -28,8 +28,8 @@ The functions are Numba-compiled but callable from plain Python with numpy array
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from raster_edu.core.vec import cross, dot, halfway, normalize, reflect
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
 from raster_edu.scene.materials import MAX_LOBES
@@ -77,41 +77,23 @@ N_PARAMS = P_LOBES + 4 * MAX_LOBES
 
 
 @helper
-def dot(a, b):
-    """``a · b`` of two ``(3,)`` vectors."""
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+def cosine_power(cosine, shininess):
+    """``max(cosine, 0) ^ shininess``, the lobe of the Phong-type highlights.
 
-
-@helper
-def normalize(a):
-    """``a / |a|`` as a 3-tuple; the zero vector stays zero (a degenerate input has no direction)."""
-    length = np.sqrt(dot(a, a))
-    if length == 0.0:
-        return (0.0, 0.0, 0.0)
-    # One division and three products: a division takes several times as long as a product,
-    # and a Phong pixel normalises four vectors. (The result can differ from a / |a| in the
-    # last bit.)
-    inverse = 1.0 / length
-    return (a[0] * inverse, a[1] * inverse, a[2] * inverse)
-
-
-@helper
-def cross(a, b):
-    """``a × b`` as a 3-tuple."""
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-@helper
-def reflect(l, n):
-    """Mirror direction of ``l`` about ``n``, as a 3-tuple: ``R = 2 (N·L) N − L``."""
-    twice = 2.0 * dot(n, l)
-    return (twice * n[0] - l[0], twice * n[1] - l[1], twice * n[2] - l[2])
-
-
-@helper
-def halfway(l, v):
-    """Blinn's half vector ``H = normalize(L + V)`` (a 3-tuple), midway between light and viewer."""
-    return normalize((l[0] + v[0], l[1] + v[1], l[2] + v[2]))
+    A whole exponent up to 1024 (the usual case: 8, 32, 128) is taken by repeated squaring —
+    ten products at most, several times quicker than ``pow`` at every pixel — which differs
+    from ``pow`` only in the last bits. ``0^0`` is 1."""
+    base = max(cosine, 0.0)
+    if shininess != np.floor(shininess) or not 0.0 <= shininess <= 1024.0:
+        return base**shininess
+    result = 1.0
+    k = int(shininess)
+    while k > 0:
+        if k & 1:
+            result *= base
+        base *= base
+        k >>= 1
+    return result
 
 
 @helper
@@ -163,7 +145,7 @@ def phong(n, l, v, shininess):
     """
     if dot(n, l) <= 0.0:
         return 0.0
-    return max(dot(reflect(l, n), v), 0.0) ** shininess
+    return cosine_power(dot(reflect(l, n), v), shininess)
 
 
 @helper
@@ -191,7 +173,7 @@ def blinn_phong(n, l, v, shininess):
     """
     if dot(n, l) <= 0.0:
         return 0.0
-    return max(dot(n, halfway(l, v)), 0.0) ** shininess
+    return cosine_power(dot(n, halfway(l, v)), shininess)
 
 
 @helper
@@ -310,7 +292,7 @@ def phong_normalized(n, l, v, shininess):
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
         return 0.0
-    return 0.5 * (shininess + 2.0) * max(dot(reflect(l, n), v), 0.0) ** shininess * n_dot_l
+    return 0.5 * (shininess + 2.0) * cosine_power(dot(reflect(l, n), v), shininess) * n_dot_l
 
 
 @helper
@@ -341,7 +323,7 @@ def blinn_phong_normalized(n, l, v, shininess):
     n_dot_l = dot(n, l)
     if n_dot_l <= 0.0:
         return 0.0
-    return 0.125 * (shininess + 8.0) * max(dot(n, halfway(l, v)), 0.0) ** shininess * n_dot_l
+    return 0.125 * (shininess + 8.0) * cosine_power(dot(n, halfway(l, v)), shininess) * n_dot_l
 
 
 @helper
@@ -568,7 +550,7 @@ def cook_torrance(n, l, v, params):
     return np.pi * rho_s * max(dot(n, l), 0.0)
 
 
-@njit(cache=True, no_cfunc_wrapper=True, inline="always")
+@helper(inline=True)
 def reflection_factors(model, n, l, v, params):
     """``(diffuse, specular)`` factors of ``model`` (an id from :data:`MODELS`).
 
