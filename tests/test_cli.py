@@ -294,7 +294,7 @@ eye = [0.0, 0.0, 2.0]
 type = "area"
 position = [0.0, 0.0, 1.0]
 normal = [0.0, 0.0, -1.0]
-samples = 64
+samples = 256  # long enough that the render is still running when the signal comes
 """
 
 
