@@ -24,8 +24,7 @@ from raster_edu.raster.edges import window_coordinates
 from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, resolve
 from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
-from raster_edu.raytrace.world import face_tables as traced_faces
-from raster_edu.raytrace.world import scene_objects
+from raster_edu.raytrace.world import face_tables as traced_face_tables
 from raster_edu.scene import budget
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
@@ -199,11 +198,6 @@ def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     owner = np.repeat(np.arange(len(counts), dtype=np.int32), counts)
     starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
     return owner, (np.arange(counts.sum()) - np.repeat(starts, counts)).astype(np.int32)
-
-
-def traced_face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
-    """The same for the ray tracer's face ids (:func:`raster_edu.raytrace.world.face_tables`)."""
-    return traced_faces(scene_objects(scene))
 
 
 def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarray) -> Frame:

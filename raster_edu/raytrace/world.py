@@ -121,15 +121,18 @@ def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> Trac
     return TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces)
 
 
-def face_tables(objects: list[TracedObject]) -> tuple[np.ndarray, np.ndarray]:
+def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """``(object_of_face, local_face)``, each ``(World.face_count,) int32``: which object a traced
     face id belongs to and its index within that object (the ids number every mesh's triangles
-    first, in object order, then the spheres, then the planes)."""
+    first, in object order, then the spheres, then the planes). Read off the scene's object
+    tables and cached meshes: nothing is transformed again."""
+    specs = [spec for spec, _, _ in scene.placements()]
+    kinds = [spec.get("shape", "mesh") for spec in specs]
+    counts = [len(scene.mesh_of(spec).faces) if kind == "mesh" else 1 for kind, spec in zip(kinds, specs)]
     owner, local = [], []
     for kind in ("mesh", "sphere", "plane"):
-        for index, obj in enumerate(objects):
-            if obj.kind == kind:
-                count = len(obj.faces) if kind == "mesh" else 1
+        for index, (own, count) in enumerate(zip(kinds, counts)):
+            if own == kind:
                 owner.append(np.full(count, index, dtype=np.int32))
                 local.append(np.arange(count, dtype=np.int32))
     if not owner:
