@@ -11,9 +11,6 @@ Pixel coordinates are image coordinates: ``x`` is the column (0 = left) and ``y`
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass
-
 import numpy as np
 
 from raster_edu.raster import clipping
@@ -40,7 +37,7 @@ from raster_edu.shade.lighting import (
 )
 from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
-from raster_edu.teaching.explain_format import format_explanation
+from raster_edu.teaching.explain_format import PixelReport, format_explanation
 from raster_edu.teaching.explain_ray import explain_ray
 
 OUTPUT_WORDS = {
@@ -57,8 +54,7 @@ WHERE_SHADED = {
 }
 
 
-@dataclass(frozen=True)
-class Explanation:
+class Explanation(PixelReport):
     """What the renderer did at one pixel; ``str()`` of it is the report, :meth:`to_json` the data.
 
     Attributes
@@ -66,16 +62,6 @@ class Explanation:
     data : nested dict of plain numbers and lists (``json.dumps``-able); ``data["color"]`` is the
         final pixel value, as in ``frame.color[y, x]``
     """
-
-    data: dict
-
-    @property
-    def color(self) -> np.ndarray:
-        """(3,) float32, the rendered pixel value."""
-        return np.asarray(self.data["color"], dtype=np.float32)
-
-    def to_json(self) -> str:
-        return json.dumps(self.data, indent=2)
 
     def __str__(self) -> str:
         return format_explanation(self.data)

@@ -8,6 +8,27 @@ Only formatting lives here; every number comes from the explanation's data.
 
 from __future__ import annotations
 
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class PixelReport:
+    """One pixel's record, as data: ``data`` holds plain numbers and lists (``json.dumps``-able),
+    ``data["color"]`` the final pixel value. Subclasses say how ``str()`` words it."""
+
+    data: dict
+
+    @property
+    def color(self) -> np.ndarray:
+        """(3,) float32, the rendered pixel value."""
+        return np.asarray(self.data["color"], dtype=np.float32)
+
+    def to_json(self) -> str:
+        return json.dumps(self.data, indent=2)
+
 
 def _vec(values) -> str:
     return "(" + ", ".join(f"{v:.4f}" for v in values) + ")"

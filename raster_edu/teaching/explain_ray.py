@@ -12,32 +12,20 @@ the traced colour; the frame buffer
 
 from __future__ import annotations
 
-import json
-from dataclasses import dataclass
-
 import numpy as np
 
 from raster_edu.raytrace import tracer as g
 from raster_edu.raytrace.trace import trace_pixel
 from raster_edu.render import framebuffer
 from raster_edu.scene.schema import Scene
+from raster_edu.teaching.explain_format import PixelReport
 
 KINDS = {g.PRIMARY: "primary", g.REFLECTED: "reflected", g.REFRACTED: "refracted"}
 
 
-@dataclass(frozen=True)
-class RayExplanation:
+class RayExplanation(PixelReport):
     """The ray tree behind one pixel. data : plain numbers and lists (``json.dumps``-able);
     ``data["rays"]`` in the order traced, ``data["color"]`` the final pixel value."""
-
-    data: dict
-
-    @property
-    def color(self) -> np.ndarray:
-        return np.asarray(self.data["color"], dtype=np.float32)
-
-    def to_json(self) -> str:
-        return json.dumps(self.data, indent=2)
 
     def __str__(self) -> str:
         return format_ray_tree(self.data)
