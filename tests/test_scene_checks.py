@@ -71,6 +71,31 @@ def test_a_scene_changed_after_loading_is_checked_again(change, field):
         assert caught.value.field == field
 
 
+def test_an_unchanged_scene_is_not_checked_again_and_a_changed_one_is():
+    scene = load_scene(SMALL)
+    assert scene.with_values({}) is scene  # nothing changed since load_scene checked it
+    gouraud = scene.with_values({"render.shading": "gouraud"})
+    assert scene.with_values({"render.shading": "gouraud"}) is gouraud  # remembered
+    assert gouraud.render["shading"] == "gouraud" and scene.render["shading"] == "phong"
+    gouraud.render["pcf"] = 2  # the remembered scene changed: it is not handed out again
+    assert scene.with_values({"render.shading": "gouraud"}) is not gouraud
+    scene.render["pcf"] = True  # True == 1, but it is not the 1 that was checked
+    assert not scene.unchanged()
+    with pytest.raises(SceneError) as caught:
+        scene.with_values({})
+    assert caught.value.field == "render.pcf"
+
+
+def test_a_remembered_scene_matches_one_made_afresh():
+    scene = load_scene({**SMALL, "render": {"shadows": True}})
+    overrides = {"render.model": "cook-torrance", "image.width": 24}
+    remembered = scene.with_values(overrides)
+    assert scene.with_values(overrides) is remembered
+    afresh = load_scene(scene.as_dict()).with_values(overrides)
+    assert remembered.as_dict() == afresh.as_dict()
+    assert np.array_equal(render(remembered).color, render(afresh).color)
+
+
 def test_cached_meshes_are_read_only():
     scene = load_scene({**SMALL, "mesh": {"primitive": "icosphere", "subdivisions": 1}})
     before = render(scene).color

@@ -78,6 +78,10 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
     """
     bounds = chunk_bounds(count, max(1, chunk))
     threads = min(thread_count(), len(bounds))
+    if threads <= 1:  # one chunk (a small image) or one thread: nothing to share or to stop
+        for start, end in bounds:
+            kernel(start, end, *args)
+        return
     stop = threading.Event()
 
     def work(share: list[tuple[int, int]]) -> None:
@@ -90,9 +94,6 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
             stop.set()
             raise
 
-    if threads <= 1:
-        work(bounds)
-        return
     others = [_pool(threads - 1).submit(work, bounds[t::threads]) for t in range(1, threads)]
     try:
         work(bounds[0::threads])

@@ -16,14 +16,14 @@ import copy
 import inspect
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
 
 from raster_edu.core.errors import SceneError
-from raster_edu.scene import meshes, shapes, teapot, transforms
+from raster_edu.scene import meshes, shapes, snapshot, teapot, transforms
 from raster_edu.scene.bundled import bundled_scene, bundled_scenes
 from raster_edu.scene.choices import (
     FRESNEL,
@@ -157,6 +157,10 @@ OUTPUTS = (
 )
 
 
+MESH_PLACEMENT_ORDER = ("translate", "rotate_deg", "scale")  # transforms.model_matrix's arguments
+_DERIVED_KEPT = 16  # scenes made by with_values that a scene remembers (render overrides)
+
+
 @dataclass(frozen=True, repr=False)
 class Scene:
     """A validated scene: plain dicts per section, every key present, plus the scene's folder
@@ -216,7 +220,35 @@ class Scene:
         return copy.deepcopy(data)
 
     def with_values(self, changes: Mapping[str, object]) -> Scene:
-        """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``."""
+        """A new scene with dotted keys replaced, e.g. ``{"render.shading": "gouraud"}``.
+
+        Every value is checked again, unless the scene still holds exactly the values it was
+        validated with (:meth:`unchanged`): then no changes give the scene itself, and changes
+        made before give the scene they made then (:mod:`raster_edu.scene.snapshot`).
+        """
+        key = snapshot.changes_key(changes)
+        if self.unchanged():
+            if not changes:
+                return self
+            made = self._derived.get(key) if key is not None else None
+            if made is not None and made.unchanged():
+                return made
+        made = self._with_values(changes)
+        if key is not None and self.unchanged():
+            if len(self._derived) >= _DERIVED_KEPT:
+                self._derived.pop(next(iter(self._derived)))
+            self._derived[key] = made
+        return made
+
+    def unchanged(self) -> bool:
+        """True while the scene's dicts hold exactly the values :func:`load_scene` checked."""
+        checked = getattr(self, "_checked", None)
+        return checked is not None and snapshot.same(self._values(), checked)
+
+    def _values(self) -> dict:
+        return {f.name: getattr(self, f.name) for f in fields(self)}
+
+    def _with_values(self, changes: Mapping[str, object]) -> Scene:
         data = self.as_dict()
         for dotted, value in changes.items():
             section, dot, key = dotted.partition(".") if isinstance(dotted, str) else ("", "", "")
@@ -244,17 +276,18 @@ class Scene:
 
     def view_matrix(self) -> np.ndarray:
         cam = self.camera
-        return transforms.look_at(cam["eye"], cam["target"], cam["up"])
+        return _matrix(transforms.look_at, cam["eye"], cam["target"], cam["up"])
 
     def projection_matrix(self) -> np.ndarray:
         cam = self.camera
         aspect = self.image["width"] / self.image["height"]
         if cam["projection"] == "orthographic":
-            return transforms.orthographic(cam["height"], aspect, cam["near"], cam["far"])
-        return transforms.perspective(cam["fov_y"], aspect, cam["near"], cam["far"])
+            return _matrix(transforms.orthographic, cam["height"], aspect, cam["near"], cam["far"])
+        return _matrix(transforms.perspective, cam["fov_y"], aspect, cam["near"], cam["far"])
 
     def model_matrix(self) -> np.ndarray:
-        return transforms.model_matrix(self.mesh["translate"], self.mesh["rotate_deg"], self.mesh["scale"])
+        mesh = self.mesh
+        return _matrix(transforms.model_matrix, mesh["translate"], mesh["rotate_deg"], mesh["scale"])
 
     def build_mesh(self) -> meshes.Mesh:
         """The object-space mesh (primitives and files are built once and cached). A scene of
@@ -273,7 +306,7 @@ class Scene:
             (
                 o["mesh"],
                 o["material"],
-                transforms.model_matrix(o["mesh"]["translate"], o["mesh"]["rotate_deg"], o["mesh"]["scale"]),
+                _matrix(transforms.model_matrix, *(o["mesh"][k] for k in MESH_PLACEMENT_ORDER)),
             )
             for o in self.objects
         ]
@@ -326,6 +359,23 @@ def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
 
 def _freeze(value):
     return tuple(value) if isinstance(value, list) else value
+
+
+def _matrix(make, *args) -> np.ndarray:
+    """``make(*args)``, a scene's 4×4 matrix, remembered for the same arguments: the matrix
+    functions check their arguments again (as :func:`load_scene` did), which cost a render of a
+    small image more Python time than its kernels. A copy, so that no caller changes the cache."""
+    key = tuple((type(a).__name__, _freeze(a)) for a in args)
+    try:
+        hash(key)
+    except TypeError:  # an array where the scene file holds lists: not remembered
+        return make(*args)
+    return _cached_matrix(make, key).copy()
+
+
+@lru_cache(maxsize=64)
+def _cached_matrix(make, typed_args: tuple) -> np.ndarray:
+    return make(*(list(value) if isinstance(value, tuple) else value for _, value in typed_args))
 
 
 def _file_version(path: str) -> tuple:
@@ -413,6 +463,8 @@ def load_scene(source, base_dir: str | os.PathLike | None = None) -> Scene:
         )
     scene.view_matrix()  # camera errors surface now, not at render time
     scene.projection_matrix()
+    object.__setattr__(scene, "_checked", snapshot.snapshot(scene._values()))
+    object.__setattr__(scene, "_derived", {})
     return scene
 
 
