@@ -157,7 +157,6 @@ OUTPUTS = (
 )
 
 
-MESH_PLACEMENT_ORDER = ("translate", "rotate_deg", "scale")  # transforms.model_matrix's arguments
 _DERIVED_KEPT = 16  # scenes made by with_values that a scene remembers (render overrides)
 
 
@@ -306,7 +305,7 @@ class Scene:
             (
                 o["mesh"],
                 o["material"],
-                _matrix(transforms.model_matrix, *(o["mesh"][k] for k in MESH_PLACEMENT_ORDER)),
+                _matrix(transforms.model_matrix, *(o["mesh"][k] for k in MESH_PLACEMENT)),
             )
             for o in self.objects
         ]
