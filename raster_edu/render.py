@@ -30,6 +30,7 @@ from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
+from raster_edu.shade.light_passes import shade_light_by_light, volume_masks
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
 from raster_edu.shade.microfacet import metallic_material
 from raster_edu.shade.reflection import MODELS, material_params
@@ -171,7 +172,11 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
         return framebuffer(image, buffer, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
-    color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
+    if options["shadows"] == "volume":  # one pass per light, masked by its stencil count
+        lit = shadow_volume_pass(scene, geometry, buffer.depth, lighting.lights)
+        color = shade_light_by_light(options["shading"], visibility, *geometry.shading_args(), lighting, lit)
+    else:
+        color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
     return framebuffer(color, buffer, scene, clamp=clamp)
 
 
@@ -292,7 +297,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
     params = material_params(scene.render["model"], material)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
     shadows = no_shadow_maps()
-    if scene.render["shadows"]:
+    if scene.render["shadows"] == "map":
         shadows = shadow_pass(scene, geometry or transform_mesh(scene), lights)
     return Lighting(
         eye,
@@ -320,6 +325,23 @@ def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowM
         size,
         scene.render["shadow_bias"],
         scene.render["pcf"],
+    )
+
+
+def shadow_volume_pass(scene: Scene, geometry: Geometry, depth: np.ndarray, lights: np.ndarray) -> np.ndarray:
+    """``(k, H, W) bool``: where each packed light reaches the surface in the depth buffer past
+    the shadow volumes of the mesh's closed parts (z-fail counting, right with the eye inside a
+    volume too; :mod:`raster_edu.shade.shadows.volumes`)."""
+    clip_from_world = scene.projection_matrix() @ scene.view_matrix()
+    _, radius = bounding_sphere(geometry.vertices_world)
+    return volume_masks(
+        lights,
+        geometry.vertices_world,
+        geometry.vertices_clip,
+        geometry.faces,
+        clip_from_world,
+        depth,
+        radius,
     )
 
 

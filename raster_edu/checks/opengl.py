@@ -84,6 +84,8 @@ class ReferenceRenderer:
         import moderngl
 
         self.scene = apply_overrides(load_scene(scene), overrides)
+        if self.scene.render["shadows"] == "volume":
+            raise ValueError("render.shadows: 'volume' has no OpenGL reference (its shadow maps are 'map')")
         # raster_edu's own shadow pass is not wanted here: the reference draws its own map.
         lighting = scene_lighting(self.scene.with_values({"render.shadows": False}))
         if len(lighting.lights) > MAX_LIGHTS:

@@ -21,6 +21,7 @@ from raster_edu.core.workers import helper, kernel, run_chunks
 GUARD = 8.0  # guard band, in multiples of the viewport half-size
 
 DRAW, REJECT, CLIP = 0, 1, 2
+FAR_BIT = 2  # the view-volume outcode bit of the far plane (see view_volume_bits)
 VERTEX_CHUNK = 32768  # vertices per unit of parallel work
 FACE_CHUNK = 32768  # faces per unit of parallel work
 
@@ -183,23 +184,29 @@ class ClippedMesh(NamedTuple):
     first_clipped: int
 
 
-def classify(vertices_clip: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """``(m,) int8`` verdict per face: :data:`DRAW`, :data:`REJECT` or :data:`CLIP` (validated inputs)."""
+def classify(vertices_clip: np.ndarray, faces: np.ndarray, depth_clamp: bool = False) -> np.ndarray:
+    """``(m,) int8`` verdict per face: :data:`DRAW`, :data:`REJECT` or :data:`CLIP` (validated inputs).
+
+    ``depth_clamp`` keeps faces beyond the far plane (OpenGL's ``GL_DEPTH_CLAMP``): their depth
+    is clamped to 1 where they are drawn, as the shadow-volume pass needs
+    (:mod:`raster_edu.raster.stencil`)."""
     code_view = np.empty(len(vertices_clip), dtype=np.int32)
     code_clip = np.empty(len(vertices_clip), dtype=np.int32)
     run_chunks(vertex_outcodes, len(vertices_clip), VERTEX_CHUNK, vertices_clip, code_view, code_clip)
+    if depth_clamp:
+        code_view &= ~FAR_BIT
     verdict = np.empty(len(faces), dtype=np.int8)
     run_chunks(classify_faces, len(faces), FACE_CHUNK, faces, code_view, code_clip, verdict)
     return verdict
 
 
-def clip_mesh(vertices_clip: np.ndarray, faces: np.ndarray) -> ClippedMesh:
+def clip_mesh(vertices_clip: np.ndarray, faces: np.ndarray, depth_clamp: bool = False) -> ClippedMesh:
     """Keep the faces that need nothing, drop the invisible ones, cut the rest into new triangles.
 
     ``vertices_clip`` (n, 4) float64 and ``faces`` (m, 3) int32 are validated inputs
-    (:func:`raster_edu.raster.rasterize.check_clip_input`)."""
+    (:func:`raster_edu.raster.rasterize.check_clip_input`); ``depth_clamp``: see :func:`classify`."""
     n_original = len(vertices_clip)
-    verdict = classify(vertices_clip, faces)
+    verdict = classify(vertices_clip, faces, depth_clamp)
     if DRAW == 0 and not verdict.any():  # all DRAW, the usual case: no index lists, no copies
         return ClippedMesh(
             vertices_clip, faces, np.arange(len(faces), dtype=np.int32), np.empty((0, 3)), n_original

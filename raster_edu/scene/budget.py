@@ -77,7 +77,7 @@ def check_render(scene) -> None:
     """Refuse a render whose frame and shadow maps together pass the limit."""
     width, height = scene.size
     frame = width * height * BYTES_PER_PIXEL
-    maps = shadow_map_count(scene.lights) if scene.render["shadows"] else 0
+    maps = shadow_map_count(scene.lights) if scene.render["shadows"] == "map" else 0
     size = scene.render["shadow_map_size"]
     shadows = maps * size * size * BYTES_PER_SHADOW_TEXEL
     if shadows:

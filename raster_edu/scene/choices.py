@@ -14,6 +14,9 @@ SHADING_MODES = {"flat": "flat", "lambert": "flat", "gouraud": "gouraud", "phong
 RASTERIZERS = ("barycentric", "scanline")
 INTERPOLATIONS = ("perspective", "affine")
 TONE_MAPPINGS = ("none", "reinhard")
+# Cast shadows (render.shadows): none, shadow maps (raster_edu.shade.shadows), or shadow volumes
+# counted in a stencil buffer (raster_edu.shade.shadows.volumes); true and false mean map and none.
+SHADOW_METHODS = ("none", "map", "volume")
 # How a frame is made: the rasterizer's local lighting, rays (raster_edu.raytrace), or global
 # illumination by radiosity or path tracing (raster_edu.gi).
 METHODS = ("raster", "raytrace", "radiosity", "pathtrace")

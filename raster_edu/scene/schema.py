@@ -35,6 +35,7 @@ from raster_edu.scene.choices import (
     RADIOSITY_SOLVERS,
     RASTERIZERS,
     SHADING_MODES,
+    SHADOW_METHODS,
     TONE_MAPPINGS,
 )
 from raster_edu.scene.lights import validate_lights
@@ -573,7 +574,7 @@ def _render(table) -> dict:
         "interpolation": as_choice(t["interpolation"], INTERPOLATIONS, "render.interpolation"),
         "cull_backfaces": as_bool(t["cull_backfaces"], "render.cull_backfaces"),
         "gamma": gamma,
-        "shadows": as_bool(t["shadows"], "render.shadows"),
+        "shadows": _shadows(t["shadows"]),
         "shadow_map_size": as_int(t["shadow_map_size"], "render.shadow_map_size", 16, 4096),
         "shadow_bias": _shadow_bias(t["shadow_bias"]),
         "pcf": _pcf(t["pcf"]),
@@ -598,6 +599,19 @@ def _ray_options(t: dict) -> dict:
         "max_depth": as_int(t["max_depth"], "render.max_depth", 0, MAX_DEPTH),
         "fresnel": as_choice(t["fresnel"], FRESNEL, "render.fresnel"),
     }
+
+
+def _shadows(value) -> bool | str:
+    """``False`` (no cast shadows: ``false`` or ``"none"``), ``"map"`` (also ``true``) or
+    ``"volume"``. Off stays ``False``, so ``if render["shadows"]`` still reads "any shadows"."""
+    if isinstance(value, str):
+        method = as_choice(value, SHADOW_METHODS, "render.shadows")
+        return False if method == "none" else method
+    if not isinstance(value, (bool, np.bool_)):
+        raise SceneError(
+            f"render.shadows: {value!r} must be true or false, or one of {', '.join(SHADOW_METHODS)}"
+        )
+    return "map" if value else False
 
 
 def _shadow_bias(value) -> list:
