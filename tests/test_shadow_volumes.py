@@ -364,3 +364,10 @@ def test_bit_identical_for_one_and_two_threads():
         )
         digests.append(result.stdout.split()[-1])
     assert digests[0] == digests[1]
+
+
+def test_explain_refuses_volumes_in_one_line():
+    from raster_edu.teaching.explain import explain
+
+    with pytest.raises(SceneError, match=r"^render\.shadows: explain traces shadow maps, not shadow volumes"):
+        explain(ball_over_floor(SUN), 10, 10)

@@ -37,7 +37,7 @@ from raster_edu.shade.lighting import (
     OUT_SPECULAR,
 )
 from raster_edu.shade.shading import Lighting, shade_fragments
-from raster_edu.shade.shadows.volumes import closed_faces, extrusion_length, volume_lit_mask
+from raster_edu.shade.shadows.volumes import closed_faces, extrusion_length, volume_counts
 
 
 def light_placement(light_row: np.ndarray) -> tuple:
@@ -68,18 +68,8 @@ def volume_masks(
     length = extrusion_length(radius)
     for i, row in enumerate(lights):
         position, direction = light_placement(row)
-        masks[i] = volume_lit_mask(
-            vertices_world,
-            vertices_clip,
-            faces,
-            casting,
-            position,
-            direction,
-            clip_from_world,
-            depth,
-            length,
-            counting,
-        )
+        args = (vertices_world, vertices_clip, faces, casting, position, direction, clip_from_world, depth)
+        masks[i] = volume_counts(*args, length, counting) == 0
     return masks
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.raster import clipping
 from raster_edu.raster.clipping import classify
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
@@ -93,6 +94,11 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     row = as_int(y, "pixel.y", 0, height - 1)
     if scene.render["method"] == "raytrace":
         return explain_ray(scene, col, row)
+    if scene.render["shadows"] == "volume":
+        raise SceneError(
+            "render.shadows: explain traces shadow maps, not shadow volumes (a stencil count per "
+            "pixel, raster_edu.shade.light_passes); use 'map', or read the masks with shadow_volume_pass"
+        )
     geometry = transform_mesh(scene)
     fragments = rasterize(
         geometry.vertices_clip,

@@ -127,6 +127,21 @@ def lit_faces(vertices_world: np.ndarray, faces: np.ndarray, light_position, lig
     return np.einsum("ij,ij->i", normal, to_light) > 0.0
 
 
+def silhouette(
+    vertices_world: np.ndarray, faces: np.ndarray, casting: np.ndarray, light_position, light_direction
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(unlit (m,) bool, u (e,), v (e,))``: the casting faces that face away from the light,
+    and the silhouette edges ``u → v`` (vertex indices), each as its unlit face runs it: the edges
+    of unlit faces whose neighbour across the edge is lit."""
+    unlit = casting & ~lit_faces(vertices_world, faces, light_position, light_direction)
+    partner = edge_partners(weld(vertices_world)[faces])
+    face_of_edge = np.repeat(np.arange(len(faces)), 3)
+    edges = _directed_edges(faces)
+    on_silhouette = unlit[face_of_edge] & (partner >= 0)
+    on_silhouette[on_silhouette] &= ~unlit[face_of_edge[partner[on_silhouette]]]
+    return unlit, edges[on_silhouette, 0], edges[on_silhouette, 1]
+
+
 def shadow_volume(
     vertices_world: np.ndarray,
     faces: np.ndarray,
@@ -139,19 +154,13 @@ def shadow_volume(
 
     Returns ``(vertices, faces, signs)``: ``(2n, 3)`` world points, the mesh's vertices then the
     same vertices extruded (:func:`extruded`); ``(q, 3) int32`` triangles indexing them, the near
-    cap, then the far cap, then the walls; ``(q,) int8`` −1 for the near cap (its faces stand in
-    the volume reversed: they are the scene's own triangles, kept in their winding so that they
-    rasterize exactly as the scene did) and +1 for the rest.
+    cap, then the far cap, then the walls (two triangles per silhouette edge); ``(q,) int8`` −1
+    for the near cap (its faces stand in the volume reversed: they are the scene's own
+    triangles, kept in their winding so that they rasterize exactly as the scene did) and +1
+    for the rest.
     """
     n = len(vertices_world)
-    unlit = casting & ~lit_faces(vertices_world, faces, light_position, light_direction)
-    partner = edge_partners(weld(vertices_world)[faces])
-    face_of_edge = np.repeat(np.arange(len(faces)), 3)
-    edges = _directed_edges(faces)
-    # A silhouette edge: an edge of an unlit face whose partner belongs to a lit face.
-    silhouette = unlit[face_of_edge] & (partner >= 0)
-    silhouette[silhouette] &= ~unlit[face_of_edge[partner[silhouette]]]
-    u, v = edges[silhouette, 0], edges[silhouette, 1]
+    unlit, u, v = silhouette(vertices_world, faces, casting, light_position, light_direction)
     walls = np.concatenate([np.stack([u, v, v + n], axis=1), np.stack([u, v + n, u + n], axis=1)])
     cap = faces[unlit]
     volume_faces = np.concatenate([cap, cap + n, walls]).astype(np.int32)
@@ -163,7 +172,7 @@ def shadow_volume(
     return points, volume_faces, signs
 
 
-def volume_lit_mask(
+def volume_counts(
     vertices_world: np.ndarray,
     vertices_clip: np.ndarray,
     faces: np.ndarray,
@@ -175,8 +184,8 @@ def volume_lit_mask(
     length: float,
     counting: str = "zfail",
 ) -> np.ndarray:
-    """``(H, W) bool``: True where the surface in the depth buffer ``depth`` is outside every
-    shadow volume of one light (its stencil count is 0).
+    """``(H, W) int32``: the stencil count of one light's shadow volume against the depth buffer
+    ``depth`` (:func:`raster_edu.raster.stencil.stencil_counts`); 0 where the surface is lit.
 
     ``vertices_clip`` are the scene's own clip coordinates of ``vertices_world``: the near cap
     reuses them, so that it rasterizes to the scene's depths bit for bit. The extruded vertices
@@ -189,4 +198,4 @@ def volume_lit_mask(
         transform_points(clip_from_world, points[len(vertices_world) :]).astype(np.float32).astype(np.float64)
     )
     volume_clip = np.concatenate([vertices_clip, far])
-    return stencil_counts(volume_clip, volume_faces, signs, depth, counting) == 0
+    return stencil_counts(volume_clip, volume_faces, signs, depth, counting)
