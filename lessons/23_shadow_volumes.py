@@ -93,9 +93,9 @@ lesson.save(figure, "silhouettes_and_counts")
 
 # %% [markdown]
 # ## Exercise 1: two shadows on top of each other
-# Put a second light beside the first, and move the box so that its shadow overlaps the ball's.
-# Each light has its own volumes and its own stencil pass; within one light, overlapping volumes
-# add up. Predict: what is the largest stencil count on the floor for one light where the ball's
+# Shrink the box and move it under the ball, so that its shadow overlaps the ball's. Each light
+# has its own volumes and its own stencil pass; within one light, overlapping volumes add up.
+# Predict: what is the largest stencil count on the floor for one light where the ball's
 # and the box's shadows overlap?
 
 # %%
@@ -104,7 +104,7 @@ my_overlap_count = None
 # %%
 overlap = {
     **scene,
-    "objects": [floor, ball, {**box, "translate": [0.4, 1.4, 0.7]}],
+    "objects": [floor, ball, {**box, "size": 0.5, "translate": [-0.2, 0.6, 0.3]}],
 }
 counts = volume_view(overlap, light=1).counts
 floor_pixels = render(overlap).object_id == 0
