@@ -32,7 +32,7 @@ import numpy as np
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, bin_triangles
 from raster_edu.raster.clipping import clip_mesh
-from raster_edu.raster.coverage import BAND_CHUNK
+from raster_edu.raster.coverage import BAND_CHUNK, _span
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, window_coordinates
 from raster_edu.raster.setup import setup_triangles
 
@@ -43,34 +43,37 @@ COUNTING = ("zpass", "zfail")
 def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail, depth, out):
     """Add ``delta`` to ``out`` at every pixel of window rows ``[band_row_lo, band_row_hi]`` that
     triangle ``t`` covers and whose depth test (the fragment LESS than ``depth``) passes
-    (z-pass) or fails (z-fail)."""
+    (z-pass) or fails (z-fail).
+
+    Each row's covered columns come from the three edge functions as one exact span (the
+    scanline rasterizer's way, :func:`raster_edu.raster.coverage.rasterize_band`): a volume's
+    walls are long, thin triangles whose boxes are mostly empty."""
     a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
     area2 = triangles.area2[t]
     height = depth.shape[0]
-    first_col, last_col = triangles.box[t, 0], triangles.box[t, 1]
-    # Edge k is opposite corner k; with its top-left bias, a pixel centre is inside when every
-    # biased edge value is >= 0, and one pixel to the right adds dx_k.
-    bias = (
+    # Edge k is opposite corner k; one pixel to the right adds step_k to its value.
+    bias0, bias1, bias2 = (
         edge_bias(x[b], y[b], x[c], y[c]),
         edge_bias(x[c], y[c], x[a], y[a]),
         edge_bias(x[a], y[a], x[b], y[b]),
     )
-    dx = ((y[b] - y[c]) * SUBPIXEL, (y[c] - y[a]) * SUBPIXEL, (y[a] - y[b]) * SUBPIXEL)
+    step0, step1, step2 = (y[b] - y[c]) * SUBPIXEL, (y[c] - y[a]) * SUBPIXEL, (y[a] - y[b]) * SUBPIXEL
     for j in range(max(triangles.box[t, 2], band_row_lo), min(triangles.box[t, 3], band_row_hi) + 1):
         py = j * SUBPIXEL + HALF
-        px = first_col * SUBPIXEL + HALF
-        w0 = edge_value(x[b], y[b], x[c], y[c], px, py)
-        w1 = edge_value(x[c], y[c], x[a], y[a], px, py)
-        w2 = edge_value(x[a], y[a], x[b], y[b], px, py)
+        e0 = edge_value(x[b], y[b], x[c], y[c], HALF, py)  # at the centre of column 0
+        e1 = edge_value(x[c], y[c], x[a], y[a], HALF, py)
+        e2 = edge_value(x[a], y[a], x[b], y[b], HALF, py)
+        lo, hi = _span(e0 + bias0, step0, triangles.box[t, 0], triangles.box[t, 1])
+        lo, hi = _span(e1 + bias1, step1, lo, hi)
+        lo, hi = _span(e2 + bias2, step2, lo, hi)
         image_row = height - 1 - j
-        for i in range(first_col, last_col + 1):
-            if w0 + bias[0] >= 0 and w1 + bias[1] >= 0 and w2 + bias[2] >= 0:
-                # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
-                fragment_z = min(max((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0), 1.0)
-                if (fragment_z < depth[image_row, i]) != z_fail:
-                    out[image_row, i] += delta
-            w0, w1, w2 = w0 + dx[0], w1 + dx[1], w2 + dx[2]
+        for i in range(lo, hi + 1):
+            # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
+            w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
+            fragment_z = min(max((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0), 1.0)
+            if (fragment_z < depth[image_row, i]) != z_fail:
+                out[image_row, i] += delta
 
 
 @kernel

@@ -37,7 +37,13 @@ from raster_edu.shade.lighting import (
     OUT_SPECULAR,
 )
 from raster_edu.shade.shading import Lighting, shade_fragments
-from raster_edu.shade.shadows.volumes import closed_faces, extrusion_length, volume_counts
+from raster_edu.shade.shadows.volumes import (
+    closed_faces,
+    edge_partners,
+    extrusion_length,
+    volume_counts,
+    weld,
+)
 
 
 def light_placement(light_row: np.ndarray) -> tuple:
@@ -66,10 +72,11 @@ def volume_masks(
     if not casting.any():
         return masks
     length = extrusion_length(radius)
+    partner = edge_partners(weld(vertices_world)[faces])  # the mesh's adjacency, for every light
     for i, row in enumerate(lights):
         position, direction = light_placement(row)
         args = (vertices_world, vertices_clip, faces, casting, position, direction, clip_from_world, depth)
-        masks[i] = volume_counts(*args, length, counting) == 0
+        masks[i] = volume_counts(*args, length, counting, partner) == 0
     return masks
 
 

@@ -128,13 +128,20 @@ def lit_faces(vertices_world: np.ndarray, faces: np.ndarray, light_position, lig
 
 
 def silhouette(
-    vertices_world: np.ndarray, faces: np.ndarray, casting: np.ndarray, light_position, light_direction
+    vertices_world: np.ndarray,
+    faces: np.ndarray,
+    casting: np.ndarray,
+    light_position,
+    light_direction,
+    partner=None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """``(unlit (m,) bool, u (e,), v (e,))``: the casting faces that face away from the light,
     and the silhouette edges ``u → v`` (vertex indices), each as its unlit face runs it: the edges
-    of unlit faces whose neighbour across the edge is lit."""
+    of unlit faces whose neighbour across the edge is lit. ``partner`` is the welded faces'
+    :func:`edge_partners` (the same for every light: worked out here if not given)."""
     unlit = casting & ~lit_faces(vertices_world, faces, light_position, light_direction)
-    partner = edge_partners(weld(vertices_world)[faces])
+    if partner is None:
+        partner = edge_partners(weld(vertices_world)[faces])
     face_of_edge = np.repeat(np.arange(len(faces)), 3)
     edges = _directed_edges(faces)
     on_silhouette = unlit[face_of_edge] & (partner >= 0)
@@ -149,6 +156,7 @@ def shadow_volume(
     light_position,
     light_direction,
     length: float,
+    partner=None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One light's shadow volume of the faces marked ``casting`` (a closed part's faces).
 
@@ -157,10 +165,10 @@ def shadow_volume(
     cap, then the far cap, then the walls (two triangles per silhouette edge); ``(q,) int8`` −1
     for the near cap (its faces stand in the volume reversed: they are the scene's own
     triangles, kept in their winding so that they rasterize exactly as the scene did) and +1
-    for the rest.
+    for the rest. ``partner``: see :func:`silhouette`.
     """
     n = len(vertices_world)
-    unlit, u, v = silhouette(vertices_world, faces, casting, light_position, light_direction)
+    unlit, u, v = silhouette(vertices_world, faces, casting, light_position, light_direction, partner)
     walls = np.concatenate([np.stack([u, v, v + n], axis=1), np.stack([u, v + n, u + n], axis=1)])
     cap = faces[unlit]
     volume_faces = np.concatenate([cap, cap + n, walls]).astype(np.int32)
@@ -183,16 +191,18 @@ def volume_counts(
     depth: np.ndarray,
     length: float,
     counting: str = "zfail",
+    partner=None,
 ) -> np.ndarray:
     """``(H, W) int32``: the stencil count of one light's shadow volume against the depth buffer
     ``depth`` (:func:`raster_edu.raster.stencil.stencil_counts`); 0 where the surface is lit.
 
     ``vertices_clip`` are the scene's own clip coordinates of ``vertices_world``: the near cap
     reuses them, so that it rasterizes to the scene's depths bit for bit. The extruded vertices
-    are projected by ``clip_from_world`` and rounded to float32 like the scene's.
+    are projected by ``clip_from_world`` and rounded to float32 like the scene's. ``partner``:
+    see :func:`silhouette`.
     """
     points, volume_faces, signs = shadow_volume(
-        vertices_world, faces, casting, light_position, light_direction, length
+        vertices_world, faces, casting, light_position, light_direction, length, partner
     )
     far = (
         transform_points(clip_from_world, points[len(vertices_world) :]).astype(np.float32).astype(np.float64)
