@@ -30,6 +30,9 @@ SUBSET = [
     "tests/test_watertight.py::test_random_convex_meshes",
     "tests/test_lighting.py",
     "tests/test_shadows.py",
+    "tests/test_shadow_volumes.py::test_a_box_counts_one_where_the_surface_is_inside_it",
+    "tests/test_shadow_volumes.py::test_z_pass_loses_a_volume_the_near_plane_cuts_and_z_fail_does_not",
+    "tests/test_shadow_volumes.py::test_shadows_match_a_ray_cast_against_the_same_triangles",
     "tests/test_views.py",
     "tests/test_reflection.py::test_every_model_renders_in_every_shading_mode",
     # the ray tracer: the BVH build and traversal, mirrors, glass, shadow rays, several objects

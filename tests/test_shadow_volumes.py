@@ -12,12 +12,19 @@ from raster_edu.core.errors import SceneError
 from raster_edu.raster.rasterize import resolve, visible_surfaces
 from raster_edu.raster.stencil import stencil_counts
 from raster_edu.render import render, scene_lighting, transform_mesh
-from raster_edu.scene import meshes
+from raster_edu.scene import budget, meshes
 from raster_edu.scene.schema import load_scene
 from raster_edu.scene.teapot import teapot
+from raster_edu.scene.transforms import transform_points
 from raster_edu.shade.light_passes import volume_masks
 from raster_edu.shade.shadows import bounding_sphere
-from raster_edu.shade.shadows.volumes import _directed_edges, closed_faces, shadow_volume, weld
+from raster_edu.shade.shadows.volumes import (
+    _directed_edges,
+    check_volume_work,
+    closed_faces,
+    shadow_volume,
+    weld,
+)
 
 SIZE = 64
 HALF = 2.0  # the floor spans [−2, 2]² in z = 0; the orthographic camera looks straight down at it
@@ -364,6 +371,27 @@ def test_bit_identical_for_one_and_two_threads():
         )
         digests.append(result.stdout.split()[-1])
     assert digests[0] == digests[1]
+
+
+def test_a_volume_past_the_work_budget_is_refused(monkeypatch):
+    scene = ball_over_floor(POINT)
+    geometry = transform_mesh(scene)
+    casting = closed_faces(geometry.vertices_world, geometry.faces)
+    points, faces, _ = shadow_volume(
+        geometry.vertices_world, geometry.faces, casting, POINT["position"], None, 20.0
+    )
+    far = transform_points(
+        scene.projection_matrix() @ scene.view_matrix(), points[len(geometry.vertices_world) :]
+    )
+    volume_clip = np.concatenate([geometry.vertices_clip, far])
+    work = budget.raster_work(volume_clip, faces, SIZE, SIZE)
+    check_volume_work(volume_clip, faces, (SIZE, SIZE))  # within the budget
+    monkeypatch.setattr(budget, "MAX_PIXEL_TESTS", work / 2)
+    with pytest.raises(
+        SceneError, match=r"^render\.shadows: a light's shadow volume of [\d,]+ triangles covers"
+    ) as caught:
+        check_volume_work(volume_clip, faces, (SIZE, SIZE))
+    assert caught.value.field == "render.shadows"
 
 
 def test_explain_refuses_volumes_in_one_line():

@@ -33,7 +33,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.errors import SceneError
 from raster_edu.raster.stencil import stencil_counts
+from raster_edu.scene import budget
 from raster_edu.scene.transforms import transform_points
 
 EXTRUSION_DIAMETERS = 2.0  # the volume reaches this many bounding-sphere diameters past the caster
@@ -208,4 +210,21 @@ def volume_counts(
         transform_points(clip_from_world, points[len(vertices_world) :]).astype(np.float32).astype(np.float64)
     )
     volume_clip = np.concatenate([vertices_clip, far])
+    check_volume_work(volume_clip, volume_faces, depth.shape)
     return stencil_counts(volume_clip, volume_faces, signs, depth, counting)
+
+
+def check_volume_work(volume_clip: np.ndarray, volume_faces: np.ndarray, shape: tuple) -> None:
+    """Refuse a volume whose triangles would make more pixel tests than the rasterizer is given
+    (:data:`raster_edu.scene.budget.MAX_PIXEL_TESTS`): walls reach far past the caster, so a
+    caster of many silhouette edges near the camera can cover the screen thousands of times."""
+    height, width = shape
+    if len(volume_faces) * width * height <= budget.MAX_PIXEL_TESTS:
+        return
+    work = budget.raster_work(volume_clip, volume_faces, width, height)
+    if work > budget.MAX_PIXEL_TESTS:
+        raise SceneError(
+            f"render.shadows: a light's shadow volume of {len(volume_faces):,} triangles covers {work:.2g} "
+            f"pixels at {width}x{height}, more than the {budget.MAX_PIXEL_TESTS:.0e} the rasterizer is "
+            "given; use 'map', fewer casters or a smaller image"
+        )
