@@ -36,7 +36,7 @@ from matplotlib.figure import Figure
 
 from raster_edu import render
 from raster_edu.teaching.course import predict, setup
-from raster_edu.teaching.volume_views import volume_view
+from raster_edu.teaching.shadow_views import volume_view
 
 lesson = setup("23")
 size = lesson.size
