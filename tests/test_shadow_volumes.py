@@ -235,6 +235,35 @@ def test_shadows_match_a_ray_cast_against_the_same_triangles(light):
     assert unsure.sum() <= 2
 
 
+def test_a_far_plane_that_cuts_the_volume_changes_nothing():
+    # The floor is 5 from the eye and the volumes reach about 20 further: their far ends lie
+    # beyond a far plane at 5.5 and are drawn with their depth clamped, not clipped away.
+    scene = ball_over_floor(POINT)
+    near_far = scene.with_values({"camera.far": 5.5})
+    assert np.array_equal(lit_masks(near_far)[0], lit_masks(scene)[0])
+    assert (~lit_masks(near_far)[0]).sum() > 100
+
+
+def test_an_area_light_gives_a_soft_shadow_of_hard_ones():
+    panel = {
+        "type": "area",
+        "position": [-1.0, 0.0, 3.0],
+        "normal": [0.3, 0.0, -1.0],
+        "size": [1.5, 1.5],
+        "samples": 4,
+    }
+    scene = ball_over_floor(panel)
+    lit = lit_masks(scene)[0]
+    assert len(lit) == 4 and not np.array_equal(lit[0], lit[3])  # each sample its own hard shadow
+    frame = render(scene)
+    floor = frame.object_id == 0
+    ambient, unshadowed = render(scene, output="ambient").color, render(scene, shadows=False).color
+    partly = floor & (frame.color > ambient + 1e-6).all(-1) & (frame.color < unshadowed - 1e-6).all(-1)
+    umbra = floor & (lit.sum(axis=0) == 0)  # no sample sees these points: ambient alone
+    assert partly.sum() > 20 and umbra.sum() > 20
+    assert np.allclose(frame.color[umbra], ambient[umbra])
+
+
 def test_volumes_match_shadow_maps_except_within_a_texel_of_their_edges():
     scene = ball_over_floor(SUN, pcf=1, shadow_map_size=256)
     volume, mapped = render(scene).color, render(scene, shadows="map").color
