@@ -423,6 +423,17 @@ def test_a_volume_past_the_work_budget_is_refused(monkeypatch):
     assert caught.value.field == "render.shadows"
 
 
+def test_the_lit_masks_of_many_lights_count_in_the_memory_budget(monkeypatch):
+    monkeypatch.setenv(budget.LIMIT_VARIABLE, "0.01")  # 10 MiB: the frame takes 6.6 MB, 64 masks 6 MB more
+    panel = {"type": "area", "position": [0, 0, 3], "normal": [0, 0, -1], "size": [1, 1], "samples": 64}
+    scene = load_scene(
+        {"image": {"width": 256, "height": 256}, "lights": [panel], "render": {"shadows": "volume"}}
+    )
+    with pytest.raises(SceneError, match=r"^render\.shadows: the lit masks of 64 light\(s\) at 256x256"):
+        budget.check_render(scene)
+    budget.check_render(scene.with_values({"render.shadows": False}))  # the frame alone fits
+
+
 def test_explain_refuses_volumes_in_one_line():
     from raster_edu.teaching.explain import explain
 

@@ -106,6 +106,11 @@ def junk(rng: np.random.Generator):
     return choices[int(rng.integers(len(choices)))]()
 
 
+def _shadow_method(draw: float):
+    """``render.shadows`` from one uniform draw: maps below 0.1, volumes below 0.2, else off."""
+    return "map" if draw < 0.1 else "volume" if draw < 0.2 else False
+
+
 def random_scene(rng: np.random.Generator) -> dict:
     """A valid scene with random geometry, camera, lights and options (tiny image)."""
     kind = rng.integers(4)
@@ -193,7 +198,8 @@ def random_scene(rng: np.random.Generator) -> dict:
             "interpolation": str(rng.choice(["perspective", "affine"])),
             "cull_backfaces": bool(rng.integers(2)),
             "gamma": [1.0, 2.2, "srgb"][int(rng.integers(3))],
-            "shadows": bool(rng.random() < 0.2),
+            # One draw as before (cases keep their numbers): a tenth maps, a tenth volumes.
+            "shadows": _shadow_method(rng.random()),
             "shadow_map_size": int(rng.choice([16, 32, 64])),
             "shadow_bias": rng.uniform(0, 0.01, 2).tolist(),
             "pcf": int(rng.choice([1, 3, 5])),

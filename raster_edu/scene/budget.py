@@ -39,6 +39,9 @@ PARSE_BYTES_PER_FILE_BYTE = 16
 # Pixel tests (a pixel inside a triangle's bounding box) one render may ask of the rasterizer:
 # at the 1.5e8 a second two loaded cores manage, about a minute.
 MAX_PIXEL_TESTS = 1e10
+# Shadow volumes hold, besides one byte per pixel per light, a stencil (4 bytes a pixel) and one
+# light pass's colour (24) at a time.
+BYTES_PER_VOLUME_PASS = 28
 WORK_SAMPLE = 4096  # faces measured to estimate the work (a few milliseconds)
 GIB = 2**30
 
@@ -83,6 +86,11 @@ def check_render(scene) -> None:
     if shadows:
         what = f"{maps:,} shadow maps of {size}x{size} (and the {width}x{height} frame)"
         check_memory(frame + shadows, "render.shadows", what)
+    if scene.render["shadows"] == "volume":  # a lit mask per light row, a stencil and a pass image
+        rows = sum(x["samples"] if x["type"] == "area" else x["type"] != "ambient" for x in scene.lights)
+        masks = width * height * (rows + BYTES_PER_VOLUME_PASS)
+        what = f"the lit masks of {rows:,} light(s) at {width}x{height} (and the frame)"
+        check_memory(frame + masks, "render.shadows", what)
     check_memory(frame, "image", f"a {width}x{height} frame")
 
 
