@@ -434,8 +434,17 @@ def test_the_lit_masks_of_many_lights_count_in_the_memory_budget(monkeypatch):
     budget.check_render(scene.with_values({"render.shadows": False}))  # the frame alone fits
 
 
-def test_explain_refuses_volumes_in_one_line():
+@pytest.mark.parametrize("shading", ["phong", "gouraud", "flat"])
+def test_explain_adds_the_light_passes_as_the_renderer_does(shading):
     from raster_edu.teaching.explain import explain
 
-    with pytest.raises(SceneError, match=r"^render\.shadows: explain traces shadow maps, not shadow volumes"):
-        explain(ball_over_floor(SUN), 10, 10)
+    scene = ball_over_floor(POINT, shading=shading)
+    frame = render(scene)
+    lit = lit_masks(scene)[0][0]
+    floor = frame.object_id == 0
+    for mask, verdict in ((floor & lit, "lit"), (floor & ~lit, "in shadow")):
+        row, col = np.argwhere(mask)[len(np.argwhere(mask)) // 2]
+        report = explain(scene, col, row).data
+        assert report["color"] == frame.color[row, col].tolist()
+        assert report["light_passes"][0]["lit"] == (verdict == "lit")
+        assert report["points"][0]["lights"][0]["shadow_test"].startswith(verdict)

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.errors import SceneError
 from raster_edu.raster import clipping
 from raster_edu.raster.clipping import classify
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
@@ -40,6 +39,7 @@ from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.teaching.explain_format import PixelReport, format_explanation
 from raster_edu.teaching.explain_ray import explain_ray
+from raster_edu.teaching.explain_volumes import light_passes_at
 
 OUTPUT_WORDS = {
     "color": "ambient + diffuse + specular, clamped to [0, 1]",
@@ -94,11 +94,6 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     row = as_int(y, "pixel.y", 0, height - 1)
     if scene.render["method"] == "raytrace":
         return explain_ray(scene, col, row)
-    if scene.render["shadows"] == "volume":
-        raise SceneError(
-            "render.shadows: explain traces shadow maps, not shadow volumes (a stencil count per "
-            "pixel, raster_edu.shade.light_passes); use 'map', or read the masks with shadow_volume_pass"
-        )
     geometry = transform_mesh(scene)
     fragments = rasterize(
         geometry.vertices_clip,
@@ -142,6 +137,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["barycentric_used"] = bary
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
     linear = _shade_pixel(scene, geometry, face, bary, data)
+    if scene.render["shadows"] == "volume" and output != "normals":  # light by light, masked
+        linear = light_passes_at(scene, geometry, face, bary, fragments.depth, col, row, data)
     data["color"] = _final(linear, face, scene)
     return Explanation(_plain(data))
 
