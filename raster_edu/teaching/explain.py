@@ -39,6 +39,7 @@ from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.teaching.explain_format import PixelReport, format_explanation
 from raster_edu.teaching.explain_ray import explain_ray
+from raster_edu.teaching.explain_volumes import light_passes_at
 
 OUTPUT_WORDS = {
     "color": "ambient + diffuse + specular, clamped to [0, 1]",
@@ -136,6 +137,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["barycentric_used"] = bary
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
     linear = _shade_pixel(scene, geometry, face, bary, data)
+    if scene.render["shadows"] == "volume" and output != "normals":  # light by light, masked
+        linear = light_passes_at(scene, geometry, face, bary, fragments.depth, col, row, data)
     data["color"] = _final(linear, face, scene)
     return Explanation(_plain(data))
 
