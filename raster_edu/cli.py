@@ -40,7 +40,7 @@ from raster_edu.core.images import (
     write_all,
 )
 from raster_edu.render import render
-from raster_edu.scene.choices import METHODS, MODELS, SHADING_MODES
+from raster_edu.scene.choices import ANTIALIASING, METHODS, MODELS, SHADING_MODES
 from raster_edu.scene.schema import OUTPUTS, Scene, load_scene
 
 SIZE = re.compile(r"([0-9]{1,5})[xX]([0-9]{1,5})")
@@ -91,8 +91,8 @@ def square_side(text: str, field: str = "--size") -> int:
 
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
-    flags = ("shading", "model", "output", "method")
-    overrides = {key: getattr(args, key) for key in flags if getattr(args, key, None)}
+    flags = ("shading", "model", "output", "method", "antialiasing", "samples")
+    overrides = {key: getattr(args, key) for key in flags if getattr(args, key, None) is not None}
     if getattr(args, "size", None):
         overrides["width"], overrides["height"] = parse_size(args.size)
     return overrides
@@ -208,6 +208,14 @@ def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", choices=list(MODELS), help="override [render] model (reflection model)")
     parser.add_argument("--method", choices=METHODS, help=f"override [render] method: {', '.join(METHODS)}")
+    parser.add_argument(
+        "--antialiasing",
+        choices=ANTIALIASING,
+        help=f"override [render] antialiasing: {', '.join(ANTIALIASING)}",
+    )
+    parser.add_argument(
+        "--samples", type=int, help="override [render] samples per pixel (anti-aliasing: 1, 2, 4, 8, 16)"
+    )
     add_size_flag(parser, "override the image size")
     parser.add_argument("--output", metavar="VIEW", help=f"override [render] output: {', '.join(OUTPUTS)}")
 

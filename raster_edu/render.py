@@ -19,9 +19,10 @@ from raster_edu.gi.pathtrace import path_trace
 from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.binning import bin_triangles
 from raster_edu.raster.clipping import clip_mesh
-from raster_edu.raster.coverage import coverage_and_depth
+from raster_edu.raster.coverage import PIXEL_CENTRE, sample_coverage
 from raster_edu.raster.edges import window_coordinates
 from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, resolve
+from raster_edu.raster.samples import pixel_fragments, sample_offsets, sample_reach
 from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_face_tables
@@ -30,6 +31,7 @@ from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
+from raster_edu.shade.antialiasing import antialiased_color
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
 from raster_edu.shade.microfacet import metallic_material
 from raster_edu.shade.reflection import MODELS, material_params
@@ -39,7 +41,7 @@ from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
     *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
-    *("method", "samples", "max_depth", "fresnel"),
+    *("method", "samples", "max_depth", "fresnel", "antialiasing"),
 )
 IMAGE_OVERRIDES = ("width", "height", "background")
 
@@ -152,25 +154,53 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     # coordinates: no need for rasterize()'s checks of arbitrary input.
     clipped = clip_mesh(geometry.vertices_clip, geometry.faces)
     window = window_coordinates(clipped.vertices_clip, width, height, "no_divide_by_w" not in mistakes)
-    triangles = setup_triangles(clipped, window, width, height, options["cull_backfaces"])
+    # Anti-aliasing: coverage and depth at every sample of the pattern (one sample at the pixel
+    # centre without it); the frame's face_id and depth are each pixel's main fragment.
+    antialiasing = options["antialiasing"] != "none"
+    offsets = sample_offsets(options["samples"]) if antialiasing else PIXEL_CENTRE
+    triangles = setup_triangles(
+        clipped, window, width, height, options["cull_backfaces"], sample_reach(offsets)
+    )
     bins = bin_triangles(triangles, height)
-    buffer = coverage_and_depth(
+    samples = sample_coverage(
         triangles,
         bins,
         window,
         width,
         height,
+        offsets,
         scanline=options["rasterizer"] == "scanline",
         depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
     )
+    fragments = pixel_fragments(samples) if antialiasing else None
+    buffer = fragments.pixel if antialiasing else samples.sample(0)
     if buffer.face_id.max(initial=-1) < 0:
         check_depth_range(geometry.vertices_clip)
-    visibility = Visibility(buffer, triangles, window, options["interpolation"] == "perspective")
+    perspective = options["interpolation"] == "perspective"
+    visibility = Visibility(buffer, triangles, window, perspective)
     if options["output"] in views.BUFFER_OUTPUTS:
         image = views.buffer_image(options["output"], resolve(visibility))
         return framebuffer(image, buffer, scene)
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
+    if antialiasing:
+        is_light = options["output"] not in views.DATA_OUTPUTS
+        linear = antialiased_color(
+            options["antialiasing"],
+            samples,
+            offsets,
+            fragments,
+            triangles,
+            window,
+            perspective,
+            (options["shading"], *geometry.shading_args()),
+            lighting,
+            options["tone_mapping"] if is_light else "none",
+            scene.image["background"],
+            clamp,
+        )
+        color = encode_gamma(linear, options["gamma"]) if is_light else linear
+        return Frame(color.astype(np.float32, copy=False), buffer.depth.astype(np.float32), buffer.face_id)
     color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
     return framebuffer(color, buffer, scene, clamp=clamp)
 

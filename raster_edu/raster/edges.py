@@ -136,11 +136,12 @@ def edge_value(xa, ya, xb, yb, px, py):
 
 
 @helper(inline=True)
-def bounding_box(x0, y0, x1, y1, x2, y2, width, window_row_lo, window_row_hi):
-    """Pixel columns and window rows whose centres can lie inside the triangle, clamped to the
-    columns ``[0, width)`` and the window rows ``[window_row_lo, window_row_hi]``."""
-    i0 = max(ceil_div(min(x0, x1, x2) - HALF, SUBPIXEL), 0)
-    i1 = min(floor_div(max(x0, x1, x2) - HALF, SUBPIXEL), width - 1)
-    j0 = max(ceil_div(min(y0, y1, y2) - HALF, SUBPIXEL), window_row_lo)
-    j1 = min(floor_div(max(y0, y1, y2) - HALF, SUBPIXEL), window_row_hi)
+def bounding_box(x0, y0, x1, y1, x2, y2, width, window_row_lo, window_row_hi, reach):
+    """Pixel columns and window rows whose centres, or a sample up to ``reach`` (fixed point)
+    from them, can lie inside the triangle, clamped to the columns ``[0, width)`` and the window
+    rows ``[window_row_lo, window_row_hi]``."""
+    i0 = max(ceil_div(min(x0, x1, x2) - HALF - reach, SUBPIXEL), 0)
+    i1 = min(floor_div(max(x0, x1, x2) - HALF + reach, SUBPIXEL), width - 1)
+    j0 = max(ceil_div(min(y0, y1, y2) - HALF - reach, SUBPIXEL), window_row_lo)
+    j1 = min(floor_div(max(y0, y1, y2) - HALF + reach, SUBPIXEL), window_row_hi)
     return i0, i1, j0, j1

@@ -20,8 +20,9 @@ import numpy as np
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import Bins, bin_triangles
 from raster_edu.raster.clipping import classify, clip_mesh
-from raster_edu.raster.coverage import VisibilityBuffer, coverage_and_depth
+from raster_edu.raster.coverage import PIXEL_CENTRE, SampleBuffer, VisibilityBuffer, sample_coverage
 from raster_edu.raster.edges import HALF, SUBPIXEL, WindowVertices, edge_value, window_coordinates
+from raster_edu.raster.samples import sample_offsets, sample_reach
 from raster_edu.raster.setup import Triangles, setup_triangles
 from raster_edu.scene.choices import INTERPOLATIONS, RASTERIZERS
 from raster_edu.scene.validation import as_number, check_image_size
@@ -38,6 +39,7 @@ __all__ = [
     "resolve",
     "resolve_rows",
     "source_weights",
+    "visible_samples",
     "visible_surfaces",
 ]
 
@@ -184,20 +186,61 @@ def visible_surfaces(
     depth_clear, divide_by_w : leave at 1.0 and True; anything else is a deliberate mistake
         for teaching (:mod:`raster_edu.core.mistakes`)
     """
+    if interpolation not in INTERPOLATIONS:
+        raise ValueError(f"render.interpolation: {interpolation!r} is not perspective or affine")
+    samples, triangles, window = _sample_stages(
+        vertices_clip,
+        faces,
+        width,
+        height,
+        PIXEL_CENTRE,
+        rasterizer,
+        cull_backfaces,
+        depth_clear,
+        divide_by_w,
+    )
+    return Visibility(samples.sample(0), triangles, window, interpolation == "perspective")
+
+
+def visible_samples(
+    vertices_clip: np.ndarray,
+    faces: np.ndarray,
+    width: int,
+    height: int,
+    samples: int = 4,
+    rasterizer: str = "barycentric",
+    cull_backfaces: bool = False,
+) -> SampleBuffer:
+    """Every stage up to the visibility buffer at each of ``samples`` standard sample positions
+    per pixel (:mod:`raster_edu.raster.samples`): the coverage and depth that anti-aliasing
+    resolves. The other arguments are those of :func:`visible_surfaces`."""
+    offsets = sample_offsets(samples)
+    return _sample_stages(vertices_clip, faces, width, height, offsets, rasterizer, cull_backfaces)[0]
+
+
+def _sample_stages(
+    vertices_clip,
+    faces,
+    width,
+    height,
+    offsets,
+    rasterizer,
+    cull_backfaces,
+    depth_clear=1.0,
+    divide_by_w=True,
+) -> tuple[SampleBuffer, Triangles, WindowVertices]:
     vertices_clip, faces = check_clip_input(vertices_clip, faces)
     width, height = check_image_size(width, height, "rasterize")
     depth_clear = as_number(depth_clear, "rasterize.depth_clear")
     if rasterizer not in RASTERIZERS:
         raise ValueError(f"render.rasterizer: {rasterizer!r} is not one of {', '.join(RASTERIZERS)}")
-    if interpolation not in INTERPOLATIONS:
-        raise ValueError(f"render.interpolation: {interpolation!r} is not perspective or affine")
     clipped = clip_mesh(vertices_clip, faces)
     window = window_coordinates(clipped.vertices_clip, width, height, divide_by_w)
-    triangles = setup_triangles(clipped, window, width, height, cull_backfaces)
+    triangles = setup_triangles(clipped, window, width, height, cull_backfaces, sample_reach(offsets))
     bins: Bins = bin_triangles(triangles, height)
     scanline = rasterizer == "scanline"
-    buffer = coverage_and_depth(triangles, bins, window, width, height, scanline, depth_clear)
-    return Visibility(buffer, triangles, window, interpolation == "perspective")
+    samples = sample_coverage(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    return samples, triangles, window
 
 
 def rasterize(

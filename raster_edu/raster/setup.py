@@ -30,7 +30,7 @@ class Triangles(NamedTuple):
     swapped : (t,) bool corners 1 and 2 were exchanged to make the order counter-clockwise
     area2 : (t,) int64 twice the window area in fixed-point units; 0: the triangle draws nothing
     box : (t, 4) int32 ``[first column, last column, first window row, last window row]`` whose
-        pixel centres the triangle can cover (empty when first > last)
+        pixel centres (or samples, see ``reach``) the triangle can cover (empty when first > last)
     clip_weights : (k, 3) float64 barycentric weights, in the source face, of the vertices the
         clipper made: vertex ``first_clipped + i`` has weights ``clip_weights[i]``
     first_clipped : int the index of the first vertex the clipper made
@@ -46,7 +46,7 @@ class Triangles(NamedTuple):
 
 
 @kernel
-def setup_kernel(start, stop, tri_corners, window, width, height, cull_backfaces, out):
+def setup_kernel(start, stop, tri_corners, window, width, height, cull_backfaces, reach, out):
     """Triangles ``[start, stop)`` of ``tri_corners``: fill their rows of ``out`` (a
     :class:`Triangles`; ``source`` and the clip weights are already there)."""
     for t in range(start, stop):
@@ -61,9 +61,9 @@ def setup_kernel(start, stop, tri_corners, window, width, height, cull_backfaces
         # such as w = 0 at the origin, which no plane cuts away) has no place on screen.
         if window.inv_w[a] <= 0.0 or window.inv_w[b] <= 0.0 or window.inv_w[c] <= 0.0:
             area2 = 0
-        i0, i1, j0, j1 = bounding_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1)
+        i0, i1, j0, j1 = bounding_box(x0, y0, x1, y1, x2, y2, width, 0, height - 1, reach)
         if i0 > i1 or j0 > j1:
-            area2 = 0  # no pixel centre inside its box: nothing to draw
+            area2 = 0  # no pixel centre (or sample) inside its box: nothing to draw
         out.corners[t, 0], out.corners[t, 1], out.corners[t, 2] = a, b, c
         out.swapped[t] = swapped
         out.area2[t] = area2
@@ -71,9 +71,18 @@ def setup_kernel(start, stop, tri_corners, window, width, height, cull_backfaces
 
 
 def setup_triangles(
-    clipped: ClippedMesh, window: WindowVertices, width: int, height: int, cull_backfaces: bool
+    clipped: ClippedMesh,
+    window: WindowVertices,
+    width: int,
+    height: int,
+    cull_backfaces: bool,
+    reach: int = 0,
 ) -> Triangles:
-    """The :class:`Triangles` record of every triangle of ``clipped``, in its order."""
+    """The :class:`Triangles` record of every triangle of ``clipped``, in its order.
+
+    ``reach`` (fixed point) widens each box to the pixels that have a sample within ``reach``
+    of their centre inside the triangle (multisampling,
+    :func:`raster_edu.raster.samples.sample_reach`); 0: pixel centres only."""
     count = len(clipped.tri_corners)
     out = Triangles(
         np.empty((count, 3), dtype=np.int32),
@@ -85,6 +94,15 @@ def setup_triangles(
         clipped.first_clipped,
     )
     run_chunks(
-        setup_kernel, count, TRIANGLE_CHUNK, clipped.tri_corners, window, width, height, cull_backfaces, out
+        setup_kernel,
+        count,
+        TRIANGLE_CHUNK,
+        clipped.tri_corners,
+        window,
+        width,
+        height,
+        cull_backfaces,
+        int(reach),
+        out,
     )
     return out

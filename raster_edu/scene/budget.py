@@ -34,6 +34,8 @@ LIMIT_VARIABLE = "RASTER_EDU_MEMORY_LIMIT"
 DEFAULT_LIMIT_GIB = 4.0
 BYTES_PER_PIXEL = 100
 BYTES_PER_SHADOW_TEXEL = 8
+# Anti-aliasing holds, per sample, the sample's z-buffer (16 bytes) and the pixel's fragments (20)
+BYTES_PER_SAMPLE = 40
 BYTES_PER_KEPT_PIXEL = 24  # colour (3 float32), depth (float32), face id (int32), figure's copy
 PARSE_BYTES_PER_FILE_BYTE = 16
 # Pixel tests (a pixel inside a triangle's bounding box) one render may ask of the rasterizer:
@@ -77,6 +79,11 @@ def check_render(scene) -> None:
     """Refuse a render whose frame and shadow maps together pass the limit."""
     width, height = scene.size
     frame = width * height * BYTES_PER_PIXEL
+    if scene.render["antialiasing"] != "none" and scene.render["method"] == "raster":
+        count = scene.render["samples"]
+        what = f"{count} samples per pixel of a {width}x{height} frame"
+        frame += width * height * count * BYTES_PER_SAMPLE
+        check_memory(frame, "render.samples", what)
     maps = shadow_map_count(scene.lights) if scene.render["shadows"] else 0
     size = scene.render["shadow_map_size"]
     shadows = maps * size * size * BYTES_PER_SHADOW_TEXEL

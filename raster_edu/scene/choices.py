@@ -17,6 +17,10 @@ TONE_MAPPINGS = ("none", "reinhard")
 # How a frame is made: the rasterizer's local lighting, rays (raster_edu.raytrace), or global
 # illumination by radiosity or path tracing (raster_edu.gi).
 METHODS = ("raster", "raytrace", "radiosity", "pathtrace")
+# Anti-aliasing of the rasterizer (raster_edu.raster.samples) and its sample counts: the standard
+# patterns of Direct3D / Vulkan.
+ANTIALIASING = ("none", "ssaa", "msaa")
+SAMPLE_COUNTS = (1, 2, 4, 8, 16)
 RADIOSITY_SOLVERS = ("gauss-seidel", "progressive")
 RADIOSITY_DISPLAYS = ("gouraud", "flat")
 

@@ -26,6 +26,7 @@ from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes, shapes, teapot, transforms
 from raster_edu.scene.bundled import bundled_scene, bundled_scenes
 from raster_edu.scene.choices import (
+    ANTIALIASING,
     FRESNEL,
     INTERPOLATIONS,
     METHODS,
@@ -34,6 +35,7 @@ from raster_edu.scene.choices import (
     RADIOSITY_DISPLAYS,
     RADIOSITY_SOLVERS,
     RASTERIZERS,
+    SAMPLE_COUNTS,
     SHADING_MODES,
     TONE_MAPPINGS,
 )
@@ -118,12 +120,17 @@ DEFAULTS: dict = {
         "pcf": 3,
         "output": "color",
         "tone_mapping": "none",
+        # anti-aliasing of the rasterizer (raster_edu.raster.samples): "ssaa" or "msaa" at
+        # `samples` samples per pixel, the standard patterns of 1, 2, 4, 8 or 16
+        "antialiasing": "none",
         # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
         "method": "raster",
         # ambient occlusion (raster_edu.gi.occlusion): rays per point, and the longest one that
         # counts as hidden (world units)
         "ao_samples": 64,
         "ao_distance": 1.0,
+        # samples per pixel: the ray tracer's k x k grid, the path tracer's paths, or the
+        # anti-aliasing samples (4 when antialiasing is on and samples is not given)
         "samples": 1,
         "max_depth": 5,
         "fresnel": "exact",
@@ -142,6 +149,7 @@ DEFAULTS: dict = {
     # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
     "objects": [],
 }
+DEFAULT_AA_SAMPLES = 4  # render.samples when render.antialiasing is on and samples is not given
 MAX_PIXEL_SAMPLES = 4096  # 64 x 64 rays per pixel (a path-traced reference takes hundreds)
 MAX_DEPTH = 16  # bounces of reflected and refracted rays
 OUTPUTS = (
@@ -236,6 +244,8 @@ class Scene:
                 data[section][key] = value
         if "render.model" in changes:
             _keep_material_of_model(data, changes)
+        if "render.antialiasing" in changes and "render.samples" not in changes:
+            _default_samples(data)
         return load_scene(data, base_dir=self.base_dir)
 
     @property
@@ -322,6 +332,15 @@ def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
     for key in list(material):
         if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
             del material[key]
+
+
+def _default_samples(data: dict) -> None:
+    """Anti-aliasing switched on by a change, with ``samples`` at its plain default of 1 (one
+    sample: no anti-aliasing at all), takes the anti-aliasing default instead; a change that
+    names both keeps both."""
+    render = data.get("render")
+    if isinstance(render, dict) and render.get("samples") == 1:
+        del render["samples"]
 
 
 def _freeze(value):
@@ -579,19 +598,32 @@ def _render(table) -> dict:
         "pcf": _pcf(t["pcf"]),
         "output": _output(t["output"]),
         "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
-        **_ray_options(t),
+        **_ray_options(t, given_samples="samples" in table),
     }
 
 
-def _ray_options(t: dict) -> dict:
-    """``method``, ``samples`` (a square: a k x k grid in each pixel), ``max_depth``, ``fresnel``."""
+def _ray_options(t: dict, given_samples: bool = True) -> dict:
+    """``method``, ``antialiasing``, ``samples`` (per pixel: a square, a k x k grid, for the ray
+    tracer; a standard pattern's count for the rasterizer's anti-aliasing, 4 if not given),
+    ``max_depth``, ``fresnel``."""
+    method = as_choice(t["method"], METHODS, "render.method")
+    antialiasing = as_choice(t["antialiasing"], ANTIALIASING, "render.antialiasing")
+    if antialiasing != "none" and not given_samples:
+        t = {**t, "samples": DEFAULT_AA_SAMPLES}
     samples = as_int(t["samples"], "render.samples", 1, MAX_PIXEL_SAMPLES)
-    if round(np.sqrt(samples)) ** 2 != samples:
+    if antialiasing != "none" and method == "raster":
+        if samples not in SAMPLE_COUNTS:
+            raise SceneError(
+                f"render.samples: {samples} is not a sample count of render.antialiasing "
+                f"{antialiasing!r}; the standard patterns have {', '.join(map(str, SAMPLE_COUNTS))}"
+            )
+    elif round(np.sqrt(samples)) ** 2 != samples:
         raise SceneError(
             f"render.samples: {samples} must be a square number (1, 4, 9, ...): a k x k grid in each pixel"
         )
     return {
-        "method": as_choice(t["method"], METHODS, "render.method"),
+        "method": method,
+        "antialiasing": antialiasing,
         "ao_samples": as_int(t["ao_samples"], "render.ao_samples", 1, 4096),
         "ao_distance": as_number(t["ao_distance"], "render.ao_distance", minimum=0.0, exclusive_minimum=True),
         "samples": samples,
