@@ -38,6 +38,14 @@ for name, data in scenes.items():
                 frame.color.tobytes() + frame.depth.tobytes() + frame.face_id.tobytes()).hexdigest())
             covered = int((frame.face_id >= 0).sum())
         out[f"{name}/{shading}/{rasterizer}"] = [*digests, covered]
+# Anti-aliasing: per-sample coverage, the pixels' fragments and the resolve, in both rasterizers.
+for name, method, samples in (("big_sphere", "msaa", 4), ("teapot", "ssaa", 4), ("knot_ortho", "msaa", 16)):
+    scene = raster_edu.load_scene({"image": {"width": 96, "height": 80}, **scenes[name]})
+    for rasterizer in ("barycentric", "scanline"):
+        frame = raster_edu.render(scene, antialiasing=method, samples=samples, rasterizer=rasterizer)
+        digest = hashlib.sha256(frame.color.tobytes() + frame.depth.tobytes() + frame.face_id.tobytes())
+        covered = int((frame.face_id >= 0).sum())
+        out[f"{name}/{method}{samples}/{rasterizer}"] = [digest.hexdigest()] * 2 + [covered]
 json.dump(out, sys.stdout)
 """
 
@@ -53,7 +61,7 @@ def run(threads: str) -> dict:
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
 def test_bit_identical_for_one_and_two_threads_and_repeated_runs():
     one, two = run("1"), run("2")
-    assert len(one) == 4 * 6
+    assert len(one) == 4 * 6 + 3 * 2
     assert one == two
     for key, (first, second, covered) in one.items():
         assert first == second, f"{key}: a second render in the same process differs"

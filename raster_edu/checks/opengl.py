@@ -102,10 +102,21 @@ class ReferenceRenderer:
             else (None, ())
         )
         width, height = self.scene.size
+        # MSAA: OpenGL's own, a multisampled framebuffer resolved into a plain one (a box filter
+        # in the float colours: linear light, before gamma, as raster_edu resolves).
+        antialiasing = self.scene.render["antialiasing"]
+        if antialiasing == "ssaa":
+            raise ValueError("render.antialiasing: the OpenGL reference draws 'msaa' or 'none', not 'ssaa'")
+        samples = self.scene.render["samples"] if antialiasing == "msaa" else 0
         self.fbo = ctx.framebuffer(
-            color_attachments=[ctx.renderbuffer((width, height), 4, dtype="f4")],
-            depth_attachment=ctx.depth_renderbuffer((width, height)),
+            color_attachments=[ctx.renderbuffer((width, height), 4, samples=samples, dtype="f4")],
+            depth_attachment=ctx.depth_renderbuffer((width, height), samples=samples),
         )
+        self.resolved = self.fbo
+        if samples:
+            self.resolved = ctx.framebuffer(
+                color_attachments=[ctx.renderbuffer((width, height), 4, dtype="f4")]
+            )
         self.vao = ctx.vertex_array(
             self.program,
             [(ctx.buffer(self._vertex_data()), "4f 3f 3f", "in_clip", "in_position", "in_normal")],
@@ -321,7 +332,9 @@ class ReferenceRenderer:
         for location, texture in enumerate(self.shadow_textures):
             texture.use(location=location)
         self.vao.render()
-        rgba = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(
+        if self.resolved is not self.fbo:
+            self.ctx.copy_framebuffer(self.resolved, self.fbo)
+        rgba = np.frombuffer(self.resolved.read(components=4, dtype="f4"), dtype=np.float32).reshape(
             height, width, 4
         )
         covered = rgba[..., 3] > 0.5
@@ -329,7 +342,8 @@ class ReferenceRenderer:
         return color.astype(np.float32), covered
 
     def release(self) -> None:
-        for resource in (self.vao, self.fbo, self.program, *self.shadow_textures):
+        resolved = (self.resolved,) if self.resolved is not self.fbo else ()
+        for resource in (self.vao, self.fbo, *resolved, self.program, *self.shadow_textures):
             resource.release()
 
 

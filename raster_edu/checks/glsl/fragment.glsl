@@ -21,5 +21,7 @@ void main() {
         float len = length(n);
         c = shade(p, len > 0.0 ? n / len : n);
     }
-    frag = vec4(c, 1.0);
+    // Clamped here, before a multisampled framebuffer averages the samples (as raster_edu clamps
+    // each sample before its resolve); without multisampling the reader clamps the same values.
+    frag = vec4(clamp(c, 0.0, 1.0), 1.0);
 }
