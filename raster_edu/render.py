@@ -22,7 +22,7 @@ from raster_edu.raster.clipping import clip_mesh
 from raster_edu.raster.coverage import PIXEL_CENTRE, sample_coverage
 from raster_edu.raster.edges import window_coordinates
 from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, resolve
-from raster_edu.raster.samples import pixel_fragments, sample_offsets, sample_reach
+from raster_edu.raster.samples import sample_fragments, sample_offsets, sample_reach
 from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_face_tables
@@ -162,7 +162,8 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
         clipped, window, width, height, options["cull_backfaces"], sample_reach(offsets)
     )
     bins = bin_triangles(triangles, height)
-    samples = sample_coverage(
+    draw = sample_fragments if antialiasing else sample_coverage
+    drawn = draw(
         triangles,
         bins,
         window,
@@ -172,7 +173,7 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
         scanline=options["rasterizer"] == "scanline",
         depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
     )
-    fragments = pixel_fragments(samples) if antialiasing else None
+    samples, fragments = drawn if antialiasing else (drawn, None)
     buffer = fragments.pixel if antialiasing else samples.sample(0)
     if buffer.face_id.max(initial=-1) < 0:
         check_depth_range(geometry.vertices_clip)

@@ -6,7 +6,7 @@ import pytest
 
 from raster_edu import SceneError, load_scene, render
 from raster_edu.raster.rasterize import visible_samples
-from raster_edu.raster.samples import PATTERNS, pixel_fragments, sample_offsets, sample_positions
+from raster_edu.raster.samples import PATTERNS, sample_offsets, sample_positions
 from raster_edu.scene.choices import SAMPLE_COUNTS
 from tests.test_rasterize import window_to_clip
 
@@ -47,7 +47,7 @@ def test_coverage_per_sample_hand_worked():
     # window row 12's samples lie at y = 12 + 1 − (0.125, 0.375, 0.625, 0.875) (y down in the
     # pattern, up in the window), so only sample 3 (12.125) is below it.
     clip, faces = rectangle(2.0, 10.3, 2.0, 12.3)
-    covered = visible_samples(clip, faces, W, H, samples=4).face_id >= 0  # (4, H, W)
+    covered = visible_samples(clip, faces, W, H, samples=4)[0].face_id >= 0  # (4, H, W)
     row = H - 1 - 12  # window row 12 as an image row
     assert covered[:, row + 1, 10].tolist() == [False, False, True, False]  # right edge only
     assert covered[:, row, 5].tolist() == [False, False, False, True]  # top edge only
@@ -70,7 +70,7 @@ def test_a_closed_fan_is_watertight_at_every_sample(count, seed):
     faces = np.array([[0, 1 + k, 1 + (k + 1) % n] for k in range(n)])
     counts = np.zeros((count, H, W), dtype=int)
     for face in faces:  # each triangle alone, so no depth test hides a double cover
-        counts += visible_samples(clip, face[None], W, H, samples=count).face_id >= 0
+        counts += visible_samples(clip, face[None], W, H, samples=count)[0].face_id >= 0
     assert counts.max() == 1
     # Samples strictly inside the star-shaped fan are all covered (the centre sees every rim
     # point, so inside means: inside the triangle of the sector the sample's angle falls in).
@@ -111,7 +111,7 @@ def test_resolve_is_the_mean_over_samples(method):
     from raster_edu.render import transform_mesh
 
     geometry = transform_mesh(scene)
-    fraction = (visible_samples(geometry.vertices_clip, geometry.faces, W, H, 8).face_id >= 0).mean(axis=0)
+    fraction = (visible_samples(geometry.vertices_clip, geometry.faces, W, H, 8)[0].face_id >= 0).mean(axis=0)
     for channel, value in enumerate([1.0, 0.5, 0.0]):
         expected = 0.2 + fraction * (value - 0.2)
         np.testing.assert_allclose(frame.color[..., channel], expected, atol=1e-6)
@@ -143,7 +143,7 @@ def test_msaa_shades_a_pixel_inside_one_triangle_once_at_its_centre():
     from raster_edu.render import transform_mesh
 
     geometry = transform_mesh(load_scene(scene))
-    ids = visible_samples(geometry.vertices_clip, geometry.faces, 64, 64, 4).face_id
+    ids = visible_samples(geometry.vertices_clip, geometry.faces, 64, 64, 4)[0].face_id
     interior = np.all(ids == plain.face_id, axis=0) & (plain.face_id >= 0)
     assert interior.sum() > 1000
     np.testing.assert_array_equal(msaa.color[interior], plain.color[interior])
@@ -157,8 +157,7 @@ def test_msaa_shades_a_pixel_inside_one_triangle_once_at_its_centre():
 
 def test_pixel_record_is_the_fragment_of_most_samples():
     clip, faces = rectangle(2.0, 10.3, 2.0, 12.3)
-    samples = visible_samples(clip, faces, W, H, samples=4)
-    fragments = pixel_fragments(samples)
+    _, fragments = visible_samples(clip, faces, W, H, samples=4)
     row = H - 1 - 12
     assert fragments.pixel.face_id[row + 1, 10] == -1  # one sample of four: background wins
     assert fragments.uncovered[row + 1, 10] == 3

@@ -41,7 +41,7 @@ def test_every_sample_keeps_the_face_opengl_keeps(mesh):
     from raster_edu.checks.opengl_samples import opengl_sample_faces
 
     geometry = transform_mesh(load_scene(_scene(mesh)))
-    ours = visible_samples(geometry.vertices_clip, geometry.faces, W, H, samples=4).face_id
+    ours = visible_samples(geometry.vertices_clip, geometry.faces, W, H, samples=4)[0].face_id
     theirs = opengl_sample_faces(geometry.vertices_clip, geometry.faces, W, H, samples=4)
     assert np.array_equal(ours >= 0, theirs >= 0)  # coverage: exactly
     # Which face: two faces at (nearly) one depth may go either way in float32 versus float64.

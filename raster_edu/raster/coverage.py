@@ -67,18 +67,18 @@ class SampleBuffer(NamedTuple):
 
 
 @helper(inline=True)
-def depth_test(t, w0, w1, w2, area2, z0, z1, z2, window_row, col, height, depth, clipped_tri_id):
-    """Window depth is affine in screen space; keep the fragment if it is nearer (LESS) and not
-    beyond the far plane.
+def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, window_row, col, height, depth, clipped_tri_id):
+    """Window depth is affine in screen space; keep the fragment at sample ``s`` (a plane of the
+    ``(S, H, W)`` buffers) if it is nearer (LESS) and not beyond the far plane.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
     z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
     image_row = height - 1 - window_row
-    if z < depth[image_row, col] and z <= 1.0:
-        depth[image_row, col] = z
-        clipped_tri_id[image_row, col] = t
+    if z < depth[s, image_row, col] and z <= 1.0:
+        depth[s, image_row, col] = z
+        clipped_tri_id[s, image_row, col] = t
 
 
 @helper
@@ -124,7 +124,6 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
             i0, i1, j0, j1 = bounding_box(
                 x0 - dx, y0 - dy, x1 - dx, y1 - dy, x2 - dx, y2 - dy, width, band_row_lo, band_row_hi, 0
             )
-            depth, clipped_tri_id = out.depth[s], out.clipped_tri_id[s]
             for j in range(j0, j1 + 1):
                 px, py = HALF + dx, j * SUBPIXEL + HALF + dy  # the sample of column 0
                 e0 = edge_value(x1, y1, x2, y2, px, py)
@@ -141,7 +140,31 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
                     w1 = e1 + step1 * i
                     w2 = e2 + step2 * i
                     if scanline or (w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0):
-                        depth_test(t, w0, w1, w2, area2, z0, z1, z2, j, i, height, depth, clipped_tri_id)
+                        depth_test(
+                            t, w0, w1, w2, area2, z0, z1, z2, s, j, i, height, out.depth, out.clipped_tri_id
+                        )
+
+
+@helper
+def clear_band(band, height, depth_clear, out):
+    """Clear the band's rows of every plane of ``out`` (a :class:`SampleBuffer`)."""
+    # Window rows [lo, hi) of the band are image rows [H - hi, H - lo).
+    window_row_lo = band * BAND
+    window_row_hi = min(window_row_lo + BAND, height)
+    out.depth[:, height - window_row_hi : height - window_row_lo] = depth_clear  # the far plane, 1.0
+    out.clipped_tri_id[:, height - window_row_hi : height - window_row_lo] = -1
+
+
+@helper
+def look_up_faces(band, height, source, out):
+    """The source face of each sample's triangle in the band's rows of ``out``."""
+    window_row_lo = band * BAND
+    window_row_hi = min(window_row_lo + BAND, height)
+    for s in range(out.clipped_tri_id.shape[0]):
+        for image_row in range(height - window_row_hi, height - window_row_lo):
+            for col in range(out.clipped_tri_id.shape[2]):
+                t = out.clipped_tri_id[s, image_row, col]
+                out.face_id[s, image_row, col] = source[t] if t >= 0 else -1
 
 
 @kernel
@@ -152,18 +175,10 @@ def draw_bands(start, stop, bins, triangles, window, width, height, scanline, of
     any number of threads. (Clearing and looking up here rather than with numpy keeps that work
     parallel and the rows hot in cache.)"""
     for band in range(start, stop):
-        # Window rows [lo, hi) of the band are image rows [H - hi, H - lo).
-        window_row_lo = band * BAND
-        window_row_hi = min(window_row_lo + BAND, height)
-        out.depth[:, height - window_row_hi : height - window_row_lo] = depth_clear  # the far plane, 1.0
-        out.clipped_tri_id[:, height - window_row_hi : height - window_row_lo] = -1
+        clear_band(band, height, depth_clear, out)
         tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
         rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, out)
-        for s in range(len(offsets)):
-            for image_row in range(height - window_row_hi, height - window_row_lo):
-                for col in range(width):
-                    t = out.clipped_tri_id[s, image_row, col]
-                    out.face_id[s, image_row, col] = triangles.source[t] if t >= 0 else -1
+        look_up_faces(band, height, triangles.source, out)
 
 
 def sample_coverage(

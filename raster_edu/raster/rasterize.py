@@ -22,7 +22,7 @@ from raster_edu.raster.binning import Bins, bin_triangles
 from raster_edu.raster.clipping import classify, clip_mesh
 from raster_edu.raster.coverage import PIXEL_CENTRE, SampleBuffer, VisibilityBuffer, sample_coverage
 from raster_edu.raster.edges import HALF, SUBPIXEL, WindowVertices, edge_value, window_coordinates
-from raster_edu.raster.samples import sample_offsets, sample_reach
+from raster_edu.raster.samples import PixelFragments, sample_fragments, sample_offsets, sample_reach
 from raster_edu.raster.setup import Triangles, setup_triangles
 from raster_edu.scene.choices import INTERPOLATIONS, RASTERIZERS
 from raster_edu.scene.validation import as_number, check_image_size
@@ -210,10 +210,10 @@ def visible_samples(
     samples: int = 4,
     rasterizer: str = "barycentric",
     cull_backfaces: bool = False,
-) -> SampleBuffer:
+) -> tuple[SampleBuffer, PixelFragments]:
     """Every stage up to the visibility buffer at each of ``samples`` standard sample positions
-    per pixel (:mod:`raster_edu.raster.samples`): the coverage and depth that anti-aliasing
-    resolves. The other arguments are those of :func:`visible_surfaces`."""
+    per pixel (:mod:`raster_edu.raster.samples`), and each pixel's fragments: the coverage and
+    depth that anti-aliasing resolves. The other arguments are those of :func:`visible_surfaces`."""
     offsets = sample_offsets(samples)
     return _sample_stages(vertices_clip, faces, width, height, offsets, rasterizer, cull_backfaces)[0]
 
@@ -228,7 +228,7 @@ def _sample_stages(
     cull_backfaces,
     depth_clear=1.0,
     divide_by_w=True,
-) -> tuple[SampleBuffer, Triangles, WindowVertices]:
+) -> tuple:
     vertices_clip, faces = check_clip_input(vertices_clip, faces)
     width, height = check_image_size(width, height, "rasterize")
     depth_clear = as_number(depth_clear, "rasterize.depth_clear")
@@ -239,7 +239,10 @@ def _sample_stages(
     triangles = setup_triangles(clipped, window, width, height, cull_backfaces, sample_reach(offsets))
     bins: Bins = bin_triangles(triangles, height)
     scanline = rasterizer == "scanline"
-    samples = sample_coverage(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    if offsets is PIXEL_CENTRE:
+        samples = sample_coverage(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    else:
+        samples = sample_fragments(triangles, bins, window, width, height, offsets, scanline, depth_clear)
     return samples, triangles, window
 
 

@@ -11,9 +11,10 @@ that a near-horizontal or near-vertical edge meets every sample at a different o
 - **SSAA** (supersampling) shades every sample: S times the work of a plain frame.
 - **MSAA** (multisampling) tests coverage and depth at every sample but shades each triangle
   once per pixel, at the pixel centre, and gives that colour to all the samples it covers: the
-  edges are smooth for about the cost of the coverage test. :func:`pixel_fragments` finds the
+  edges are smooth for about the cost of the coverage test. :func:`sort_pixel` finds the
   distinct triangles of each pixel (its *fragments*) from the per-sample visibility buffer
-  (:class:`raster_edu.raster.coverage.SampleBuffer`).
+  (:class:`raster_edu.raster.coverage.SampleBuffer`), band by band as coverage fills it
+  (:func:`sample_fragments`).
 """
 
 from __future__ import annotations
@@ -22,11 +23,18 @@ from typing import NamedTuple
 
 import numpy as np
 
-from raster_edu.core.workers import kernel, run_chunks
-from raster_edu.raster.coverage import VisibilityBuffer
-from raster_edu.raster.edges import SUBPIXEL
-
-ROW_CHUNK = 32  # image rows per unit of parallel work
+from raster_edu.core.workers import helper, kernel, run_chunks
+from raster_edu.raster.binning import BAND, Bins
+from raster_edu.raster.coverage import (
+    BAND_CHUNK,
+    SampleBuffer,
+    VisibilityBuffer,
+    clear_band,
+    look_up_faces,
+    rasterize_band,
+)
+from raster_edu.raster.edges import SUBPIXEL, WindowVertices
+from raster_edu.raster.setup import Triangles
 
 # The standard sample positions, in 1/16 pixel from the pixel centre, x right and y *down*
 # (the way Direct3D's and Vulkan's tables give them): sample k of S is PATTERNS[S][k].
@@ -96,65 +104,107 @@ class PixelFragments(NamedTuple):
         return VisibilityBuffer(self.depth[k], self.clipped_tri_id[k], self.face_id[k])
 
 
-@kernel
-def fragment_rows(start, stop, samples, out, out_layers):
-    """Image rows ``[start, stop)``: sort each pixel's samples (``samples`` a
-    :class:`raster_edu.raster.coverage.SampleBuffer`) into its distinct triangles, filling
-    ``out`` (a :class:`PixelFragments`); ``out_layers[chunk]`` is the most fragments a pixel of
-    the chunk has."""
+@helper(inline=True)
+def sort_pixel(samples, row, col, out):
+    """Sort the samples of pixel ``row``, ``col`` (``samples`` a :class:`SampleBuffer`) into its
+    distinct triangles, filling the pixel in ``out`` (a :class:`PixelFragments`); returns how
+    many there are."""
+    found = 0
+    uncovered = 0
+    first_uncovered = -1
     count_samples = samples.clipped_tri_id.shape[0]
-    most = 0
-    for row in range(start, stop):
-        for col in range(samples.clipped_tri_id.shape[2]):
-            found = 0
-            uncovered = 0
-            first_uncovered = -1
-            for s in range(count_samples):
-                t = samples.clipped_tri_id[s, row, col]
-                if t < 0:
-                    uncovered += 1
-                    if first_uncovered < 0:
-                        first_uncovered = s
-                    continue
-                k = 0
-                while k < found and out.clipped_tri_id[k, row, col] != t:
-                    k += 1
-                if k == found:  # a triangle not seen at an earlier sample: a new fragment
-                    out.clipped_tri_id[k, row, col] = t
-                    out.face_id[k, row, col] = samples.face_id[s, row, col]
-                    out.depth[k, row, col] = samples.depth[s, row, col]
-                    out.count[k, row, col] = 0
-                    found += 1
-                out.count[k, row, col] += 1
-            for k in range(found, count_samples):
-                out.clipped_tri_id[k, row, col] = -1
-                out.face_id[k, row, col] = -1
-                out.depth[k, row, col] = 1.0
-                out.count[k, row, col] = 0
-            out.uncovered[row, col] = uncovered
-            most = max(most, found)
-            # The pixel's record: the fragment of most samples (fragments are in first-sample
-            # order, so the strict comparison keeps the earlier one on a tie); the background
-            # only if more samples show it than any one triangle.
-            best, best_count = -1, uncovered
-            for k in range(found):
-                if out.count[k, row, col] > best_count or (best < 0 and out.count[k, row, col] == best_count):
-                    best, best_count = k, out.count[k, row, col]
-            if best < 0:
-                out.pixel.clipped_tri_id[row, col] = -1
-                out.pixel.face_id[row, col] = -1
-                out.pixel.depth[row, col] = samples.depth[first_uncovered, row, col]
-            else:
-                out.pixel.clipped_tri_id[row, col] = out.clipped_tri_id[best, row, col]
-                out.pixel.face_id[row, col] = out.face_id[best, row, col]
-                out.pixel.depth[row, col] = out.depth[best, row, col]
-    out_layers[start // ROW_CHUNK] = most
+    for s in range(count_samples):
+        t = samples.clipped_tri_id[s, row, col]
+        if t < 0:
+            uncovered += 1
+            if first_uncovered < 0:
+                first_uncovered = s
+            continue
+        k = 0
+        while k < found and out.clipped_tri_id[k, row, col] != t:
+            k += 1
+        if k == found:  # a triangle not seen at an earlier sample: a new fragment
+            out.clipped_tri_id[k, row, col] = t
+            out.face_id[k, row, col] = samples.face_id[s, row, col]
+            out.depth[k, row, col] = samples.depth[s, row, col]
+            out.count[k, row, col] = 0
+            found += 1
+        out.count[k, row, col] += 1
+    for k in range(found, count_samples):
+        out.clipped_tri_id[k, row, col] = -1
+        out.face_id[k, row, col] = -1
+        out.depth[k, row, col] = 1.0
+        out.count[k, row, col] = 0
+    out.uncovered[row, col] = uncovered
+    # The pixel's record: the fragment of most samples (fragments are in first-sample order, so
+    # the strict comparison keeps the earlier one on a tie); the background only if more
+    # samples show it than any one triangle.
+    best, best_count = -1, uncovered
+    for k in range(found):
+        n = out.count[k, row, col]
+        if n > best_count or (best < 0 and n == best_count):
+            best, best_count = k, n
+    if best < 0:
+        out.pixel.clipped_tri_id[row, col] = -1
+        out.pixel.face_id[row, col] = -1
+        out.pixel.depth[row, col] = samples.depth[first_uncovered, row, col]
+    else:
+        out.pixel.clipped_tri_id[row, col] = out.clipped_tri_id[best, row, col]
+        out.pixel.face_id[row, col] = out.face_id[best, row, col]
+        out.pixel.depth[row, col] = out.depth[best, row, col]
+    return found
 
 
-def pixel_fragments(samples) -> PixelFragments:
-    """The :class:`PixelFragments` of a :class:`raster_edu.raster.coverage.SampleBuffer`."""
-    count, height, width = samples.clipped_tri_id.shape
+@kernel
+def draw_fragment_bands(
+    start,
+    stop,
+    bins,
+    triangles,
+    window,
+    width,
+    height,
+    scanline,
+    offsets,
+    depth_clear,
+    samples,
+    out,
+    most,
+):
+    """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them into
+    ``samples``, then each pixel's fragments into ``out`` while the band's rows are in cache;
+    ``most[start // BAND_CHUNK]``: the most fragments a pixel of these bands has."""
+    layers = 0
+    for band in range(start, stop):
+        clear_band(band, height, depth_clear, samples)
+        tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
+        rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, samples)
+        look_up_faces(band, height, triangles.source, samples)
+        window_row_lo = band * BAND
+        window_row_hi = min(window_row_lo + BAND, height)
+        for image_row in range(height - window_row_hi, height - window_row_lo):
+            for col in range(width):
+                layers = max(layers, sort_pixel(samples, image_row, col, out))
+    most[start // BAND_CHUNK] = layers
+
+
+def sample_fragments(
+    triangles: Triangles,
+    bins: Bins,
+    window: WindowVertices,
+    width: int,
+    height: int,
+    offsets: np.ndarray,
+    scanline: bool = False,
+    depth_clear: float = 1.0,
+) -> tuple[SampleBuffer, PixelFragments]:
+    """The visibility buffer at every sample (as :func:`raster_edu.raster.coverage.sample_coverage`
+    draws it) and the :class:`PixelFragments` sorted out of it, in one pass over the bands."""
+    count = len(offsets)
     planes = (count, height, width)
+    samples = SampleBuffer(
+        np.empty(planes), np.empty(planes, dtype=np.int32), np.empty(planes, dtype=np.int32)
+    )
     out = PixelFragments(
         np.empty(planes, dtype=np.int32),
         np.empty(planes, dtype=np.int32),
@@ -168,6 +218,22 @@ def pixel_fragments(samples) -> PixelFragments:
         ),
         0,
     )
-    most = np.zeros(max(1, -(-height // ROW_CHUNK)), dtype=np.int64)
-    run_chunks(fragment_rows, height, ROW_CHUNK, samples, out, most)
-    return out._replace(layers=int(most.max()))
+    bands = len(bins.offsets) - 1
+    most = np.zeros(max(1, -(-bands // BAND_CHUNK)), dtype=np.int64)
+    run_chunks(
+        draw_fragment_bands,
+        bands,
+        BAND_CHUNK,
+        bins,
+        triangles,
+        window,
+        width,
+        height,
+        scanline,
+        np.ascontiguousarray(offsets, dtype=np.int64),
+        float(depth_clear),
+        samples,
+        out,
+        most,
+    )
+    return samples, out._replace(layers=int(most.max()))

@@ -8,7 +8,7 @@ Both start from the visibility buffer at every sample of the pattern
   (:func:`raster_edu.shade.shading.shade_fragments`) shades it unchanged. S samples, S times
   the shading.
 - ``msaa`` shades each pixel's fragments (its distinct triangles,
-  :func:`raster_edu.raster.samples.pixel_fragments`) once each, at the pixel centre, as OpenGL
+  :func:`raster_edu.raster.samples.sample_fragments`) once each, at the pixel centre, as OpenGL
   does without ``centroid`` sampling: a triangle that covers samples but not the centre is
   evaluated on its plane slightly outside itself (its weights are extrapolated). A pixel inside
   one triangle is shaded once, an edge pixel once per triangle that reaches it.
@@ -84,7 +84,7 @@ def antialiased_color(
     ----------
     method : ``"ssaa"`` or ``"msaa"``
     samples : the visibility buffer at every sample; offsets : (S, 2) int64 the samples
-    fragments : the pixels' distinct triangles (:func:`raster_edu.raster.samples.pixel_fragments`)
+    fragments : the pixels' distinct triangles (:func:`raster_edu.raster.samples.sample_fragments`)
     triangles, window, perspective : what :class:`raster_edu.raster.rasterize.Visibility` holds
     shading : ``(mode, vertices_world, normals_world, faces)``, as
         :func:`raster_edu.shade.shading.shade_fragments` takes them
