@@ -88,6 +88,29 @@ def test_a_closed_fan_is_watertight_at_every_sample(count, seed):
     assert counts.sum() > inside.sum() * 0.9
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_sample_coverage_matches_its_numpy_twin(seed):
+    from raster_edu.checks.reference import naive_sample_coverage
+    from raster_edu.raster.binning import bin_triangles
+    from raster_edu.raster.clipping import clip_mesh
+    from raster_edu.raster.coverage import sample_coverage
+    from raster_edu.raster.edges import window_coordinates
+    from raster_edu.raster.samples import sample_reach
+    from raster_edu.raster.setup import setup_triangles
+
+    rng = np.random.default_rng(seed)
+    clip = np.column_stack([rng.uniform(-1.1, 1.1, (30, 2)), rng.uniform(-0.9, 0.9, 30), np.ones(30)])
+    faces = rng.integers(0, 30, (40, 3))
+    offsets = sample_offsets(8)
+    clipped = clip_mesh(clip, faces)
+    window = window_coordinates(clipped.vertices_clip, W, H)
+    triangles = setup_triangles(clipped, window, W, H, False, sample_reach(offsets))
+    ours = sample_coverage(triangles, bin_triangles(triangles, H), window, W, H, offsets)
+    twin = naive_sample_coverage(window, triangles.corners, triangles.area2, offsets, W, H)
+    np.testing.assert_array_equal(ours.clipped_tri_id, twin)
+    assert 0.2 < (twin >= 0).mean() < 0.95
+
+
 def flat_scene(**render_keys):
     """A constant-coloured triangle on a grey background: ambient light only, ka = 1."""
     return load_scene(

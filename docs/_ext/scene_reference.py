@@ -34,6 +34,8 @@ NOTES = {
     "render.shadow_bias": "[constant, slope]: world units; slope × texel × tan θ",
     "render.pcf": "odd: a pcf × pcf block of shadow-map texels",
     "render.output": "``light:N``: light N's own contribution",
+    "render.antialiasing": "``msaa`` shades once per pixel and triangle, ``ssaa`` every sample",
+    "render.samples": "per pixel: the ray tracer's k², or 1, 2, 4, 8, 16 anti-aliasing samples (default 4)",
     "attenuation": '[constant, linear, quadratic] of 1/(c + l·d + q·d²), or ``"inverse-square"``',
     "direction": "where the light travels",
     "samples": "a square number k²: a k × k grid of cell centres",

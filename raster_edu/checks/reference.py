@@ -279,6 +279,36 @@ def naive_bins(area2: np.ndarray, box: np.ndarray, height: int, band: int) -> li
     ]
 
 
+def naive_sample_coverage(window, corners, area2, offsets, width: int, height: int) -> np.ndarray:
+    """Twin of :func:`raster_edu.raster.coverage.sample_coverage`: ``(S, H, W)`` the triangle each
+    sample keeps (−1: none), every triangle tested at every sample of every pixel in mesh order.
+
+    ``window`` : :class:`raster_edu.raster.edges.WindowVertices`; ``corners`` (t, 3)
+    counter-clockwise and ``area2`` (t,) from triangle setup (0: not drawn); ``offsets`` (S, 2)
+    fixed-point sample offsets from the pixel centre, y up."""
+    x_fixed, y_fixed, z_window = (np.asarray(a) for a in window[:3])
+    rows, cols = np.mgrid[0:height, 0:width]
+    depth = np.ones((len(offsets), height, width))
+    kept = np.full((len(offsets), height, width), -1)
+    for s, (dx, dy) in enumerate(np.asarray(offsets)):
+        px = cols * SUBPIXEL + SUBPIXEL // 2 + dx
+        py = (height - 1 - rows) * SUBPIXEL + SUBPIXEL // 2 + dy
+        for t in np.flatnonzero(area2):
+            c = corners[t]
+            x, y, z = x_fixed[c], y_fixed[c], z_window[c]
+            inside = np.ones((height, width), dtype=bool)
+            w = []
+            for a, b in ((1, 2), (2, 0), (0, 1)):
+                e = (x[b] - x[a]) * (py - y[a]) - (y[b] - y[a]) * (px - x[a])
+                top_left = y[b] < y[a] or (y[b] == y[a] and x[b] < x[a])
+                inside &= e >= (0 if top_left else 1)
+                w.append(e)
+            z_here = np.maximum((w[0] * z[0] + w[1] * z[1] + w[2] * z[2]) / area2[t], 0.0)
+            nearer = inside & (z_here < depth[s]) & (z_here <= 1.0)
+            depth[s][nearer], kept[s][nearer] = z_here[nearer], t
+    return kept
+
+
 def naive_resolve(clipped_tri_id, corners, swapped, x_fixed, y_fixed, inv_w, perspective: bool = True):
     """Twin of :func:`raster_edu.raster.rasterize.resolve` for unclipped triangles: ``(H, W, 3)``
     barycentric weights of each pixel's source face (0 where nothing was drawn), from the edge
