@@ -61,6 +61,14 @@ class SampleBuffer(NamedTuple):
     clipped_tri_id: np.ndarray
     face_id: np.ndarray
 
+    @staticmethod
+    def empty(count: int, height: int, width: int) -> SampleBuffer:
+        """An unfilled buffer of ``count`` planes."""
+        planes = (count, height, width)
+        return SampleBuffer(
+            np.empty(planes), np.empty(planes, dtype=np.int32), np.empty(planes, dtype=np.int32)
+        )
+
     def sample(self, s: int) -> VisibilityBuffer:
         """Sample ``s``'s plane as a :class:`VisibilityBuffer` (views, not copies)."""
         return VisibilityBuffer(self.depth[s], self.clipped_tri_id[s], self.face_id[s])
@@ -167,6 +175,15 @@ def look_up_faces(band, height, source, out):
                 out.face_id[s, image_row, col] = source[t] if t >= 0 else -1
 
 
+@helper
+def draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, out):
+    """One band: clear its rows, rasterize its triangles in list order, look up their faces."""
+    clear_band(band, height, depth_clear, out)
+    tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
+    rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, out)
+    look_up_faces(band, height, triangles.source, out)
+
+
 @kernel
 def draw_bands(start, stop, bins, triangles, window, width, height, scanline, offsets, depth_clear, out):
     """Bands ``[start, stop)``: clear the band's rows of every sample plane of ``out`` (a
@@ -175,10 +192,7 @@ def draw_bands(start, stop, bins, triangles, window, width, height, scanline, of
     any number of threads. (Clearing and looking up here rather than with numpy keeps that work
     parallel and the rows hot in cache.)"""
     for band in range(start, stop):
-        clear_band(band, height, depth_clear, out)
-        tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
-        rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, out)
-        look_up_faces(band, height, triangles.source, out)
+        draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, out)
 
 
 def sample_coverage(
@@ -195,28 +209,16 @@ def sample_coverage(
     fixed point from the pixel centre, y up; :func:`raster_edu.raster.samples.sample_offsets`).
     The triangles must have been set up with a box that reaches the samples
     (:func:`raster_edu.raster.setup.setup_triangles`' ``reach``)."""
-    count = len(offsets)
-    out = SampleBuffer(
-        np.empty((count, height, width)),
-        np.empty((count, height, width), dtype=np.int32),
-        np.empty((count, height, width), dtype=np.int32),
-    )
-    bands = len(bins.offsets) - 1
-    run_chunks(
-        draw_bands,
-        bands,
-        BAND_CHUNK,
-        bins,
-        triangles,
-        window,
-        width,
-        height,
-        scanline,
-        np.ascontiguousarray(offsets, dtype=np.int64),
-        float(depth_clear),
-        out,
-    )
+    out = SampleBuffer.empty(len(offsets), height, width)
+    args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    run_chunks(draw_bands, len(bins.offsets) - 1, BAND_CHUNK, *args, out)
     return out
+
+
+def band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear) -> tuple:
+    """What every band-drawing kernel takes after ``start, stop``, in its order."""
+    offsets = np.ascontiguousarray(offsets, dtype=np.int64)
+    return bins, triangles, window, width, height, scanline, offsets, float(depth_clear)
 
 
 def coverage_and_depth(

@@ -29,9 +29,8 @@ from raster_edu.raster.coverage import (
     BAND_CHUNK,
     SampleBuffer,
     VisibilityBuffer,
-    clear_band,
-    look_up_faces,
-    rasterize_band,
+    band_args,
+    draw_band,
 )
 from raster_edu.raster.edges import SUBPIXEL, WindowVertices
 from raster_edu.raster.setup import Triangles
@@ -176,10 +175,7 @@ def draw_fragment_bands(
     ``most[start // BAND_CHUNK]``: the most fragments a pixel of these bands has."""
     layers = 0
     for band in range(start, stop):
-        clear_band(band, height, depth_clear, samples)
-        tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
-        rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, samples)
-        look_up_faces(band, height, triangles.source, samples)
+        draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, samples)
         window_row_lo = band * BAND
         window_row_hi = min(window_row_lo + BAND, height)
         for image_row in range(height - window_row_hi, height - window_row_lo):
@@ -202,9 +198,7 @@ def sample_fragments(
     draws it) and the :class:`PixelFragments` sorted out of it, in one pass over the bands."""
     count = len(offsets)
     planes = (count, height, width)
-    samples = SampleBuffer(
-        np.empty(planes), np.empty(planes, dtype=np.int32), np.empty(planes, dtype=np.int32)
-    )
+    samples = SampleBuffer.empty(count, height, width)
     out = PixelFragments(
         np.empty(planes, dtype=np.int32),
         np.empty(planes, dtype=np.int32),
@@ -220,20 +214,6 @@ def sample_fragments(
     )
     bands = len(bins.offsets) - 1
     most = np.zeros(max(1, -(-bands // BAND_CHUNK)), dtype=np.int64)
-    run_chunks(
-        draw_fragment_bands,
-        bands,
-        BAND_CHUNK,
-        bins,
-        triangles,
-        window,
-        width,
-        height,
-        scanline,
-        np.ascontiguousarray(offsets, dtype=np.int64),
-        float(depth_clear),
-        samples,
-        out,
-        most,
-    )
+    args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, samples, out, most)
     return samples, out._replace(layers=int(most.max()))

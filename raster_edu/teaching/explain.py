@@ -86,8 +86,10 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     Explanation
         The covering triangle, its edge functions and barycentrics, each light's vectors, dot
         products and terms, and the final colour, equal to ``render(scene).color[y, x]``.
+        With ``render.antialiasing`` on, the pixel centre is traced as a plain render draws it
+        (anti-aliasing averages several such evaluations: :mod:`raster_edu.shade.antialiasing`).
     """
-    scene = apply_overrides(load_scene(scene), overrides)
+    scene = apply_overrides(load_scene(scene), {**overrides, "antialiasing": "none"})
     width, height = scene.size
     col = as_int(x, "pixel.x", 0, width - 1)
     row = as_int(y, "pixel.y", 0, height - 1)
