@@ -203,3 +203,18 @@ def test_scene_keys_and_their_errors():
         load_scene({"render": {"antialiasing": "msaa", "samples": 8, "method": "raytrace"}})
     with pytest.raises(SceneError, match=r"render\.samples"):
         render({}, antialiasing="msaa", samples=0)
+
+
+def test_command_line_flags(tmp_path, capsys):
+    from raster_edu.cli import main
+
+    scene = tmp_path / "scene.toml"
+    scene.write_text('[image]\nwidth = 24\nheight = 20\n[mesh]\nprimitive = "icosphere"\n')
+    npy = tmp_path / "msaa.npy"
+    args = ["render", str(scene), "-o", str(tmp_path / "msaa.png"), "--npy", str(npy)]
+    assert main([*args, "--antialiasing", "msaa", "--samples", "8"]) == 0
+    np.testing.assert_array_equal(np.load(npy), render(scene, antialiasing="msaa", samples=8).color)
+    capsys.readouterr()
+    assert main([*args, "--antialiasing", "msaa", "--samples", "3"]) == 2
+    error = capsys.readouterr().err.strip().splitlines()
+    assert len(error) == 1 and "render.samples: 3 is not a sample count" in error[0]
