@@ -9,6 +9,9 @@ triangles, one point light, no culling). Each timed frame is one ``raster_edu.re
 the plain, MSAA and SSAA frames alternate within every repeat, so all three see the same load,
 and the figure is the median. The goal (issue 14): 4x MSAA costs at most 2x a plain frame.
 
+On a loaded machine wall-clock figures swing; ``--clock thread`` with ``NUMBA_NUM_THREADS=1``
+counts only the CPU time of the one thread doing the work, which other processes barely disturb.
+
 The per-stage breakdown of one MSAA frame (median ms per stage, each stage called as
 ``rasterize_and_shade`` calls it) goes into the JSON file with the ratios, beside the load
 average before and after the run.
@@ -32,7 +35,7 @@ MODES = ("flat", "gouraud", "phong")
 VARIANTS = {"plain": {}, "msaa": {"antialiasing": "msaa"}, "ssaa": {"antialiasing": "ssaa"}}
 
 
-def frame_times(scene, samples: int, repeats: int) -> dict[str, float]:
+def frame_times(scene, samples: int, repeats: int, clock=time.perf_counter) -> dict[str, float]:
     """Median ms of one render per variant, the variants alternating in every repeat."""
     import raster_edu
 
@@ -40,14 +43,14 @@ def frame_times(scene, samples: int, repeats: int) -> dict[str, float]:
     for repeat in range(repeats + 1):
         for name, keys in VARIANTS.items():
             keys = {**keys, "samples": samples} if keys else keys
-            start = time.perf_counter()
+            start = clock()
             raster_edu.render(scene, **keys)
             if repeat:  # the first round warms up
-                times[name].append(1e3 * (time.perf_counter() - start))
+                times[name].append(1e3 * (clock() - start))
     return {name: float(np.median(values)) for name, values in times.items()}
 
 
-def msaa_stage_times(scene, samples: int, repeats: int) -> dict[str, float]:
+def msaa_stage_times(scene, samples: int, repeats: int, clock=time.perf_counter) -> dict[str, float]:
     """Median ms of each stage of one MSAA frame."""
     from raster_edu.raster.binning import bin_triangles
     from raster_edu.raster.clipping import clip_mesh
@@ -62,9 +65,9 @@ def msaa_stage_times(scene, samples: int, repeats: int) -> dict[str, float]:
     found: dict[str, list[float]] = {}
 
     def timed(name, call, *args):
-        start = time.perf_counter()
+        start = clock()
         result = call(*args)
-        found.setdefault(name, []).append(1e3 * (time.perf_counter() - start))
+        found.setdefault(name, []).append(1e3 * (clock() - start))
         return result
 
     for _ in range(repeats + 1):
@@ -107,18 +110,20 @@ def main(argv=None) -> int:
     parser.add_argument("--samples", type=int, default=4)
     parser.add_argument("--triangles", default="320k", help="20k, 320k or 1.3M")
     parser.add_argument("--repeats", type=int, default=None)
+    parser.add_argument("--clock", choices=("wall", "thread"), default="wall")
     parser.add_argument("--json", type=Path, default=None, help="write the figures here")
     args = parser.parse_args(argv)
     import raster_edu
 
     modes = ("phong",) if args.quick else MODES
+    clock = time.perf_counter if args.clock == "wall" else time.thread_time
     repeats = args.repeats or (3 if args.quick else 5)
     rows = []
     load_before = os.getloadavg()
     for mode in modes:
         scene = raster_edu.load_scene(raster_edu_scene(args.triangles, mode, args.size))
-        ms = frame_times(scene, args.samples, repeats)
-        stages = msaa_stage_times(scene, args.samples, repeats) if mode == "phong" else None
+        ms = frame_times(scene, args.samples, repeats, clock)
+        stages = msaa_stage_times(scene, args.samples, repeats, clock) if mode == "phong" else None
         row = {
             "mode": mode,
             "triangles": args.triangles,
