@@ -106,8 +106,8 @@ class PixelFragments(NamedTuple):
 @helper(inline=True)
 def sort_pixel(samples, row, col, out):
     """Sort the samples of pixel ``row``, ``col`` (``samples`` a :class:`SampleBuffer`) into its
-    distinct triangles, filling the pixel in ``out`` (a :class:`PixelFragments`); returns how
-    many there are."""
+    distinct triangles, filling the pixel in ``out`` (a :class:`PixelFragments` whose layers are
+    cleared there); returns how many there are."""
     found = 0
     uncovered = 0
     first_uncovered = -1
@@ -129,11 +129,6 @@ def sort_pixel(samples, row, col, out):
             out.count[k, row, col] = 0
             found += 1
         out.count[k, row, col] += 1
-    for k in range(found, count_samples):
-        out.clipped_tri_id[k, row, col] = -1
-        out.face_id[k, row, col] = -1
-        out.depth[k, row, col] = 1.0
-        out.count[k, row, col] = 0
     out.uncovered[row, col] = uncovered
     # The pixel's record: the fragment of most samples (fragments are in first-sample order, so
     # the strict comparison keeps the earlier one on a tie); the background only if more
@@ -178,6 +173,13 @@ def draw_fragment_bands(
         draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, samples)
         window_row_lo = band * BAND
         window_row_hi = min(window_row_lo + BAND, height)
+        # Every layer cleared over the band's rows at once (memory in runs), then the pixels
+        # fill in the fragments they have.
+        rows = slice(height - window_row_hi, height - window_row_lo)
+        out.clipped_tri_id[:, rows] = -1
+        out.face_id[:, rows] = -1
+        out.depth[:, rows] = 1.0
+        out.count[:, rows] = 0
         for image_row in range(height - window_row_hi, height - window_row_lo):
             for col in range(width):
                 layers = max(layers, sort_pixel(samples, image_row, col, out))
