@@ -203,6 +203,9 @@ def test_scene_keys_and_their_errors():
         load_scene({"render": {"antialiasing": "msaa", "samples": 8, "method": "raytrace"}})
     with pytest.raises(SceneError, match=r"render\.samples"):
         render({}, antialiasing="msaa", samples=0)
+    # The samples count in the memory budget: 16 per pixel of 4096² is about 10 GiB.
+    with pytest.raises(SceneError, match=r"render\.samples: 16 samples per pixel of a 4096x4096 frame"):
+        render({"image": {"width": 4096, "height": 4096}}, antialiasing="msaa", samples=16)
 
 
 def test_command_line_flags(tmp_path, capsys):
