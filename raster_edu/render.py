@@ -30,9 +30,7 @@ from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
-from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
-from raster_edu.shade.microfacet import metallic_material
-from raster_edu.shade.reflection import MODELS, material_params
+from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_materials
 from raster_edu.shade.shading import Lighting, shade_fragments
 from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 
@@ -82,15 +80,17 @@ class Frame:
 @dataclass(frozen=True)
 class Geometry:
     """The mesh carried through the transforms: world-space vertices and unit normals, clip-space
-    vertices and the faces (shared by all three)."""
+    vertices and the faces (shared by all three); ``face_material`` (F,) int32 is each face's
+    row of the materials table (its object, :meth:`Scene.face_objects`)."""
 
     vertices_world: np.ndarray
     normals_world: np.ndarray
     vertices_clip: np.ndarray
     faces: np.ndarray
+    face_material: np.ndarray
 
     def shading_args(self) -> tuple:
-        return self.vertices_world, self.normals_world, self.faces
+        return self.vertices_world, self.normals_world, self.faces, self.face_material
 
 
 def render(scene, mistakes=(), **overrides) -> Frame:
@@ -138,7 +138,6 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     if scene.render["method"] == "radiosity":
         color, fragments = radiosity_image(scene)
         return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
-    check_one_material(scene)
     return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
 
 
@@ -173,19 +172,6 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     lighting = scene_lighting(scene, geometry, clamp=clamp)
     color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
     return framebuffer(color, buffer, scene, clamp=clamp)
-
-
-def check_one_material(scene: Scene) -> None:
-    """The rasterizer's kernels shade one material per image so far: a scene of objects must
-    give them all the same material and model (radiosity draws each object's own)."""
-    first = scene.objects[0] if scene.objects else None
-    for index, obj in enumerate(scene.objects[1:], start=1):
-        if obj["material"] != first["material"] or obj["model"] != first["model"]:
-            raise SceneError(
-                f"objects[{index}].material: differs from objects[0].material, and render.method "
-                "'raster' shades one material per image so far; give the objects one material, "
-                "or use render.method = 'radiosity'"
-            )
 
 
 def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
@@ -274,11 +260,12 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )
-    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
+    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces, scene.face_objects())
 
 
 def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool = True) -> Lighting:
-    """The camera, material, lights and shadow maps packed for the shading kernels.
+    """The camera, the objects' materials, the lights and shadow maps packed for the shading
+    kernels.
 
     For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
     ``geometry`` saves transforming it again. ``clamp=False`` (the ``no_clamp`` mistake) has the
@@ -288,8 +275,6 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
     eye = np.asarray(cam["eye"], dtype=float)
     view_dir = np.asarray(cam["target"], dtype=float) - eye
     view_dir /= np.linalg.norm(view_dir)
-    material = metallic_material(scene.material)
-    params = material_params(scene.render["model"], material)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
     shadows = no_shadow_maps()
     if scene.render["shadows"]:
@@ -298,8 +283,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
         eye,
         view_dir,
         cam["projection"] == "orthographic",
-        pack_material(material, params),
-        MODELS[scene.render["model"]],
+        pack_materials(scene.object_materials()),
         ambient,
         lights,
         shadows.kernel_args(),

@@ -220,32 +220,9 @@ class ReferenceRenderer:
         return depths, (layers, matrix_texture)
 
     def _set_uniforms(self, lighting) -> None:
-        from raster_edu.shade.lighting import (
-            L_ATTENUATION,
-            L_COLOR,
-            L_POSITION,
-            M_KA,
-            M_KD,
-            M_KS,
-            M_PARAMS,
-        )
-        from raster_edu.shade.reflection import (
-            MODELS,
-            P_ALPHA_X,
-            P_ALPHA_Y,
-            P_DENOMINATOR,
-            P_DISTRIBUTION,
-            P_F0,
-            P_FACET_NORM,
-            P_GEOMETRY,
-            P_IOR,
-            P_LOBES,
-            P_M,
-            P_N_LOBES,
-            P_ROUGHNESS,
-            P_SIGMA,
-            P_TANGENT_AXIS,
-        )
+        """The uniforms every draw call shares: camera, shading mode and lights (the materials
+        are set per object, :meth:`_material_uniforms`)."""
+        from raster_edu.shade.lighting import L_ATTENUATION, L_COLOR, L_POSITION
 
         render = self.scene.render
         values = {
@@ -254,37 +231,9 @@ class ReferenceRenderer:
             "eye": tuple(lighting.eye),
             "view_dir": tuple(lighting.view_dir),
             "orthographic": lighting.orthographic,
-            "mat_color": tuple(lighting.material[0:3]),
-            "mat_specular": tuple(lighting.material[3:6]),
-            "ka": lighting.material[M_KA],
-            "kd": lighting.material[M_KD],
-            "ks": lighting.material[M_KS],
-            "shininess": self.scene.material.get("shininess", 0.0),
-            "model": MODELS[render["model"]],
             "ambient": tuple(lighting.ambient),
             "n_lights": len(lighting.lights),
         }
-        params = lighting.material[M_PARAMS:]
-        for name, slot in (
-            ("gauss_m", P_M),
-            ("roughness", P_ROUGHNESS),
-            ("f0", P_F0),
-            ("sigma", P_SIGMA),
-            ("alpha_x", P_ALPHA_X),
-            ("alpha_y", P_ALPHA_Y),
-        ):
-            values[name] = params[slot]
-        for name, slot in (
-            ("distribution", P_DISTRIBUTION),
-            ("geometry", P_GEOMETRY),
-            ("denominator", P_DENOMINATOR),
-        ):
-            values[name] = int(params[slot])
-        values["tangent_axis"] = tuple(params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3])
-        values["ts_ior"] = params[P_IOR]
-        values["ts_norm"] = params[P_FACET_NORM]
-        values["n_lobes"] = int(params[P_N_LOBES])
-        values["lobes"] = [tuple(lobe) for lobe in params[P_LOBES:].reshape(-1, 4)]
         lights = np.zeros((MAX_LIGHTS, lighting.lights.shape[1] if len(lighting.lights) else 16))
         lights[: len(lighting.lights)] = lighting.lights
         values["light_type"] = [int(t) for t in lights[:, L_TYPE]]
@@ -299,6 +248,10 @@ class ReferenceRenderer:
         values["light_shadow"] = [(-1, 0)] * MAX_LIGHTS
         # Distinct units for the two sampler types, even when no shadow texture is bound.
         values["shadow_maps"], values["shadow_matrices"] = 0, 1
+        self._set(values)
+        self.materials = [_material_uniforms(packed, model) for packed, model in zip(*lighting.materials)]
+
+    def _set(self, values: dict) -> None:
         for name, value in values.items():
             if name in self.program:
                 self.program[name].value = value
@@ -320,7 +273,13 @@ class ReferenceRenderer:
         self.fbo.clear(*background, 0.0, depth=1.0)
         for location, texture in enumerate(self.shadow_textures):
             texture.use(location=location)
-        self.vao.render()
+        # One draw call per object, with that object's material as uniforms (as an OpenGL
+        # program would draw a scene): object k's faces follow the faces of the objects before it.
+        first = 0
+        for material, count in zip(self.materials, self.scene.object_face_counts()):
+            self._set(material)
+            self.vao.render(first=3 * first, vertices=3 * int(count))
+            first += int(count)
         rgba = np.frombuffer(self.fbo.read(components=4, dtype="f4"), dtype=np.float32).reshape(
             height, width, 4
         )
@@ -346,3 +305,58 @@ def render_reference(scene, **overrides) -> tuple[np.ndarray, np.ndarray]:
         return renderer.draw()
     finally:
         renderer.release()
+
+
+def _material_uniforms(packed: np.ndarray, model: int) -> dict:
+    """The GLSL material uniforms of one packed material row
+    (:func:`raster_edu.shade.lighting.pack_material`) and reflection model id."""
+    from raster_edu.shade.lighting import M_COLOR, M_KA, M_KD, M_KS, M_PARAMS, M_SPECULAR
+    from raster_edu.shade.reflection import (
+        P_ALPHA_X,
+        P_ALPHA_Y,
+        P_DENOMINATOR,
+        P_DISTRIBUTION,
+        P_F0,
+        P_FACET_NORM,
+        P_GEOMETRY,
+        P_IOR,
+        P_LOBES,
+        P_M,
+        P_N_LOBES,
+        P_ROUGHNESS,
+        P_SHININESS,
+        P_SIGMA,
+        P_TANGENT_AXIS,
+    )
+
+    params = packed[M_PARAMS:]
+    values = {
+        "mat_color": tuple(packed[M_COLOR : M_COLOR + 3]),
+        "mat_specular": tuple(packed[M_SPECULAR : M_SPECULAR + 3]),
+        "ka": packed[M_KA],
+        "kd": packed[M_KD],
+        "ks": packed[M_KS],
+        "model": int(model),
+    }
+    for name, slot in (
+        ("shininess", P_SHININESS),
+        ("gauss_m", P_M),
+        ("roughness", P_ROUGHNESS),
+        ("f0", P_F0),
+        ("sigma", P_SIGMA),
+        ("alpha_x", P_ALPHA_X),
+        ("alpha_y", P_ALPHA_Y),
+        ("ts_ior", P_IOR),
+        ("ts_norm", P_FACET_NORM),
+    ):
+        values[name] = params[slot]
+    for name, slot in (
+        ("distribution", P_DISTRIBUTION),
+        ("geometry", P_GEOMETRY),
+        ("denominator", P_DENOMINATOR),
+        ("n_lobes", P_N_LOBES),
+    ):
+        values[name] = int(params[slot])
+    values["tangent_axis"] = tuple(params[P_TANGENT_AXIS : P_TANGENT_AXIS + 3])
+    values["lobes"] = [tuple(lobe) for lobe in params[P_LOBES:].reshape(-1, 4)]
+    return values

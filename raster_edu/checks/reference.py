@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.raster.clipping import GUARD
-from raster_edu.render import Frame, apply_overrides, encode_gamma, transform_mesh
+from raster_edu.render import Frame, apply_overrides, encode_gamma, face_tables, split_objects, transform_mesh
 from raster_edu.scene.schema import load_scene
 from raster_edu.shade.lighting import MIN_FALLOFF, attenuation_coefficients
 
@@ -127,9 +127,10 @@ def _unit(v):
     return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
 
 
-def lighting(points, normals, scene) -> np.ndarray:
-    """The lighting equation at ``(k, 3)`` points with ``(k, 3)`` unit normals, clamped."""
-    mat, cam = scene.material, scene.camera
+def lighting(points, normals, scene, mat: dict, model: str) -> np.ndarray:
+    """The lighting equation at ``(k, 3)`` points with ``(k, 3)`` unit normals, clamped, for
+    one validated material ``mat`` and reflection model ``model``."""
+    cam = scene.camera
     color, specular_color = np.array(mat["color"]), np.array(mat["specular_color"])
     eye, target = np.array(cam["eye"]), np.array(cam["target"])
     if cam["projection"] == "orthographic":
@@ -152,7 +153,6 @@ def lighting(points, normals, scene) -> np.ndarray:
             c, lin, quad = attenuation_coefficients(light["attenuation"])
             att = 1 / np.maximum(c + lin * d + quad * d * d, MIN_FALLOFF)
         n_dot_l = np.sum(normals * l, axis=1)
-        model = scene.render["model"]
         if model == "phong":
             r = 2 * n_dot_l[:, None] * normals - l
             spec = np.maximum(np.sum(r * v, axis=1), 0) ** mat["shininess"]
@@ -165,6 +165,16 @@ def lighting(points, normals, scene) -> np.ndarray:
             mat["kd"] * color * np.maximum(n_dot_l, 0)[:, None] + mat["ks"] * specular_color * spec[:, None]
         )
     return np.clip(total, 0, 1)
+
+
+def object_lighting(points, normals, owner, scene) -> np.ndarray:
+    """:func:`lighting` at ``(k, 3)`` points of objects ``owner`` ((k,) int), each object's points
+    with its own material and model."""
+    color = np.zeros_like(points)
+    for index, (material, model) in enumerate(scene.object_materials()):
+        mine = owner == index
+        color[mine] = lighting(points[mine], normals[mine], scene, material, model)
+    return color
 
 
 def _unsupported(scene) -> str | None:
@@ -184,11 +194,12 @@ def render(scene, **overrides) -> Frame:
     unsupported = _unsupported(scene)
     if unsupported:
         raise ValueError(f"{unsupported}: the numpy reference has ambient, directional and point lights only")
-    if scene.render["model"] not in ("lambert", "phong", "blinn-phong"):
-        raise ValueError(
-            f"render.model: the numpy reference supports lambert, phong and blinn-phong, "
-            f"not {scene.render['model']!r}"
-        )
+    for index, (_, model) in enumerate(scene.object_materials()):
+        if model not in ("lambert", "phong", "blinn-phong"):
+            field = f"objects[{index}].material.model" if scene.objects else "render.model"
+            raise ValueError(
+                f"{field}: the numpy reference supports lambert, phong and blinn-phong, not {model!r}"
+            )
     geometry = transform_mesh(scene)
     width, height = scene.size
     face_id, depth, bary = rasterize(
@@ -201,6 +212,7 @@ def render(scene, **overrides) -> Frame:
     )
     covered = face_id >= 0
     corners = geometry.faces[face_id[covered]]  # (k, 3) vertex indices
+    owner = scene.face_objects()  # (F,) each face's object
     w = bary[covered][:, :, None]
     mode = scene.render["shading"]
     color = np.zeros((height, width, 3))
@@ -208,17 +220,20 @@ def render(scene, **overrides) -> Frame:
         tri = geometry.vertices_world[geometry.faces]
         centroid = tri.mean(axis=1)
         normal = _unit(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]))
-        color[covered] = lighting(centroid, normal, scene)[face_id[covered]]
+        color[covered] = object_lighting(centroid, normal, owner, scene)[face_id[covered]]
     elif mode == "gouraud":
-        vertex_color = lighting(geometry.vertices_world, geometry.normals_world, scene)
+        vertex_owner = np.zeros(len(geometry.vertices_world), dtype=int)
+        vertex_owner[geometry.faces] = owner[:, None]  # objects share no vertex
+        vertex_color = object_lighting(geometry.vertices_world, geometry.normals_world, vertex_owner, scene)
         color[covered] = np.sum(w * vertex_color[corners], axis=1)
     else:
         points = np.sum(w * geometry.vertices_world[corners], axis=1)
         normals = _unit(np.sum(w * geometry.normals_world[corners], axis=1))
-        color[covered] = lighting(points, normals, scene)
+        color[covered] = object_lighting(points, normals, owner[face_id[covered]], scene)
     color[~covered] = scene.image["background"]
     color = encode_gamma(np.clip(color, 0, 1), scene.render["gamma"])
-    return Frame(color.astype(np.float32), depth.astype(np.float32), face_id)
+    frame = Frame(color.astype(np.float32), depth.astype(np.float32), face_id)
+    return split_objects(frame, *face_tables(scene))
 
 
 # Naive twins of the compiled stages, one per kernel stage: slow, obvious numpy, each the oracle

@@ -278,6 +278,19 @@ class Scene:
             for o in self.objects
         ]
 
+    def object_materials(self) -> list[tuple[dict, str]]:
+        """``(material, reflection model name)`` of every object, in order: ``[material]`` with
+        ``render.model`` in a one-object scene, else each object's own."""
+        if not self.objects:
+            return [(self.material, self.render["model"])]
+        return [(o["material"], o["model"]) for o in self.objects]
+
+    def face_objects(self) -> np.ndarray:
+        """``(F,) int32``: the object of each face of :meth:`build_mesh` (objects' faces are
+        merged in object order)."""
+        counts = self.object_face_counts()
+        return np.repeat(np.arange(len(counts), dtype=np.int32), counts)
+
     def object_mesh(self, index: int) -> meshes.Mesh:
         """Object ``index`` of a ``[[objects]]`` scene, in world space."""
         spec, _, model = self.placements()[index]

@@ -4,9 +4,10 @@
 
 clamped to [0, 1] for display. ``diffuse_l`` and ``specular_l`` come from the reflection model
 (:mod:`raster_edu.shade.reflection`), ``shadow_l`` from the light's shadow map
-(:mod:`raster_edu.shade.shadows`; 1 without shadows). Kernels receive lights and material as flat
-float64 arrays; the ``L_*`` and ``M_*`` constants name their columns. :func:`pack_lights` and
-:func:`pack_material` build them.
+(:mod:`raster_edu.shade.shadows`; 1 without shadows). Kernels receive lights and materials as flat
+float64 rows; the ``L_*`` and ``M_*`` constants name their columns. :func:`pack_lights` and
+:func:`pack_material` build them; :func:`pack_materials` packs one material per object, with each
+object's reflection model, as a :class:`Materials` table.
 
 Lights
 ------
@@ -25,11 +26,14 @@ Lights
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from raster_edu.core.vec import dot, normalize
 from raster_edu.core.workers import helper
-from raster_edu.shade.reflection import reflection_factors
+from raster_edu.shade.microfacet import metallic_material
+from raster_edu.shade.reflection import MODELS, material_params, reflection_factors
 from raster_edu.shade.shadows import light_views, visibility
 
 # Light types (ambient lights are summed into one I_a before kernels run).
@@ -149,6 +153,31 @@ def pack_material(material: dict, params: np.ndarray) -> np.ndarray:
         [material["color"], material["specular_color"], [material["ka"], material["kd"], material["ks"]]]
     )
     return np.concatenate([head, params]).astype(np.float64)
+
+
+class Materials(NamedTuple):
+    """The materials of a render, one row per object (``[[objects]]`` order; one row in a
+    one-object scene). A face finds its row through the mesh's ``face_material``.
+
+    packed : (k, M_PARAMS + N_PARAMS) float64, rows of :func:`pack_material`
+    model : (k,) int64, the reflection model of each row (an id of
+        :data:`raster_edu.shade.reflection.MODELS`), so one image can set models side by side
+    """
+
+    packed: np.ndarray
+    model: np.ndarray
+
+
+def pack_materials(materials: list[tuple[dict, str]]) -> Materials:
+    """The :class:`Materials` table of validated ``(material, model name)`` pairs, one per object
+    (:meth:`raster_edu.scene.schema.Scene.object_materials`); ``metallic`` is applied here
+    (:func:`raster_edu.shade.microfacet.metallic_material`)."""
+    rows, models = [], []
+    for material, model in materials:
+        lit = metallic_material(material)
+        rows.append(pack_material(lit, material_params(model, lit)))
+        models.append(MODELS[model])
+    return Materials(np.array(rows, dtype=np.float64), np.array(models, dtype=np.int64))
 
 
 @helper(inline=True)

@@ -9,6 +9,11 @@
 All three evaluate the same lighting (:func:`raster_edu.shade.lighting.shade_with_scratch`) in one
 kernel, :func:`shade_rows`; they differ only in its inputs: face centroids, vertices, or the
 point interpolated at each pixel.
+
+Each point is lit with its own object's material and reflection model: ``face_material`` gives
+every face its row of the :class:`raster_edu.shade.lighting.Materials` table (its object's
+index), so one image can show several materials and models side by side. A vertex takes the
+material of the faces it belongs to (the objects of a scene share no vertex).
 """
 
 from __future__ import annotations
@@ -21,7 +26,7 @@ from raster_edu.core.vec import cross, dot, normalize, subtract
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.rasterize import Visibility, source_weights
 from raster_edu.scene.choices import SHADING_MODES
-from raster_edu.shade.lighting import shade_with_scratch
+from raster_edu.shade.lighting import Materials, shade_with_scratch
 from raster_edu.shade.shadows import ShadowLookup
 
 ROW_CHUNK = 32  # image rows per unit of parallel work (each call of a kernel costs ~20 µs)
@@ -34,8 +39,9 @@ class Lighting(NamedTuple):
 
     eye : (3,) camera position; view_dir : (3,) unit viewing direction
     orthographic : True makes the viewer infinitely far (V = −view_dir everywhere)
-    material : packed material vector (:func:`raster_edu.shade.lighting.pack_material`)
-    model : reflection model id; ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
+    materials : one packed material and model per object
+        (:func:`raster_edu.shade.lighting.pack_materials`)
+    ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
     shadows : the shadow maps' lookup record (:meth:`raster_edu.shade.shadows.ShadowMaps.kernel_args`)
     output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.shade.lighting`
     """
@@ -43,8 +49,7 @@ class Lighting(NamedTuple):
     eye: np.ndarray
     view_dir: np.ndarray
     orthographic: bool
-    material: np.ndarray
-    model: int
+    materials: Materials
     ambient: np.ndarray
     lights: np.ndarray
     shadows: ShadowLookup
@@ -114,22 +119,27 @@ def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals)
 
 
 @kernel
-def shade_rows(start, stop, per_pixel, visibility, points, normals, faces, lighting, out, scratch, chunk):
+def shade_rows(
+    start, stop, per_pixel, visibility, points, normals, faces, material_of, lighting, out, scratch, chunk
+):
     """The lighting equation for rows ``[start, stop)`` of ``out``, an ``(rows, columns, 3)`` array.
 
     - ``per_pixel`` (Phong): ``out`` is the image. At a pixel of the visibility buffer that
       shows a triangle, the weights of its source face are resolved (``source_weights``) and
       the surface point and normal interpolated from the face's corners (rows of ``faces``
-      index ``points`` and ``normals``, the mesh's vertices); other pixels get 0.
+      index ``points`` and ``normals``, the mesh's vertices); other pixels get 0. The point
+      takes the material row ``material_of[f]`` of its source face ``f``.
     - otherwise (flat shading, Gouraud): ``out`` has one column and row ``i`` is the point
       ``points[i]`` with unit normal ``normals[i]`` (face centroids with face normals, or the
-      mesh's vertices); ``visibility`` and ``faces`` are not read.
+      mesh's vertices) and material row ``material_of[i]``; ``visibility`` and ``faces`` are
+      not read.
 
     One kernel for all three modes: the lighting code is inlined into the kernel that calls it,
     and compiling it into a second kernel took a tenth of the first compile. ``scratch`` has
     one slot per ``chunk`` rows (see :func:`_scratch`).
     """
     terms = scratch[start // chunk]
+    packed, model = lighting.materials.packed, lighting.materials.model
     clipped_tri_id = visibility.buffer.clipped_tri_id
     height = clipped_tri_id.shape[0]
     for row in range(start, stop):
@@ -142,18 +152,21 @@ def shade_rows(start, stop, per_pixel, visibility, points, normals, faces, light
                 w = source_weights(
                     visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
                 )
-                p, n = interpolated_point(points, normals, faces, visibility.triangles.source[t], w)
+                f = visibility.triangles.source[t]
+                p, n = interpolated_point(points, normals, faces, f, w)
+                m = material_of[f]
             else:
                 # Tuples either way: one compiled version of the lighting code.
                 p = (points[row, 0], points[row, 1], points[row, 2])
                 n = (normals[row, 0], normals[row, 1], normals[row, 2])
+                m = material_of[row]
             v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
             out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
                 p,
                 n,
                 v,
-                lighting.material,
-                lighting.model,
+                packed[m],
+                model[m],
                 lighting.ambient,
                 lighting.lights,
                 lighting.shadows,
@@ -221,7 +234,7 @@ def _scratch(count: int, chunk: int) -> np.ndarray:
     return np.empty((max(1, -(-count // chunk)), 3, SCRATCH_ROW))
 
 
-def _shade_rows(per_pixel, visibility, points, normals, faces, lighting, out, chunk) -> None:
+def _shade_rows(per_pixel, visibility, points, normals, faces, material_of, lighting, out, chunk) -> None:
     """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
     scratch = _scratch(len(out), chunk)
     run_chunks(
@@ -233,6 +246,7 @@ def _shade_rows(per_pixel, visibility, points, normals, faces, lighting, out, ch
         points,
         normals,
         faces,
+        material_of,
         lighting,
         out,
         scratch,
@@ -240,11 +254,15 @@ def _shade_rows(per_pixel, visibility, points, normals, faces, lighting, out, ch
     )
 
 
-def _shade_points(points, normals, visibility: Visibility, faces, lighting: Lighting) -> np.ndarray:
-    """``(k, 3)`` colours of the lighting equation at ``(k, 3)`` points with unit normals."""
+def _shade_points(
+    points, normals, material_of, visibility: Visibility, faces, lighting: Lighting
+) -> np.ndarray:
+    """``(k, 3)`` colours of the lighting equation at ``(k, 3)`` points with unit normals, point
+    ``i`` in material row ``material_of[i]``."""
     colors = np.empty((len(points), 3))
     points, normals = np.ascontiguousarray(points), np.ascontiguousarray(normals)
-    _shade_rows(False, visibility, points, normals, faces, lighting, colors.reshape(-1, 1, 3), ITEM_CHUNK)
+    out = colors.reshape(-1, 1, 3)
+    _shade_rows(False, visibility, points, normals, faces, material_of, lighting, out, ITEM_CHUNK)
     return colors
 
 
@@ -262,10 +280,12 @@ def shade_fragments(
     vertices_world: np.ndarray,
     normals_world: np.ndarray,
     faces: np.ndarray,
+    face_material: np.ndarray,
     lighting: Lighting,
 ) -> np.ndarray:
     """Colour every pixel that shows a triangle in shading ``mode``; returns ``(H, W, 3) float64``
-    (0 elsewhere).
+    (0 elsewhere). Face ``f`` is lit with row ``face_material[f]`` ((F,) int32) of
+    ``lighting.materials``.
 
     Only faces and vertices that some pixel shows are lit, and each pixel is resolved once
     (deferred shading): a million-triangle mesh costs no more to light than the pixels it covers.
@@ -282,19 +302,22 @@ def shade_fragments(
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
-        face_color[ids] = _shade_points(points, normals, visibility, faces, lighting)
+        face_color[ids] = _shade_points(points, normals, face_material[ids], visibility, faces, lighting)
         run_chunks(fill_face_colors, height, ROW_CHUNK, visibility, face_color, color)
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
         visible_vertices[faces[shown].ravel()] = True
         ids = np.flatnonzero(visible_vertices)
+        vertex_material = np.zeros(len(vertices_world), dtype=np.int32)
+        vertex_material[faces[shown]] = face_material[shown, None]
         vertex_color = np.zeros((len(vertices_world), 3))
         vertex_color[ids] = _shade_points(
-            vertices_world[ids], normals_world[ids], visibility, faces, lighting
+            vertices_world[ids], normals_world[ids], vertex_material[ids], visibility, faces, lighting
         )
         run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, visibility, faces, vertex_color, color)
     elif mode == "phong":
-        _shade_rows(True, visibility, vertices_world, normals_world, faces, lighting, color, ROW_CHUNK)
+        args = (vertices_world, normals_world, faces, face_material, lighting, color)
+        _shade_rows(True, visibility, *args, ROW_CHUNK)
     else:
         raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
     return color

@@ -103,7 +103,7 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
         interpolation=scene.render["interpolation"],
         cull_backfaces=scene.render["cull_backfaces"],
     )
-    face = int(fragments.face_id[row, col])
+    face = int(fragments.face_id[row, col])  # in the merged mesh of every object
     data: dict = {
         "pixel": {
             "x": col,
@@ -115,6 +115,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
         "model": scene.render["model"],
         "face": face if face >= 0 else None,
     }
+    if face >= 0:
+        data.update(which_object(scene, geometry, face))
     output = scene.render["output"]
     data["output"] = output
     if output == "depth" or (output == "face_id" and face >= 0):
@@ -198,18 +200,42 @@ def coverage(geometry, face: int, col: int, row: int, scene: Scene) -> dict:
     }
 
 
+def which_object(scene: Scene, geometry, face: int) -> dict:
+    """Which object face ``face`` of the merged mesh belongs to, and its index within it (what
+    ``Frame.object_id`` and ``Frame.face_id`` hold): ``face``, ``object`` (index, name,
+    ``mesh_face``) and the object's reflection ``model``."""
+    index = int(geometry.face_material[face])
+    first = int(np.searchsorted(geometry.face_material, index))  # objects' faces are merged in order
+    spec, _, _ = scene.placements()[index]
+    return {
+        "face": face - first,
+        "model": scene.object_materials()[index][1],
+        "object": {"index": index, "name": object_name(scene, index, spec), "mesh_face": face},
+    }
+
+
+def object_name(scene: Scene, index: int, spec: dict) -> str:
+    """``objects[1] (icosphere)``, or ``mesh (teapot)`` in a one-object scene: the table and
+    what it is made of (a primitive, a shape, a file or inline vertices)."""
+    table = f"objects[{index}]" if scene.objects else "mesh"
+    made_of = spec.get("primitive") or spec.get("shape") or spec.get("file") or "inline vertices"
+    return f"{table} ({made_of})"
+
+
 def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
-    """The linear value the shading mode produced at this pixel (before the framebuffer)."""
+    """The linear value the shading mode produced at this pixel (before the framebuffer), lit
+    with the material of the face's object (``face`` counts the merged mesh's faces)."""
     lighting = scene_lighting(scene, geometry)
     mode = scene.render["shading"]
     vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
+    m = int(geometry.face_material[face])
     if mode == "flat":
         p, n = centroid_and_normal(vertices, faces, face)
-        data["points"] = [evaluate_point("face centroid", p, n, lighting, scene)]
+        data["points"] = [evaluate_point("face centroid", p, n, lighting, scene, m)]
         return np.asarray(data["points"][0]["shaded"])
     if mode == "gouraud":
         points = [
-            evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene) for i in faces[face]
+            evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene, m) for i in faces[face]
         ]
         data["points"] = points
         c = [np.asarray(point["shaded"]) for point in points]
@@ -218,29 +244,29 @@ def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict
         data["interpolated_color"] = blended
         return blended
     p, n = interpolated_point(vertices, normals, faces, face, bary)
-    data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene)]
+    data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene, m)]
     return np.asarray(data["points"][0]["shaded"])
 
 
-def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene) -> dict:
-    """The lighting equation at one surface point, light by light, with its terms and sum.
+def evaluate_point(
+    label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene, material: int = 0
+) -> dict:
+    """The lighting equation at one surface point, light by light, with its terms and sum, in
+    row ``material`` of ``lighting.materials`` (the point's object).
 
     ``shaded`` is what the kernels return there for the scene's output: the sum clamped to
     [0, 1] for ``color``, clamped below only when tone mapping follows, one term for a term view.
     """
     v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
+    packed, model = lighting.materials.packed[material], int(lighting.materials.model[material])
     per_light = []
     no_ambient = np.zeros(3)
     terms = np.empty((3, 3))
     sources = lighting.lights[:, L_SOURCE].astype(int)
     for index, light_row in enumerate(lighting.lights):
-        l, distance, att, spot, diffuse, specular = light_sample(
-            light_row, p, n, v, lighting.material, lighting.model
-        )
+        l, distance, att, spot, diffuse, specular = light_sample(light_row, p, n, v, packed, model)
         one_light = lighting.lights[index : index + 1]
-        light_terms(
-            p, n, v, lighting.material, lighting.model, no_ambient, one_light, lighting.shadows, terms
-        )
+        light_terms(p, n, v, packed, model, no_ambient, one_light, lighting.shadows, terms)
         source = int(sources[index])  # an area light gives one row per sample
         r = reflect(l, n)
         h = halfway(l, v)
@@ -266,15 +292,13 @@ def evaluate_point(label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Sc
             "specular_term": terms[2].copy(),
         }
         per_light.append(entry)
-    light_terms(
-        p, n, v, lighting.material, lighting.model, lighting.ambient, lighting.lights, lighting.shadows, terms
-    )
+    light_terms(p, n, v, packed, model, lighting.ambient, lighting.lights, lighting.shadows, terms)
     shaded = shade(
         p,
         n,
         v,
-        lighting.material,
-        lighting.model,
+        packed,
+        model,
         lighting.ambient,
         lighting.lights,
         lighting.shadows,

@@ -42,8 +42,11 @@ def format_explanation(data: dict) -> str:
         lines.append("no triangle covers this pixel: background " + _vec(data["background"]))
         lines.append("color " + _vec(data["color"]))
         return "\n".join(lines)
+    obj = data["object"]
+    merged = f", face {obj['mesh_face']} of the objects merged" if obj["mesh_face"] != data["face"] else ""
     lines.append(
-        f"covered by face {data['face']} (vertices {data['corners']}), window depth {data['depth']:.6f}"
+        f"covered by face {data['face']} of {obj['name']}{merged} (vertices {data['corners']}), "
+        f"window depth {data['depth']:.6f}"
     )
     cov = data["coverage"]
     if cov["clipped"]:

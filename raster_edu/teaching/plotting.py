@@ -391,7 +391,7 @@ def brdf_lobe(
     if part not in LOBE_PARTS:
         raise ValueError(f"brdf_lobe.part: {part!r} is not one of {', '.join(LOBE_PARTS)}")
     scene = load_scene(scene).with_values({"render.model": model})
-    material = scene_lighting(scene).material
+    material = scene_lighting(scene).materials.packed[0]  # the first object's
     theta_i = np.radians(incidence_deg)
     n = np.array([0.0, 0.0, 1.0])
     l = np.array([-np.sin(theta_i), 0.0, np.cos(theta_i)])
