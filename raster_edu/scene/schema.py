@@ -180,8 +180,9 @@ class Scene:
     render: dict
     base_dir: str = "."
     radiosity: dict = field(default_factory=lambda: copy.deepcopy(DEFAULTS["radiosity"]))
-    # () for a one-object scene ([mesh] + [material]); else one {"mesh", "material", "model"}
-    # dict per [[objects]] table, and mesh/material above describe the merged whole.
+    # () for a one-object scene ([mesh] + [material]); else one {"mesh", "material", "model",
+    # "own_model"} dict per [[objects]] table (own_model: its material names the model, else it
+    # follows render.model), and mesh/material above describe the merged whole.
     objects: tuple = ()
 
     def __repr__(self) -> str:
@@ -210,7 +211,10 @@ class Scene:
         if self.objects:
             del data["mesh"], data["material"]
             data["objects"] = [
-                {**obj["mesh"], "material": {**obj["material"], "model": obj["model"]}}
+                {
+                    **obj["mesh"],
+                    "material": {**obj["material"], **({"model": obj["model"]} if obj["own_model"] else {})},
+                }
                 for obj in self.objects
             ]
         return copy.deepcopy(data)
@@ -327,14 +331,20 @@ def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
     """After a change of ``render.model``, drop the old model's parameters that the new model
     does not read (a comparison across models keeps the colours and the shared parameters);
     parameters set in the same ``changes`` stay, and are validated against the new model."""
-    material = data.get("material")
     model = data["render"].get("model") if isinstance(data.get("render"), dict) else None
-    if not isinstance(material, dict) or not isinstance(model, str):
+    if not isinstance(model, str):
         return  # a bad model (say, a list) is reported by load_scene, naming render.model
     reads = set(MODEL_KEYS.get(model, ()))
-    for key in list(material):
-        if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
-            del material[key]
+    # [material], and the material of every object that follows render.model (names none)
+    materials = [data.get("material")] + [
+        obj.get("material") for obj in data.get("objects", []) if isinstance(obj, dict)
+    ]
+    for material in materials:
+        if not isinstance(material, dict) or "model" in material:
+            continue
+        for key in list(material):
+            if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
+                del material[key]
 
 
 def _freeze(value):
@@ -540,10 +550,11 @@ def _objects(source: Mapping, default_model: str) -> tuple:
         if not isinstance(table, Mapping) or not isinstance(table.get("material", {}), Mapping):
             raise SceneError(f"{field}: expected a table of keys with a material sub-table")
         material = dict(table.get("material", {}))
+        own_model = "model" in material
         model = as_choice(material.pop("model", default_model), MODELS, f"{field}.material.model")
         mesh = _mesh({k: v for k, v in table.items() if k != "material"}, field)
         material = validate_material(material, model, DEFAULTS["material"], section=f"{field}.material")
-        objects.append({"mesh": mesh, "material": material, "model": model})
+        objects.append({"mesh": mesh, "material": material, "model": model, "own_model": own_model})
     return tuple(objects)
 
 
