@@ -236,9 +236,11 @@ class Scene:
                 if not index.isdigit() or int(index) >= len(data["lights"]) or not light_key:
                     raise SceneError(f"{dotted}: name a light as lights.N.key with N < {len(data['lights'])}")
                 data["lights"][int(index)][light_key] = value
+            elif section == "objects":
+                _set_object_key(data["objects"], dotted, key, value)
             else:
                 data[section][key] = value
-        if "render.model" in changes:
+        if any(str(dotted).endswith("model") for dotted in changes):
             _keep_material_of_model(data, changes)
         return load_scene(data, base_dir=self.base_dir)
 
@@ -289,6 +291,13 @@ class Scene:
             return [(self.material, self.render["model"])]
         return [(o["material"], o["model"]) for o in self.objects]
 
+    def object_label(self, index: int) -> str:
+        """``objects[1] (icosphere)``, or ``mesh (teapot)`` in a one-object scene: the table and
+        what it is made of (a primitive, a shape, a file or inline vertices)."""
+        spec = self.placements()[index][0]
+        made_of = spec.get("primitive") or spec.get("shape") or spec.get("file") or "inline vertices"
+        return f"{'objects[' + str(index) + ']' if self.objects else 'mesh'} ({made_of})"
+
     def face_objects(self) -> np.ndarray:
         """``(F,) int32``: the object of each face of :meth:`build_mesh` (objects' faces are
         merged in object order)."""
@@ -327,23 +336,43 @@ class Scene:
         return _cached_primitive(spec["primitive"], params)
 
 
+def _set_object_key(objects: list, dotted: str, key: str, value) -> None:
+    """``objects.N.key`` (a mesh key of object N) or ``objects.N.material.key`` (its material)."""
+    index, _, object_key = key.partition(".")
+    if not index.isdigit() or int(index) >= len(objects) or not object_key:
+        raise SceneError(
+            f"{dotted}: name an object's key as objects.N.key or objects.N.material.key "
+            f"with N < {len(objects)}"
+        )
+    table = objects[int(index)]
+    part, _, material_key = object_key.partition(".")
+    if part == "material" and material_key:
+        table.setdefault("material", {})[material_key] = value
+    else:
+        table[object_key] = value
+
+
 def _keep_material_of_model(data: dict, changes: Mapping[str, object]) -> None:
-    """After a change of ``render.model``, drop the old model's parameters that the new model
-    does not read (a comparison across models keeps the colours and the shared parameters);
-    parameters set in the same ``changes`` stay, and are validated against the new model."""
-    model = data["render"].get("model") if isinstance(data.get("render"), dict) else None
-    if not isinstance(model, str):
-        return  # a bad model (say, a list) is reported by load_scene, naming render.model
-    reads = set(MODEL_KEYS.get(model, ()))
-    # [material], and the material of every object that follows render.model (names none)
-    materials = [data.get("material")] + [
-        obj.get("material") for obj in data.get("objects", []) if isinstance(obj, dict)
-    ]
-    for material in materials:
-        if not isinstance(material, dict) or "model" in material:
-            continue
+    """After a change of ``render.model`` or of an object's ``objects.N.material.model``, drop the
+    old model's parameters that the new model does not read (a comparison across models keeps
+    the colours and the shared parameters); parameters set in the same ``changes`` stay, and are
+    validated against the new model."""
+    render_model = data["render"].get("model") if isinstance(data.get("render"), dict) else None
+    # (material, its model, the prefix of its keys in changes): [material], and every object's
+    # (which follows render.model where its material names none)
+    materials = [(data.get("material"), render_model, "material.")]
+    for i, obj in enumerate(data.get("objects", [])):
+        material = obj.get("material") if isinstance(obj, dict) else None
+        if isinstance(material, dict):
+            materials.append((material, material.get("model", render_model), f"objects.{i}.material."))
+    for material, model, prefix in materials:
+        if not isinstance(material, dict) or not isinstance(model, str):
+            continue  # a bad model (say, a list) is reported by load_scene, naming its field
+        if f"{prefix}model" not in changes and ("model" in material or "render.model" not in changes):
+            continue  # its model did not change
+        reads = set(MODEL_KEYS.get(model, ()))
         for key in list(material):
-            if key in MATERIAL_PARAMETERS and key not in reads and f"material.{key}" not in changes:
+            if key in MATERIAL_PARAMETERS and key not in reads and f"{prefix}{key}" not in changes:
                 del material[key]
 
 

@@ -206,20 +206,11 @@ def which_object(scene: Scene, geometry, face: int) -> dict:
     ``mesh_face``) and the object's reflection ``model``."""
     index = int(geometry.face_material[face])
     first = int(np.searchsorted(geometry.face_material, index))  # objects' faces are merged in order
-    spec, _, _ = scene.placements()[index]
     return {
         "face": face - first,
         "model": scene.object_materials()[index][1],
-        "object": {"index": index, "name": object_name(scene, index, spec), "mesh_face": face},
+        "object": {"index": index, "name": scene.object_label(index), "mesh_face": face},
     }
-
-
-def object_name(scene: Scene, index: int, spec: dict) -> str:
-    """``objects[1] (icosphere)``, or ``mesh (teapot)`` in a one-object scene: the table and
-    what it is made of (a primitive, a shape, a file or inline vertices)."""
-    table = f"objects[{index}]" if scene.objects else "mesh"
-    made_of = spec.get("primitive") or spec.get("shape") or spec.get("file") or "inline vertices"
-    return f"{table} ({made_of})"
 
 
 def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:

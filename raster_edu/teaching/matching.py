@@ -192,22 +192,28 @@ def model_lobe(model: str, material: Mapping) -> str | None:
     return model if model in LOBES else None
 
 
-def switch_model(scene, model: str, method: str = "half-maximum") -> tuple:
+def switch_model(scene, model: str, method: str = "half-maximum", index: int | None = None) -> tuple:
     """``(scene', match)``: ``scene`` (a :class:`raster_edu.scene.schema.Scene`) with ``render.model``
-    set to ``model`` and the new model's highlight parameter matched to the current one's.
+    set to ``model`` and the new model's highlight parameter matched to the current one's; with
+    ``index``, object ``index`` of a scene of ``[[objects]]`` gets ``model`` as its own instead.
 
     The old model's other parameters are dropped (:meth:`~raster_edu.scene.schema.Scene.with_values`).
     ``match`` is the :class:`Match`, or None where either model has no highlight lobe (Lambert,
     Oren-Nayar, Ward, Lafortune, whose lobes are a list) or no
     parameter of the new one is as wide (the new model then keeps its default).
     """
-    switched = scene.with_values({"render.model": model})
-    source = model_lobe(scene.render["model"], scene.material)
-    target = model_lobe(model, switched.material)
+    prefix = "material." if index is None else f"objects.{index}.material."
+    switched = scene.with_values({"render.model" if index is None else f"{prefix}model": model})
+    material, old = (
+        (scene.material, scene.render["model"]) if index is None else scene.object_materials()[index]
+    )
+    new_material = switched.material if index is None else switched.objects[index]["material"]
+    source = model_lobe(old, material)
+    target = model_lobe(model, new_material)
     if source is None or target is None:
         return switched, None
     try:
-        match = match_parameter(scene.material[LOBES[source]], source, target, method)
-        return switched.with_values({f"material.{LOBES[target]}": match.value}), match
+        match = match_parameter(material[LOBES[source]], source, target, method)
+        return switched.with_values({f"{prefix}{LOBES[target]}": match.value}), match
     except ValueError:  # too wide or too narrow for the new model's parameter range
         return switched, None

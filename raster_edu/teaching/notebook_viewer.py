@@ -110,11 +110,27 @@ def notebook_viewer(state: ViewerState) -> widgets.Widget:
         attach_parameter()
 
     model = control(
-        widgets.Dropdown(options=list(MODELS), value=r["model"], description="model"), model_changed
+        widgets.Dropdown(options=list(MODELS), value=state.model, description="model"), model_changed
     )
     attach_parameter()
+    objects = []  # a scene of objects: which one the material controls change
+
+    def object_changed(label: str) -> None:
+        state.set_object(label)
+        model.value = state.model  # the same model again sets nothing new
+        picker.value = hex_color(state.material["color"])
+        for name in ("ka", "kd", "ks"):
+            sliders[name].value = state.slider_value(name)
+        attach_parameter()
+
+    if state.object_choices():
+        labels = state.object_choices()
+        objects.append(
+            control(widgets.Dropdown(options=labels, value=labels[0], description="object"), object_changed)
+        )
     controls = widgets.VBox(
         [
+            *objects,
             *choices[:2],
             model,
             *choices[2:],
@@ -133,5 +149,6 @@ def notebook_viewer(state: ViewerState) -> widgets.Widget:
         "colour": picker,
         **sliders,
         "parameter": parameter_box,
+        **({"object": objects[0]} if objects else {}),
     }
     return box

@@ -12,6 +12,9 @@ Every output choice is one of the renderer's own views, ``render(scene, output=.
 doubling narrows the highlight as much); switching models drops the parameters the new model does
 not read and carries the highlight's width across (:func:`raster_edu.teaching.matching.switch_model`).
 
+In a scene of ``[[objects]]`` the ``object`` control picks the object that the mesh, model,
+colour and material controls change (``set_object``); the others keep theirs.
+
 The window keeps up with a dragged slider by redrawing only what moved (blitting): the image and
 the slider are *animated* artists, left out of a full redraw and drawn onto a saved copy of the
 rest of the figure. A full redraw of the twelve widget panels takes well over 100 ms; the blit
@@ -127,10 +130,38 @@ class ViewerState:
         base = load_scene(scene if scene is not None else {})
         width, height = viewer_size(base, size)
         self.scene = self._ensure_light(base.with_values({"image.width": width, "image.height": height}))
-        self.scene_mesh = dict(self.scene.mesh)
-        self.scene_color = list(self.scene.material["color"])
+        self.selected = 0  # the object the material controls change (see set_object)
+        self._original = self.scene  # the "scene" choices of the mesh and colour controls
         self.output = "colour"
         self.image = self.render()
+
+    @property
+    def scene_mesh(self) -> dict:
+        """The selected object's mesh table as the scene gave it."""
+        return dict(self._original.placements()[self.selected][0])
+
+    @property
+    def scene_color(self) -> list:
+        """The selected object's colour as the scene gave it."""
+        return list(self._original.object_materials()[self.selected][0]["color"])
+
+    @property
+    def material(self) -> dict:
+        """The selected object's material (the ``[material]`` of a one-object scene)."""
+        return self.scene.object_materials()[self.selected][0]
+
+    @property
+    def model(self) -> str:
+        """The selected object's reflection model (``render.model`` in a one-object scene)."""
+        return self.scene.object_materials()[self.selected][1]
+
+    def object_choices(self) -> list[str]:
+        """The labels of the ``object`` control: one per ``[[objects]]`` table (none otherwise)."""
+        return [self.scene.object_label(i) for i in range(len(self.scene.objects))]
+
+    def _material_key(self, key: str) -> str:
+        """The dotted scene key of the selected object's material ``key``."""
+        return f"objects.{self.selected}.material.{key}" if self.scene.objects else f"material.{key}"
 
     @staticmethod
     def _ensure_light(scene: Scene) -> Scene:
@@ -164,18 +195,32 @@ class ViewerState:
 
     def parameter(self) -> tuple[str, float, float] | None:
         """``(key, lowest, highest)`` the parameter slider moves for the current model, or None."""
-        return MODEL_PARAMETER[self.scene.render["model"]]
+        return MODEL_PARAMETER[self.model]
 
     # --- what the controls do: each changes the scene, then re-renders ------------------
 
+    def set_object(self, label: str) -> None:
+        """Pick the object (a label of :meth:`object_choices`) the material controls change."""
+        choices = self.object_choices()
+        if label not in choices:
+            raise ValueError(f"viewer object: {label!r} is not one of {', '.join(choices) or '(no objects)'}")
+        self.selected = choices.index(label)
+
     def set_mesh(self, label: str) -> None:
+        """The selected object's mesh: the scene's own, or one of :data:`MESHES`."""
         if label == "scene":
             mesh = self.scene_mesh
         elif label in MESHES:
             mesh = MESHES[label]
         else:
             raise ValueError(f"viewer mesh: {label!r} is not one of scene, {', '.join(MESHES)}")
-        self._update({"mesh": dict(mesh)})
+        if not self.scene.objects:
+            self._update({"mesh": dict(mesh)})
+            return
+        data = self.scene.as_dict()  # another object's table in place of the selected one's
+        data["objects"][self.selected] = {**mesh, "material": data["objects"][self.selected]["material"]}
+        self.scene = load_scene(data, base_dir=self.scene.base_dir)
+        self._update({})
 
     def set_shading(self, label: str) -> None:
         self._update({"render.shading": label})
@@ -186,11 +231,13 @@ class ViewerState:
         slider's range."""
         if label not in MODELS:
             raise ValueError(f"viewer model: {label!r} is not one of {', '.join(MODELS)}")
-        self.scene, match = switch_model(self.scene, label)
+        self.scene, match = switch_model(
+            self.scene, label, index=self.selected if self.scene.objects else None
+        )
         moved = MODEL_PARAMETER[label]
         if match is not None and not moved[1] <= match.value <= moved[2]:
             self.scene = self.scene.with_values(
-                {f"material.{moved[0]}": min(max(match.value, moved[1]), moved[2])}
+                {self._material_key(moved[0]): min(max(match.value, moved[1]), moved[2])}
             )
         self._update({})
 
@@ -207,7 +254,7 @@ class ViewerState:
             if label not in named:
                 raise ValueError(f"viewer colour: {label!r} is not one of {', '.join(named)}")
             label = named[label]
-        self._update({"material.color": [float(c) for c in label]})
+        self._update({self._material_key("color"): [float(c) for c in label]})
 
     def set_value(self, name: str, value: float) -> None:
         """A slider moved: ``name`` is a key of :data:`SLIDERS`, ``value`` the scene value (the
@@ -217,11 +264,11 @@ class ViewerState:
         if name == "parameter":
             moved = self.parameter()
             if moved is not None:  # Lambert has no parameter: the slider is idle
-                self._update({f"material.{moved[0]}": float(value)})
+                self._update({self._material_key(moved[0]): float(value)})
             return
         key = SLIDERS[name][0]
-        if isinstance(key, str):
-            self._update({key: float(value)})
+        if isinstance(key, str):  # a material key
+            self._update({self._material_key(key.partition(".")[2]): float(value)})
             return
         position = self.light_position()
         position[key] = float(value)
@@ -237,11 +284,10 @@ class ViewerState:
         """The scene value a slider stands at (for ``parameter``, the model's parameter or 0)."""
         if name == "parameter":
             moved = self.parameter()
-            return float(self.scene.material[moved[0]]) if moved is not None else 0.0
+            return float(self.material[moved[0]]) if moved is not None else 0.0
         key = SLIDERS[name][0]
-        if isinstance(key, str):
-            section, _, field = key.partition(".")
-            return float(getattr(self.scene, section)[field])
+        if isinstance(key, str):  # a material key
+            return float(self.material[key.partition(".")[2]])
         return float(self.light_position()[key])
 
     def _update(self, changes: dict) -> None:
@@ -251,7 +297,8 @@ class ViewerState:
 
     def title(self) -> str:
         r = self.scene.render
-        return f"{r['shading']} shading, {r['model']} model, {self.output}"
+        shown = f"{self.object_choices()[self.selected]}: " if self.scene.objects else ""
+        return f"{shown}{r['shading']} shading, {self.model} model, {self.output}"
 
 
 class Viewer(ViewerState):
@@ -287,6 +334,21 @@ class Viewer(ViewerState):
 
     def set_model(self, label: str) -> None:
         super().set_model(label)
+        self._show_parameter()
+        self._redraw_all()
+
+    def set_object(self, label: str) -> None:
+        """Another object's material on the controls (moving them changes nothing yet)."""
+        super().set_object(label)
+        model = self.widgets["model"]
+        model.eventson = False
+        model.set_active(list(MODELS).index(self.model))
+        model.eventson = True
+        for name in ("ka", "kd", "ks"):
+            slider = self.widgets[name]
+            slider.eventson = False
+            slider.set_val(self.slider_value(name))
+            slider.eventson = True
         self._show_parameter()
         self._redraw_all()
 
@@ -376,7 +438,9 @@ class Viewer(ViewerState):
 
     def _build(self) -> None:
         fig = self.figure
-        self.image_axes = fig.add_axes((0.02, 0.04, 0.5, 0.9))
+        # A scene of objects: the object control under a smaller image.
+        objects = self.object_choices()
+        self.image_axes = fig.add_axes((0.02, 0.22, 0.5, 0.72) if objects else (0.02, 0.04, 0.5, 0.9))
         self.image_axes.set_axis_off()
         # Bilinear: the image is enlarged smoothly to the axes, its aspect ratio kept.
         self.shown = self.image_axes.imshow(self.image, interpolation="bilinear")
@@ -387,17 +451,19 @@ class Viewer(ViewerState):
         radios = [
             ("mesh", ["scene", *MESHES], "scene", self.set_mesh, (0.55, 0.62, 0.12, 0.32)),
             ("shading", list(SHADINGS), r["shading"], self.set_shading, (0.55, 0.45, 0.12, 0.13)),
-            ("model", list(MODELS), r["model"], self.set_model, (0.68, 0.45, 0.18, 0.49)),
+            ("model", list(MODELS), self.model, self.set_model, (0.68, 0.45, 0.18, 0.49)),
             ("output", list(OUTPUTS), "colour", self.set_output, (0.87, 0.70, 0.12, 0.24)),
             ("colour", colours, colour, self.set_color, (0.87, 0.42, 0.12, 0.24)),
         ]
+        if objects:
+            radios.append(("object", objects, objects[0], self.set_object, (0.02, 0.02, 0.3, 0.16)))
         for name, labels, active, callback, rect in radios:
             ax = fig.add_axes(rect)
             ax.set_title(name, fontsize="small")
             buttons = RadioButtons(ax, labels, active=labels.index(active) if active in labels else 0)
             for text in buttons.labels:
                 text.set_fontsize("small")
-            buttons.on_clicked(callback if name == "model" else self._radio(callback))
+            buttons.on_clicked(callback if name in ("model", "object") else self._radio(callback))
             self.widgets[name] = buttons
         for k, (name, (_, low, high)) in enumerate(SLIDERS.items()):
             ax = fig.add_axes((0.66, 0.34 - 0.045 * k, 0.25, 0.03))
