@@ -335,3 +335,53 @@ def test_blitted_moves_show_what_a_full_redraw_shows():
         return np.asarray(canvas.buffer_rgba()).copy()
 
     np.testing.assert_array_equal(window(blit=True), window(blit=False))
+
+
+OBJECTS_SCENE = Path(__file__).parents[1] / "scenes" / "several_objects.toml"
+
+
+def test_the_object_control_picks_whose_material_the_controls_change():
+    figure = Figure(figsize=(11, 7))
+    FigureCanvasAgg(figure)
+    viewer = Viewer(OBJECTS_SCENE, size=96, figure=figure)
+    labels = [text.get_text() for text in viewer.widgets["object"].labels]
+    assert labels == [
+        "objects[0] (teapot)",
+        "objects[1] (icosphere)",
+        "objects[2] (cube)",
+        "objects[3] (plane)",
+    ]
+    sphere = render(viewer.scene).object_id == 1
+    teapot_before = viewer.scene.objects[0]["material"]
+    viewer.widgets["object"].set_active(1)
+    # the controls now show the sphere's material: its model and its own ks
+    assert viewer.model == "cook-torrance" and viewer.widgets["model"].value_selected == "cook-torrance"
+    assert viewer.widgets["ks"].val == pytest.approx(0.9)
+    before = viewer.image.copy()
+    viewer.widgets["colour"].set_active(list(viewer.color_choices()[0]).index("jade"))
+    assert viewer.scene.objects[1]["material"]["color"] == pytest.approx(COLORS["jade"])
+    assert viewer.scene.objects[0]["material"] == teapot_before  # the others keep theirs
+    changed = np.abs(viewer.image - before).max(axis=2) > 1e-6
+    assert (
+        changed[sphere].mean() > 0.9 and not changed[~sphere].any()
+    )  # only the sphere, and nothing it shadows
+    viewer.set_model("blinn-phong")  # the sphere's own model; the teapot still follows render.model
+    assert [model for _, model in viewer.scene.object_materials()][:2] == ["blinn-phong", "blinn-phong"]
+    assert viewer.scene.objects[1]["own_model"] and "roughness" not in viewer.scene.objects[1]["material"]
+    viewer.set_mesh("Cube")  # the chosen object's mesh, its material kept
+    assert viewer.scene.objects[1]["mesh"]["primitive"] == "cube"
+    assert viewer.scene.objects[1]["material"]["color"] == pytest.approx(COLORS["jade"])
+    assert viewer.title().startswith("objects[1] (cube): phong shading, blinn-phong model")
+
+
+def test_the_notebook_viewer_has_the_object_control_too():
+    pytest.importorskip("ipywidgets")
+    from raster_edu.teaching.viewer import notebook
+
+    box = notebook(OBJECTS_SCENE, size=48)
+    controls = box.controls
+    controls["object"].value = "objects[2] (cube)"
+    assert controls["model"].value == "oren-nayar" and controls["kd"].value == pytest.approx(0.9)
+    controls["kd"].value = 0.3
+    assert box.state.scene.objects[2]["material"]["kd"] == pytest.approx(0.3)
+    assert box.state.scene.objects[3]["material"]["kd"] == pytest.approx(0.8)

@@ -66,7 +66,9 @@ def point_terms(setup: Setup, p: np.ndarray, n: np.ndarray, model: int | None = 
             f"lights: a worked example needs exactly one non-ambient light, got {len(lighting.lights)}"
         )
     if model is not None:
-        lighting = lighting._replace(model=model)  # Lighting is a NamedTuple
+        # Lighting and its Materials table are NamedTuples: the one object's model replaced
+        materials = lighting.materials._replace(model=np.full_like(lighting.materials.model, model))
+        lighting = lighting._replace(materials=materials)
     p = np.asarray(p, dtype=np.float64)
     n = np.asarray(n, dtype=np.float64)
     traced = evaluate_point("point", p, n, lighting, setup.scene)
