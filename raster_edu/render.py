@@ -125,14 +125,12 @@ def render(scene, mistakes=(), **overrides) -> Frame:
         frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
-        check_one_model(scene)
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
         if scene.render["output"] in views.BUFFER_OUTPUTS:
             color = views.buffer_image(scene.render["output"], fragments)
         frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
-        check_one_model(scene)
         color, _, fragments = path_trace(scene)
         return split_objects(framebuffer(color, fragments, scene), *traced_face_tables(scene))
     if scene.render["method"] == "radiosity":
@@ -197,17 +195,6 @@ def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarr
     object_id[drawn] = object_of_face[ids]
     face_id[drawn] = local_face[ids]
     return Frame(frame.color, frame.depth, face_id, object_id)
-
-
-def check_one_model(scene: Scene) -> None:
-    """The ray tracer shades every object with ``render.model`` so far."""
-    for index, obj in enumerate(scene.objects):
-        if obj["model"] != scene.render["model"]:
-            raise SceneError(
-                f"objects[{index}].material.model: {obj['model']!r} differs from render.model "
-                f"{scene.render['model']!r}; render.method {scene.render['method']!r} shades every object "
-                "with render.model so far"
-            )
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:

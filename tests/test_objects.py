@@ -199,3 +199,22 @@ def test_objects_of_different_models_match_opengl(gl, shading):
     for image in (ours.color, theirs):
         sphere, teapot = image[ours.object_id == 1].mean(axis=0), image[ours.object_id == 0].mean(axis=0)
         assert sphere[2] > 1.5 * sphere[0] and teapot[0] > 1.5 * teapot[2]
+
+
+def test_the_ray_tracer_lights_each_object_with_its_own_model_as_the_rasterizer_does():
+    metal = {"color": [0.9, 0.7, 0.3], "model": "cook-torrance", "roughness": 0.3, "metallic": 0.8}
+    scene = objects_scene([metal, BLUE_PHONG, {**GREY_LAMBERT, "model": "oren-nayar", "sigma": 0.5}])
+    rastered, traced = render(scene), render(scene, method="raytrace")
+    same = (traced.object_id == rastered.object_id) & (traced.face_id == rastered.face_id)
+    assert same[rastered.object_id >= 0].mean() > 0.99
+    close = np.all(np.abs(traced.color - rastered.color) <= 2 / 255, axis=-1)
+    # the same scene with every object in Blinn-Phong: what a tracer ignoring the objects' models draws
+    plain = load_scene(scene)
+    for k in range(3):
+        plain = plain.with_values({f"objects.{k}.material.model": "blinn-phong"})
+    wrong = np.all(np.abs(render(plain).color - rastered.color) <= 2 / 255, axis=-1)
+    for k in range(3):
+        mine = same & (rastered.object_id == k)
+        assert close[mine].mean() > 0.9, f"object {k}: {np.sum(~close[mine])} pixels differ"
+        if k != 1:  # the sphere is Phong's own: Blinn-Phong differs only in the highlight
+            assert wrong[mine].mean() < 0.5

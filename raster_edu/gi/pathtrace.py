@@ -40,7 +40,7 @@ from raster_edu.raytrace.tracer import local_color, unit_hash
 from raster_edu.raytrace.world import build_world, scene_objects
 from raster_edu.scene.schema import Scene
 from raster_edu.shade.lighting import M_COLOR, M_KD, M_KS, M_PARAMS, M_SPECULAR, OUT_RADIANCE, pack_lights
-from raster_edu.shade.reflection import MODELS, cross, dot, normalize, reflection_factors
+from raster_edu.shade.reflection import cross, dot, normalize, reflection_factors
 
 ROW_CHUNK = 2  # image rows per unit of parallel work (a pixel costs hundreds of paths)
 ROULETTE_AFTER = 3  # bounces before Russian roulette may end a path
@@ -114,7 +114,6 @@ def emitter_sample(world, emitters, u0, u1, u2, p, stack):
 @helper
 def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack):
     """The radiance one path from the eye brings back, and its first hit ``(rgb, face, t, u, v)``."""
-    model = lighting[0]
     materials, offset, emission = world[12], world[15], emitters[2]
     n_triangles = world[7].shape[0]
     weight = (1.0, 1.0, 1.0)
@@ -146,7 +145,7 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
             p[1] + offset * n_geometric[1],
             p[2] + offset * n_geometric[2],
         )
-        material = materials[row]
+        material, model = materials[row], world[16][row]
         # the [[lights]], with shadow rays, as the Whitted tracer lights a hit (no ambient)
         direct = local_color(world, lighting, lift, n, n_geometric, view, row, terms, stack)
         h = 4 * bounce
@@ -250,7 +249,7 @@ def path_trace(scene: Scene, progress: bool = True) -> tuple[np.ndarray, np.ndar
     objects = scene_objects(scene)
     world = build_world(objects, scene.render["model"])
     _, lights = pack_lights(scene.lights)
-    lighting = (MODELS[scene.render["model"]], np.zeros(3), lights, OUT_RADIANCE, True)
+    lighting = (np.zeros(3), lights, OUT_RADIANCE, True)
     emitters = _emitters(world, objects)
     width, height = scene.size
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()

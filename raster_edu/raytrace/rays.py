@@ -60,7 +60,7 @@ def nearest_hit(world, o, d, t_min, t_max, stack):
     """``(face, t, u, v)``: the nearest of the triangles (through the BVH), the spheres and the
     planes along ``o + t d`` in ``(t_min, t_max)``; ``face = −1`` if none (face ids as in
     :mod:`raster_edu.raytrace.world`)."""
-    bounds, first, count, triangles, slots, _, _, faces, _, spheres, planes, _, _, _, clearance, _ = world
+    bounds, first, count, triangles, slots, _, _, faces, _, spheres, planes, _, _, _, clearance, _, _ = world
     face, t, u, v, _ = traverse(
         bounds, first, count, triangles, slots, o, d, t_min, t_max, False, clearance, stack
     )
@@ -98,6 +98,7 @@ def transmittance(world, o, d, t_max, stack):
         optics,
         clearance,
         _,
+        _,
     ) = world
     passed = traverse(bounds, first, count, triangles, slots, o, d, 0.0, t_max, True, clearance, stack)[4]
     for k in range(spheres.shape[0]):
@@ -119,7 +120,7 @@ def surface(world, face, o, d, t, u, v, flat):
     plane's its own. ``n_geometric`` is the true surface normal (outward, not yet turned to
     face the ray).
     """
-    _, _, _, _, _, vertices, normals, faces, face_material, spheres, planes, shape_material, _, _, _, _ = (
+    _, _, _, _, _, vertices, normals, faces, face_material, spheres, planes, shape_material, _, _, _, _, _ = (
         world
     )
     hit = (o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2])

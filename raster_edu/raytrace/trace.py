@@ -19,7 +19,6 @@ from raster_edu.raytrace.world import TracedObject, World, build_world, scene_ob
 from raster_edu.scene.schema import Scene, light_output_index
 from raster_edu.shade import views
 from raster_edu.shade.lighting import OUT_COLOR, OUT_RADIANCE, pack_lights
-from raster_edu.shade.reflection import MODELS
 
 ROW_CHUNK = 4  # image rows per unit of parallel work (a ray costs more than a fragment)
 SCRATCH_ROW = 16  # doubles per row of the lighting scratch: chunks never share a cache line
@@ -53,7 +52,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
     world = build_world(scene_objects(scene) if objects is None else objects, render["model"])
     output = views.kernel_output(render, clamp)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(render["output"]))
-    lighting = (MODELS[render["model"]], ambient, lights, output, bool(render["shadows"]))
+    lighting = (ambient, lights, output, bool(render["shadows"]))
     k = int(round(np.sqrt(render["samples"])))
     options = (
         k,

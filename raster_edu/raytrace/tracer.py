@@ -71,9 +71,9 @@ def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
 
     A shadow ray starts a hair off the surface (``offset``, on the light's side of the true
     surface) so that it does not hit the surface it starts on."""
-    model, ambient, lights, output, shadows_on = lighting
+    ambient, lights, output, shadows_on = lighting
     materials, offset = world[12], world[15]
-    material = materials[row]
+    material, model = materials[row], world[16][row]
     ambient_term(material, ambient, terms)
     for i in range(lights.shape[0]):
         light = lights[i]

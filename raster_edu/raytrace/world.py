@@ -10,7 +10,7 @@ then each plane, one id each; :attr:`World.face_count` ids in all. A frame's ``f
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from raster_edu.scene.shapes import plane_axes
 from raster_edu.scene.transforms import normal_matrix, transform_normals, transform_points
 from raster_edu.shade.lighting import pack_material
 from raster_edu.shade.microfacet import f0_from_ior, ior_from_f0, metallic_material
-from raster_edu.shade.reflection import material_params
+from raster_edu.shade.reflection import MODELS, material_params
 
 # Columns of a row of World.optics.
 O_REFLECTIVITY, O_TRANSPARENCY, O_IOR, O_F0, O_ABSORPTION = 0, 1, 2, 3, 4  # absorption: 3 values
@@ -37,6 +37,7 @@ class TracedObject:
         one, or one per ``face_material`` value for a mesh whose faces differ (a checkerboard)
     mesh: vertices (n, 3), normals (n, 3) unit, faces (m, 3) int — world space
     sphere: centre (3,), radius; plane: point (3,), normal (3,), size (inf: infinite)
+    model : the reflection model of its materials (None: :func:`build_world`'s default)
     """
 
     kind: str
@@ -49,6 +50,7 @@ class TracedObject:
     radius: float = 0.0
     normal: np.ndarray | None = None
     size: float = np.inf
+    model: str | None = None
 
 
 @dataclass(frozen=True)
@@ -63,6 +65,7 @@ class World:
     optics : (M, O_WIDTH) reflectivity, transparency, ior, f0, absorption (RGB)
     clearance : (F,) float64 the transparency of each triangle's material (for shadow rays)
     offset : how far a secondary ray starts off its surface (against self-intersection)
+    material_model : (M,) int64 the reflection model of each material row (an id of MODELS)
     """
 
     bvh: Bvh
@@ -77,6 +80,7 @@ class World:
     optics: np.ndarray
     clearance: np.ndarray
     offset: float
+    material_model: np.ndarray
 
     @property
     def face_count(self) -> int:
@@ -96,13 +100,18 @@ class World:
             self.optics,
             self.clearance,
             self.offset,
+            self.material_model,
         )
 
 
 def scene_objects(scene: Scene) -> list[TracedObject]:
     """The scene's objects (its ``[mesh]``, or each of its ``[[objects]]``) as traced objects: a
-    ``shape`` analytically, anything else as its triangles, placed by its model matrix."""
-    return [_traced(scene, spec, material, model) for spec, material, model in scene.placements()]
+    ``shape`` analytically, anything else as its triangles, placed by its model matrix, lit with
+    its own reflection model."""
+    return [
+        replace(_traced(scene, spec, material, matrix), model=model)
+        for (spec, material, matrix), (_, model) in zip(scene.placements(), scene.object_materials())
+    ]
 
 
 def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> TracedObject:
@@ -158,15 +167,18 @@ def optics_row(material: dict) -> np.ndarray:
 
 
 def build_world(objects: list[TracedObject], model: str) -> World:
-    """Pack ``objects`` (their materials for reflection model ``model``) for the kernels; the BVH
-    over all mesh triangles is built once per geometry (:func:`raster_edu.raytrace.bvh.build_bvh`)."""
-    materials, optics = [], []
+    """Pack ``objects`` (their materials for their own reflection model, or ``model``) for the
+    kernels; the BVH over all mesh triangles is built once per geometry
+    (:func:`raster_edu.raytrace.bvh.build_bvh`)."""
+    materials, optics, material_model = [], [], []
     meshes, spheres, planes, sphere_material, plane_material = [], [], [], [], []
     for obj in objects:
         first = len(materials)
         for material in obj.materials:
             lit = metallic_material(material)
-            materials.append(pack_material(lit, material_params(model, lit)))
+            own = obj.model or model
+            materials.append(pack_material(lit, material_params(own, lit)))
+            material_model.append(MODELS[own])
             optics.append(optics_row(material))
         if obj.kind == "mesh":
             own = np.zeros(len(obj.faces), dtype=np.int32) if obj.face_material is None else obj.face_material
@@ -198,6 +210,7 @@ def build_world(objects: list[TracedObject], model: str) -> World:
         optics[face_material, O_TRANSPARENCY] if len(faces) else np.zeros(0),
         # float32 triangles are off by ~1e-7 of the coordinates' size: start well clear of that
         1e-5 * extent,
+        np.array(material_model, dtype=np.int64),
     )
 
 
