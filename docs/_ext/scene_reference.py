@@ -232,7 +232,12 @@ def objects_text() -> str:
         heading("[[objects]]", "-")
         + "\nInstead of ``[mesh]`` and ``[material]``, a list of objects: each table takes the keys of"
         " ``[mesh]`` and a ``material`` sub-table with the keys of ``[material]`` and its own ``model``"
-        " (default: ``render.model``).\n\n"
+        " (default: ``render.model``, also when ``render.model`` is overridden). Each object is lit"
+        " with its own material and model by every method, so one image can show models side by"
+        " side (``scenes/several_objects.toml``). ``Frame.object_id`` holds each pixel's object"
+        " (−1: background) and ``Frame.face_id`` the face within that object. In"
+        " ``Scene.with_values`` an object's keys are ``objects.N.key`` and"
+        " ``objects.N.material.key``.\n\n"
     )
 
 
