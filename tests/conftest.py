@@ -1,5 +1,20 @@
-"""Shared test set-up: a headless matplotlib backend and small scenes."""
+"""Shared test set-up: a headless matplotlib backend, small scenes, the OpenGL reference."""
 
 import os
 
+import pytest
+
 os.environ.setdefault("MPLBACKEND", "Agg")
+
+
+@pytest.fixture(scope="module")
+def gl():
+    """The OpenGL reference's ``render_reference``; the test is skipped where no OpenGL 3.3
+    context can be made."""
+    from raster_edu.checks.opengl import OpenGLUnavailable, render_reference
+
+    try:
+        render_reference({"image": {"width": 8, "height": 8}})
+    except OpenGLUnavailable as error:
+        pytest.skip(f"no OpenGL 3.3 context for the reference renderer: {error}")
+    return render_reference

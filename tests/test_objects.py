@@ -174,17 +174,6 @@ def test_bad_object_material_names_its_field():
         load_scene(objects_scene([RED_BLINN, {**BLUE_PHONG, "model": "phongg"}, GREY_LAMBERT]))
 
 
-@pytest.fixture(scope="module")
-def gl():
-    from raster_edu.checks.opengl import OpenGLUnavailable, render_reference
-
-    try:
-        render_reference({"image": {"width": 8, "height": 8}})
-    except OpenGLUnavailable as error:
-        pytest.skip(f"no OpenGL 3.3 context for the reference renderer: {error}")
-    return render_reference
-
-
 @pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
 def test_objects_of_different_models_match_opengl(gl, shading):
     metal = {"color": [0.9, 0.7, 0.3], "model": "cook-torrance", "roughness": 0.3, "metallic": 0.8}

@@ -5,7 +5,7 @@ vertices. No coverage differences; under 0.1 % of pixels off by more than 2/255.
 import numpy as np
 import pytest
 
-from raster_edu.checks.opengl import OpenGLUnavailable, render_reference
+from raster_edu.checks.opengl import render_reference
 from raster_edu.render import render
 
 SCENE = {
@@ -35,14 +35,6 @@ CASES = {
     "torrance-sparrow-defaults": ("torrance-sparrow", {}),
     "torrance-sparrow-rough-ior": ("torrance-sparrow", {"roughness": 0.6, "ior": 2.2, "ks": 1.0}),
 }
-
-
-@pytest.fixture(scope="module")
-def gl():
-    try:
-        render_reference({"image": {"width": 8, "height": 8}})
-    except OpenGLUnavailable as error:
-        pytest.skip(f"no OpenGL 3.3 context for the reference renderer: {error}")
 
 
 @pytest.mark.parametrize("case", list(CASES))
