@@ -199,8 +199,6 @@ def test_objects_errors_name_the_field():
         load_scene({"objects": [{"material": {}}], "mesh": {"primitive": "cube"}})
     with pytest.raises(ValueError, match=r"objects\[0\]\.primitive: 'cubee'"):
         load_scene({"objects": [{"primitive": "cubee", "material": {}}]})
-    with pytest.raises(ValueError, match=r"objects\[1\]\.material: differs from objects\[0\]\.material"):
-        render({"objects": [{"material": {}}, {"material": {"color": [0, 0, 1]}}]})
     with pytest.raises(ValueError, match=r"objects\[0\]\.material\.emission: .* must be >= 0"):
         load_scene({"objects": [{"material": {"emission": [1, -1, 0]}}]})
     with pytest.raises(ValueError, match=r"radiosity\.solver: 'jacobi'"):

@@ -190,6 +190,8 @@ class Scene:
         mesh = self.mesh.get("primitive") if "file" not in self.mesh else self.mesh["file"]
         if "vertices" in self.mesh:
             mesh = f"{len(self.mesh['vertices'])} vertices"
+        if self.objects:
+            mesh = f"of {len(self.objects)} objects"
         lights = ", ".join(light["type"] for light in self.lights) or "no lights"
         r = self.render
         return (
