@@ -1,6 +1,6 @@
 """Same scene, same image, bit for bit: for 1 and 2 threads, and across repeated runs in one
-process, over every shading mode, both rasterizers and meshes big enough to be split into
-several chunks of parallel work (triangle binning, bands, shading rows)."""
+process, over every shading mode, both rasterizers, meshes big enough to be split into several chunks
+of parallel work (triangle binning, bands, shading rows) and a scene of several objects."""
 
 import json
 import os
@@ -24,6 +24,14 @@ scenes = {
                    "camera": {"projection": "orthographic", "eye": [0.5, 0.5, 3]}},
     # the camera inside the soup: many faces cut at the near plane
     "soup_near": {"mesh": soup, "camera": {"eye": [0.1, 0.2, 0.3], "near": 0.05}},
+    # objects of three materials and models, casting shadows on each other
+    "objects": {"objects": [
+        {"primitive": "teapot", "subdivisions": 4, "scale": 0.5, "translate": [-0.7, 0, 0],
+         "material": {"model": "cook-torrance", "metallic": 0.5}},
+        {"primitive": "icosphere", "radius": 0.4, "translate": [0.7, 0, 0], "material": {"model": "phong"}},
+        {"primitive": "plane", "size": 4, "rotate_deg": [-90, 0, 0], "translate": [0, -0.5, 0],
+         "material": {"model": "oren-nayar"}}],
+        "camera": {"eye": [0, 1.5, 3]}, "render": {"shadows": True, "shadow_map_size": 128}},
 }
 variants = list(itertools.product(("lambert", "gouraud", "phong"), ("barycentric", "scanline")))
 out = {}
@@ -35,7 +43,8 @@ for name, data in scenes.items():
             frame = raster_edu.render(scene, shading=shading, rasterizer=rasterizer,
                                       cull_backfaces=(name == "teapot" and shading == "phong"))
             digests.append(hashlib.sha256(
-                frame.color.tobytes() + frame.depth.tobytes() + frame.face_id.tobytes()).hexdigest())
+                frame.color.tobytes() + frame.depth.tobytes() + frame.face_id.tobytes()
+                + frame.object_id.tobytes()).hexdigest())
             covered = int((frame.face_id >= 0).sum())
         out[f"{name}/{shading}/{rasterizer}"] = [*digests, covered]
 json.dump(out, sys.stdout)
@@ -53,7 +62,7 @@ def run(threads: str) -> dict:
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
 def test_bit_identical_for_one_and_two_threads_and_repeated_runs():
     one, two = run("1"), run("2")
-    assert len(one) == 4 * 6
+    assert len(one) == 5 * 6
     assert one == two
     for key, (first, second, covered) in one.items():
         assert first == second, f"{key}: a second render in the same process differs"
