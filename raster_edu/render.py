@@ -33,9 +33,7 @@ from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
 from raster_edu.shade.antialiasing import antialiased_color
 from raster_edu.shade.light_passes import shade_light_by_light, volume_masks
-from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_material
-from raster_edu.shade.microfacet import metallic_material
-from raster_edu.shade.reflection import MODELS, material_params
+from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_materials
 from raster_edu.shade.shading import Lighting, shade_fragments
 from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
 
@@ -85,15 +83,17 @@ class Frame:
 @dataclass(frozen=True)
 class Geometry:
     """The mesh carried through the transforms: world-space vertices and unit normals, clip-space
-    vertices and the faces (shared by all three)."""
+    vertices and the faces (shared by all three); ``face_material`` (F,) int32 is each face's
+    row of the materials table (its object, :meth:`Scene.face_objects`)."""
 
     vertices_world: np.ndarray
     normals_world: np.ndarray
     vertices_clip: np.ndarray
     faces: np.ndarray
+    face_material: np.ndarray
 
     def shading_args(self) -> tuple:
-        return self.vertices_world, self.normals_world, self.faces
+        return self.vertices_world, self.normals_world, self.faces, self.face_material
 
 
 def render(scene, mistakes=(), **overrides) -> Frame:
@@ -128,20 +128,17 @@ def render(scene, mistakes=(), **overrides) -> Frame:
         frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
-        check_one_model(scene)
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
         if scene.render["output"] in views.BUFFER_OUTPUTS:
             color = views.buffer_image(scene.render["output"], fragments)
         frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
-        check_one_model(scene)
         color, _, fragments = path_trace(scene)
         return split_objects(framebuffer(color, fragments, scene), *traced_face_tables(scene))
     if scene.render["method"] == "radiosity":
         color, fragments = radiosity_image(scene)
         return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
-    check_one_material(scene)
     return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
 
 
@@ -211,19 +208,6 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     return framebuffer(color, buffer, scene, clamp=clamp)
 
 
-def check_one_material(scene: Scene) -> None:
-    """The rasterizer's kernels shade one material per image so far: a scene of objects must
-    give them all the same material and model (radiosity draws each object's own)."""
-    first = scene.objects[0] if scene.objects else None
-    for index, obj in enumerate(scene.objects[1:], start=1):
-        if obj["material"] != first["material"] or obj["model"] != first["model"]:
-            raise SceneError(
-                f"objects[{index}].material: differs from objects[0].material, and render.method "
-                "'raster' shades one material per image so far; give the objects one material, "
-                "or use render.method = 'radiosity'"
-            )
-
-
 def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """``(object_of_face, local_face)`` for the rasterizer's face ids: the objects' faces merged
     in object order (:meth:`Scene.build_mesh`); ``(None, None)`` for one object, whose face ids
@@ -247,17 +231,6 @@ def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarr
     object_id[drawn] = object_of_face[ids]
     face_id[drawn] = local_face[ids]
     return Frame(frame.color, frame.depth, face_id, object_id)
-
-
-def check_one_model(scene: Scene) -> None:
-    """The ray tracer shades every object with ``render.model`` so far."""
-    for index, obj in enumerate(scene.objects):
-        if obj["model"] != scene.render["model"]:
-            raise SceneError(
-                f"objects[{index}].material.model: {obj['model']!r} differs from render.model "
-                f"{scene.render['model']!r}; render.method {scene.render['method']!r} shades every object "
-                "with render.model so far"
-            )
 
 
 def apply_overrides(scene: Scene, overrides: dict) -> Scene:
@@ -310,11 +283,12 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )
-    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces)
+    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces, scene.face_objects())
 
 
 def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool = True) -> Lighting:
-    """The camera, material, lights and shadow maps packed for the shading kernels.
+    """The camera, the objects' materials, the lights and shadow maps packed for the shading
+    kernels.
 
     For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
     ``geometry`` saves transforming it again. ``clamp=False`` (the ``no_clamp`` mistake) has the
@@ -324,8 +298,6 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
     eye = np.asarray(cam["eye"], dtype=float)
     view_dir = np.asarray(cam["target"], dtype=float) - eye
     view_dir /= np.linalg.norm(view_dir)
-    material = metallic_material(scene.material)
-    params = material_params(scene.render["model"], material)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
     shadows = no_shadow_maps()
     if scene.render["shadows"] == "map":
@@ -334,8 +306,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
         eye,
         view_dir,
         cam["projection"] == "orthographic",
-        pack_material(material, params),
-        MODELS[scene.render["model"]],
+        pack_materials(scene.object_materials()),
         ambient,
         lights,
         shadows.kernel_args(),

@@ -24,6 +24,11 @@ SMALL = {"image": {"width": 16, "height": 16}}
         ({"material": {"shininess": -1.0}}, "material.shininess", "must be >= 0"),
         ({"lights": [{"type": "sun"}]}, "lights[0].type", "is not one of"),
         ({"render": {"pcf": 2}}, "render.pcf", "must be odd"),
+        (
+            {"render": {"shadows": "volume", "antialiasing": "msaa"}},
+            "render.antialiasing",
+            "does not combine",
+        ),
     ],
 )
 def test_a_scene_error_names_its_field(scene, field, message):
