@@ -27,7 +27,8 @@ ARCHIVES = ("zip", "bz2", "tar.bz2", "tar.gz")  # trimesh would unpack them: a 1
 def load_mesh(path: str | os.PathLike) -> Mesh:
     """Read any mesh file trimesh understands (OBJ, PLY, STL, OFF, GLB, glTF, ...).
 
-    Normals come from the file when it stores one per vertex, otherwise they are area-weighted.
+    Normals come from the file when it stores one per vertex, otherwise they are area-weighted;
+    texture coordinates likewise, otherwise a planar projection (:mod:`raster_edu.scene.uvs`).
     The checks before and after trimesh are those of this module's docstring.
     """
     import trimesh  # imported on first use: it takes most of a second
@@ -60,8 +61,21 @@ def load_mesh(path: str | os.PathLike) -> Mesh:
     if ext == "ply":
         _check_ply_counts(data, path, len(loaded.vertices), len(loaded.faces))
     return make_mesh(
-        loaded.vertices, loaded.faces, _file_normals(path, ext, len(loaded.vertices)), field="mesh.file"
+        loaded.vertices,
+        loaded.faces,
+        _file_normals(path, ext, len(loaded.vertices)),
+        field="mesh.file",
+        uvs=_file_uvs(loaded),
     )
+
+
+def _file_uvs(loaded) -> np.ndarray | None:
+    """``(m, 3, 2)`` corner UVs from the file's texture coordinates (trimesh keeps one per vertex
+    as ``visual.uv``, splitting vertices where an OBJ gives one position several), or ``None``."""
+    uv = getattr(loaded.visual, "uv", None)
+    if uv is None or np.shape(uv) != (len(loaded.vertices), 2):
+        return None
+    return np.asarray(uv, dtype=np.float64)[np.asarray(loaded.faces)]
 
 
 def _regular_file_resolver(trimesh, path: str):

@@ -1,8 +1,9 @@
 """Triangle meshes: the :class:`Mesh` record, its checks, and the primitives (files are read by
 :mod:`raster_edu.scene.mesh_files`).
 
-A mesh is three arrays: ``vertices (n, 3) float64``, ``faces (m, 3) int32`` (counter-clockwise
-seen from outside) and ``normals (n, 3) float64`` (unit vertex normals).
+A mesh is four arrays: ``vertices (n, 3) float64``, ``faces (m, 3) int32`` (counter-clockwise
+seen from outside), ``normals (n, 3) float64`` (unit vertex normals) and ``uvs (m, 3, 2) float64``
+(texture coordinates per face corner, :mod:`raster_edu.scene.uvs`).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from raster_edu.core.errors import SceneError
+from raster_edu.scene import uvs as texture_coordinates
 from raster_edu.scene.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size
 
 
@@ -24,11 +26,14 @@ class Mesh:
     vertices : (n, 3) float64
     faces : (m, 3) int32, indices into ``vertices``, counter-clockwise seen from the outside
     normals : (n, 3) float64, unit vertex normals (zero where a vertex has no defined normal)
+    uvs : (m, 3, 2) float64, texture coordinates of each face's corners (``None`` only for a
+        mesh built without :func:`make_mesh` that no texture reads)
     """
 
     vertices: np.ndarray
     faces: np.ndarray
     normals: np.ndarray
+    uvs: np.ndarray | None = None
 
     @property
     def face_normals(self) -> np.ndarray:
@@ -36,10 +41,12 @@ class Mesh:
         return _normalize_rows(_face_cross(self.vertices, self.faces))
 
 
-def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
+def make_mesh(vertices, faces, normals=None, field: str = "mesh", uvs=None) -> Mesh:
     """Validate arrays and build a :class:`Mesh`.
 
-    Missing normals become area-weighted ones; so do given normals of zero length, which have no
+    ``uvs`` are ``(m, 3, 2)`` corner texture coordinates; without them the mesh is projected
+    onto its two widest axes (:func:`raster_edu.scene.uvs.planar_uvs`). Missing normals become
+    area-weighted ones; so do given normals of zero length, which have no
     direction to shade with. Where even the area-weighted normal is zero (the faces around a
     vertex cancel, as the two faces of a double-sided sheet do), see :func:`split_unshaded_corners`.
     """
@@ -93,7 +100,10 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh") -> Mesh:
         missing = ~np.any(normals, axis=1)
         if np.any(missing):
             normals[missing] = area_weighted_normals(vertices, faces)[missing]
-    return Mesh(*split_unshaded_corners(vertices, faces, normals))
+    if uvs is None:
+        uvs = texture_coordinates.planar_uvs(vertices, faces)
+    uvs = texture_coordinates.check_uvs(uvs, len(faces), f"{field}.uvs")
+    return Mesh(*split_unshaded_corners(vertices, faces, normals), uvs)
 
 
 def split_unshaded_corners(
@@ -130,8 +140,9 @@ def read_only(mesh: Mesh) -> Mesh:
 
     Cached meshes are shared by every later render of the same primitive or file; a caller that
     changed ``vertices`` in place would change all of those images."""
-    for array in (mesh.vertices, mesh.faces, mesh.normals):
-        array.setflags(write=False)
+    for array in (mesh.vertices, mesh.faces, mesh.normals, mesh.uvs):
+        if array is not None:
+            array.setflags(write=False)
     return mesh
 
 
@@ -208,7 +219,8 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0) -> Mesh:
     for _ in range(subdivisions):
         vertices, faces = _split_in_four(vertices, faces)
     vertices, faces = _in_first_use_order(vertices, faces)
-    return make_mesh(vertices * radius, faces, vertices)
+    uvs = texture_coordinates.spherical_uvs(vertices, faces)
+    return make_mesh(vertices * radius, faces, vertices, uvs=uvs)
 
 
 def _in_first_use_order(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -253,7 +265,8 @@ def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
     import trimesh
 
     sphere = trimesh.creation.uv_sphere(radius=radius, count=[rows, columns])
-    return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius)
+    uvs = texture_coordinates.spherical_uvs(sphere.vertices, sphere.faces, up=2)  # trimesh's is z-up
+    return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius, uvs=uvs)
 
 
 def cube(size: float = 2.0) -> Mesh:
@@ -265,20 +278,21 @@ def cube(size: float = 2.0) -> Mesh:
     vertices = box.vertices[box.faces].reshape(-1, 3)
     faces = np.arange(len(vertices)).reshape(-1, 3)
     normals = np.repeat(box.face_normals, 3, axis=0)
-    return make_mesh(vertices, faces, normals)
+    return make_mesh(vertices, faces, normals, uvs=texture_coordinates.box_uvs(vertices, faces, size))
 
 
 def plane(size: float = 2.0, subdivisions: int = 1) -> Mesh:
-    """A square in the z = 0 plane facing +z, cut into ``subdivisions²`` quads (two triangles each)."""
+    """A square in the z = 0 plane facing +z, cut into ``subdivisions²`` quads (two triangles each);
+    ``u`` runs along +x and ``v`` along +y, from 0 to 1 across the square."""
     size = as_number(size, "mesh.size", 0.0, exclusive_minimum=True)
     n = as_int(subdivisions, "mesh.subdivisions", 1, 2048)
     check_mesh_size((n + 1) ** 2, 2 * n * n)
     ticks = np.linspace(-size / 2, size / 2, n + 1)
     x, y = np.meshgrid(ticks, ticks)
     vertices = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
-    return make_mesh(
-        vertices, _grid_faces(n, n, wrap_columns=False), np.tile([0.0, 0.0, 1.0], (len(vertices), 1))
-    )
+    faces = _grid_faces(n, n, wrap_columns=False)
+    uvs = texture_coordinates.corner_uvs(vertices[:, :2] / size + 0.5, faces)
+    return make_mesh(vertices, faces, np.tile([0.0, 0.0, 1.0], (len(vertices), 1)), uvs=uvs)
 
 
 def _grid_faces(rows: int, columns: int, wrap_columns: bool) -> np.ndarray:
@@ -298,6 +312,8 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
     Each ring is built in the curve's rotation-minimising frame (parallel transport), so the
     surface does not twist. Transport around a closed loop need not return to the starting frame;
     that leftover angle is spread evenly over the rings, so the last ring meets the first.
+    ``u`` runs once along the loop and ``v`` once around the tube (both wrap, see
+    :func:`raster_edu.scene.uvs.unwrap`).
     """
     k = len(centre_line)
     tangents = np.roll(centre_line, -1, axis=0) - np.roll(centre_line, 1, axis=0)
@@ -324,7 +340,10 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
     )
     vertices = (centre_line[:, None, :] + radius * ring).reshape(-1, 3)
     faces = _grid_faces(k, sides, wrap_columns=True) % (k * sides)
-    return make_mesh(vertices, faces, ring.reshape(-1, 3))
+    ring_of, side_of = np.divmod(np.arange(k * sides), sides)
+    uvs = texture_coordinates.corner_uvs(np.stack([ring_of / k, 1.0 - side_of / sides], axis=1), faces)
+    uvs = texture_coordinates.unwrap(texture_coordinates.unwrap(uvs, axis=0), axis=1)
+    return make_mesh(vertices, faces, ring.reshape(-1, 3), uvs=uvs)
 
 
 def torus_knot(p: int = 2, q: int = 3, segments: int = 256, sides: int = 24, radius: float = 0.15) -> Mesh:

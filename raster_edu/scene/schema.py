@@ -286,6 +286,7 @@ class Scene:
             transforms.transform_points(model, mesh.vertices)[:, :3],
             mesh.faces,
             transforms.transform_normals(transforms.normal_matrix(model), mesh.normals),
+            mesh.uvs,
         )
 
     def object_face_counts(self) -> np.ndarray:
@@ -546,6 +547,7 @@ def merge_meshes(parts: list) -> meshes.Mesh:
         np.concatenate([part.vertices for part in parts]),
         np.concatenate([part.faces + offset for part, offset in zip(parts, offsets)]).astype(np.int32),
         np.concatenate([part.normals for part in parts]),
+        np.concatenate([part.uvs for part in parts]),
     )
 
 

@@ -62,4 +62,6 @@ def tessellate(spec: Mapping) -> meshes.Mesh:
     square = meshes.plane(spec.get("size", INFINITE_PLANE_SIZE))  # in z = 0, facing +z
     n, u, v = plane_axes(spec["normal"])
     to_plane = np.stack([u, v, n], axis=1)  # x → u, y → v, z → n
-    return meshes.make_mesh(square.vertices @ to_plane.T, square.faces, square.normals @ to_plane.T)
+    return meshes.make_mesh(
+        square.vertices @ to_plane.T, square.faces, square.normals @ to_plane.T, uvs=square.uvs
+    )

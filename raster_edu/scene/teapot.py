@@ -8,6 +8,7 @@ from importlib import resources
 import numpy as np
 
 from raster_edu.scene.meshes import Mesh, _grid_faces, area_weighted_normals, make_mesh
+from raster_edu.scene.uvs import corner_uvs
 from raster_edu.scene.validation import as_int
 
 
@@ -37,6 +38,7 @@ def teapot(subdivisions: int = 8) -> Mesh:
     The result is turned to y-up, centred on the origin and scaled so its widest extent is 2.
     Normals are the analytic ``∂B/∂v × ∂B/∂u``; at the degenerate patch corners (lid top, base
     centre), where that cross product vanishes, the area-weighted normal of the welded mesh is used.
+    Each patch's own parameters are its texture coordinates: the whole texture once per patch.
     """
     n = as_int(subdivisions, "mesh.subdivisions", 1, 128)
     basis, derivative = _bernstein(np.linspace(0.0, 1.0, n + 1))
@@ -65,9 +67,14 @@ def teapot(subdivisions: int = 8) -> Mesh:
     flip = np.einsum("ij,ij->i", np.cross(b - a, c - a), outward) < 0
     faces[flip] = faces[flip][:, ::-1]
 
+    steps = np.arange(n + 1) / n
+    patch_u, patch_v = np.meshgrid(steps, steps, indexing="ij")  # vertex r·(n + 1) + c of a patch
+    # (v, u): the order in which the texture is upright and not mirrored on the body.
+    vertex_uv = np.tile(np.stack([patch_v.ravel(), patch_u.ravel()], axis=1), (len(patches), 1))
+
     z_up_to_y_up = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]])
     vertices = vertices @ z_up_to_y_up.T
     normals = normals @ z_up_to_y_up.T
     low, high = vertices.min(axis=0), vertices.max(axis=0)
     vertices = (vertices - (low + high) / 2) * (2.0 / np.max(high - low))
-    return make_mesh(vertices, faces, normals)
+    return make_mesh(vertices, faces, normals, uvs=corner_uvs(vertex_uv, faces))
