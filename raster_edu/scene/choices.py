@@ -60,3 +60,9 @@ DENOMINATORS = {"pi": 0, "four": 1}
 FRESNEL = ("exact", "schlick")
 # Analytic shapes a [mesh] table may be (raster_edu.scene.shapes).
 SHAPES = ("sphere", "plane")
+
+# Texture maps (raster_edu.scene.texture_images, raster_edu.shade.textures): procedural patterns,
+# and the filter and wrap words of a material -> the id the sampling kernels switch on.
+TEXTURE_PATTERNS = ("checker", "grid", "uv-test")
+TEXTURE_FILTERS = {"nearest": 0, "bilinear": 1, "trilinear": 2}
+TEXTURE_WRAPS = {"repeat": 0, "clamp": 1}

@@ -14,7 +14,15 @@ from collections.abc import Mapping
 import numpy as np
 
 from raster_edu.core.errors import SceneError
-from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS
+from raster_edu.scene.choices import (
+    DENOMINATORS,
+    DISTRIBUTIONS,
+    GEOMETRIES,
+    MODEL_KEYS,
+    TEXTURE_FILTERS,
+    TEXTURE_WRAPS,
+)
+from raster_edu.scene.texture_images import MAP_KEYS, validate_map
 from raster_edu.scene.validation import (
     as_choice,
     as_color,
@@ -95,6 +103,23 @@ def validate_trace_material(table: Mapping, section: str = "material") -> dict:
     return checked
 
 
+# Texture maps, accepted with every reflection model and kept only when given (see
+# raster_edu.scene.texture_images for the maps; the filter defaults to trilinear, the wrap to repeat).
+TEXTURE_PARAMETERS = (*MAP_KEYS, "texture_filter", "texture_wrap")
+
+
+def validate_texture_material(table: Mapping, section: str = "material") -> dict:
+    """The texture keys that ``table`` gives, checked."""
+    checked: dict = {key: validate_map(table[key], f"{section}.{key}") for key in MAP_KEYS if key in table}
+    if "texture_filter" in table:
+        checked["texture_filter"] = as_choice(
+            table["texture_filter"], TEXTURE_FILTERS, f"{section}.texture_filter"
+        )
+    if "texture_wrap" in table:
+        checked["texture_wrap"] = as_choice(table["texture_wrap"], TEXTURE_WRAPS, f"{section}.texture_wrap")
+    return checked
+
+
 def as_emission(value, field: str) -> list:
     """Emitted radiance (RGB, ≥ 0, any size: a lamp is far brighter than 1). The global-
     illumination methods light the scene with it; the rasterizer's local lighting does not."""
@@ -116,7 +141,7 @@ def validate_material(table: Mapping, model: str, defaults: Mapping, section: st
     (:data:`raster_edu.shade.reflection.MODEL_KEYS`), defaults filled in from
     :data:`MATERIAL_PARAMETERS`.
     """
-    check_keys(table, [*defaults, *MATERIAL_PARAMETERS, *TRACE_PARAMETERS], section)
+    check_keys(table, [*defaults, *MATERIAL_PARAMETERS, *TRACE_PARAMETERS, *TEXTURE_PARAMETERS], section)
     reads = MODEL_KEYS[model]
     for key in table:
         if key in MATERIAL_PARAMETERS and key not in reads and key not in TRACE_PARAMETERS:
@@ -138,6 +163,7 @@ def validate_material(table: Mapping, model: str, defaults: Mapping, section: st
             value = check(t.get(key, default), f"{section}.{key}")
             material[key] = value.tolist() if isinstance(value, np.ndarray) else value
     material.update(validate_trace_material(t, section))
+    material.update(validate_texture_material(t, section))
     if "ior" in material:
         material.pop("f0", None)
     elif model == "torrance-sparrow" and material.get("f0", 0.0) >= 1.0:
