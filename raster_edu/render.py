@@ -26,13 +26,17 @@ from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_face_tables
 from raster_edu.scene import budget
+from raster_edu.scene.choices import TEXTURE_FILTERS, TEXTURE_WRAPS
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
+from raster_edu.scene.texture_images import MAP_KEYS, map_image
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
+from raster_edu.scene.uvs import tangent_frames
 from raster_edu.scene.validation import did_you_mean
 from raster_edu.shade import views
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_materials
 from raster_edu.shade.shading import Lighting, shade_fragments
 from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
+from raster_edu.shade.textures import SurfaceTextures, pack_textures, untextured
 
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
@@ -81,13 +85,15 @@ class Frame:
 class Geometry:
     """The mesh carried through the transforms: world-space vertices and unit normals, clip-space
     vertices and the faces (shared by all three); ``face_material`` (F,) int32 is each face's
-    row of the materials table (its object, :meth:`Scene.face_objects`)."""
+    row of the materials table (its object, :meth:`Scene.face_objects`); ``uvs`` (F, 3, 2) the
+    faces' corner texture coordinates."""
 
     vertices_world: np.ndarray
     normals_world: np.ndarray
     vertices_clip: np.ndarray
     faces: np.ndarray
     face_material: np.ndarray
+    uvs: np.ndarray
 
     def shading_args(self) -> tuple:
         return self.vertices_world, self.normals_world, self.faces, self.face_material
@@ -260,7 +266,7 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )
-    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces, scene.face_objects())
+    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces, scene.face_objects(), mesh.uvs)
 
 
 def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool = True) -> Lighting:
@@ -288,7 +294,41 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
         lights,
         shadows.kernel_args(),
         views.kernel_output(scene.render, clamp),
+        scene_textures(scene, geometry),
     )
+
+
+def scene_textures(scene: Scene, geometry: Geometry | None = None) -> SurfaceTextures:
+    """The objects' texture maps (:mod:`raster_edu.scene.texture_images`), packed with their
+    filter and wrap, the mesh's corner UVs and, if a material has a normal map, its world-space
+    tangent frames. Without maps, nothing is loaded or transformed."""
+    materials = [material for material, _ in scene.object_materials()]
+    if not any(key in material for material in materials for key in MAP_KEYS):
+        return untextured(len(materials))
+    maps, modes = [], []
+    for index, material in enumerate(materials):
+        section = f"objects[{index}].material" if scene.objects else "material"
+        maps.append(
+            [
+                map_image(material[key], scene.base_dir, f"{section}.{key}", srgb=key == "color_map")
+                if key in material
+                else None
+                for key in MAP_KEYS
+            ]
+        )
+        modes.append(
+            (
+                TEXTURE_FILTERS[material.get("texture_filter", "trilinear")],
+                TEXTURE_WRAPS[material.get("texture_wrap", "repeat")],
+            )
+        )
+    geometry = geometry or transform_mesh(scene)
+    tangents = np.zeros((0, 3, 4))
+    if any("normal_map" in material for material in materials):
+        tangents = tangent_frames(
+            geometry.vertices_world, geometry.faces, geometry.normals_world, geometry.uvs
+        )
+    return SurfaceTextures(pack_textures(maps, modes), np.ascontiguousarray(geometry.uvs), tangents)
 
 
 def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowMaps:

@@ -75,3 +75,51 @@ def test_lookups_match_opengl(gl, filter_mode, wrap):
         assert np.all(difference[~on_edge] < 1e-6) and on_edge.mean() < 0.01
     else:
         assert difference.max() < ROUNDING
+
+
+def _floor_scene(tmp_path, filter_name):
+    """A plane seen at a slant, lit so that its colour is the texel itself (ka = 1 under a white
+    ambient light, no diffuse or specular), textured with a random image file."""
+    from PIL import Image
+
+    pixels = (np.random.default_rng(7).random((32, 32, 3)) * 255).astype(np.uint8)
+    Image.fromarray(pixels).save(tmp_path / "noise.png")
+    return {
+        "image": {"width": 96, "height": 64},
+        "camera": {"eye": [0.0, 1.2, 3.0], "target": [0.0, -0.4, 0.0], "fov_y": 50.0},
+        "mesh": {
+            "primitive": "plane",
+            "size": 6.0,
+            "rotate_deg": [-80.0, 10.0, 0.0],
+            "translate": [0, -0.5, 0],
+        },
+        "material": {
+            "color": [1.0, 1.0, 1.0],
+            "ka": 1.0,
+            "kd": 0.0,
+            "ks": 0.0,
+            "color_map": "noise.png",
+            "texture_filter": filter_name,
+        },
+        "lights": [{"type": "ambient", "intensity": 1.0}],
+        "render": {"shading": "phong", "model": "lambert", "gamma": 1.0},
+    }
+
+
+@pytest.mark.parametrize("filter_name", ["nearest", "bilinear", "trilinear"])
+def test_a_textured_plane_matches_opengl(gl, tmp_path, filter_name):
+    import raster_edu
+    from raster_edu.render import scene_textures
+
+    scene = raster_edu.load_scene(_floor_scene(tmp_path, filter_name), base_dir=tmp_path)
+    frame = raster_edu.render(scene)
+    reference = gl.gl_textured_scene(scene, scene_textures(scene).table)
+    drawn = frame.face_id >= 0
+    assert np.array_equal(drawn, reference[..., 0] >= 0)  # the same coverage
+    difference = np.abs(frame.color - reference).max(axis=2)[drawn]
+    if filter_name == "trilinear":
+        assert difference.max() < TRILINEAR_TOLERANCE * 2 and np.median(difference) < TRILINEAR_MEDIAN
+    elif filter_name == "bilinear":
+        assert difference.max() < 1e-3
+    else:  # a UV within float32 rounding of a texel edge may pick the neighbour
+        assert np.mean(difference > 1e-6) < 0.005

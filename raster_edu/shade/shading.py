@@ -14,6 +14,15 @@ Each point is lit with its own object's material and reflection model: ``face_ma
 every face its row of the :class:`raster_edu.shade.lighting.Materials` table (its object's
 index), so one image can show several materials and models side by side. A vertex takes the
 material of the faces it belongs to (the objects of a scene share no vertex).
+
+Texture maps (:mod:`raster_edu.shade.textures`) are looked up per pixel in every mode, at the
+pixel's perspective-correct UV (affine under ``render.interpolation = "affine"``). Phong
+multiplies ``C`` by the colour map and ``S`` by the specular map before lighting the pixel, and
+lights it with the normal-mapped normal. Flat and Gouraud light their centroids or vertices
+with the untextured material and multiply the resulting colour by the colour map at each pixel
+(fixed-function OpenGL's ``GL_MODULATE``: the specular highlight is tinted too, as there without
+``GL_SEPARATE_SPECULAR_COLOR``); they have no per-pixel normal to bend, so normal and specular
+maps change only Phong shading.
 """
 
 from __future__ import annotations
@@ -26,8 +35,9 @@ from raster_edu.core.vec import cross, dot, normalize, subtract
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.rasterize import Visibility, source_weights
 from raster_edu.scene.choices import SHADING_MODES
-from raster_edu.shade.lighting import Materials, shade_with_scratch
+from raster_edu.shade.lighting import OUT_NORMALS, Materials, shade_with_scratch
 from raster_edu.shade.shadows import ShadowLookup
+from raster_edu.shade.textures import SurfaceTextures, is_textured, modulated, textured_material, untextured
 
 ROW_CHUNK = 32  # image rows per unit of parallel work (each call of a kernel costs ~20 µs)
 ITEM_CHUNK = 8192  # faces or vertices per unit of parallel work
@@ -44,6 +54,8 @@ class Lighting(NamedTuple):
     ambient : (3,) I_a; lights : (k, L_WIDTH) packed lights
     shadows : the shadow maps' lookup record (:meth:`raster_edu.shade.shadows.ShadowMaps.kernel_args`)
     output : what the kernels compute, an ``OUT_*`` id of :mod:`raster_edu.shade.lighting`
+    textures : the objects' texture maps, the mesh's UVs and tangents
+        (:class:`raster_edu.shade.textures.SurfaceTextures`)
     """
 
     eye: np.ndarray
@@ -54,6 +66,7 @@ class Lighting(NamedTuple):
     lights: np.ndarray
     shadows: ShadowLookup
     output: int
+    textures: SurfaceTextures
 
 
 @helper(inline=True)
@@ -120,7 +133,19 @@ def face_frames(start, stop, face_ids, vertices, faces, out_points, out_normals)
 
 @kernel
 def shade_rows(
-    start, stop, per_pixel, visibility, points, normals, faces, material_of, lighting, out, scratch, chunk
+    start,
+    stop,
+    per_pixel,
+    visibility,
+    points,
+    normals,
+    faces,
+    material_of,
+    lighting,
+    out,
+    scratch,
+    material_scratch,
+    chunk,
 ):
     """The lighting equation for rows ``[start, stop)`` of ``out``, an ``(rows, columns, 3)`` array.
 
@@ -128,7 +153,9 @@ def shade_rows(
       shows a triangle, the weights of its source face are resolved (``source_weights``) and
       the surface point and normal interpolated from the face's corners (rows of ``faces``
       index ``points`` and ``normals``, the mesh's vertices); other pixels get 0. The point
-      takes the material row ``material_of[f]`` of its source face ``f``.
+      takes the material row ``material_of[f]`` of its source face ``f``; where that material
+      has texture maps, a copy of it in ``material_scratch`` gets the maps' colours and the
+      normal map bends the normal (:func:`raster_edu.shade.textures.textured_material`).
     - otherwise (flat shading, Gouraud): ``out`` has one column and row ``i`` is the point
       ``points[i]`` with unit normal ``normals[i]`` (face centroids with face normals, or the
       mesh's vertices) and material row ``material_of[i]``; ``visibility`` and ``faces`` are
@@ -136,9 +163,10 @@ def shade_rows(
 
     One kernel for all three modes: the lighting code is inlined into the kernel that calls it,
     and compiling it into a second kernel took a tenth of the first compile. ``scratch`` has
-    one slot per ``chunk`` rows (see :func:`_scratch`).
+    one slot per ``chunk`` rows (see :func:`_scratch`), and so has ``material_scratch``.
     """
     terms = scratch[start // chunk]
+    textured_row = material_scratch[start // chunk]
     packed, model = lighting.materials.packed, lighting.materials.model
     clipped_tri_id = visibility.buffer.clipped_tri_id
     height = clipped_tri_id.shape[0]
@@ -155,17 +183,25 @@ def shade_rows(
                 f = visibility.triangles.source[t]
                 p, n = interpolated_point(points, normals, faces, f, w)
                 m = material_of[f]
+                material = packed[m]
+                if is_textured(lighting.textures.table, m):
+                    window_row = height - 1 - row
+                    n = textured_material(
+                        lighting.textures, visibility, t, f, m, col, window_row, w, packed[m], n, textured_row
+                    )
+                    material = textured_row
             else:
                 # Tuples either way: one compiled version of the lighting code.
                 p = (points[row, 0], points[row, 1], points[row, 2])
                 n = (normals[row, 0], normals[row, 1], normals[row, 2])
                 m = material_of[row]
+                material = packed[m]
             v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
             out[row, col, 0], out[row, col, 1], out[row, col, 2] = shade_with_scratch(
                 p,
                 n,
                 v,
-                packed[m],
+                material,
                 model[m],
                 lighting.ambient,
                 lighting.lights,
@@ -176,26 +212,37 @@ def shade_rows(
 
 
 @kernel
-def fill_face_colors(start, stop, visibility, face_color, out):
-    """Flat shading's second half: each pixel takes its face's colour."""
+def fill_face_colors(start, stop, visibility, face_color, material_of, textures, out):
+    """Flat shading's second half: each pixel takes its face's colour (times its colour map,
+    ``textures`` a :class:`raster_edu.shade.textures.SurfaceTextures`; see :func:`shade_fragments`)."""
     clipped_tri_id = visibility.buffer.clipped_tri_id
+    height = clipped_tri_id.shape[0]
     for row in range(start, stop):
         for col in range(out.shape[1]):
             t = clipped_tri_id[row, col]
             if t >= 0:
                 f = visibility.triangles.source[t]
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = (
-                    face_color[f, 0],
-                    face_color[f, 1],
-                    face_color[f, 2],
-                )
+                color = (face_color[f, 0], face_color[f, 1], face_color[f, 2])
+                m = material_of[f]
+                if textures.table.maps[m, 0] >= 0:
+                    w = source_weights(
+                        visibility.triangles,
+                        visibility.window,
+                        visibility.perspective,
+                        t,
+                        col,
+                        height - 1 - row,
+                    )
+                    color = modulated(textures, visibility, t, f, m, col, height - 1 - row, w, color)
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = color
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
 
 @kernel
-def interpolate_vertex_colors(start, stop, visibility, faces, vertex_color, out):
-    """Gouraud's second half: each pixel blends its face's three vertex colours."""
+def interpolate_vertex_colors(start, stop, visibility, faces, vertex_color, material_of, textures, out):
+    """Gouraud's second half: each pixel blends its face's three vertex colours (and multiplies
+    the blend by its colour map, see :func:`shade_fragments`)."""
     clipped_tri_id = visibility.buffer.clipped_tri_id
     height = clipped_tri_id.shape[0]
     for row in range(start, stop):
@@ -206,7 +253,9 @@ def interpolate_vertex_colors(start, stop, visibility, faces, vertex_color, out)
                     visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
                 )
                 f = visibility.triangles.source[t]
-                out[row, col, 0], out[row, col, 1], out[row, col, 2] = face_blend(vertex_color, faces, f, w)
+                color = face_blend(vertex_color, faces, f, w)
+                color = modulated(textures, visibility, t, f, material_of[f], col, height - 1 - row, w, color)
+                out[row, col, 0], out[row, col, 1], out[row, col, 2] = color
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
 
@@ -234,9 +283,16 @@ def _scratch(count: int, chunk: int) -> np.ndarray:
     return np.empty((max(1, -(-count // chunk)), 3, SCRATCH_ROW))
 
 
+def _material_scratch(count: int, chunk: int, row_length: int) -> np.ndarray:
+    """One textured copy of a material row per chunk, each padded to whole cache lines (see
+    :func:`_scratch`)."""
+    return np.empty((max(1, -(-count // chunk)), -(-row_length // 8) * 8 + 8))
+
+
 def _shade_rows(per_pixel, visibility, points, normals, faces, material_of, lighting, out, chunk) -> None:
     """Run :func:`shade_rows` over the rows of ``out``, ``chunk`` rows per unit of work."""
     scratch = _scratch(len(out), chunk)
+    material_scratch = _material_scratch(len(out), chunk, lighting.materials.packed.shape[1])
     run_chunks(
         shade_rows,
         len(out),
@@ -250,6 +306,7 @@ def _shade_rows(per_pixel, visibility, points, normals, faces, material_of, ligh
         lighting,
         out,
         scratch,
+        material_scratch,
         chunk,
     )
 
@@ -297,13 +354,19 @@ def shade_fragments(
     color = np.empty((height, width, 3))  # every kernel below writes every pixel
     if mode in ("flat", "gouraud"):
         shown = visible_faces(visibility, len(faces))
+        # The colour map multiplies the lit colour; a view of the normals shows them as they are.
+        textures = lighting.textures
+        if lighting.output == OUT_NORMALS:
+            textures = untextured(len(lighting.materials.model))
     if mode == "flat":
         ids = np.flatnonzero(shown).astype(np.int32)
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
         face_color[ids] = _shade_points(points, normals, face_material[ids], visibility, faces, lighting)
-        run_chunks(fill_face_colors, height, ROW_CHUNK, visibility, face_color, color)
+        run_chunks(
+            fill_face_colors, height, ROW_CHUNK, visibility, face_color, face_material, textures, color
+        )
     elif mode == "gouraud":
         visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
         visible_vertices[faces[shown].ravel()] = True
@@ -314,7 +377,8 @@ def shade_fragments(
         vertex_color[ids] = _shade_points(
             vertices_world[ids], normals_world[ids], vertex_material[ids], visibility, faces, lighting
         )
-        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, visibility, faces, vertex_color, color)
+        args = (visibility, faces, vertex_color, face_material, textures, color)
+        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, *args)
     elif mode == "phong":
         args = (vertices_world, normals_world, faces, face_material, lighting, color)
         _shade_rows(True, visibility, *args, ROW_CHUNK)

@@ -31,6 +31,10 @@ the derivative is not finite and the lookup is treated as magnification.
 is the mean of the level-``l`` texels in its footprint (2 × 2; 3 wide along an odd side's last
 texel), down to 1 × 1.
 
+**Compiling.** The lookups are ordinary (not inlined) helpers: inlined into the shading kernel
+at each of their call sites, the three map slots' filters made that kernel many times slower to
+compile, for no measurable gain per textured pixel.
+
 **Normal maps** hold tangent-space normals as colours ``(n + 1)/2``: x along the tangent ``T``
 (the direction u grows), y along the bitangent ``B = w·N × T`` (v grows), z along the
 interpolated normal ``N``. At a pixel, ``T`` is interpolated, made perpendicular to ``N`` again
@@ -48,6 +52,7 @@ from raster_edu.core.vec import cross, dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.raster.rasterize import source_weights
 from raster_edu.scene.choices import TEXTURE_FILTERS, TEXTURE_WRAPS
+from raster_edu.shade.lighting import M_COLOR, M_SPECULAR
 
 # Map slots (the order of raster_edu.scene.texture_images.MAP_KEYS).
 COLOR_MAP, NORMAL_MAP, SPECULAR_MAP = 0, 1, 2
@@ -203,7 +208,7 @@ def level_of_detail(width, height, dudx, dvdx, dudy, dvdy):
     return np.log2(rho)
 
 
-@helper(inline=True)
+@helper
 def sample(table, texture, filter_mode, wrap, u, v, dudx, dvdx, dudy, dvdy):
     """Texture ``texture`` at ``(u, v)`` with the filter and wrap ids, as a 3-tuple; the
     derivatives are read by trilinear filtering only."""
@@ -238,7 +243,7 @@ def corner_blend(uvs, f, w):
     )
 
 
-@helper(inline=True)
+@helper
 def pixel_uv(visibility, uvs, t, f, col, window_row, w):
     """``(u, v, ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y)`` at pixel ``col``, ``window_row`` of triangle ``t``
     (source face ``f``, weights ``w`` there), the derivatives across the pixel's 2×2 quad."""
@@ -259,7 +264,7 @@ def map_sample(table, m, slot, u, v, dudx, dvdx, dudy, dvdy):
     )
 
 
-@helper(inline=True)
+@helper
 def perturbed_normal(n, tangents, f, w, texel):
     """The normal map's normal at weights ``w`` of face ``f``: ``texel`` (a colour ``(n + 1)/2``)
     in the frame of the interpolated tangent (``tangents (m, 3, 4)``: T and handedness per
@@ -286,3 +291,65 @@ def perturbed_normal(n, tangents, f, w, texel):
     if dot(mapped, mapped) == 0.0:
         return n
     return mapped
+
+
+class SurfaceTextures(NamedTuple):
+    """What the shading kernels need to texture a surface: the :class:`TextureTable`, the mesh's
+    corner UVs and, for normal maps, its world-space tangent frames.
+
+    table : :class:`TextureTable`
+    uvs : (F, 3, 2) float64 corner UVs of the merged mesh (``(0, 3, 2)`` when no material has a map)
+    tangents : (F, 3, 4) float64 world-space ``T`` and handedness per corner
+        (:func:`raster_edu.scene.uvs.tangent_frames`; ``(0, 3, 4)`` when no material has a normal map)
+    """
+
+    table: TextureTable
+    uvs: np.ndarray
+    tangents: np.ndarray
+
+
+def untextured(material_rows: int) -> SurfaceTextures:
+    """The :class:`SurfaceTextures` of a render in which no material has a map."""
+    return SurfaceTextures(no_textures(material_rows), np.zeros((0, 3, 2)), np.zeros((0, 3, 4)))
+
+
+@helper(inline=True)
+def is_textured(table, m):
+    """Whether material row ``m`` has any map."""
+    return table.maps[m, COLOR_MAP] >= 0 or table.maps[m, NORMAL_MAP] >= 0 or table.maps[m, SPECULAR_MAP] >= 0
+
+
+@helper
+def textured_material(surface, visibility, t, f, m, col, window_row, w, material, n, out_material):
+    """Per-pixel (Phong) texturing at pixel ``col``, ``window_row`` of triangle ``t`` (source face
+    ``f``, weights ``w``, material row ``m``): ``out_material`` gets a copy of the packed
+    ``material`` with ``C`` multiplied by the colour map and ``S`` by the specular map; returns
+    the normal, perturbed by the normal map (``n`` without one)."""
+    for k in range(material.shape[0]):
+        out_material[k] = material[k]
+    table = surface.table
+    u, v, dudx, dvdx, dudy, dvdy = pixel_uv(visibility, surface.uvs, t, f, col, window_row, w)
+    if table.maps[m, COLOR_MAP] >= 0:
+        texel = map_sample(table, m, COLOR_MAP, u, v, dudx, dvdx, dudy, dvdy)
+        for c in range(3):
+            out_material[M_COLOR + c] *= texel[c]
+    if table.maps[m, SPECULAR_MAP] >= 0:
+        texel = map_sample(table, m, SPECULAR_MAP, u, v, dudx, dvdx, dudy, dvdy)
+        for c in range(3):
+            out_material[M_SPECULAR + c] *= texel[c]
+    if table.maps[m, NORMAL_MAP] >= 0:
+        texel = map_sample(table, m, NORMAL_MAP, u, v, dudx, dvdx, dudy, dvdy)
+        return perturbed_normal(n, surface.tangents, f, w, texel)
+    return n
+
+
+@helper
+def modulated(surface, visibility, t, f, m, col, window_row, w, color):
+    """Flat and Gouraud texturing: the lit ``color`` (a 3-tuple) times the colour map at the
+    pixel, as fixed-function OpenGL's ``GL_MODULATE`` does; unchanged without a colour map."""
+    table = surface.table
+    if table.maps[m, COLOR_MAP] < 0:
+        return color
+    u, v, dudx, dvdx, dudy, dvdy = pixel_uv(visibility, surface.uvs, t, f, col, window_row, w)
+    texel = map_sample(table, m, COLOR_MAP, u, v, dudx, dvdx, dudy, dvdy)
+    return color[0] * texel[0], color[1] * texel[1], color[2] * texel[2]

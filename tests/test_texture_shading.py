@@ -1,0 +1,98 @@
+"""Texture maps in the renderer: where a pixel looks in the texture, what each shading mode does
+with a colour map, and a normal map's bent normal by hand."""
+
+import numpy as np
+import pytest
+
+from raster_edu import load_scene, render
+from raster_edu.core.errors import SceneError
+from raster_edu.scene.texture_images import pattern_image, validate_map
+
+SIDE = 32
+CHECKER = {
+    "pattern": "checker",
+    "squares": [4, 4],
+    "size": [SIDE, SIDE],
+    "colors": [[0.9, 0.6, 0.3], [0.1, 0.2, 0.4]],
+}
+
+
+def facing_square(material, shading="phong", lights=None, **render_keys):
+    """A plane of side 2 filling an orthographic view of height 2, SIDE pixels across: pixel
+    (row, col) sees exactly the centre of texel (row, col) of a SIDE × SIDE texture."""
+    return load_scene(
+        {
+            "image": {"width": SIDE, "height": SIDE},
+            "camera": {
+                "eye": [0.0, 0.0, 3.0],
+                "target": [0.0, 0.0, 0.0],
+                "projection": "orthographic",
+                "height": 2.0,
+            },
+            "mesh": {"primitive": "plane", "size": 2.0, "subdivisions": 2},
+            "material": {"color": [1.0, 1.0, 1.0], "ka": 1.0, "kd": 0.0, "ks": 0.0, **material},
+            "lights": lights or [{"type": "ambient", "intensity": 1.0}],
+            "render": {"shading": shading, "model": "lambert", **render_keys},
+        }
+    )
+
+
+@pytest.mark.parametrize("texture_filter", ["nearest", "bilinear", "trilinear"])
+def test_a_pixel_on_a_texel_centre_shows_that_texel(texture_filter):
+    frame = render(facing_square({"color_map": CHECKER, "texture_filter": texture_filter}))
+    # Row 0 of the image is the top of the square, v = 1: the texture image's row 0 too.
+    np.testing.assert_allclose(frame.color, pattern_image(validate_map(CHECKER, "m")), atol=1e-6)
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_every_mode_multiplies_its_lit_colour_by_the_colour_map(shading):
+    lights = [{"type": "ambient", "intensity": 0.3}, {"type": "point", "position": [1.0, 1.5, 1.0]}]
+    material = {"ka": 0.5, "kd": 0.7}
+    plain = render(facing_square(material, shading, lights)).color
+    textured = render(facing_square({**material, "color_map": CHECKER}, shading, lights)).color
+    texels = pattern_image(validate_map(CHECKER, "m"))
+    np.testing.assert_allclose(textured, plain * texels, atol=1e-6)
+    assert not np.allclose(plain, plain[0, 0])  # the light varies across the square
+
+
+def test_a_flat_normal_map_changes_nothing_and_a_tilted_one_tilts_the_normal():
+    light = [{"type": "directional", "direction": [0.0, 0.0, -1.0]}]  # straight at the square
+    flat_map = {"pattern": "checker", "colors": [[0.5, 0.5, 1.0], [0.5, 0.5, 1.0]]}
+    lit = {"ka": 0.0, "kd": 1.0}
+    plain = render(facing_square(lit, lights=light)).color
+    mapped = render(facing_square({**lit, "normal_map": flat_map}, lights=light)).color
+    np.testing.assert_allclose(mapped, plain, atol=1e-12)
+    # (0.8, 0.5, 0.9) stores n = (0.6, 0, 0.8): tilted 36.87° towards +u = +x; N·L = 0.8.
+    tilted = {"pattern": "checker", "colors": [[0.8, 0.5, 0.9], [0.8, 0.5, 0.9]]}
+    frame = render(facing_square({**lit, "normal_map": tilted}, lights=light))
+    np.testing.assert_allclose(frame.color, 0.8, atol=1e-6)
+    normals = render(facing_square({**lit, "normal_map": tilted}, lights=light, output="normals")).color
+    np.testing.assert_allclose(normals[SIDE // 2, SIDE // 2], [0.8, 0.5, 0.9], atol=1e-6)
+
+
+def test_affine_and_perspective_uvs_agree_only_where_w_is_constant():
+    square = facing_square({"color_map": {**CHECKER, "squares": [16, 16]}}, shading="phong")
+    assert np.array_equal(render(square).color, render(square, interpolation="affine").color)
+    slanted = square.with_values({"camera.projection": "perspective", "camera.eye": [0.0, -2.0, 1.0]})
+    assert np.abs(render(slanted).color - render(slanted, interpolation="affine").color).max() > 0.2
+
+
+def test_a_missing_texture_file_names_the_field(tmp_path):
+    data = facing_square({"color_map": "nowhere.png"}).as_dict()
+    scene = load_scene(data, base_dir=tmp_path)
+    with pytest.raises(SceneError, match=r"^material.color_map: .*nowhere.png' does not exist"):
+        render(scene)
+    (tmp_path / "garbage.png").write_bytes(b"not an image")
+    with pytest.raises(SceneError, match=r"^material.color_map: .* could not be read as an image"):
+        render(scene.with_values({"material.color_map": "garbage.png"}))
+
+
+def test_an_image_file_colour_map_is_decoded_from_srgb(tmp_path):
+    from PIL import Image
+
+    Image.fromarray(np.full((4, 4, 3), 128, dtype=np.uint8)).save(tmp_path / "grey.png")
+    scene = load_scene(facing_square({"color_map": "grey.png"}).as_dict(), base_dir=tmp_path)
+    expected = ((128 / 255 + 0.055) / 1.055) ** 2.4  # about 0.2158
+    np.testing.assert_allclose(render(scene).color, expected, atol=1e-6)
+    specular = load_scene(facing_square({"specular_map": "grey.png"}).as_dict(), base_dir=tmp_path)
+    assert render(specular).color.max() == pytest.approx(1.0)  # ks = 0: a specular map changes nothing
