@@ -118,22 +118,26 @@ assert differing == 0 and np.abs(perspective - affine).mean() > 0.01
 # the squares break up into moiré, and it crawls when the camera moves. *Trilinear*
 # mipmapping reads a pre-filtered copy: the **pyramid** halves the image again and again (each
 # texel the mean of a 2×2 block), and each pixel picks the level whose texels are about its own
-# size — the far squares fade to their average grey instead of flickering.
+# size — the far squares fade to their average grey instead of flickering. It pays with blur:
+# ρ is the *larger* of the two steps, and on a floor seen at a slant one pixel spans many
+# texels in depth but few across, so trilinear blurs across the floor too. (Anisotropic
+# filtering, on every GPU since, takes several lookups along the longer step instead.)
 
 # %%
 far_floor = scene(
     {**floor_mesh, "size": 60.0},
     {"color_map": {**CHECKER, "squares": [60, 60], "size": [1024, 1024]}},
-    {"eye": [0.0, 0.0, 3.0], "target": [0.0, -0.6, -10.0], "fov_y": 50.0},
+    {"eye": [0.0, 0.5, 3.0], "target": [0.0, -0.6, -10.0], "fov_y": 50.0},
 )
 filters = ("nearest", "bilinear", "trilinear")
 filtered = {name: render(far_floor.with_values({"material.texture_filter": name})).color for name in filters}
-band = slice(size * 3 // 8, size // 2)  # rows just below the horizon: the far floor
-crops = [np.kron(image[band, : size // 2], np.ones((4, 4, 1))) for image in filtered.values()]
+horizon = int(np.argmax((render(far_floor).face_id >= 0).any(axis=1)))  # the floor's first row
+band = slice(horizon, horizon + max(4, size // 6))  # the rows just below it: the far floor
+crops = [np.kron(image[band, : size // 2], np.ones((2, 2, 1))) for image in filtered.values()]
 lesson.save(
     image_grid(
         [list(filtered.values()), crops],
-        [list(filters), [f"{name}: the far floor, 4× zoom" for name in filters]],
+        [list(filters), [f"{name}: far floor, 2× zoom" for name in filters]],
     ),
     "filters",
 )
@@ -223,9 +227,11 @@ def normal_map_file(name, flip_green=False, bumps=8, texels=256):
 ball = {"primitive": "icosphere", "subdivisions": 4}
 shiny = {"ks": 0.4, "color": [0.8, 0.5, 0.3]}
 plain = scene(ball, shiny, model="blinn-phong")
-bumpy = scene(ball, {**shiny, "normal_map": normal_map_file("21_bumps.png")}, model="blinn-phong")
+bumpy = scene(ball, {**shiny, "normal_map": normal_map_file("bumps_normal_map.png")}, model="blinn-phong")
 flipped = scene(
-    ball, {**shiny, "normal_map": normal_map_file("21_bumps_flipped.png", True)}, model="blinn-phong"
+    ball,
+    {**shiny, "normal_map": normal_map_file("bumps_normal_map_green_flipped.png", True)},
+    model="blinn-phong",
 )
 spheres = [render(s).color for s in (plain, bumpy, flipped)]
 normals_view = render(bumpy, output="normals").color

@@ -5,7 +5,8 @@ coordinates (computed in float32 from the pixel centre by one projective map, as
 does), OpenGL's filter and wrap set to the material's. Nearest and bilinear agree to float32
 rounding; trilinear within TRILINEAR_TOLERANCE, because the level of detail is partly left to
 the implementation (measured on llvmpipe: median 0.005, largest 0.022 on a texture of uniform
-random values in [0, 1]).
+random values in [0, 1]). Through a whole scene, OpenGL also interpolates the UVs itself (in
+float32): bilinear lookups there agree within 2/255, as the other OpenGL cross-checks' colours do.
 """
 
 import numpy as np
@@ -120,6 +121,9 @@ def test_a_textured_plane_matches_opengl(gl, tmp_path, filter_name):
     if filter_name == "trilinear":
         assert difference.max() < TRILINEAR_TOLERANCE * 2 and np.median(difference) < TRILINEAR_MEDIAN
     elif filter_name == "bilinear":
-        assert difference.max() < 1e-3
+        # OpenGL interpolates the UVs in float32 from its own plane equations: the lookups
+        # differ by that rounding times the texture's contrast, well inside the 2/255 of the
+        # other OpenGL cross-checks.
+        assert difference.max() < 2.0 / 255.0 and np.median(difference) < 1e-3
     else:  # a UV within float32 rounding of a texel edge may pick the neighbour
         assert np.mean(difference > 1e-6) < 0.005
