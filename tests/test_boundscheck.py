@@ -31,6 +31,7 @@ SUBSET = [
     "tests/test_lighting.py",
     "tests/test_shadows.py",
     "tests/test_views.py",
+    "tests/test_texture_shading.py",
     "tests/test_reflection.py::test_every_model_renders_in_every_shading_mode",
     # the ray tracer: the BVH build and traversal, mirrors, glass, shadow rays, several objects
     "tests/test_bvh.py",

@@ -24,6 +24,10 @@ scenes = {
                    "camera": {"projection": "orthographic", "eye": [0.5, 0.5, 3]}},
     # the camera inside the soup: many faces cut at the near plane
     "soup_near": {"mesh": soup, "camera": {"eye": [0.1, 0.2, 0.3], "near": 0.05}},
+    # colour and normal maps: per-pixel lookups with quad derivatives
+    "textured": {"mesh": {"primitive": "teapot", "subdivisions": 6}, "camera": {"eye": [1, 1.5, 3]},
+                 "material": {"color_map": {"pattern": "uv-test"},
+                              "normal_map": {"pattern": "checker", "colors": [[0.7, 0.5, 0.9], [0.3, 0.6, 0.9]]}}},
 }
 variants = list(itertools.product(("lambert", "gouraud", "phong"), ("barycentric", "scanline")))
 out = {}

@@ -96,3 +96,24 @@ def test_an_image_file_colour_map_is_decoded_from_srgb(tmp_path):
     np.testing.assert_allclose(render(scene).color, expected, atol=1e-6)
     specular = load_scene(facing_square({"specular_map": "grey.png"}).as_dict(), base_dir=tmp_path)
     assert render(specular).color.max() == pytest.approx(1.0)  # ks = 0: a specular map changes nothing
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_explain_reports_the_texture_and_gives_the_rendered_pixel(shading):
+    from raster_edu.teaching.explain import explain
+
+    lights = [{"type": "ambient", "intensity": 0.2}, {"type": "point", "position": [0.5, 1.0, 1.5]}]
+    maps = {
+        "color_map": {"pattern": "uv-test"},
+        "normal_map": {"pattern": "checker", "colors": [[0.7, 0.5, 0.9], [0.3, 0.6, 0.9]]},
+        "specular_map": {"pattern": "grid"},
+    }
+    square = facing_square({**maps, "ka": 0.5, "kd": 0.6, "ks": 0.4}, shading, lights, model="phong")
+    scene = square.with_values({"camera.projection": "perspective", "camera.eye": [0.3, -1.5, 1.2]})
+    frame = render(scene)
+    for x, y in [(5, 20), (16, 16), (27, 9), (12, 30)]:
+        assert frame.face_id[y, x] >= 0
+        explained = explain(scene, x, y)
+        assert explained.data["color"] == frame.color[y, x].tolist()
+        assert 0.0 <= explained.data["texture"]["uv"][0] <= 1.0
+        assert "color_map_lambda" in explained.data["texture"]

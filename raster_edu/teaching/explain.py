@@ -16,7 +16,7 @@ import numpy as np
 from raster_edu.raster import clipping
 from raster_edu.raster.clipping import classify
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
-from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.raster.rasterize import Fragments, resolve, visible_surfaces
 from raster_edu.render import apply_overrides, framebuffer, scene_lighting, transform_mesh
 from raster_edu.scene.schema import Scene, load_scene
 from raster_edu.scene.validation import as_int
@@ -28,6 +28,8 @@ from raster_edu.shade.lighting import (
     L_SHADOW,
     L_SOURCE,
     L_TYPE,
+    M_COLOR,
+    OUT_NORMALS,
     SPOT,
     axis_dot,
     light_sample,
@@ -37,6 +39,7 @@ from raster_edu.shade.lighting import (
 )
 from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
+from raster_edu.shade.textures import is_textured, level_of_detail, modulated, pixel_uv, textured_material
 from raster_edu.teaching.explain_format import PixelReport, format_explanation
 from raster_edu.teaching.explain_ray import explain_ray
 
@@ -94,7 +97,7 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     if scene.render["method"] == "raytrace":
         return explain_ray(scene, col, row)
     geometry = transform_mesh(scene)
-    fragments = rasterize(
+    visibility = visible_surfaces(
         geometry.vertices_clip,
         geometry.faces,
         width,
@@ -103,6 +106,7 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
         interpolation=scene.render["interpolation"],
         cull_backfaces=scene.render["cull_backfaces"],
     )
+    fragments = resolve(visibility)
     face = int(fragments.face_id[row, col])  # in the merged mesh of every object
     data: dict = {
         "pixel": {
@@ -137,7 +141,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     bary = fragments.bary[row, col]
     data["barycentric_used"] = bary
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
-    linear = _shade_pixel(scene, geometry, face, bary, data)
+    pixel = (visibility, int(visibility.buffer.clipped_tri_id[row, col]), col, height - 1 - row)
+    linear = _shade_pixel(scene, geometry, face, bary, data, pixel)
     data["color"] = _final(linear, face, scene)
     return Explanation(_plain(data))
 
@@ -213,43 +218,94 @@ def which_object(scene: Scene, geometry, face: int) -> dict:
     }
 
 
-def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
+def _texture_lookup(lighting, m: int, face: int, bary: np.ndarray, pixel: tuple) -> dict:
+    """The pixel's texture coordinates, their 2×2-quad derivatives and the colour map's level of
+    detail, as the shading kernels compute them (:mod:`raster_edu.shade.textures`)."""
+    visibility, t, col, window_row = pixel
+    u, v, *derivatives = pixel_uv(visibility, lighting.textures.uvs, t, face, col, window_row, tuple(bary))
+    table = lighting.textures.table
+    found = {"uv": [u, v], "d(u,v)/dx": derivatives[0:2], "d(u,v)/dy": derivatives[2:4]}
+    if table.maps[m, 0] >= 0:
+        first = table.textures[table.maps[m, 0], 0]
+        found["color_map_lambda"] = level_of_detail(*table.levels[first, 1:3], *derivatives)
+    return found
+
+
+def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict, pixel: tuple) -> np.ndarray:
     """The linear value the shading mode produced at this pixel (before the framebuffer), lit
-    with the material of the face's object (``face`` counts the merged mesh's faces)."""
+    with the material of the face's object (``face`` counts the merged mesh's faces) and its
+    texture maps; ``pixel`` is ``(visibility, clipped triangle id, column, window row)``."""
     lighting = scene_lighting(scene, geometry)
     mode = scene.render["shading"]
     vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
     m = int(geometry.face_material[face])
-    if mode == "flat":
-        p, n = centroid_and_normal(vertices, faces, face)
-        data["points"] = [evaluate_point("face centroid", p, n, lighting, scene, m)]
-        return np.asarray(data["points"][0]["shaded"])
-    if mode == "gouraud":
-        points = [
-            evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene, m) for i in faces[face]
-        ]
-        data["points"] = points
-        c = [np.asarray(point["shaded"]) for point in points]
-        # The same blend, in the same order, as shading.interpolate_vertex_colors.
-        blended = bary[0] * c[0] + bary[1] * c[1] + bary[2] * c[2]
-        data["interpolated_color"] = blended
-        return blended
+    textured = bool(is_textured(lighting.textures.table, m))
+    if textured:
+        data["texture"] = _texture_lookup(lighting, m, face, bary, pixel)
+    if mode in ("flat", "gouraud"):
+        linear = _shade_vertices(scene, geometry, face, bary, data, lighting, m)
+        if textured and lighting.output != OUT_NORMALS:  # the colour map multiplies (GL_MODULATE)
+            linear = np.array(
+                modulated(lighting.textures, *pixel[:2], face, m, *pixel[2:], tuple(bary), tuple(linear))
+            )
+            data["modulated_by_color_map"] = linear
+        return linear
     p, n = interpolated_point(vertices, normals, faces, face, bary)
-    data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene, m)]
+    material_row = None
+    if textured:
+        material_row = np.empty(lighting.materials.packed.shape[1])
+        visibility, t, col, window_row = pixel
+        n = textured_material(
+            lighting.textures,
+            visibility,
+            t,
+            face,
+            m,
+            col,
+            window_row,
+            tuple(bary),
+            lighting.materials.packed[m],
+            n,
+            material_row,
+        )
+        data["texture"]["textured_C"] = material_row[M_COLOR : M_COLOR + 3]
+        data["texture"]["mapped_normal"] = n
+    data["points"] = [evaluate_point("interpolated pixel", p, n, lighting, scene, m, material_row)]
     return np.asarray(data["points"][0]["shaded"])
 
 
+def _shade_vertices(
+    scene: Scene, geometry, face: int, bary: np.ndarray, data: dict, lighting, m: int
+) -> np.ndarray:
+    """Flat shading's centroid or Gouraud's blend of the vertex colours at this pixel."""
+    vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
+    if scene.render["shading"] == "flat":
+        p, n = centroid_and_normal(vertices, faces, face)
+        data["points"] = [evaluate_point("face centroid", p, n, lighting, scene, m)]
+        return np.asarray(data["points"][0]["shaded"])
+    points = [evaluate_point(f"vertex {i}", vertices[i], normals[i], lighting, scene, m) for i in faces[face]]
+    data["points"] = points
+    c = [np.asarray(point["shaded"]) for point in points]
+    # The same blend, in the same order, as shading.interpolate_vertex_colors.
+    blended = bary[0] * c[0] + bary[1] * c[1] + bary[2] * c[2]
+    data["interpolated_color"] = blended
+    return blended
+
+
 def evaluate_point(
-    label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene, material: int = 0
+    label: str, p: np.ndarray, n: np.ndarray, lighting, scene: Scene, material: int = 0, packed_row=None
 ) -> dict:
     """The lighting equation at one surface point, light by light, with its terms and sum, in
-    row ``material`` of ``lighting.materials`` (the point's object).
+    row ``material`` of ``lighting.materials`` (the point's object; ``packed_row``, if given, is
+    that row with its texture maps applied).
 
     ``shaded`` is what the kernels return there for the scene's output: the sum clamped to
     [0, 1] for ``color``, clamped below only when tone mapping follows, one term for a term view.
     """
     v = view_vector(p, lighting.eye, lighting.view_dir, lighting.orthographic)
     packed, model = lighting.materials.packed[material], int(lighting.materials.model[material])
+    if packed_row is not None:
+        packed = packed_row
     per_light = []
     no_ambient = np.zeros(3)
     terms = np.empty((3, 3))
