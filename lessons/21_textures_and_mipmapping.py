@@ -134,13 +134,8 @@ filtered = {name: render(far_floor.with_values({"material.texture_filter": name}
 horizon = int(np.argmax((render(far_floor).face_id >= 0).any(axis=1)))  # the floor's first row
 band = slice(horizon, horizon + max(4, size // 6))  # the rows just below it: the far floor
 crops = [np.kron(image[band, : size // 2], np.ones((2, 2, 1))) for image in filtered.values()]
-lesson.save(
-    image_grid(
-        [list(filtered.values()), crops],
-        [list(filters), [f"{name}: far floor, 2× zoom" for name in filters]],
-    ),
-    "filters",
-)
+lesson.save(image_grid([list(filtered.values())], [list(filters)]), "filters")
+lesson.save(image_grid([crops], [[f"{name}: the far floor, 2× zoom" for name in filters]]), "filters_far")
 
 # %% [markdown]
 # ## Exercise 2: which filter flickers?

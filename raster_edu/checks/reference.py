@@ -17,6 +17,7 @@ import numpy as np
 from raster_edu.raster.clipping import GUARD
 from raster_edu.render import Frame, apply_overrides, encode_gamma, face_tables, split_objects, transform_mesh
 from raster_edu.scene.schema import load_scene
+from raster_edu.scene.texture_images import MAP_KEYS
 from raster_edu.shade.lighting import MIN_FALLOFF, attenuation_coefficients
 
 SUBPIXEL = 256
@@ -185,6 +186,12 @@ def _unsupported(scene) -> str | None:
     for key, plain in (("shadows", False), ("output", "color"), ("tone_mapping", "none")):
         if scene.render[key] != plain:
             return f"render.{key}: {scene.render[key]!r}"
+    for index, (material, _) in enumerate(scene.object_materials()):
+        for key in MAP_KEYS:
+            if key in material:
+                return (
+                    f"{'objects[' + str(index) + '].' if scene.objects else ''}material.{key} (texture maps)"
+                )
     return None
 
 
@@ -193,7 +200,10 @@ def render(scene, **overrides) -> Frame:
     scene = apply_overrides(load_scene(scene), overrides)
     unsupported = _unsupported(scene)
     if unsupported:
-        raise ValueError(f"{unsupported}: the numpy reference has ambient, directional and point lights only")
+        raise ValueError(
+            f"{unsupported}: the numpy reference has ambient, directional and point lights only, "
+            "without shadows, other views, tone mapping or textures"
+        )
     for index, (_, model) in enumerate(scene.object_materials()):
         if model not in ("lambert", "phong", "blinn-phong"):
             field = f"objects[{index}].material.model" if scene.objects else "render.model"
