@@ -14,9 +14,9 @@ import re
 
 from generated import DOCS, heading, write_if_changed
 
-from raster_edu.scene.choices import MODEL_KEYS
+from raster_edu.scene.choices import MODEL_KEYS, TEXTURE_FILTERS, TEXTURE_PATTERNS, TEXTURE_WRAPS
 from raster_edu.scene.lights import LIGHT_DEFAULTS, LIGHT_KEYS
-from raster_edu.scene.materials import MATERIAL_PARAMETERS
+from raster_edu.scene.materials import MATERIAL_PARAMETERS, TEXTURE_PARAMETERS
 from raster_edu.scene.schema import DEFAULTS, PRIMITIVES, load_scene
 from raster_edu.scene.validation import MAX_MAGNITUDE
 
@@ -200,6 +200,19 @@ def material_text() -> str:
     text += (
         "The reflection models' parameters. A scene may give only those its ``render.model`` reads;"
         " any other is an error.\n\n" + table(rows)
+    )
+    text += (
+        "Texture maps, accepted with every model: "
+        + ", ".join(f"``{key}``" for key in TEXTURE_PARAMETERS)
+        + ". A map is a path to an image (relative to the scene file) or a pattern table with"
+        " ``pattern`` = "
+        + " / ".join(f"``{name}``" for name in TEXTURE_PATTERNS)
+        + " and ``size = [w, h]`` texels; ``texture_filter`` = "
+        + " / ".join(f"``{name}``" for name in TEXTURE_FILTERS)
+        + " (default ``trilinear``), ``texture_wrap`` = "
+        + " / ".join(f"``{name}``" for name in TEXTURE_WRAPS)
+        + " (default ``repeat``). See ``raster_edu/scene/texture_images.py`` and"
+        " ``raster_edu/shade/textures.py``.\n\n"
     )
     return text
 
