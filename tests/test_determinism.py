@@ -27,7 +27,8 @@ scenes = {
     # colour and normal maps: per-pixel lookups with quad derivatives
     "textured": {"mesh": {"primitive": "teapot", "subdivisions": 6}, "camera": {"eye": [1, 1.5, 3]},
                  "material": {"color_map": {"pattern": "uv-test"},
-                              "normal_map": {"pattern": "checker", "colors": [[0.7, 0.5, 0.9], [0.3, 0.6, 0.9]]}}},
+                              "normal_map": {"pattern": "checker",
+                                             "colors": [[0.7, 0.5, 0.9], [0.3, 0.6, 0.9]]}}},
 }
 variants = list(itertools.product(("lambert", "gouraud", "phong"), ("barycentric", "scanline")))
 out = {}

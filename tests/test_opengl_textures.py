@@ -26,7 +26,7 @@ IMAGE = np.random.default_rng(3).random((64, 64, 3))
 
 
 @pytest.fixture(scope="module")
-def gl():
+def gl_textures():
     try:
         from raster_edu.checks import opengl_textures
 
@@ -59,9 +59,9 @@ def ours(table, filter_mode, wrap):
 @pytest.mark.parametrize(
     "filter_mode", [NEAREST, BILINEAR, TRILINEAR], ids=["nearest", "bilinear", "trilinear"]
 )
-def test_lookups_match_opengl(gl, filter_mode, wrap):
+def test_lookups_match_opengl(gl_textures, filter_mode, wrap):
     table = textures.pack_textures([[IMAGE, None, None]], [(filter_mode, wrap)])
-    reference = gl.gl_lookups(table, 0, filter_mode, wrap, UV_OF_WINDOW, SIZE, SIZE)
+    reference = gl_textures.gl_lookups(table, 0, filter_mode, wrap, UV_OF_WINDOW, SIZE, SIZE)
     mine, x_texels, y_texels = ours(table, filter_mode, wrap)
     difference = np.abs(mine - reference).max(axis=2)
     if filter_mode == TRILINEAR:
@@ -108,13 +108,13 @@ def _floor_scene(tmp_path, filter_name):
 
 
 @pytest.mark.parametrize("filter_name", ["nearest", "bilinear", "trilinear"])
-def test_a_textured_plane_matches_opengl(gl, tmp_path, filter_name):
+def test_a_textured_plane_matches_opengl(gl_textures, tmp_path, filter_name):
     import raster_edu
     from raster_edu.render import scene_textures
 
     scene = raster_edu.load_scene(_floor_scene(tmp_path, filter_name), base_dir=tmp_path)
     frame = raster_edu.render(scene)
-    reference = gl.gl_textured_scene(scene, scene_textures(scene).table)
+    reference = gl_textures.gl_textured_scene(scene, scene_textures(scene).table)
     drawn = frame.face_id >= 0
     assert np.array_equal(drawn, reference[..., 0] >= 0)  # the same coverage
     difference = np.abs(frame.color - reference).max(axis=2)[drawn]
