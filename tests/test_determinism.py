@@ -58,7 +58,7 @@ def run(threads: str) -> dict:
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
 def test_bit_identical_for_one_and_two_threads_and_repeated_runs():
     one, two = run("1"), run("2")
-    assert len(one) == 4 * 6
+    assert len(one) == 5 * 6
     assert one == two
     for key, (first, second, covered) in one.items():
         assert first == second, f"{key}: a second render in the same process differs"
