@@ -32,6 +32,11 @@ scenes = {
         {"primitive": "plane", "size": 4, "rotate_deg": [-90, 0, 0], "translate": [0, -0.5, 0],
          "material": {"model": "oren-nayar"}}],
         "camera": {"eye": [0, 1.5, 3]}, "render": {"shadows": True, "shadow_map_size": 128}},
+    # colour and normal maps: per-pixel lookups with quad derivatives
+    "textured": {"mesh": {"primitive": "teapot", "subdivisions": 6}, "camera": {"eye": [1, 1.5, 3]},
+                 "material": {"color_map": {"pattern": "uv-test"},
+                              "normal_map": {"pattern": "checker",
+                                             "colors": [[0.7, 0.5, 0.9], [0.3, 0.6, 0.9]]}}},
 }
 variants = list(itertools.product(("lambert", "gouraud", "phong"), ("barycentric", "scanline")))
 out = {}
@@ -70,7 +75,7 @@ def run(threads: str) -> dict:
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
 def test_bit_identical_for_one_and_two_threads_and_repeated_runs():
     one, two = run("1"), run("2")
-    assert len(one) == 5 * 6 + 3 * 2
+    assert len(one) == 6 * 6 + 3 * 2
     assert one == two
     for key, (first, second, covered) in one.items():
         assert first == second, f"{key}: a second render in the same process differs"

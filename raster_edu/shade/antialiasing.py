@@ -86,14 +86,14 @@ def antialiased_color(
     samples : the visibility buffer at every sample; offsets : (S, 2) int64 the samples
     fragments : the pixels' distinct triangles (:func:`raster_edu.raster.samples.sample_fragments`)
     triangles, window, perspective : what :class:`raster_edu.raster.rasterize.Visibility` holds
-    shading : ``(mode, vertices_world, normals_world, faces)``, as
+    shading : ``(mode, vertices_world, normals_world, faces, face_material)``, as
         :func:`raster_edu.shade.shading.shade_fragments` takes them
     tone_mapping : ``render.tone_mapping`` for views of light, ``"none"`` for data views
     background : (3,) the image's background; clamp : False for the ``no_clamp`` mistake
     """
     if method not in METHODS:
         raise ValueError(f"render.antialiasing: {method!r} is not one of {', '.join(METHODS)}")
-    mode, vertices_world, normals_world, faces = shading
+    mode, *arrays = shading
     count, height, width = samples.clipped_tri_id.shape
     total = np.zeros((height, width, 3))
     if method == "msaa":  # one shading per fragment, at the pixel centre
@@ -108,7 +108,7 @@ def antialiased_color(
             for s in range(count)
         ]
     for visibility, covered in layers:
-        color = shade_fragments(mode, visibility, vertices_world, normals_world, faces, lighting)
+        color = shade_fragments(mode, visibility, *arrays, lighting)
         color = views.tone_map(color, tone_mapping)
         tri = visibility.buffer.clipped_tri_id
         run_chunks(add_fragment_rows, height, ROW_CHUNK, color, tri, covered, clamp, total)

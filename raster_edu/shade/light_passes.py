@@ -86,6 +86,7 @@ def shade_light_by_light(
     vertices_world: np.ndarray,
     normals_world: np.ndarray,
     faces: np.ndarray,
+    face_material: np.ndarray,
     lighting: Lighting,
     lit: np.ndarray,
 ) -> np.ndarray:
@@ -96,7 +97,7 @@ def shade_light_by_light(
     ambient pass plus the masked light passes (each light's share unclamped), clamped at the end
     like the one-pass colour; the ambient view is the ambient pass; the diffuse and specular
     views are the sums of the lights' masked terms; the normals view has no lights at all."""
-    args = (mode, visibility, vertices_world, normals_world, faces)
+    args = (mode, visibility, vertices_world, normals_world, faces, face_material)
     output = lighting.output
     if output == OUT_NORMALS:
         return shade_fragments(*args, lighting)
