@@ -14,7 +14,7 @@ from raster_edu.core.errors import SceneError
 from raster_edu.core.images import png_bytes
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.workers import kernel, run_chunks
-from raster_edu.gi.occlusion import occlusion_view
+from raster_edu.gi import ambient as ao_term
 from raster_edu.gi.pathtrace import path_trace
 from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.binning import bin_triangles
@@ -39,7 +39,7 @@ from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
     *("shadows", "shadow_map_size", "shadow_bias", "pcf", "output", "tone_mapping"),
-    *("method", "samples", "max_depth", "fresnel"),
+    *("method", "samples", "max_depth", "fresnel", "ambient_occlusion"),
 )
 IMAGE_OVERRIDES = ("width", "height", "background")
 
@@ -121,7 +121,7 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     scene = apply_overrides(load_scene(scene), overrides)
     budget.check_render(scene)
     if scene.render["output"] == "ambient_occlusion":  # geometry only: the same for every method
-        ao, fragments = occlusion_view(scene)
+        ao, fragments = ao_term.measure(scene)
         frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "raytrace":  # the same frame by rays (raster_edu.raytrace)
@@ -129,6 +129,9 @@ def render(scene, mistakes=(), **overrides) -> Frame:
         color, fragments = trace_scene(scene, clamp="no_clamp" not in mistakes)
         if scene.render["output"] in views.BUFFER_OUTPUTS:
             color = views.buffer_image(scene.render["output"], fragments)
+        elif ao_term.weighs_ambient(scene.render):  # AO on the primary hits' ambient term
+            ambient = ao_term.traced_ambient(scene, fragments.face_id)
+            color = ao_term.weigh(color, ambient, ao_term.measure(scene)[0])
         frame = framebuffer(color, fragments, scene, clamp="no_clamp" not in mistakes)
         return split_objects(frame, *traced_face_tables(scene))
     if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
@@ -172,6 +175,8 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     clamp = "no_clamp" not in mistakes
     lighting = scene_lighting(scene, geometry, clamp=clamp)
     color = shade_fragments(options["shading"], visibility, *geometry.shading_args(), lighting)
+    if ao_term.weighs_ambient(options):  # AO on the ambient term (raster_edu.gi.ambient)
+        color = ao_term.weigh(color, ao_term.raster_ambient(lighting), ao_term.measure(scene)[0])
     return framebuffer(color, buffer, scene, clamp=clamp)
 
 
@@ -282,7 +287,8 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
 
     For a ``light:N`` output only light N is packed. The shadow pass needs the transformed mesh;
     ``geometry`` saves transforming it again. ``clamp=False`` (the ``no_clamp`` mistake) has the
-    kernels return the colour unclamped (:func:`raster_edu.shade.views.kernel_output`).
+    kernels return the colour unclamped (:func:`raster_edu.shade.views.kernel_output`), as they
+    do with ambient occlusion on (:func:`raster_edu.gi.ambient.kernel_output`).
     """
     cam = scene.camera
     eye = np.asarray(cam["eye"], dtype=float)
@@ -303,7 +309,7 @@ def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool =
         ambient,
         lights,
         shadows.kernel_args(),
-        views.kernel_output(scene.render, clamp),
+        ao_term.kernel_output(scene.render, clamp),
     )
 
 

@@ -40,13 +40,19 @@ ROW_CHUNK = 4
 
 def visible_points(scene: Scene) -> tuple[np.ndarray, np.ndarray, Fragments]:
     """``(points (H, W, 3), normals (H, W, 3), fragments)`` in world space: where the pixel's
-    centre ray first meets a surface, the shading normal there, and the rays' record."""
+    centre ray first meets a surface, the surface's own (face) normal there turned towards the
+    camera, and the rays' record.
+
+    The face normal, not the interpolated one: on a faceted sphere a ray about the smooth normal
+    can leave below the facet's plane and hit the facet beside it, occluding a convex surface.
+    """
     probe = scene.with_values(
         {
             "render.method": "raytrace",
             "render.output": "normals",
-            "render.shading": "phong",
+            "render.shading": "flat",
             "render.samples": 1,
+            "render.ambient_occlusion": "none",
         }
     )
     normals_view, fragments = trace_scene(probe)
@@ -66,7 +72,12 @@ def visible_points(scene: Scene) -> tuple[np.ndarray, np.ndarray, Fragments]:
         axis=2,
     )
     world = ndc @ np.linalg.inv(scene.projection_matrix() @ scene.view_matrix()).T
-    return world[..., :3] / world[..., 3:], normals, fragments
+    points = world[..., :3] / world[..., 3:]
+    eye, target = (np.asarray(scene.camera[key], dtype=float) for key in ("eye", "target"))
+    towards_eye = eye - points if scene.camera["projection"] != "orthographic" else eye - target
+    backwards = np.einsum("hwk,hwk->hw", normals, np.broadcast_to(towards_eye, points.shape)) < 0.0
+    normals[backwards] *= -1.0  # a surface seen from behind is occluded on the camera's side
+    return points, normals, fragments
 
 
 @kernel
@@ -171,6 +182,11 @@ def _ssao_rows(start, stop, clip_from_world, points, normals, drawn, depth, samp
 
 def screen_space_ao(scene: Scene, samples: int | None = None, distance: float | None = None) -> np.ndarray:
     """``(H, W)`` ambient occlusion from the depth buffer and the normals alone (SSAO)."""
+    return screen_space_view(scene, samples, distance)[0]
+
+
+def screen_space_view(scene: Scene, samples: int | None = None, distance: float | None = None) -> tuple:
+    """``(ao (H, W), fragments)``: :func:`screen_space_ao` and the primary rays' record."""
     samples = scene.render["ao_samples"] if samples is None else samples
     distance = scene.render["ao_distance"] if distance is None else distance
     points, normals, fragments = visible_points(scene)
@@ -183,4 +199,4 @@ def screen_space_ao(scene: Scene, samples: int | None = None, distance: float | 
     out = np.ones(drawn.shape)
     args = (clip_from_world, points, normals, drawn, depth, int(samples), float(distance), out)
     run_chunks(_ssao_rows, drawn.shape[0], ROW_CHUNK, *args)
-    return out
+    return out, fragments

@@ -32,6 +32,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from raster_edu.core.workers import helper
+from raster_edu.gi.emitters import with_emitter_form_factors
 from raster_edu.gi.hemicube import form_factors
 from raster_edu.gi.patches import Patches, make_patches
 from raster_edu.raster.rasterize import Fragments, rasterize
@@ -43,7 +44,9 @@ class Solution:
     """A solved radiosity system, every piece inspectable.
 
     patches : the :class:`~raster_edu.gi.patches.Patches`
-    form_factors : (n, n) the hemicube's ``F[i, j]`` as measured
+    form_factors : (n, n) ``F[i, j]`` as measured: by the hemicube, the columns and rows of
+        emitting patches by rays (:mod:`raster_edu.gi.emitters`) unless
+        ``[radiosity] emitter_form_factors = "hemicube"``
     reciprocal : (n, n) the form factors used (made reciprocal, see the module docstring)
     radiance : (n, 3) each patch's outgoing radiance L
     residuals : (k,) after each iteration, the largest ``|E + ρ F L − L|`` over patches and channels
@@ -200,6 +203,8 @@ def radiosity(scene, solver: str | None = None, progress: bool = True) -> Soluti
         settings = scene.with_values({"radiosity.solver": solver}).radiosity
     patches = make_patches(scene)
     measured = form_factors(patches, settings["hemicube"], progress=progress)
+    if settings["emitter_form_factors"] == "ray-cast":
+        measured = with_emitter_form_factors(measured, scene, patches)
     form = make_reciprocal(measured, patches.areas)
     solve = gauss_seidel if settings["solver"] == "gauss-seidel" else progressive
     radiance, residuals, unshot = solve(

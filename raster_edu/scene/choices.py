@@ -19,6 +19,10 @@ TONE_MAPPINGS = ("none", "reinhard")
 METHODS = ("raster", "raytrace", "radiosity", "pathtrace")
 RADIOSITY_SOLVERS = ("gauss-seidel", "progressive")
 RADIOSITY_DISPLAYS = ("gouraud", "flat")
+RADIOSITY_EMITTER_FORM_FACTORS = ("ray-cast", "hemicube")  # how the form factors to lamps are found
+# Ambient occlusion as a factor on the ambient term (raster_edu.gi.ambient): off, by rays, or from
+# the depth buffer. Radiosity and path tracing find the indirect light themselves and refuse it.
+AMBIENT_OCCLUSION = ("none", "ray-traced", "screen-space")
 
 # Reflection models: name -> the id the kernels switch on (raster_edu.shade.reflection).
 MODELS = {

@@ -26,12 +26,14 @@ from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes, shapes, teapot, transforms
 from raster_edu.scene.bundled import bundled_scene, bundled_scenes
 from raster_edu.scene.choices import (
+    AMBIENT_OCCLUSION,
     FRESNEL,
     INTERPOLATIONS,
     METHODS,
     MODEL_KEYS,
     MODELS,
     RADIOSITY_DISPLAYS,
+    RADIOSITY_EMITTER_FORM_FACTORS,
     RADIOSITY_SOLVERS,
     RASTERIZERS,
     SHADING_MODES,
@@ -120,8 +122,10 @@ DEFAULTS: dict = {
         "tone_mapping": "none",
         # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
         "method": "raster",
-        # ambient occlusion (raster_edu.gi.occlusion): rays per point, and the longest one that
-        # counts as hidden (world units)
+        # ambient occlusion (raster_edu.gi.occlusion): as a factor on the ambient term (none,
+        # ray-traced, screen-space), rays per point, and the longest one that counts as hidden
+        # (world units)
+        "ambient_occlusion": "none",
         "ao_samples": 64,
         "ao_distance": 1.0,
         "samples": 1,
@@ -138,6 +142,8 @@ DEFAULTS: dict = {
         "tolerance": 1e-6,
         "max_iterations": 1000,
         "display": "gouraud",
+        # the form factors to emitting patches: by rays, area to area, or the hemicube's own
+        "emitter_form_factors": "ray-cast",
     },
     # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
     "objects": [],
@@ -558,6 +564,9 @@ def _radiosity(table) -> dict:
         "tolerance": as_number(t["tolerance"], "radiosity.tolerance", minimum=1e-12, maximum=1.0),
         "max_iterations": as_int(t["max_iterations"], "radiosity.max_iterations", 1, 1_000_000),
         "display": as_choice(t["display"], RADIOSITY_DISPLAYS, "radiosity.display"),
+        "emitter_form_factors": as_choice(
+            t["emitter_form_factors"], RADIOSITY_EMITTER_FORM_FACTORS, "radiosity.emitter_form_factors"
+        ),
     }
 
 
@@ -584,14 +593,24 @@ def _render(table) -> dict:
 
 
 def _ray_options(t: dict) -> dict:
-    """``method``, ``samples`` (a square: a k x k grid in each pixel), ``max_depth``, ``fresnel``."""
+    """``method``, ``ambient_occlusion`` (not with radiosity or path tracing), ``ao_samples``,
+    ``ao_distance``, ``samples`` (a square: a k x k grid in each pixel), ``max_depth``, ``fresnel``."""
     samples = as_int(t["samples"], "render.samples", 1, MAX_PIXEL_SAMPLES)
     if round(np.sqrt(samples)) ** 2 != samples:
         raise SceneError(
             f"render.samples: {samples} must be a square number (1, 4, 9, ...): a k x k grid in each pixel"
         )
+    method = as_choice(t["method"], METHODS, "render.method")
+    occlusion = as_choice(t["ambient_occlusion"], AMBIENT_OCCLUSION, "render.ambient_occlusion")
+    if occlusion != "none" and method in ("radiosity", "pathtrace"):
+        raise SceneError(
+            f"render.ambient_occlusion: {occlusion!r} weighs the ambient term, and render.method "
+            f"{method!r} has none (it finds the light bouncing between surfaces itself); use "
+            "ambient_occlusion = 'none', or output = 'ambient_occlusion' to see the AO"
+        )
     return {
-        "method": as_choice(t["method"], METHODS, "render.method"),
+        "method": method,
+        "ambient_occlusion": occlusion,
         "ao_samples": as_int(t["ao_samples"], "render.ao_samples", 1, 4096),
         "ao_distance": as_number(t["ao_distance"], "render.ao_distance", minimum=0.0, exclusive_minimum=True),
         "samples": samples,

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.gi import ambient as ao_term
 from raster_edu.raster import clipping
 from raster_edu.raster.clipping import classify
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
@@ -38,7 +39,7 @@ from raster_edu.shade.lighting import (
 from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.teaching.explain_format import PixelReport, format_explanation
-from raster_edu.teaching.explain_ray import explain_ray
+from raster_edu.teaching.explain_ray import explain_ray, weigh_ambient
 
 OUTPUT_WORDS = {
     "color": "ambient + diffuse + specular, clamped to [0, 1]",
@@ -125,6 +126,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["kernel_returns"] = OUTPUT_WORDS.get(output, "this light's share, clamped below at 0")
     if output == "color" and scene.render["tone_mapping"] != "none":
         data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (tone mapping follows)"
+    elif output == "color" and ao_term.kernel_output(scene.render) != views.kernel_output(scene.render):
+        data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (then AO weighs ambient)"
     if face < 0:
         data["background"] = scene.image["background"]
         data["color"] = _final(np.zeros(3), -1, scene)
@@ -135,7 +138,10 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     bary = fragments.bary[row, col]
     data["barycentric_used"] = bary
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
-    linear = _shade_pixel(scene, geometry, face, bary, data)
+    lighting = scene_lighting(scene, geometry)
+    linear = _shade_pixel(scene, geometry, lighting, face, bary, data)
+    if ao_term.weighs_ambient(scene.render):
+        linear = weigh_ambient(scene, ao_term.raster_ambient(lighting), col, row, linear, data)
     data["color"] = _final(linear, face, scene)
     return Explanation(_plain(data))
 
@@ -198,9 +204,8 @@ def coverage(geometry, face: int, col: int, row: int, scene: Scene) -> dict:
     }
 
 
-def _shade_pixel(scene: Scene, geometry, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
+def _shade_pixel(scene: Scene, geometry, lighting, face: int, bary: np.ndarray, data: dict) -> np.ndarray:
     """The linear value the shading mode produced at this pixel (before the framebuffer)."""
-    lighting = scene_lighting(scene, geometry)
     mode = scene.render["shading"]
     vertices, normals, faces = geometry.vertices_world, geometry.normals_world, geometry.faces
     if mode == "flat":

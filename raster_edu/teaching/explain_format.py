@@ -86,6 +86,8 @@ def format_explanation(data: dict) -> str:
         lines.append(f"    = {_vec(point['sum'])}; the kernel returns {_vec(point['shaded'])} ({shaded})")
     if "interpolated_color" in data:
         lines.append("  blended vertex colours: " + _vec(data["interpolated_color"]))
+    if "ambient_occlusion" in data:
+        lines.append(ambient_occlusion_line(data["ambient_occlusion"]))
     lines.append(f"color (output {data['output']}; {data['framebuffer']}) " + _vec(data["color"]))
     return "\n".join(lines)
 
@@ -114,4 +116,12 @@ def _light_lines(light: dict) -> str:
             f"      diffuse factor {light['diffuse_factor']:.4f} -> term {_vec(light['diffuse_term'])}; "
             f"specular factor {light['specular_factor']:.4f} -> term {_vec(light['specular_term'])}",
         ]
+    )
+
+
+def ambient_occlusion_line(ao: dict) -> str:
+    """The AO factor on the ambient term, in words (raster and ray-traced explanations)."""
+    return (
+        f"ambient occlusion ({ao['kind']}) {ao['ao']:.4f}: {_vec(ao['before'])} - (1 - {ao['ao']:.4f}) x "
+        f"ambient {_vec(ao['ambient_term'])} = {_vec(ao['after'])}"
     )

@@ -14,11 +14,12 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.gi import ambient as ao_term
 from raster_edu.raytrace import tracer as g
 from raster_edu.raytrace.trace import trace_pixel
 from raster_edu.render import framebuffer
 from raster_edu.scene.schema import Scene
-from raster_edu.teaching.explain_format import PixelReport
+from raster_edu.teaching.explain_format import PixelReport, ambient_occlusion_line
 
 KINDS = {g.PRIMARY: "primary", g.REFLECTED: "reflected", g.REFRACTED: "refracted"}
 
@@ -79,10 +80,30 @@ def _ray(index: int, row: np.ndarray) -> dict:
     return ray
 
 
+def weigh_ambient(scene: Scene, ambient: np.ndarray, col: int, row: int, linear, data: dict) -> np.ndarray:
+    """The pixel's value with its ambient term weighed by its AO (:mod:`raster_edu.gi.ambient`),
+    the same operation on the same numbers as the render; the factor is recorded in ``data``."""
+    ao = ao_term.measure(scene)[0][row : row + 1, col : col + 1]
+    weighed = ao_term.weigh(np.asarray(linear, dtype=np.float64).reshape(1, 1, 3), ambient, ao)[0, 0]
+    data["ambient_occlusion"] = {
+        "kind": scene.render["ambient_occlusion"],
+        "ao": float(ao[0, 0]),
+        "ambient_term": np.broadcast_to(ambient, (1, 1, 3))[0, 0].copy(),
+        "before": np.asarray(linear, dtype=np.float64).reshape(3),
+        "after": weighed,
+    }
+    return weighed
+
+
 def explain_ray(scene: Scene, col: int, row: int) -> RayExplanation:
     """The ray tree of image pixel ``(col, row)`` (row 0 = top) of a validated scene."""
     log, traced, fragments = trace_pixel(scene, col, row)
-    frame = framebuffer(traced, fragments, scene)
+    weighed = None
+    if ao_term.weighs_ambient(scene.render):  # the primary hit's ambient term, as the render weighs it
+        ambient = ao_term.traced_ambient(scene, fragments.face_id)
+        weighed = {}
+        color = weigh_ambient(scene, ambient, col, row, traced[0, 0], weighed).reshape(1, 1, 3)
+    frame = framebuffer(traced if weighed is None else color, fragments, scene)
     rays = [_ray(i, r) for i, r in enumerate(log)]
     face = int(fragments.face_id[0, 0])
     data = {
@@ -99,6 +120,9 @@ def explain_ray(scene: Scene, col: int, row: int) -> RayExplanation:
         "traced": traced[0, 0].tolist(),
         "color": frame.color[0, 0].tolist(),
     }
+    if weighed:
+        factor = weighed["ambient_occlusion"]
+        data["ambient_occlusion"] = {key: np.asarray(value).tolist() for key, value in factor.items()}
     return RayExplanation(data)
 
 
@@ -146,5 +170,7 @@ def format_ray_tree(data: dict) -> str:
                 f"R = {f['R']:.4f}, T = {f['T']:.4f}"
             )
     lines.append(f"sum of what the rays added / samples = traced colour {vec(data['sum_of_added'])}")
+    if "ambient_occlusion" in data:
+        lines.append(ambient_occlusion_line(data["ambient_occlusion"]))
     lines.append(f"color (frame buffer: background, clamp, gamma) {vec(data['color'])}")
     return "\n".join(lines)
