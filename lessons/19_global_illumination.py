@@ -90,18 +90,26 @@ data["lights"] = [ambient, lamp]
 data["render"].update(method="raytrace", shadows=True, tone_mapping="none", gamma=1.0)
 local = load_scene(data)
 local_color = render(local).color.astype(float)
-ambient_term = render(local, output="ambient").color.astype(float)
 
 # %% [markdown]
 # ## Ambient occlusion: the hack, refined
 # The share of the hemisphere above each point that is open (cosine-weighted, within
 # `ao_distance`), measured with rays — and, as real-time renderers do, with only the depth
 # buffer (SSAO), which knows nothing of what the camera cannot see.
+#
+# `[render] ambient_occlusion = "ray-traced"` (or `"screen-space"`) multiplies the ambient term,
+# and nothing else, by it: `c = AO · ka·I_a·C + Σ lights`. The check below takes the AO'd image
+# apart again: what AO removed is `(1 − AO)` times the ambient term.
 
 # %%
 ao = ray_traced_ao(box)
 ssao = screen_space_ao(box)
-with_ao = local_color - ambient_term * (1.0 - ao[..., None])
+with_ao = render(local, ambient_occlusion="ray-traced").color.astype(float)
+ambient_term = render(local, output="ambient").color.astype(float)
+removed = local_color - with_ao  # what AO took away
+predicted = (1.0 - ao[..., None]) * ambient_term
+gap = np.abs(removed - predicted).max()
+print(f"AO removed at most {removed.max():.4f}; (1 − AO)·ambient differs from that by {gap:.1e}")
 lesson.save(image_grid([[ao, ssao]], [["ray-traced AO", "screen-space AO (SSAO)"]]), "occlusion")
 
 # %% [markdown]

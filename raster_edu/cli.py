@@ -40,7 +40,7 @@ from raster_edu.core.images import (
     write_all,
 )
 from raster_edu.render import render
-from raster_edu.scene.choices import METHODS, MODELS, SHADING_MODES
+from raster_edu.scene.choices import AMBIENT_OCCLUSION, METHODS, MODELS, SHADING_MODES
 from raster_edu.scene.schema import OUTPUTS, Scene, load_scene
 
 SIZE = re.compile(r"([0-9]{1,5})[xX]([0-9]{1,5})")
@@ -91,7 +91,7 @@ def square_side(text: str, field: str = "--size") -> int:
 
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
-    flags = ("shading", "model", "output", "method")
+    flags = ("shading", "model", "output", "method", "ambient_occlusion")
     overrides = {key: getattr(args, key) for key in flags if getattr(args, key, None)}
     if getattr(args, "size", None):
         overrides["width"], overrides["height"] = parse_size(args.size)
@@ -208,6 +208,11 @@ def add_render_flags(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--shading", choices=sorted(SHADING_MODES), help="override [render] shading")
     parser.add_argument("--model", choices=list(MODELS), help="override [render] model (reflection model)")
     parser.add_argument("--method", choices=METHODS, help=f"override [render] method: {', '.join(METHODS)}")
+    parser.add_argument(
+        "--ambient-occlusion",
+        choices=AMBIENT_OCCLUSION,
+        help="override [render] ambient_occlusion: weigh the ambient term by AO (raster, raytrace)",
+    )
     add_size_flag(parser, "override the image size")
     parser.add_argument("--output", metavar="VIEW", help=f"override [render] output: {', '.join(OUTPUTS)}")
 

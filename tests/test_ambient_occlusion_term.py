@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from raster_edu import load_scene, render
+from raster_edu.cli import main
 from raster_edu.core.errors import SceneError
 from raster_edu.gi.occlusion import ray_traced_ao, screen_space_ao
 from raster_edu.teaching.explain import explain
@@ -142,3 +143,23 @@ def test_bad_values_and_methods_without_an_ambient_term_are_refused():
         assert refused.value.field == "render.ambient_occlusion"
     # the AO view stays available to every method
     assert load_scene({"render": {"method": "pathtrace", "output": "ambient_occlusion"}})
+
+
+def test_the_command_line_flag(tmp_path):
+    path = tmp_path / "contact.toml"
+    path.write_text(
+        "[image]\nwidth = 24\nheight = 20\n[camera]\neye = [0.0, 2.0, 3.0]\ntarget = [0.0, 0.4, 0.0]\n"
+        "[render]\nao_samples = 16\nao_distance = 1.5\n"
+        '[[lights]]\ntype = "ambient"\nintensity = 0.3\n'
+        '[[lights]]\ntype = "point"\nposition = [2.0, 3.0, 3.0]\nintensity = 0.45\n'
+        '[[objects]]\nshape = "sphere"\nradius = 0.5\ntranslate = [0.0, 0.52, 0.0]\n[objects.material]\n'
+        '[[objects]]\nshape = "plane"\nsize = 6.0\n[objects.material]\n'
+    )
+    png, npy = tmp_path / "ao.png", tmp_path / "ao.npy"
+    assert (
+        main(["render", str(path), "-o", str(png), "--npy", str(npy), "--ambient-occlusion", "ray-traced"])
+        == 0
+    )
+    expected = render(load_scene(path), ambient_occlusion="ray-traced").color
+    np.testing.assert_array_equal(np.load(npy), expected)
+    assert not np.array_equal(expected, render(load_scene(path)).color)
