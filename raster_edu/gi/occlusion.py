@@ -27,11 +27,11 @@ import numpy as np
 
 from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.gi.pathtrace import cosine_direction
+from raster_edu.gi.sampling import random_unit
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import nearest_hit
 from raster_edu.raytrace.trace import trace_scene
-from raster_edu.raytrace.tracer import unit_hash
 from raster_edu.raytrace.world import build_world, scene_objects
 from raster_edu.scene.schema import Scene
 
@@ -100,7 +100,7 @@ def _ao_rows(start, stop, world, points, normals, drawn, samples, distance, offs
             open_rays = 0
             pixel = row * width + col
             for s in range(samples):
-                d = cosine_direction(n, unit_hash(pixel, s, 11), unit_hash(pixel, s, 12))
+                d = cosine_direction(n, random_unit(pixel, s, 11), random_unit(pixel, s, 12))
                 if nearest_hit(world, o, d, 0.0, distance, stack)[0] < 0:
                     open_rays += 1
             out[row, col] = open_rays / samples
@@ -153,8 +153,8 @@ def _ssao_rows(start, stop, clip_from_world, points, normals, drawn, depth, samp
             pixel = row * width + col
             hidden = 0
             for s in range(samples):
-                d = cosine_direction(n, unit_hash(pixel, s, 21), unit_hash(pixel, s, 22))
-                r = distance * (0.1 + 0.9 * unit_hash(pixel, s, 23))  # more samples near the point
+                d = cosine_direction(n, random_unit(pixel, s, 21), random_unit(pixel, s, 22))
+                r = distance * (0.1 + 0.9 * random_unit(pixel, s, 23))  # more samples near the point
                 q = (p[0] + r * d[0], p[1] + r * d[1], p[2] + r * d[2])
                 w = m[3, 0] * q[0] + m[3, 1] * q[1] + m[3, 2] * q[2] + m[3, 3]
                 if w <= 0.0:

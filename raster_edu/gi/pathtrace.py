@@ -20,7 +20,8 @@ Each sample of a pixel follows one path from the eye:
 - after three bounces **Russian roulette** ends a path with probability ``1 − q`` (``q`` its
   largest weight, at most 0.95) and divides the survivors by ``q``: unbiased, and short.
 
-Random numbers are a fixed hash of the pixel, the sample and the dimension, so an image is the
+Random numbers are a fixed hash of the pixel, the sample and the dimension
+(:func:`raster_edu.gi.sampling.random_unit`), so an image is the
 same on every run and for any thread count. Alongside the mean, each pixel's standard error
 ``s/√n`` is returned: the reference's own error bar. Mirror and glass weights
 (``reflectivity``, ``transparency``) are not followed here (the Whitted tracer does them).
@@ -32,11 +33,12 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from raster_edu.core.workers import helper, kernel, run_chunks
+from raster_edu.gi.sampling import random_unit
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, window_depth
 from raster_edu.raytrace.trace import SCRATCH_ROW
-from raster_edu.raytrace.tracer import local_color, unit_hash
+from raster_edu.raytrace.tracer import local_color
 from raster_edu.raytrace.world import build_world, scene_objects
 from raster_edu.scene.schema import Scene
 from raster_edu.shade.lighting import M_COLOR, M_KD, M_KS, M_PARAMS, M_SPECULAR, OUT_RADIANCE, pack_lights
@@ -150,9 +152,8 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
         # the [[lights]], with shadow rays, as the Whitted tracer lights a hit (no ambient)
         direct = local_color(world, lighting, lift, n, n_geometric, view, row, terms, stack)
         h = 4 * bounce
-        l, radiance, pdf = emitter_sample(
-            world, emitters, unit_hash(seed, h, 1), unit_hash(seed, h, 2), unit_hash(seed, h, 3), lift, stack
-        )
+        u0, u1, u2 = random_unit(seed, h, 1), random_unit(seed, h, 2), random_unit(seed, h, 3)
+        l, radiance, pdf = emitter_sample(world, emitters, u0, u1, u2, lift, stack)
         if pdf > 0.0 and dot(l, n_geometric) > 0.0:
             f = brdf_cosine(model, material, n, l, view)
             direct = (
@@ -166,7 +167,7 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
             total[2] + weight[2] * direct[2],
         )
         # carry on: a cosine-weighted bounce about the shading normal
-        d = cosine_direction(n, unit_hash(seed, h + 1, 4), unit_hash(seed, h + 1, 5))
+        d = cosine_direction(n, random_unit(seed, h + 1, 4), random_unit(seed, h + 1, 5))
         cos_out = dot(d, n)
         if cos_out <= 0.0 or dot(d, n_geometric) <= 0.0:
             break
@@ -174,7 +175,7 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
         weight = (weight[0] * f[0] / cos_out, weight[1] * f[1] / cos_out, weight[2] * f[2] / cos_out)
         if bounce >= ROULETTE_AFTER:
             keep = min(max(weight[0], weight[1], weight[2]), 0.95)
-            if unit_hash(seed, h + 2, 6) >= keep:
+            if random_unit(seed, h + 2, 6) >= keep:
                 break
             weight = (weight[0] / keep, weight[1] / keep, weight[2] / keep)
         o, t_max = lift, np.inf
@@ -199,8 +200,8 @@ def path_rows(start, stop, row0, camera, world, lighting, emitters, k, flat, out
             s2 = (0.0, 0.0, 0.0)
             for sample in range(n):
                 seed = pixel * n + sample
-                jx = (sample % k + unit_hash(seed, 0, 7)) / k
-                jy = (sample // k + unit_hash(seed, 0, 8)) / k
+                jx = (sample % k + random_unit(seed, 0, 7)) / k
+                jy = (sample // k + random_unit(seed, 0, 8)) / k
                 o, d, length = camera_ray(
                     world_from_clip, 2.0 * (col + jx) / width - 1.0, 2.0 * (window_row + jy) / height - 1.0
                 )
