@@ -9,6 +9,7 @@ import pytest
 
 from raster_edu import load_scene, render
 from raster_edu.gi import radiosity as rad
+from raster_edu.gi.emitters import emitter_form_factors, with_emitter_form_factors
 from raster_edu.gi.hemicube import delta_form_factors, form_factors
 from raster_edu.gi.patches import make_patches, subdivide
 
@@ -63,6 +64,34 @@ def test_parallel_unit_squares_match_the_closed_form():
     a, b = patches.object_id == 0, patches.object_id == 1
     f_ab = patches.areas[a] @ matrix[np.ix_(a, b)].sum(axis=1) / patches.areas[a].sum()
     assert f_ab == pytest.approx(0.19982, rel=0.01)
+
+
+def test_ray_cast_form_factors_to_an_emitter_match_the_closed_form_and_see_blockers():
+    """The same squares with the upper one glowing: the rays' area-to-area form factor is the
+    closed form (the hemicube's is a centre sample); a third square between them, as large,
+    hides the lamp and the form factor drops to 0."""
+    lamp = {**square(1.0, False), "material": {"emission": [1.0, 1.0, 1.0]}}
+    scene = load_scene(
+        {"objects": [{**square(0.0, True), "material": {}}, lamp], "radiosity": {"patches": 64}}
+    )
+    patches = make_patches(scene)
+    emitters, to_lamp = emitter_form_factors(scene, patches)
+    floor = patches.object_id == 0
+    assert np.all(patches.object_id[emitters] == 1)
+    f_ab = patches.areas[floor] @ to_lamp[floor].sum(axis=1) / patches.areas[floor].sum()
+    assert f_ab == pytest.approx(0.19982, rel=0.005)
+    # reciprocity, as the solver receives it: A_i F_ij = A_j F_ji
+    form = with_emitter_form_factors(np.zeros((len(patches), len(patches))), scene, patches)
+    transfer = patches.areas[:, None] * form
+    np.testing.assert_allclose(
+        transfer[np.ix_(floor, emitters)], transfer[np.ix_(emitters, floor)].T, rtol=1e-12
+    )
+    blocker = {"vertices": [[-0.6, -0.6, 0.5], [0.6, -0.6, 0.5], [0.6, 0.6, 0.5], [-0.6, 0.6, 0.5]]}
+    blocker["faces"], blocker["material"] = [[0, 1, 2], [0, 2, 3]], {}
+    hidden = scene.with_values({"objects": [*scene.as_dict()["objects"], blocker]})
+    hidden_patches = make_patches(hidden)
+    _, blocked = emitter_form_factors(hidden, hidden_patches)
+    assert blocked[hidden_patches.object_id == 0].max() == 0.0
 
 
 def test_closed_box_rows_sum_to_one_and_are_reciprocal():
