@@ -34,6 +34,7 @@ import numpy as np
 
 from raster_edu import load_scene, render
 from raster_edu.gi import radiosity as rad
+from raster_edu.gi.emitters import emitter_form_factors
 from raster_edu.gi.hemicube import delta_form_factors, form_factors
 from raster_edu.gi.patches import make_patches
 from raster_edu.teaching.course import scene_path, setup
@@ -124,6 +125,24 @@ lower, upper = pair.object_id == 0, pair.object_id == 1
 measured = pair.areas[lower] @ matrix[np.ix_(lower, upper)].sum(axis=1) / pair.areas[lower].sum()
 print(f"hemicube: F = {measured:.4f}; closed form: 0.1998")
 assert abs(measured - 0.1998) < 0.01 * 0.1998
+
+# %% [markdown]
+# The hemicube samples directions from one point, the patch's centre. A lamp seen at a grazing
+# angle — the Cornell box's ceiling lamp from the top of a wall — is a sliver a pixel or two
+# thick in it, and whether it covers pixel centres decides the patch's direct light. So by
+# default (`[radiosity] emitter_form_factors = "ray-cast"`) the form factors *to emitting
+# patches* are integrated over both patches' areas with shadow rays instead
+# (`raster_edu.gi.emitters`); the rest stay the hemicube's. Here the upper square glows:
+
+# %%
+glowing = squares.as_dict()
+glowing["objects"][1]["material"]["emission"] = [1.0, 1.0, 1.0]
+glowing = load_scene(glowing)
+glow_patches = make_patches(glowing)
+_, to_lamp = emitter_form_factors(glowing, glow_patches)
+low = glow_patches.object_id == 0
+by_rays = glow_patches.areas[low] @ to_lamp[low].sum(axis=1) / glow_patches.areas[low].sum()
+print(f"rays, area to area: F = {by_rays:.4f}; closed form: 0.1998")
 
 # %% [markdown]
 # ## The form factors of the Cornell box

@@ -8,10 +8,11 @@ import pytest
 
 from raster_edu import load_scene, render
 from raster_edu.gi import radiosity as rad
-from raster_edu.gi.pathtrace import cosine_direction, path_trace
+from raster_edu.gi.pathtrace import cosine_direction, path_trace, random_unit
 from raster_edu.render import Frame, face_tables, split_objects, traced_face_tables
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
+PATCHES = 2000  # the radiosity patches of the Cornell box check (the issue's performance scale)
 
 
 def furnace(emission, albedo, samples=64, size=16):
@@ -37,6 +38,18 @@ def test_cosine_directions_have_the_cosine_density():
     # with density cos θ / π, E[cos θ] = 2/3 and E[cos² θ] = 1/2
     assert cosines.mean() == pytest.approx(2 / 3, abs=0.01)
     assert (cosines**2).mean() == pytest.approx(0.5, abs=0.01)
+
+
+def test_two_dimensions_of_the_random_numbers_fill_the_unit_square():
+    """The pairs a path draws a direction or a lamp point from, (u(c), u(c + 1)), must cover the
+    square evenly: counts in an 8 × 8 grid within 4 standard deviations of the mean, and the
+    offsets u(c + 1) − u(c) spread out, not a few fixed values."""
+    seeds = np.arange(6400)
+    pairs = np.array([[random_unit(int(s), 5, c) for c in (4, 5)] for s in seeds])
+    counts, _, _ = np.histogram2d(pairs[:, 0], pairs[:, 1], bins=8, range=[[0, 1], [0, 1]])
+    assert np.all(np.abs(counts - 100.0) < 4 * 10.0)
+    assert len(np.unique(np.round((pairs[:, 1] - pairs[:, 0]) % 1.0, 3))) > 900
+    assert abs(np.corrcoef(pairs.T)[0, 1]) < 0.05
 
 
 @pytest.mark.parametrize("albedo", [0.0, 0.3, 0.6])
@@ -101,14 +114,21 @@ def test_same_image_for_one_and_two_threads(monkeypatch):
 
 
 def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
+    """The radiosity solution (each patch's radiance, seen at the pixels: ``display = "flat"``)
+    and the path-traced image agree on each wall's mean radiance within 3 %."""
     scene = load_scene(SCENES / "cornell_box.toml").with_values(
-        {"image.width": 40, "image.height": 40, "render.samples": 144, "radiosity.patches": 1200}
+        {
+            "image.width": 40,
+            "image.height": 40,
+            "render.samples": 144,
+            "radiosity.patches": PATCHES,
+            "radiosity.display": "flat",
+        }
     )
-    mean, _, fragments = path_trace(scene, progress=False)
+    mean, error, fragments = path_trace(scene, progress=False)
     traced = split_objects(Frame(mean, fragments.depth, fragments.face_id), *traced_face_tables(scene))
     color, rad_fragments = rad.radiosity_image(scene, progress=False)
     solved = split_objects(Frame(color, rad_fragments.depth, rad_fragments.face_id), *face_tables(scene))
-    np.testing.assert_array_equal(traced.object_id, solved.object_id)  # the same visibility
     # Compare away from each wall's outline, where the path tracer's jittered samples also see
     # the neighbouring surface (anti-aliasing) and the radiosity image does not.
     ids = traced.object_id
@@ -117,6 +137,7 @@ def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
     for dr in (-1, 0, 1):
         for dc in (-1, 0, 1):
             inner &= np.roll(np.roll(ids, dr, 0), dc, 1) == ids
+    inner &= solved.object_id == ids  # (the two see the same surfaces, but at a pixel centre on an edge)
     names = [
         line.split("#")[1].strip()
         for line in (SCENES / "cornell_box.toml").read_text().splitlines()
@@ -126,10 +147,12 @@ def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
     for wall in ("floor", "ceiling", "back wall", "red wall", "green wall"):
         pixels = (ids == names.index(wall)) & inner
         assert pixels.sum() > 30
-        ratio = (color[pixels].mean(axis=0) @ luminance) / (mean[pixels].mean(axis=0) @ luminance)
-        # measured: 0.2-6 % apart at 1,200-3,000 patches, closing as the patches shrink (the back
-        # wall and the ceiling, lit at grazing angles near the lamp, differ most)
-        assert ratio == pytest.approx(1.0, abs=0.08), wall
+        reference = mean[pixels].mean(axis=0) @ luminance
+        # the reference's own error bar on this mean is well inside the tolerance
+        assert np.sqrt((error[pixels] ** 2).sum(axis=0)) @ luminance / pixels.sum() < 0.012 * reference
+        ratio = (color[pixels].mean(axis=0) @ luminance) / reference
+        # measured at 40 x 40, 144 paths, ~2,000 patches: RATIOS
+        assert ratio == pytest.approx(1.0, abs=0.03), wall
 
 
 def test_render_method_pathtrace_gives_a_frame():

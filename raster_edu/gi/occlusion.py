@@ -26,8 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.core.workers import kernel, run_chunks
-from raster_edu.gi.pathtrace import cosine_direction
-from raster_edu.gi.sampling import random_unit
+from raster_edu.gi.pathtrace import cosine_direction, random_unit
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import nearest_hit

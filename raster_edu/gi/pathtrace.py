@@ -20,9 +20,13 @@ Each sample of a pixel follows one path from the eye:
 - after three bounces **Russian roulette** ends a path with probability ``1 − q`` (``q`` its
   largest weight, at most 0.95) and divides the survivors by ``q``: unbiased, and short.
 
-Random numbers are a fixed hash of the pixel, the sample and the dimension
-(:func:`raster_edu.gi.sampling.random_unit`), so an image is the
-same on every run and for any thread count. Alongside the mean, each pixel's standard error
+Random numbers are a fixed hash of the pixel, the sample and the dimension (:func:`random_unit`),
+so an image is the same on every run and for any thread count. The numbers of two dimensions
+must not be related: a direction is drawn from a *pair* ``(u1, u2)``, and pairs that fall on a
+few lines of the unit square instead of filling it sample only a few curves of the hemisphere —
+a bias no number of samples removes. Each integer therefore passes through the whole SplitMix64
+finaliser (Steele, Lea & Flood 2014; Vigna's ``splitmix64`` constants) in turn, so a change of
+one in any of them changes every output bit. Alongside the mean, each pixel's standard error
 ``s/√n`` is returned: the reference's own error bar. Mirror and glass weights
 (``reflectivity``, ``transparency``) are not followed here (the Whitted tracer does them).
 """
@@ -33,7 +37,6 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from raster_edu.core.workers import helper, kernel, run_chunks
-from raster_edu.gi.sampling import random_unit
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, window_depth
@@ -47,6 +50,26 @@ from raster_edu.shade.reflection import MODELS, cross, dot, normalize, reflectio
 ROW_CHUNK = 2  # image rows per unit of parallel work (a pixel costs hundreds of paths)
 ROULETTE_AFTER = 3  # bounces before Russian roulette may end a path
 MAX_BOUNCES = 64  # a path this long carries nothing a float can hold
+
+
+GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+@helper(inline=True)
+def _finalise(x):
+    """SplitMix64's output function: a bijection of 64-bit integers that mixes every bit."""
+    x = (x ^ (x >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    x = (x ^ (x >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return x ^ (x >> np.uint64(31))
+
+
+@helper(inline=True)
+def random_unit(a, b, c):
+    """A number in [0, 1) from three non-negative integers, every pair of dimensions independent."""
+    x = _finalise(np.uint64(a) * GOLDEN + GOLDEN)
+    x = _finalise(x + np.uint64(b) * GOLDEN + GOLDEN)
+    x = _finalise(x + np.uint64(c) * GOLDEN + GOLDEN)
+    return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
 @helper
