@@ -17,7 +17,8 @@ equal sub-triangles (the grid of :func:`raster_edu.gi.patches.subdivide`), and e
 sub-triangle centres is joined by a shadow ray through the ray tracer's BVH. A pair adds
 ``cos θ_i cos θ_j a / (π r² + a)`` (``a`` the emitting sub-triangle's area: the form factor of a
 facing disc of that area, which stays finite where the patches touch). The emitters' rows
-follow by reciprocity, ``F_ji = A_i F_ij / A_j``.
+follow by reciprocity, ``F_ji = A_i F_ij / A_j``. Pairs of neighbours (nearer than :data:`NEAR`
+times their sizes) keep the hemicube's values, which are good in the near field.
 
 ``[radiosity] emitter_form_factors = "hemicube"`` keeps the hemicube's own values, to compare.
 """
@@ -34,6 +35,10 @@ from raster_edu.raytrace.world import build_world, scene_objects
 from raster_edu.scene.schema import Scene
 
 SPLIT = 4  # each patch cut into SPLIT² sub-triangles for the quadrature
+# Pairs nearer than NEAR · (√A_i + √A_j) (centre to centre) keep the hemicube's value: there the
+# midpoint rule's error, of the order of (sub-triangle size / distance)², grows (two patches
+# meeting at an edge), while the hemicube sees the neighbour large and measures it well.
+NEAR = 2.0
 CHUNK = 16  # receiving patches per unit of parallel work
 
 
@@ -114,10 +119,27 @@ def emitter_form_factors(scene: Scene, patches: Patches, split: int = SPLIT) -> 
 
 
 def with_emitter_form_factors(form: np.ndarray, scene: Scene, patches: Patches) -> np.ndarray:
-    """The form factors with the emitters' columns cast by rays and their rows set by
-    reciprocity (``A_j F_ji = A_i F_ij``); every other entry as the hemicube measured it."""
+    """The form factors with the rays' values from each patch that does not glow to each that
+    does (but for near neighbours), and back by reciprocity (``A_j F_ji = A_i F_ij``).
+
+    A receiving patch's row keeps the sum its hemicube measured — the share of its hemisphere
+    the scene fills, which the hemicube gets right even where it misplaces a sliver of lamp — by
+    scaling its other entries; pairs of emitters keep the hemicube's values (in a scene that
+    glows everywhere nothing changes)."""
     emitters, to_emitters = emitter_form_factors(scene, patches)
     form = form.copy()
-    form[:, emitters] = to_emitters
-    form[emitters, :] = (patches.areas[:, None] * to_emitters).T / patches.areas[emitters, None]
+    sizes = np.sqrt(patches.areas)
+    gap = np.linalg.norm(patches.centroids[:, None] - patches.centroids[None, emitters], axis=2)
+    keep = gap < NEAR * (sizes[:, None] + sizes[None, emitters])
+    keep[emitters] = True  # emitter to emitter
+    measured = form[:, emitters]
+    cast = np.where(keep, measured, to_emitters)
+    row_sum = form.sum(axis=1)
+    others = row_sum - measured.sum(axis=1)  # what the hemicube gave everything but the emitters
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.where(others > 0.0, np.maximum(row_sum - cast.sum(axis=1), 0.0) / others, 1.0)
+    form *= scale[:, None]
+    form[:, emitters] = cast
+    lit = np.setdiff1d(np.arange(len(patches)), emitters)
+    form[np.ix_(emitters, lit)] = (patches.areas[lit, None] * cast[lit]).T / patches.areas[emitters, None]
     return form
