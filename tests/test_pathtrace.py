@@ -151,7 +151,9 @@ def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
         # the reference's own error bar on this mean is well inside the tolerance
         assert np.sqrt((error[pixels] ** 2).sum(axis=0)) @ luminance / pixels.sum() < 0.012 * reference
         ratio = (color[pixels].mean(axis=0) @ luminance) / reference
-        # measured at 40 x 40, 144 paths, ~2,000 patches: RATIOS
+        # measured (40 x 40, 144 paths, 2,118 patches): floor 0.990, ceiling 1.014, back wall 1.010,
+        # red wall 1.000, green wall 0.999. The Gouraud display, whose corners average the
+        # patches around them, reads 1-2 % lower than the solution it shows.
         assert ratio == pytest.approx(1.0, abs=0.03), wall
 
 
