@@ -114,8 +114,9 @@ def test_same_image_for_one_and_two_threads(monkeypatch):
 
 
 def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
-    """The radiosity solution (each patch's radiance, seen at the pixels: ``display = "flat"``)
-    and the path-traced image agree on each wall's mean radiance within 3 %."""
+    """The radiosity solution (each patch's radiance, seen at the pixels: ``display = "flat"``),
+    its Gouraud display too, and the path-traced image agree on each wall's mean radiance
+    within 3 %."""
     scene = load_scene(SCENES / "cornell_box.toml").with_values(
         {
             "image.width": 40,
@@ -127,7 +128,9 @@ def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
     )
     mean, error, fragments = path_trace(scene, progress=False)
     traced = split_objects(Frame(mean, fragments.depth, fragments.face_id), *traced_face_tables(scene))
-    color, rad_fragments = rad.radiosity_image(scene, progress=False)
+    solution = rad.radiosity(scene, progress=False)
+    color, rad_fragments = rad.radiosity_image(scene, solution, progress=False)
+    gouraud = rad.radiosity_image(scene.with_values({"radiosity.display": "gouraud"}), solution)[0]
     solved = split_objects(Frame(color, rad_fragments.depth, rad_fragments.face_id), *face_tables(scene))
     # Compare away from each wall's outline, where the path tracer's jittered samples also see
     # the neighbouring surface (anti-aliasing) and the radiosity image does not.
@@ -152,9 +155,11 @@ def test_the_cornell_box_agrees_with_radiosity_on_each_wall():
         assert np.sqrt((error[pixels] ** 2).sum(axis=0)) @ luminance / pixels.sum() < 0.012 * reference
         ratio = (color[pixels].mean(axis=0) @ luminance) / reference
         # measured (40 x 40, 144 paths, 2,118 patches): floor 0.990, ceiling 1.014, back wall 1.010,
-        # red wall 1.000, green wall 0.999. The Gouraud display, whose corners average the
-        # patches around them, reads 1-2 % lower than the solution it shows.
+        # red wall 1.000, green wall 0.999; the Gouraud display, whose corners average the
+        # patches around them, 0.992, 1.002, 0.982, 0.992, 0.985
         assert ratio == pytest.approx(1.0, abs=0.03), wall
+        shown = (gouraud[pixels].mean(axis=0) @ luminance) / reference
+        assert shown == pytest.approx(1.0, abs=0.03), wall
 
 
 def test_render_method_pathtrace_gives_a_frame():
