@@ -40,6 +40,7 @@ from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.teaching.explain_format import PixelReport, format_explanation
 from raster_edu.teaching.explain_ray import explain_ray, weigh_ambient
+from raster_edu.teaching.explain_volumes import light_passes_at
 
 OUTPUT_WORDS = {
     "color": "ambient + diffuse + specular, clamped to [0, 1]",
@@ -140,6 +141,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
     lighting = scene_lighting(scene, geometry)
     linear = _shade_pixel(scene, geometry, lighting, face, bary, data)
+    if scene.render["shadows"] == "volume" and output != "normals":  # light by light, masked
+        linear = light_passes_at(scene, geometry, face, bary, fragments.depth, col, row, data)
     if ao_term.weighs_ambient(scene.render):
         linear = weigh_ambient(scene, ao_term.raster_ambient(lighting), col, row, linear, data)
     data["color"] = _final(linear, face, scene)
