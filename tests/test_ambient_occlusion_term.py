@@ -163,3 +163,29 @@ def test_the_command_line_flag(tmp_path):
     expected = render(load_scene(path), ambient_occlusion="ray-traced").color
     np.testing.assert_array_equal(np.load(npy), expected)
     assert not np.array_equal(expected, render(load_scene(path)).color)
+
+
+def test_ao_weighs_the_ambient_pass_of_shadow_volumes_too():
+    """With ``shadows = "volume"`` the image is an ambient pass plus one masked pass per light;
+    AO still takes exactly its share of the ambient term (the ground is a closed, flat box)."""
+    grey = {"color": [0.8, 0.8, 0.8], "ka": 0.1}
+    scene = load_scene(
+        {
+            "objects": [
+                {"primitive": "icosphere", "radius": 0.5, "translate": [0, 0.52, 0], "material": grey},
+                {"primitive": "cube", "scale": [6, 0.02, 6], "translate": [0, -0.01, 0], "material": grey},
+            ],
+            "camera": {"eye": [0.0, 2.0, 3.0], "target": [0.0, 0.4, 0.0]},
+            "lights": LIGHTS,
+            "image": {"width": 32, "height": 24},
+            "render": {"ao_samples": 32, "ao_distance": 1.5, "shadows": "volume"},
+        }
+    )
+    ao = ray_traced_ao(scene)
+    for shading in ("flat", "gouraud", "phong"):
+        off = render(scene, shading=shading).color.astype(float)
+        frame = render(scene, shading=shading, ambient_occlusion="ray-traced")
+        drawn = frame.face_id >= 0
+        assert np.count_nonzero(drawn & (ao < 0.6)) > 5
+        expected = off - (1.0 - ao)[..., None] * GREY_AMBIENT
+        np.testing.assert_allclose(frame.color[drawn], expected[drawn], atol=1e-6)
