@@ -40,7 +40,7 @@ from raster_edu.core.images import (
     write_all,
 )
 from raster_edu.render import render
-from raster_edu.scene.choices import ANTIALIASING, METHODS, MODELS, SHADING_MODES
+from raster_edu.scene.choices import AMBIENT_OCCLUSION, ANTIALIASING, METHODS, MODELS, SHADING_MODES
 from raster_edu.scene.schema import OUTPUTS, Scene, load_scene
 
 SIZE = re.compile(r"([0-9]{1,5})[xX]([0-9]{1,5})")
@@ -91,7 +91,7 @@ def square_side(text: str, field: str = "--size") -> int:
 
 def render_overrides(args) -> dict:
     """Keyword overrides for :func:`raster_edu.render` from the common flags."""
-    flags = ("shading", "model", "output", "method", "antialiasing", "samples")
+    flags = ("shading", "model", "output", "method", "antialiasing", "samples", "ambient_occlusion")
     overrides = {key: getattr(args, key) for key in flags if getattr(args, key, None) is not None}
     if getattr(args, "size", None):
         overrides["width"], overrides["height"] = parse_size(args.size)
@@ -215,6 +215,11 @@ def add_render_flags(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument(
         "--samples", type=int, help="override [render] samples per pixel (anti-aliasing: 1, 2, 4, 8, 16)"
+    )
+    parser.add_argument(
+        "--ambient-occlusion",
+        choices=AMBIENT_OCCLUSION,
+        help="override [render] ambient_occlusion: weigh the ambient term by AO (raster, raytrace)",
     )
     add_size_flag(parser, "override the image size")
     parser.add_argument("--output", metavar="VIEW", help=f"override [render] output: {', '.join(OUTPUTS)}")

@@ -29,6 +29,11 @@ SMALL = {"image": {"width": 16, "height": 16}}
             "render.antialiasing",
             "does not combine",
         ),
+        (
+            {"render": {"ambient_occlusion": "screen-space", "antialiasing": "ssaa"}},
+            "render.ambient_occlusion",
+            "does not combine",
+        ),
     ],
 )
 def test_a_scene_error_names_its_field(scene, field, message):

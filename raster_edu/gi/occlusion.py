@@ -26,12 +26,11 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.core.workers import kernel, run_chunks
-from raster_edu.gi.pathtrace import cosine_direction
+from raster_edu.gi.pathtrace import cosine_direction, random_unit
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import nearest_hit
 from raster_edu.raytrace.trace import trace_scene
-from raster_edu.raytrace.tracer import unit_hash
 from raster_edu.raytrace.world import build_world, scene_objects
 from raster_edu.scene.schema import Scene
 
@@ -40,13 +39,19 @@ ROW_CHUNK = 4
 
 def visible_points(scene: Scene) -> tuple[np.ndarray, np.ndarray, Fragments]:
     """``(points (H, W, 3), normals (H, W, 3), fragments)`` in world space: where the pixel's
-    centre ray first meets a surface, the shading normal there, and the rays' record."""
+    centre ray first meets a surface, the surface's own (face) normal there turned towards the
+    camera, and the rays' record.
+
+    The face normal, not the interpolated one: on a faceted sphere a ray about the smooth normal
+    can leave below the facet's plane and hit the facet beside it, occluding a convex surface.
+    """
     probe = scene.with_values(
         {
             "render.method": "raytrace",
             "render.output": "normals",
-            "render.shading": "phong",
+            "render.shading": "flat",
             "render.samples": 1,
+            "render.ambient_occlusion": "none",
         }
     )
     normals_view, fragments = trace_scene(probe)
@@ -66,7 +71,12 @@ def visible_points(scene: Scene) -> tuple[np.ndarray, np.ndarray, Fragments]:
         axis=2,
     )
     world = ndc @ np.linalg.inv(scene.projection_matrix() @ scene.view_matrix()).T
-    return world[..., :3] / world[..., 3:], normals, fragments
+    points = world[..., :3] / world[..., 3:]
+    eye, target = (np.asarray(scene.camera[key], dtype=float) for key in ("eye", "target"))
+    towards_eye = eye - points if scene.camera["projection"] != "orthographic" else eye - target
+    backwards = np.einsum("hwk,hwk->hw", normals, np.broadcast_to(towards_eye, points.shape)) < 0.0
+    normals[backwards] *= -1.0  # a surface seen from behind is occluded on the camera's side
+    return points, normals, fragments
 
 
 @kernel
@@ -89,7 +99,7 @@ def _ao_rows(start, stop, world, points, normals, drawn, samples, distance, offs
             open_rays = 0
             pixel = row * width + col
             for s in range(samples):
-                d = cosine_direction(n, unit_hash(pixel, s, 11), unit_hash(pixel, s, 12))
+                d = cosine_direction(n, random_unit(pixel, s, 11), random_unit(pixel, s, 12))
                 if nearest_hit(world, o, d, 0.0, distance, stack)[0] < 0:
                     open_rays += 1
             out[row, col] = open_rays / samples
@@ -142,8 +152,8 @@ def _ssao_rows(start, stop, clip_from_world, points, normals, drawn, depth, samp
             pixel = row * width + col
             hidden = 0
             for s in range(samples):
-                d = cosine_direction(n, unit_hash(pixel, s, 21), unit_hash(pixel, s, 22))
-                r = distance * (0.1 + 0.9 * unit_hash(pixel, s, 23))  # more samples near the point
+                d = cosine_direction(n, random_unit(pixel, s, 21), random_unit(pixel, s, 22))
+                r = distance * (0.1 + 0.9 * random_unit(pixel, s, 23))  # more samples near the point
                 q = (p[0] + r * d[0], p[1] + r * d[1], p[2] + r * d[2])
                 w = m[3, 0] * q[0] + m[3, 1] * q[1] + m[3, 2] * q[2] + m[3, 3]
                 if w <= 0.0:
@@ -171,6 +181,11 @@ def _ssao_rows(start, stop, clip_from_world, points, normals, drawn, depth, samp
 
 def screen_space_ao(scene: Scene, samples: int | None = None, distance: float | None = None) -> np.ndarray:
     """``(H, W)`` ambient occlusion from the depth buffer and the normals alone (SSAO)."""
+    return screen_space_view(scene, samples, distance)[0]
+
+
+def screen_space_view(scene: Scene, samples: int | None = None, distance: float | None = None) -> tuple:
+    """``(ao (H, W), fragments)``: :func:`screen_space_ao` and the primary rays' record."""
     samples = scene.render["ao_samples"] if samples is None else samples
     distance = scene.render["ao_distance"] if distance is None else distance
     points, normals, fragments = visible_points(scene)
@@ -183,4 +198,4 @@ def screen_space_ao(scene: Scene, samples: int | None = None, distance: float | 
     out = np.ones(drawn.shape)
     args = (clip_from_world, points, normals, drawn, depth, int(samples), float(distance), out)
     run_chunks(_ssao_rows, drawn.shape[0], ROW_CHUNK, *args)
-    return out
+    return out, fragments

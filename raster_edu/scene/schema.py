@@ -26,6 +26,7 @@ from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes, shapes, snapshot, teapot, transforms
 from raster_edu.scene.bundled import bundled_scene, bundled_scenes
 from raster_edu.scene.choices import (
+    AMBIENT_OCCLUSION,
     ANTIALIASING,
     FRESNEL,
     INTERPOLATIONS,
@@ -33,6 +34,7 @@ from raster_edu.scene.choices import (
     MODEL_KEYS,
     MODELS,
     RADIOSITY_DISPLAYS,
+    RADIOSITY_EMITTER_FORM_FACTORS,
     RADIOSITY_SOLVERS,
     RASTERIZERS,
     SAMPLE_COUNTS,
@@ -126,8 +128,10 @@ DEFAULTS: dict = {
         "antialiasing": "none",
         # the ray tracer's (raster_edu.raytrace): samples per pixel (k x k), bounces, Fresnel
         "method": "raster",
-        # ambient occlusion (raster_edu.gi.occlusion): rays per point, and the longest one that
-        # counts as hidden (world units)
+        # ambient occlusion (raster_edu.gi.occlusion): as a factor on the ambient term (none,
+        # ray-traced, screen-space), rays per point, and the longest one that counts as hidden
+        # (world units)
+        "ambient_occlusion": "none",
         "ao_samples": 64,
         "ao_distance": 1.0,
         # samples per pixel: the ray tracer's k x k grid, the path tracer's paths, or the
@@ -146,6 +150,8 @@ DEFAULTS: dict = {
         "tolerance": 1e-6,
         "max_iterations": 1000,
         "display": "gouraud",
+        # the form factors to emitting patches: by rays, area to area, or the hemicube's own
+        "emitter_form_factors": "ray-cast",
     },
     # [[objects]]: each a [mesh]-like table with its own material sub-table (see _objects).
     "objects": [],
@@ -686,6 +692,9 @@ def _radiosity(table) -> dict:
         "tolerance": as_number(t["tolerance"], "radiosity.tolerance", minimum=1e-12, maximum=1.0),
         "max_iterations": as_int(t["max_iterations"], "radiosity.max_iterations", 1, 1_000_000),
         "display": as_choice(t["display"], RADIOSITY_DISPLAYS, "radiosity.display"),
+        "emitter_form_factors": as_choice(
+            t["emitter_form_factors"], RADIOSITY_EMITTER_FORM_FACTORS, "radiosity.emitter_form_factors"
+        ),
     }
 
 
@@ -709,17 +718,24 @@ def _render(table) -> dict:
         "tone_mapping": as_choice(t["tone_mapping"], TONE_MAPPINGS, "render.tone_mapping"),
         **_ray_options(t, given_samples="samples" in table),
     }
-    if render["shadows"] == "volume" and render["antialiasing"] != "none" and render["method"] == "raster":
+    antialiased = render["antialiasing"] != "none" and render["method"] == "raster"
+    if render["shadows"] == "volume" and antialiased:
         raise SceneError(
             f"render.antialiasing: {render['antialiasing']!r} does not combine with render.shadows = "
             "'volume' yet (the stencil counts one sample per pixel); use render.shadows = 'map' or "
             "render.antialiasing = 'none'"
         )
+    if render["ambient_occlusion"] != "none" and antialiased:
+        raise SceneError(
+            f"render.ambient_occlusion: {render['ambient_occlusion']!r} does not combine with "
+            "render.antialiasing yet (AO is measured once per pixel); use render.antialiasing = 'none'"
+        )
     return render
 
 
 def _ray_options(t: dict, given_samples: bool = True) -> dict:
-    """``method``, ``antialiasing``, ``samples`` (per pixel: a square, a k x k grid, for the ray
+    """``method``, ``antialiasing``, ``ambient_occlusion`` (not with radiosity or path tracing),
+    ``ao_samples``, ``ao_distance``, ``samples`` (per pixel: a square, a k x k grid, for the ray
     tracer; a standard pattern's count for the rasterizer's anti-aliasing, 4 if not given),
     ``max_depth``, ``fresnel``."""
     method = as_choice(t["method"], METHODS, "render.method")
@@ -737,9 +753,17 @@ def _ray_options(t: dict, given_samples: bool = True) -> dict:
         raise SceneError(
             f"render.samples: {samples} must be a square number (1, 4, 9, ...): a k x k grid in each pixel"
         )
+    occlusion = as_choice(t["ambient_occlusion"], AMBIENT_OCCLUSION, "render.ambient_occlusion")
+    if occlusion != "none" and method in ("radiosity", "pathtrace"):
+        raise SceneError(
+            f"render.ambient_occlusion: {occlusion!r} weighs the ambient term, and render.method "
+            f"{method!r} has none (it finds the light bouncing between surfaces itself); use "
+            "ambient_occlusion = 'none', or output = 'ambient_occlusion' to see the AO"
+        )
     return {
         "method": method,
         "antialiasing": antialiasing,
+        "ambient_occlusion": occlusion,
         "ao_samples": as_int(t["ao_samples"], "render.ao_samples", 1, 4096),
         "ao_distance": as_number(t["ao_distance"], "render.ao_distance", minimum=0.0, exclusive_minimum=True),
         "samples": samples,

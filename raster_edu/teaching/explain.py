@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.gi import ambient as ao_term
 from raster_edu.raster import clipping
 from raster_edu.raster.clipping import classify
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, triangle_setup, window_coordinates
@@ -41,7 +42,7 @@ from raster_edu.shade.reflection import dot, halfway, reflect
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point, view_vector
 from raster_edu.shade.textures import is_textured, level_of_detail, modulated, pixel_uv, textured_material
 from raster_edu.teaching.explain_format import PixelReport, format_explanation
-from raster_edu.teaching.explain_ray import explain_ray
+from raster_edu.teaching.explain_ray import explain_ray, weigh_ambient
 from raster_edu.teaching.explain_volumes import light_passes_at
 
 OUTPUT_WORDS = {
@@ -134,6 +135,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["kernel_returns"] = OUTPUT_WORDS.get(output, "this light's share, clamped below at 0")
     if output == "color" and scene.render["tone_mapping"] != "none":
         data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (tone mapping follows)"
+    elif output == "color" and ao_term.kernel_output(scene.render) != views.kernel_output(scene.render):
+        data["kernel_returns"] = "ambient + diffuse + specular, clamped below at 0 (then AO weighs ambient)"
     if face < 0:
         data["background"] = scene.image["background"]
         data["color"] = _final(np.zeros(3), -1, scene)
@@ -145,7 +148,8 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
     data["barycentric_used"] = bary
     data["where_shaded"] = WHERE_SHADED[scene.render["shading"]]
     pixel = (visibility, int(visibility.buffer.clipped_tri_id[row, col]), col, height - 1 - row)
-    linear = _shade_pixel(scene, geometry, face, bary, data, pixel)
+    lighting = scene_lighting(scene, geometry)
+    linear = _shade_pixel(scene, geometry, face, bary, data, pixel, lighting)
     if scene.render["shadows"] == "volume" and output != "normals":  # light by light, masked
         linear = light_passes_at(
             scene,
@@ -156,6 +160,9 @@ def explain(scene, x: int, y: int, **overrides) -> Explanation:
             data,
             lambda lighting: _shade_pixel(scene, geometry, face, bary, {}, pixel, lighting),
         )
+    if ao_term.weighs_ambient(scene.render):  # the pixel's own ambient term, as the kernels light it
+        ambient = _shade_pixel(scene, geometry, face, bary, {}, pixel, ao_term.ambient_only(lighting))
+        linear = weigh_ambient(scene, ambient, col, row, linear, data)
     data["color"] = _final(linear, face, scene)
     return Explanation(_plain(data))
 
