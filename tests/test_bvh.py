@@ -4,7 +4,8 @@ boxes that contain it, and traversal finds exactly the hit a test of every trian
 import numpy as np
 import pytest
 
-from raster_edu.raytrace.bvh import build_bvh, traversal_stack, traverse
+from raster_edu.raytrace.bvh import build_bvh, traversal_stack
+from raster_edu.raytrace.traversal import traverse
 from raster_edu.scene.meshes import icosphere, torus_knot
 
 
@@ -107,3 +108,35 @@ def test_bad_geometry_is_refused_before_the_build():
         build_bvh(np.zeros((3, 3)), np.array([[0, 1, 3]]))
     with pytest.raises(ValueError, match="NaN"):
         build_bvh(np.full((3, 3), np.nan), np.array([[0, 1, 2]]))
+
+
+def test_a_shadow_ray_through_a_shared_edge_or_vertex_counts_the_surface_once():
+    # a unit square of four triangles around its centre: the diagonals are shared edges, the
+    # centre a vertex of all four; a ray straight down through a point on a diagonal hits two
+    # triangles there, through the centre all four — each is one crossing of the surface
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0.5, 0.5, 0]], dtype=float)
+    faces = np.array([[0, 1, 4], [1, 2, 4], [2, 3, 4], [3, 0, 4]])
+    bvh = build_bvh(vertices, faces)
+    stack = traversal_stack(bvh)[0]
+    half = np.full(len(faces), 0.5)
+    down = np.array([0.0, 0.0, -1.0])
+    for x, y in [(0.25, 0.25), (0.75, 0.25), (0.5, 0.5), (0.3, 0.6)]:  # edge, edge, vertex, inside
+        o = np.array([x, y, 1.0])
+        face, t, _, _, _ = traverse(*bvh.kernel_args(), o, down, 0.0, np.inf, False, half, stack)
+        assert face >= 0 and t == 1.0
+        assert traverse(*bvh.kernel_args(), o, down, 0.0, np.inf, True, half, stack)[4] == 0.5
+    # two sheets at different heights are two crossings, even through their shared edges
+    two = np.vstack([vertices, vertices + [0.0, 0.0, 0.25]])
+    bvh = build_bvh(two, np.vstack([faces, faces + 5]))
+    stack = traversal_stack(bvh)[0]
+    o = np.array([0.25, 0.25, 1.0])
+    assert traverse(*bvh.kernel_args(), o, down, 0.0, np.inf, True, np.full(8, 0.5), stack)[4] == 0.25
+
+
+def test_of_two_triangles_hit_at_the_same_distance_the_lower_face_wins():
+    vertices = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], dtype=float)
+    for faces in ([[0, 1, 2], [0, 2, 3]], [[0, 2, 3], [0, 1, 2]]):
+        bvh = build_bvh(vertices, np.array(faces))
+        stack = traversal_stack(bvh)[0]
+        o, d = np.array([0.5, 0.5, 1.0]), np.array([0.0, 0.0, -1.0])  # through the shared diagonal
+        assert traverse(*bvh.kernel_args(), o, d, 0.0, np.inf, False, np.zeros(2), stack)[0] == 0

@@ -10,8 +10,8 @@ from __future__ import annotations
 import numpy as np
 
 from raster_edu.core.workers import helper
-from raster_edu.raytrace.bvh import traverse
 from raster_edu.raytrace.optics import hit_plane, hit_sphere
+from raster_edu.raytrace.traversal import traverse
 from raster_edu.raytrace.world import O_TRANSPARENCY
 from raster_edu.shade.reflection import dot, normalize
 from raster_edu.shade.shading import centroid_and_normal, interpolated_point

@@ -54,13 +54,40 @@ G_ADDED = 40  # 3 values: what this ray added to the pixel
 LOG_WIDTH = 43
 
 
+LOW32 = np.uint64(0xFFFFFFFF)
+HALF = np.uint64(32)
+
+
+@helper(inline=True)
+def _add64(a, b):
+    """``(a + b) mod 2**64`` of two uint64, summed in 32-bit halves: no step overflows, so the
+    plain-Python run (``NUMBA_DISABLE_JIT=1``) gives the same bits without numpy's overflow
+    warnings."""
+    low = (a & LOW32) + (b & LOW32)
+    high = ((a >> HALF) + (b >> HALF) + (low >> HALF)) & LOW32
+    return (high << HALF) | (low & LOW32)
+
+
+@helper(inline=True)
+def _mul64(a, b):
+    """``(a · b) mod 2**64`` of two uint64 from 32-bit halves (``a_lo·b_lo`` fits in 64 bits;
+    of the cross terms only their low 32 bits reach the product)."""
+    a_lo, a_hi, b_lo, b_hi = a & LOW32, a >> HALF, b & LOW32, b >> HALF
+    low = a_lo * b_lo
+    cross = ((a_hi * b_lo) & LOW32) + ((a_lo * b_hi) & LOW32) + (low >> HALF)
+    return ((cross & LOW32) << HALF) | (low & LOW32)
+
+
 @helper(inline=True)
 def unit_hash(a, b, c):
     """A number in [0, 1) from three integers (SplitMix64's mixer): the jitter of a sample, the
-    same on every run."""
-    x = np.uint64(a) * np.uint64(0x9E3779B97F4A7C15) + np.uint64(b) * np.uint64(0xBF58476D1CE4E5B9)
-    x = (x + np.uint64(c)) ^ (x >> np.uint64(31))
-    x = x * np.uint64(0x94D049BB133111EB)
+    same on every run (arithmetic modulo 2**64)."""
+    x = _add64(
+        _mul64(np.uint64(a), np.uint64(0x9E3779B97F4A7C15)),
+        _mul64(np.uint64(b), np.uint64(0xBF58476D1CE4E5B9)),
+    )
+    x = _add64(x, np.uint64(c)) ^ (x >> np.uint64(31))
+    x = _mul64(x, np.uint64(0x94D049BB133111EB))
     x = x ^ (x >> np.uint64(29))
     return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
