@@ -60,10 +60,18 @@ def nearest_hit(world, o, d, t_min, t_max, stack):
     """``(face, t, u, v)``: the nearest of the triangles (through the BVH), the spheres and the
     planes along ``o + t d`` in ``(t_min, t_max)``; ``face = −1`` if none (face ids as in
     :mod:`raster_edu.raytrace.world`)."""
-    bounds, first, count, triangles, slots, _, _, faces, _, spheres, planes, _, _, _, clearance, _ = world
+    bounds, first, count, triangles, slots, _, _, _, _, _, _, _, _, _, clearance, _ = world
     face, t, u, v, _ = traverse(
         bounds, first, count, triangles, slots, o, d, t_min, t_max, False, clearance, stack
     )
+    return nearer_shape(world, o, d, t_min, face, t, u, v)
+
+
+@helper
+def nearer_shape(world, o, d, t_min, face, t, u, v):
+    """The triangle hit ``(face, t, u, v)`` (``face = −1``, ``t = t_max``: none), or a sphere or
+    plane along ``o + t d`` nearer than it."""
+    faces, spheres, planes = world[7], world[9], world[10]
     base = faces.shape[0]
     for k in range(spheres.shape[0]):
         hit = hit_sphere(spheres, k, o, d, t_min, t)

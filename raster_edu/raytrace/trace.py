@@ -14,6 +14,7 @@ from raster_edu.core.workers import run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.optics import FRESNEL_EXACT, FRESNEL_SCHLICK
+from raster_edu.raytrace.packets import TILE, packet_scratch
 from raster_edu.raytrace.tracer import LOG_WIDTH, RAY_WIDTH, trace_rows
 from raster_edu.raytrace.world import TracedObject, World, build_world, scene_objects
 from raster_edu.scene.schema import Scene, light_output_index
@@ -21,7 +22,7 @@ from raster_edu.shade import views
 from raster_edu.shade.lighting import OUT_COLOR, OUT_RADIANCE, pack_lights
 from raster_edu.shade.reflection import MODELS
 
-ROW_CHUNK = 4  # image rows per unit of parallel work (a ray costs more than a fragment)
+ROW_CHUNK = TILE  # image rows per unit of parallel work: one row of tiles of primary rays
 SCRATCH_ROW = 16  # doubles per row of the lighting scratch: chunks never share a cache line
 MAX_LOG = 4096  # rays an explained pixel may list
 
@@ -83,6 +84,7 @@ def _run(tracing: Tracing, rows: range, col0: int, columns: int, log: np.ndarray
         np.zeros((chunks, tracing.options[1] + 2, RAY_WIDTH)),
         log,
         np.zeros(1, dtype=np.int64),
+        packet_scratch(chunks),
     )
     args = (camera, tracing.world.kernel_args(), tracing.lighting, tracing.options, out, scratch)
     run_chunks(trace_rows, len(rows), ROW_CHUNK, *args)

@@ -31,7 +31,15 @@ import numpy as np
 
 from raster_edu.core.workers import helper, kernel
 from raster_edu.raytrace.optics import fresnel_weight, mirror, refract
-from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, transmittance, window_depth
+from raster_edu.raytrace.packets import P_D, P_FACE, P_O, P_T, P_T_MAX, P_U, P_V, TILE, set_ray, trace_packet
+from raster_edu.raytrace.rays import (
+    camera_ray,
+    nearer_shape,
+    nearest_hit,
+    surface,
+    transmittance,
+    window_depth,
+)
 from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_REFLECTIVITY, O_TRANSPARENCY
 from raster_edu.shade.lighting import add_light, ambient_term, light_sample, output_of_terms
 from raster_edu.shade.reflection import dot
@@ -41,6 +49,7 @@ R_ORIGIN, R_DIRECTION, R_WEIGHT = 0, 3, 6  # 3 values each
 R_DEPTH, R_MEDIUM, R_PARENT, R_KIND = 9, 10, 11, 12
 RAY_WIDTH = 13
 PRIMARY, REFLECTED, REFRACTED = 0, 1, 2  # R_KIND
+UNKNOWN = -2  # the face of a primary hit not found yet (trace_tree's ``first_hit``)
 
 # Columns of the ray log that explain reads (one row per ray traced, see trace_tree).
 G_PARENT, G_KIND, G_DEPTH, G_SAMPLE = 0, 1, 2, 3
@@ -130,11 +139,13 @@ def _push(rays, top, o, d, w, depth, medium, parent, kind):
 
 
 @helper
-def trace_tree(world, lighting, options, o, d, length, sample, scratch):
+def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hit):
     """The colour one primary ray brings back, and its first hit: ``(rgb, face, t, u, v)``.
 
     ``scratch = (terms, bvh stack, ray stack, log, log count)``; with a log of ≥ 1 rows every
     ray traced is written to it (:data:`LOG_WIDTH` columns, ``G_*``) for explain.
+    ``first_hit``: the primary ray's ``(face, t, u, v)`` if already found (by its tile's
+    packet), face :data:`UNKNOWN` if it is still to be traced.
     """
     terms, stack, rays, log, logged = scratch
     max_depth, fresnel, flat, whitted, background = options[1], options[2], options[3], options[4], options[5]
@@ -160,7 +171,10 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
             log[me, G_SAMPLE] = sample
             for k in range(3):
                 log[me, G_ORIGIN + k], log[me, G_DIRECTION + k], log[me, G_WEIGHT + k] = o[k], d[k], w[k]
-        face, t, u, v = nearest_hit(world, o, d, 0.0, length if depth == 0 else np.inf, stack)
+        if depth == 0 and first_hit[0] != UNKNOWN:
+            face, t, u, v = first_hit
+        else:
+            face, t, u, v = nearest_hit(world, o, d, 0.0, length if depth == 0 else np.inf, stack)
         if depth == 0:
             first = (face, t, u, v)
         if face < 0:
@@ -221,6 +235,20 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch):
     return color, first[0], first[1], first[2], first[3]
 
 
+@helper
+def primary_tile(world, world_from_clip, width, height, row, rows, col, cols, rays, stack):
+    """The rays through the centres of image pixels ``[row, row + rows) × [col, col + cols)``
+    (row 0 = top) into the packet ``rays``, pixel ``p`` of the block (row by row) in column
+    ``p``, and their nearest triangle hits (:func:`raster_edu.raytrace.packets.trace_packet`)."""
+    for p in range(rows * cols):
+        window_row = height - 1 - (row + p // cols)  # window y points up, image row 0 is the top
+        x_ndc = 2.0 * (col + p % cols + 0.5) / width - 1.0
+        y_ndc = 2.0 * (window_row + 0.5) / height - 1.0
+        o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)
+        set_ray(rays, p, o, d, length)
+    trace_packet(world[0], world[1], world[2], world[3], world[4], rays, rows * cols, stack)
+
+
 @kernel
 def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     """Rows ``[start, stop)`` of ``out``: every pixel's colour, window depth, face and barycentrics.
@@ -231,44 +259,58 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     options : ``(k, max_depth, fresnel, flat, whitted, background, chunk, shade)``; without
         ``shade`` only the first hit is found (the depth and face-id views need no more)
     out : ``(color (·, ·, 3), depth, face_id, bary (·, ·, 3))``
-    scratch : per-chunk ``(terms, bvh stacks, ray stacks)``, then ``(log, log count)``
+    scratch : per-chunk ``(terms, bvh stacks, ray stacks)``, then ``(log, log count)``, then
+        per-chunk packets (:func:`raster_edu.raytrace.packets.packet_scratch`)
+
+    The rays through the pixel centres go in tiles of TILE × TILE, one packet each; the
+    jittered rays of ``samples > 1`` one by one.
     """
     clip_from_world, world_from_clip, width, height, row0, col0, columns = camera
     k, chunk, shade = options[0], options[6], options[7]
     color, depth, face_id, bary = out
     slot = start // chunk
     own = (scratch[0][slot], scratch[1][slot], scratch[2][slot], scratch[3], scratch[4])
-    cell = 1.0 / k
-    for i in range(start, stop):
-        row = row0 + i
-        window_row = height - 1 - row  # window y points up, image row 0 is the top
-        for col in range(col0, col0 + columns):
-            r, g, b = 0.0, 0.0, 0.0
-            for sample in range(k * k if shade else 0):
-                jx, jy = 0.5, 0.5
-                if k > 1:
-                    pixel = row * width + col
-                    jx = (sample % k + unit_hash(pixel, sample, 0)) * cell
-                    jy = (sample // k + unit_hash(pixel, sample, 1)) * cell
-                x_ndc = 2.0 * (col + jx) / width - 1.0
-                y_ndc = 2.0 * (window_row + jy) / height - 1.0
-                o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)
-                rgb, face, t, u, v = trace_tree(world, lighting, options, o, d, length, sample, own)
-                r, g, b = r + rgb[0], g + rgb[1], b + rgb[2]
-            if k > 1 or not shade:  # the buffers come from the ray through the pixel centre
-                x_ndc = 2.0 * (col + 0.5) / width - 1.0
-                y_ndc = 2.0 * (window_row + 0.5) / height - 1.0
-                o, d, length = camera_ray(world_from_clip, x_ndc, y_ndc)
-                face, t, u, v = nearest_hit(world, o, d, 0.0, length, own[1])
-            j = col - col0
-            scale = 1.0 / (k * k)
-            color[i, j, 0], color[i, j, 1], color[i, j, 2] = r * scale, g * scale, b * scale
-            face_id[i, j] = face
-            if face < 0:
-                depth[i, j] = 1.0
-                bary[i, j, 0], bary[i, j, 1], bary[i, j, 2] = 0.0, 0.0, 0.0
-            else:
-                depth[i, j] = window_depth(
-                    clip_from_world, (o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2])
+    rays = scratch[5][slot]
+    cell, scale = 1.0 / k, 1.0 / (k * k)
+    for tile_row in range(start, stop, TILE):
+        rows = min(TILE, stop - tile_row)
+        for tile_col in range(col0, col0 + columns, TILE):
+            cols = min(TILE, col0 + columns - tile_col)
+            primary_tile(
+                world, world_from_clip, width, height, row0 + tile_row, rows, tile_col, cols, rays, own[1]
+            )
+            for p in range(rows * cols):
+                i, col = tile_row + p // cols, tile_col + p % cols
+                o = (rays[P_O, p], rays[P_O + 1, p], rays[P_O + 2, p])
+                d = (rays[P_D, p], rays[P_D + 1, p], rays[P_D + 2, p])
+                length = rays[P_T_MAX, p]
+                first_hit = nearer_shape(
+                    world, o, d, 0.0, int(rays[P_FACE, p]), rays[P_T, p], rays[P_U, p], rays[P_V, p]
                 )
-                bary[i, j, 0], bary[i, j, 1], bary[i, j, 2] = 1.0 - u - v, u, v
+                r, g, b = 0.0, 0.0, 0.0
+                for sample in range(k * k if shade else 0):
+                    if k == 1:  # the pixel centre, whose first hit the packet found
+                        rgb = trace_tree(world, lighting, options, o, d, length, sample, own, first_hit)[0]
+                    else:
+                        pixel = (row0 + i) * width + col
+                        jx = (sample % k + unit_hash(pixel, sample, 0)) * cell
+                        jy = (sample // k + unit_hash(pixel, sample, 1)) * cell
+                        x_ndc = 2.0 * (col + jx) / width - 1.0
+                        y_ndc = 2.0 * (height - 1 - (row0 + i) + jy) / height - 1.0
+                        o_s, d_s, length_s = camera_ray(world_from_clip, x_ndc, y_ndc)
+                        unknown = (UNKNOWN, length_s, 0.0, 0.0)
+                        rgb = trace_tree(world, lighting, options, o_s, d_s, length_s, sample, own, unknown)[
+                            0
+                        ]
+                    r, g, b = r + rgb[0], g + rgb[1], b + rgb[2]
+                face, t, u, v = first_hit  # the buffers come from the ray through the pixel centre
+                j = col - col0
+                color[i, j, 0], color[i, j, 1], color[i, j, 2] = r * scale, g * scale, b * scale
+                face_id[i, j] = face
+                if face < 0:
+                    depth[i, j] = 1.0
+                    bary[i, j, 0], bary[i, j, 1], bary[i, j, 2] = 0.0, 0.0, 0.0
+                else:
+                    hit = (o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2])
+                    depth[i, j] = window_depth(clip_from_world, hit)
+                    bary[i, j, 0], bary[i, j, 1], bary[i, j, 2] = 1.0 - u - v, u, v
