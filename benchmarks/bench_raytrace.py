@@ -15,8 +15,9 @@ seen from 3 units away at 1024² (one ray per pixel centre, 1 048 576 rays).
   on the same rays (origins and directions made beforehand, not timed), which returns the
   hit points and the face ids; its scene was built once beforehand too.
 
-Both are timed alternately (median of ``--repeats`` after one warm-up each) so that they see the
-same machine load; ratio = Embree ms / raster_edu ms (above 1: raster_edu is faster). Both give
+Both are timed alternately (``--repeats`` pairs after one warm-up each) so that they see the
+same machine load; ratio = Embree ms / raster_edu ms (above 1: raster_edu is faster), of the
+medians, of the minima, and each pair's own (min and median printed). Both give
 the same faces on nearly every pixel (printed). The CPU time per ray (all threads summed) is
 printed too: on a shared, loaded machine it says more about the work each does than the wall
 clock, which depends on how many cores each gets.
@@ -98,9 +99,14 @@ def time_pair(size: int, repeats: int) -> dict:
         "rays": rays,
         "raster_edu_ms": ms_ours,
         "embree_ms": ms_theirs,
+        "raster_edu_min_ms": 1e3 * min(ours),
+        "embree_min_ms": 1e3 * min(theirs),
         "raster_edu_mrays_s": rays / ms_ours / 1e3,
         "embree_mrays_s": rays / ms_theirs / 1e3,
         "ratio": ms_theirs / ms_ours,
+        "ratio_of_minima": min(theirs) / min(ours),
+        # each pair's own ratio (the two timed back to back see about the same load)
+        "pair_ratios": sorted(b / a for a, b in zip(ours, theirs)),
         "same_face": float(np.mean(ours_faces == theirs_faces)),
         # CPU seconds per million rays, all threads summed: the work done, less blurred by load
         "raster_edu_cpu_s_per_mray": float(np.median(ours_cpu)) / rays * 1e6,
@@ -160,13 +166,17 @@ def main() -> None:
     repeats = args.repeats or (3 if args.quick else 7)
     print(f"load average before: {os.getloadavg()[0]:.2f}")
     pair = time_pair(args.size, repeats)
+    print(f"load average after the throughput runs: {os.getloadavg()[0]:.2f}")
     print(
         f"primary rays, first hit, {args.size}² on 327,680 triangles ({pair['rays']:,} rays):\n"
         f"  raster_edu {pair['raster_edu_ms']:8.1f} ms  {pair['raster_edu_mrays_s']:5.2f} Mrays/s\n"
         f"  Embree     {pair['embree_ms']:8.1f} ms  {pair['embree_mrays_s']:5.2f} Mrays/s"
         " (trimesh + embreex)\n"
-        f"  ratio {pair['ratio']:.2f}x (target >= 1.5x); "
+        f"  ratio {pair['ratio']:.2f}x of the medians, {pair['ratio_of_minima']:.2f}x of the minima "
+        f"(target >= 1.5x); per pair min {pair['pair_ratios'][0]:.2f}x, "
+        f"median {float(np.median(pair['pair_ratios'])):.2f}x; "
         f"same face on {100 * pair['same_face']:.3f} % of pixels\n"
+        f"  minima: raster_edu {pair['raster_edu_min_ms']:.1f} ms, Embree {pair['embree_min_ms']:.1f} ms\n"
         f"  CPU time per million rays (all threads): raster_edu {pair['raster_edu_cpu_s_per_mray']:.2f} s, "
         f"Embree {pair['embree_cpu_s_per_mray']:.2f} s"
     )

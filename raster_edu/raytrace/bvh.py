@@ -97,7 +97,10 @@ def build_bvh(vertices: np.ndarray, faces: np.ndarray) -> Bvh:
         raise ValueError(f"bvh: face indices must lie in [0, {len(vertices)})")
     if not np.all(np.isfinite(vertices)):
         raise ValueError("bvh: vertices contain NaN or infinite coordinates")
-    key = hashlib.blake2b(vertices.tobytes() + faces.tobytes(), digest_size=16).digest()
+    digest = hashlib.blake2b(digest_size=16)
+    digest.update(vertices)  # the arrays' own buffers: no copy of their bytes
+    digest.update(faces)
+    key = digest.digest() + bytes(str(vertices.shape), "ascii")
     if key not in _CACHE:
         if len(_CACHE) >= 4:
             _CACHE.pop(next(iter(_CACHE)))
