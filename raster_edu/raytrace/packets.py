@@ -15,8 +15,11 @@ and the nearest hit is the smallest ``(t, face)``, whatever order the leaves com
 packet only opens more nodes than one ray needs (its rays' union); for primary rays on a
 detailed mesh that costs far less than it saves.
 
-On the benchmark icosphere (327 680 triangles, 1024²) a ray alone opens 21 inner nodes on
-average; an 8×8 packet opens a few dozen for all 64 rays together.
+On the benchmark icosphere (327 680 triangles, 1024²) a ray alone opens 21 inner nodes and
+1.5 leaves on average (64 rays: some 1,400 node visits); an 8×8 packet makes 75 box passes and
+17 triangle passes for all its rays together, 19 of its 64 rays entering an opened box on
+average. Tried and dropped: shrinking each pass to the range of rays that entered the parent
+(slower: the loop loses its fixed start), 4×4 and 16×16 tiles (both slower than 8×8).
 """
 
 from __future__ import annotations
