@@ -87,7 +87,7 @@ def _mul64(a, b):
     return ((cross & LOW32) << HALF) | (low & LOW32)
 
 
-@helper(inline=True)
+@helper  # a call, not pasted into each caller: its 32-bit halves are long to compile
 def unit_hash(a, b, c):
     """A number in [0, 1) from three integers (SplitMix64's mixer): the jitter of a sample, the
     same on every run (arithmetic modulo 2**64)."""
