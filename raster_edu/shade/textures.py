@@ -167,7 +167,7 @@ def fetch(table, level, i, j, wrap):
     return table.texels[k, 0], table.texels[k, 1], table.texels[k, 2]
 
 
-@helper(inline=True)
+@helper
 def nearest(table, level, u, v, wrap):
     """``GL_NEAREST`` in ``level``: the texel whose square holds ``(u, v)``."""
     width, height = table.levels[level, 1], table.levels[level, 2]
@@ -176,7 +176,7 @@ def nearest(table, level, u, v, wrap):
     return fetch(table, level, i, j, wrap)
 
 
-@helper(inline=True)
+@helper
 def bilinear(table, level, u, v, wrap):
     """``GL_LINEAR`` in ``level``: the four texels around ``(u, v)`` weighted by nearness."""
     x = _bounded(u, wrap) * table.levels[level, 1] - 0.5
@@ -244,13 +244,21 @@ def corner_blend(uvs, f, w):
 
 
 @helper
+def _uv_at(visibility, uvs, t, f, col, window_row):
+    """``(u, v)`` of triangle ``t`` (source face ``f``) at the centre of pixel ``col``,
+    ``window_row``, which need not show it (a quad partner). One compiled function for both
+    partners: the weights' code pasted twice more into the pixel's lookup doubled its compile."""
+    tri, window, perspective = visibility.triangles, visibility.window, visibility.perspective
+    return corner_blend(uvs, f, source_weights(tri, window, perspective, t, col, window_row))
+
+
+@helper
 def pixel_uv(visibility, uvs, t, f, col, window_row, w):
     """``(u, v, ∂u/∂x, ∂v/∂x, ∂u/∂y, ∂v/∂y)`` at pixel ``col``, ``window_row`` of triangle ``t``
     (source face ``f``, weights ``w`` there), the derivatives across the pixel's 2×2 quad."""
     u, v = corner_blend(uvs, f, w)
-    tri, window, perspective = visibility.triangles, visibility.window, visibility.perspective
-    ux, vx = corner_blend(uvs, f, source_weights(tri, window, perspective, t, col ^ 1, window_row))
-    uy, vy = corner_blend(uvs, f, source_weights(tri, window, perspective, t, col, window_row ^ 1))
+    ux, vx = _uv_at(visibility, uvs, t, f, col ^ 1, window_row)
+    uy, vy = _uv_at(visibility, uvs, t, f, col, window_row ^ 1)
     sx = 1.0 if col % 2 == 0 else -1.0  # right minus left, whichever of the pair this pixel is
     sy = 1.0 if window_row % 2 == 0 else -1.0
     return u, v, sx * (ux - u), sx * (vx - v), sy * (uy - u), sy * (vy - v)
