@@ -1,6 +1,6 @@
 """One line on stderr when Numba starts compiling, wherever the renderer runs.
 
-The first render of a source version compiles the kernels for about ten seconds (they are then
+The first render of a source version compiles the kernels for about half a minute (they are then
 cached, :mod:`raster_edu.core.jit_cache`). Without a word, a notebook's first cell or a script
 looks hung; the command line, a script and Jupyter all get this notice, once per process. Numba
 reports no compile when it loads a kernel from its cache, so a warm start stays silent.
@@ -12,7 +12,7 @@ import sys
 
 from numba.core import event
 
-MESSAGE = "raster_edu: compiling the kernels (about 10 s the first time; they are cached)"
+MESSAGE = "raster_edu: compiling the kernels (about 30 s the first time; they are cached)"
 
 
 class CompileNotice(event.Listener):
