@@ -112,7 +112,7 @@ def test_ior_and_metallic():
     metal = load_scene(
         {"material": {"metallic": 1.0, "color": [0.9, 0.6, 0.2]}, "render": {"model": "cook-torrance"}}
     )
-    lit = scene_lighting(metal).material
+    lit = scene_lighting(metal).materials.packed[0]  # the one object's packed material
     assert lit[M_KD] == 0.0  # a metal has no diffuse term
     np.testing.assert_allclose(lit[M_SPECULAR : M_SPECULAR + 3], [0.9, 0.6, 0.2])  # S = C
     assert r.material_params("cook-torrance", metal.material)[r.P_F0] == 1.0
