@@ -24,7 +24,7 @@ from tqdm.auto import tqdm
 
 from raster_edu.gi.patches import Patches
 from raster_edu.raster.rasterize import visible_surfaces
-from raster_edu.scene.transforms import look_at, perspective
+from raster_edu.scene.transforms import perspective, view_from_axes
 
 
 def delta_form_factors(resolution: int) -> tuple[np.ndarray, np.ndarray]:
@@ -59,8 +59,11 @@ def hemicube_views(patches: Patches, i: int, resolution: int, near: float, far: 
     projection = perspective(90.0, 1.0, near, far)
     points = np.hstack([patches.vertices, np.ones((len(patches.vertices), 1))])
     views = []
-    for forward, up in ((normal, b), (t, normal), (-t, normal), (b, normal), (-b, normal)):
-        clip = points @ (projection @ look_at(centre, centre + forward, up)).T
+    # Each face's (forward, side): look_at(centre, centre + forward, up) for the ups of the
+    # docstring, whose side is forward × up; the frame is orthonormal already, so look_at's
+    # checks (a millisecond per face, more than drawing it) are skipped.
+    for forward, side in ((normal, -t), (t, -b), (-t, b), (b, t), (-b, -t)):
+        clip = points @ (projection @ view_from_axes(centre, forward, side)).T
         views.append(visible_surfaces(clip, patches.faces, resolution, resolution).buffer.face_id)
     return views
 

@@ -44,7 +44,14 @@ def look_at(eye, target, up) -> np.ndarray:
     side = np.cross(forward, up)
     if np.linalg.norm(side) < 1e-12 * max(1.0, float(np.linalg.norm(up))):
         raise SceneError("camera.up: must not be parallel to the viewing direction")
-    side = _unit(side, "camera.up")
+    return view_from_axes(eye, forward, _unit(side, "camera.up"))
+
+
+def view_from_axes(eye: np.ndarray, forward: np.ndarray, side: np.ndarray) -> np.ndarray:
+    """World → view matrix of a camera at ``eye`` with unit, perpendicular ``forward`` and
+    ``side`` (its x axis): the rotation's rows are ``side, side × forward, −forward``.
+    :func:`look_at` checks its arguments and finds ``side`` first; callers that hold an
+    orthonormal frame already (the hemicube's five faces) come here directly."""
     true_up = np.cross(side, forward)
     view = np.eye(4)
     view[0, :3], view[1, :3], view[2, :3] = side, true_up, -forward
