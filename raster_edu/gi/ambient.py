@@ -47,10 +47,8 @@ from raster_edu.shade.lighting import (
     OUT_COLOR,
     OUT_RADIANCE,
     pack_lights,
-    pack_material,
+    pack_materials,
 )
-from raster_edu.shade.microfacet import metallic_material
-from raster_edu.shade.reflection import material_params
 from raster_edu.shade.shading import shade_fragments
 
 
@@ -101,10 +99,9 @@ def traced_ambient(scene: Scene, face_id: np.ndarray) -> np.ndarray:
     the tracer's face ids (:func:`raster_edu.raytrace.trace.trace_scene`)."""
     ambient, _ = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
     whitted = views.kernel_output(scene.render) in (OUT_COLOR, OUT_RADIANCE)
+    materials = scene.object_materials()
     rows = []
-    for material, model in scene.object_materials():
-        lit = metallic_material(material)
-        packed = pack_material(lit, material_params(model, lit))
+    for (material, _), packed in zip(materials, pack_materials(materials).packed):
         keep = 1.0 - material.get("reflectivity", 0.0) - material.get("transparency", 0.0) if whitted else 1.0
         rows.append(keep * packed[M_KA] * ambient * packed[M_COLOR : M_COLOR + 3])
     rows.append(np.zeros(3))  # the row of "no hit"

@@ -18,9 +18,8 @@ from raster_edu.raytrace.bvh import Bvh, build_bvh
 from raster_edu.scene.schema import Scene
 from raster_edu.scene.shapes import plane_axes
 from raster_edu.scene.transforms import normal_matrix, transform_normals, transform_points
-from raster_edu.shade.lighting import pack_material
-from raster_edu.shade.microfacet import f0_from_ior, ior_from_f0, metallic_material
-from raster_edu.shade.reflection import MODELS, material_params
+from raster_edu.shade.lighting import pack_materials
+from raster_edu.shade.microfacet import f0_from_ior, ior_from_f0
 
 # Columns of a row of World.optics.
 O_REFLECTIVITY, O_TRANSPARENCY, O_IOR, O_F0, O_ABSORPTION = 0, 1, 2, 3, 4  # absorption: 3 values
@@ -170,15 +169,12 @@ def build_world(objects: list[TracedObject], model: str) -> World:
     """Pack ``objects`` (their materials for their own reflection model, or ``model``) for the
     kernels; the BVH over all mesh triangles is built once per geometry
     (:func:`raster_edu.raytrace.bvh.build_bvh`)."""
-    materials, optics, material_model = [], [], []
+    materials, optics = [], []  # (material, model name) pairs, packed at the end
     meshes, spheres, planes, sphere_material, plane_material = [], [], [], [], []
     for obj in objects:
         first = len(materials)
         for material in obj.materials:
-            lit = metallic_material(material)
-            own = obj.model or model
-            materials.append(pack_material(lit, material_params(own, lit)))
-            material_model.append(MODELS[own])
+            materials.append((material, obj.model or model))
             optics.append(optics_row(material))
         if obj.kind == "mesh":
             own = np.zeros(len(obj.faces), dtype=np.int32) if obj.face_material is None else obj.face_material
@@ -196,6 +192,7 @@ def build_world(objects: list[TracedObject], model: str) -> World:
         [np.abs(vertices).ravel()] + [np.abs(s[:3]) + s[3] for s in spheres] + [np.abs(p[:3]) for p in planes]
     )
     extent = max(1.0, float(np.max(np.concatenate(sizes))))
+    table = pack_materials(materials)
     return World(
         build_bvh(vertices, faces),
         vertices,
@@ -205,12 +202,12 @@ def build_world(objects: list[TracedObject], model: str) -> World:
         np.array(spheres, dtype=float).reshape(-1, 4),
         np.array(planes, dtype=float).reshape(-1, 13),
         np.array(sphere_material + plane_material, dtype=np.int32),
-        np.array(materials),
+        table.packed,
         optics,
         optics[face_material, O_TRANSPARENCY] if len(faces) else np.zeros(0),
         # float32 triangles are off by ~1e-7 of the coordinates' size: start well clear of that
         1e-5 * extent,
-        np.array(material_model, dtype=np.int64),
+        table.model,
     )
 
 
