@@ -180,13 +180,24 @@ def test_msaa_shades_a_pixel_inside_one_triangle_once_at_its_centre():
 
 def test_pixel_record_is_the_fragment_of_most_samples():
     clip, faces = rectangle(2.0, 10.3, 2.0, 12.3)
-    _, fragments = visible_samples(clip, faces, W, H, samples=4)
+    samples, fragments = visible_samples(clip, faces, W, H, samples=4)
     row = H - 1 - 12
     assert fragments.pixel.face_id[row + 1, 10] == -1  # one sample of four: background wins
     assert fragments.uncovered[row + 1, 10] == 3
     assert fragments.pixel.face_id[row + 1, 9] >= 0
     assert fragments.layers == 2  # the two triangles meet on the diagonal
-    assert np.all(fragments.count.sum(axis=0) + fragments.uncovered == 4)
+    # Every sample is counted once: by the pixel's main fragment, one of its others, or the
+    # background; the others are listed only where a pixel has two triangles.
+    counted = fragments.count + fragments.uncovered
+    cols, window_rows = fragments.extra.pixel.T
+    np.add.at(counted, (H - 1 - window_rows, cols), fragments.extra.count)
+    assert np.all(counted == 4)
+    ids = samples.clipped_tri_id
+    distinct = sum((ids == t).any(axis=0) for t in range(len(faces)))
+    np.testing.assert_array_equal(fragments.per_pixel(), distinct)
+    main = fragments.pixel.clipped_tri_id
+    assert 0 < len(fragments.extra.count) == distinct.sum() - np.count_nonzero(main >= 0)
+    assert np.all(fragments.extra.clipped_tri_id != main[H - 1 - window_rows, cols])
 
 
 def test_scene_keys_and_their_errors():

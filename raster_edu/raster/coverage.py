@@ -21,10 +21,10 @@ import numpy as np
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.edges import (
+    FIXED_LIMIT,
     HALF,
     SUBPIXEL,
     WindowVertices,
-    bounding_box,
     ceil_div,
     edge_bias,
     edge_value,
@@ -75,18 +75,24 @@ class SampleBuffer(NamedTuple):
 
 
 @helper(inline=True)
-def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, window_row, col, height, depth, clipped_tri_id):
+def depth_test(t, inside, w0, w1, w2, area2, z0, z1, z2, s, window_row, col, height, depth, clipped_tri_id):
     """Window depth is affine in screen space; keep the fragment at sample ``s`` (a plane of the
-    ``(S, H, W)`` buffers) if it is nearer (LESS) and not beyond the far plane.
+    ``(S, H, W)`` buffers) if it is ``inside`` the triangle (the edge tests passed), nearer (LESS)
+    and not beyond the far plane.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
-    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
+    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores.
+
+    The outcome selects what is written back instead of branching around the write: at the
+    edges of small triangles it is a coin toss, and a mispredicted branch costs more than
+    storing the old values again."""
     z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
     image_row = height - 1 - window_row
-    if z < depth[s, image_row, col] and z <= 1.0:
-        depth[s, image_row, col] = z
-        clipped_tri_id[s, image_row, col] = t
+    nearest = depth[s, image_row, col]
+    keep = inside & (z < nearest) & (z <= 1.0)
+    depth[s, image_row, col] = z if keep else nearest
+    clipped_tri_id[s, image_row, col] = t if keep else clipped_tri_id[s, image_row, col]
 
 
 @helper
@@ -106,51 +112,105 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
     """Rasterize the listed triangles into the window rows of one band, in list order, at every
     sample of ``offsets`` (``out`` is a :class:`SampleBuffer` with one plane per sample).
 
-    Sample ``s`` sits ``offsets[s]`` (fixed point, y up) from each pixel centre. Testing the
-    edge functions there is testing the pixel centres against the triangle moved by
-    ``−offsets[s]``: the same integer arithmetic, so the top-left rule decides every sample that
-    lies exactly on an edge, and a shared edge stays watertight at every sample. (The standard
-    patterns are multiples of 1/16 pixel, so the move is exact in 1/256-pixel fixed point.)"""
+    Sample ``s`` sits ``offsets[s]`` (fixed point, y up) from each pixel centre, so an edge
+    function there is its value at the centre plus a constant of the edge and the sample:
+    ``E(p + d) = E(p) + (b − a) × d``. One setup per triangle (its box from triangle setup, which
+    reaches every sample), one walk over its pixels, and at each pixel the samples tested with
+    the same exact integers as a centre: the top-left rule decides every sample that lies exactly
+    on an edge, and a shared edge stays watertight at every sample. (The standard patterns are
+    multiples of 1/16 pixel, so the offsets are exact in 1/256-pixel fixed point.) A pixel none
+    of whose samples can pass an edge (its value there plus the edge's largest constant is
+    negative) is skipped at once. The order in which one sample meets the triangles is the list
+    order, whatever the loops' nesting, so the depth test keeps the same fragment."""
     band_row_lo = band * BAND
-    band_row_hi = min(band_row_lo + BAND, height) - 1
+    band_row_hi = band_row_lo + BAND - 1
+    band_row_hi = band_row_hi if band_row_hi < height else height - 1
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
+    count = offsets.shape[0]
     for t in tris:
         a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
         x0, y0, x1, y1, x2, y2 = x[a], y[a], x[b], y[b], x[c], y[c]
         z0, z1, z2 = z[a], z[b], z[c]
         area2 = triangles.area2[t]
-        # w_k is the edge opposite corner k; stepping one pixel right adds step_k. Neither the
-        # bias nor the steps change when the triangle moves.
+        # w_k is the edge opposite corner k: from (xa, ya) along (ex_k, ey_k). Stepping one pixel
+        # right adds step_k, one row up adds rise_k; sample s adds ex_k·dy − ey_k·dx.
         bias0 = edge_bias(x1, y1, x2, y2)
         bias1 = edge_bias(x2, y2, x0, y0)
         bias2 = edge_bias(x0, y0, x1, y1)
-        step0 = -(y2 - y1) * SUBPIXEL
-        step1 = -(y0 - y2) * SUBPIXEL
-        step2 = -(y1 - y0) * SUBPIXEL
-        for s in range(len(offsets)):
+        ex0, ey0, ex1, ey1, ex2, ey2 = x2 - x1, y2 - y1, x0 - x2, y0 - y2, x1 - x0, y1 - y0
+        step0, step1, step2 = -ey0 * SUBPIXEL, -ey1 * SUBPIXEL, -ey2 * SUBPIXEL
+        # The largest constant of each edge over the samples: a pixel whose centre value plus it
+        # fails the test has no sample on the inner side of that edge.
+        far0 = far1 = far2 = -FIXED_LIMIT * FIXED_LIMIT
+        for s in range(count):
             dx, dy = offsets[s, 0], offsets[s, 1]
-            i0, i1, j0, j1 = bounding_box(
-                x0 - dx, y0 - dy, x1 - dx, y1 - dy, x2 - dx, y2 - dy, width, band_row_lo, band_row_hi, 0
-            )
-            for j in range(j0, j1 + 1):
-                px, py = HALF + dx, j * SUBPIXEL + HALF + dy  # the sample of column 0
-                e0 = edge_value(x1, y1, x2, y2, px, py)
-                e1 = edge_value(x2, y2, x0, y0, px, py)
-                e2 = edge_value(x0, y0, x1, y1, px, py)
-                lo, hi = i0, i1
-                if scanline:
-                    # The span is where all three edge tests pass along this row: no test per pixel.
-                    lo, hi = _span(e0 + bias0, step0, lo, hi)
-                    lo, hi = _span(e1 + bias1, step1, lo, hi)
-                    lo, hi = _span(e2 + bias2, step2, lo, hi)
-                for i in range(lo, hi + 1):
-                    w0 = e0 + step0 * i
-                    w1 = e1 + step1 * i
-                    w2 = e2 + step2 * i
-                    if scanline or (w0 + bias0 >= 0 and w1 + bias1 >= 0 and w2 + bias2 >= 0):
+            d0, d1, d2 = ex0 * dy - ey0 * dx, ex1 * dy - ey1 * dx, ex2 * dy - ey2 * dx
+            far0 = d0 if d0 > far0 else far0
+            far1 = d1 if d1 > far1 else far1
+            far2 = d2 if d2 > far2 else far2
+        i0, i1 = triangles.box[t, 0], triangles.box[t, 1]
+        j0 = triangles.box[t, 2] if triangles.box[t, 2] > band_row_lo else band_row_lo
+        j1 = triangles.box[t, 3] if triangles.box[t, 3] < band_row_hi else band_row_hi
+        for j in range(j0, j1 + 1):
+            px, py = HALF, j * SUBPIXEL + HALF  # the centre of column 0
+            e0 = edge_value(x1, y1, x2, y2, px, py)
+            e1 = edge_value(x2, y2, x0, y0, px, py)
+            e2 = edge_value(x0, y0, x1, y1, px, py)
+            if scanline:
+                # Each sample's span is where all three edge tests pass along its row: no test
+                # per pixel.
+                for s in range(count):
+                    dx, dy = offsets[s, 0], offsets[s, 1]
+                    s0, s1, s2 = e0 + ex0 * dy - ey0 * dx, e1 + ex1 * dy - ey1 * dx, e2 + ex2 * dy - ey2 * dx
+                    lo, hi = _span(s0 + bias0, step0, i0, i1)
+                    lo, hi = _span(s1 + bias1, step1, lo, hi)
+                    lo, hi = _span(s2 + bias2, step2, lo, hi)
+                    for i in range(lo, hi + 1):
+                        w0, w1, w2 = s0 + step0 * i, s1 + step1 * i, s2 + step2 * i
                         depth_test(
-                            t, w0, w1, w2, area2, z0, z1, z2, s, j, i, height, out.depth, out.clipped_tri_id
+                            t,
+                            True,
+                            w0,
+                            w1,
+                            w2,
+                            area2,
+                            z0,
+                            z1,
+                            z2,
+                            s,
+                            j,
+                            i,
+                            height,
+                            out.depth,
+                            out.clipped_tri_id,
                         )
+                continue
+            for i in range(i0, i1 + 1):
+                w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
+                if ((w0 + far0 + bias0) | (w1 + far1 + bias1) | (w2 + far2 + bias2)) < 0:
+                    continue
+                for s in range(count):
+                    dx, dy = offsets[s, 0], offsets[s, 1]
+                    s0, s1, s2 = w0 + ex0 * dy - ey0 * dx, w1 + ex1 * dy - ey1 * dx, w2 + ex2 * dy - ey2 * dx
+                    # All three tests in one: the OR of the biased values is negative if any is.
+                    inside = ((s0 + bias0) | (s1 + bias1) | (s2 + bias2)) >= 0
+                    depth_test(
+                        t,
+                        inside,
+                        s0,
+                        s1,
+                        s2,
+                        area2,
+                        z0,
+                        z1,
+                        z2,
+                        s,
+                        j,
+                        i,
+                        height,
+                        out.depth,
+                        out.clipped_tri_id,
+                    )
 
 
 @helper

@@ -35,6 +35,7 @@ __all__ = [
     "Visibility",
     "check_clip_input",
     "classify",
+    "pixel_position",
     "rasterize",
     "resolve",
     "resolve_rows",
@@ -46,6 +47,7 @@ __all__ = [
 ROW_CHUNK = 32  # image rows per unit of parallel work (each call of a kernel costs ~20 µs)
 # The largest clip coordinate accepted: float32's range, the precision of a GPU vertex stage.
 MAX_CLIP = float(np.finfo(np.float32).max)
+IMAGE_PIXELS = np.zeros((0, 0, 2), dtype=np.int32)  # Visibility.pixels of an image: its own
 
 
 class Fragments(NamedTuple):
@@ -69,12 +71,27 @@ class Visibility(NamedTuple):
     triangles : :class:`raster_edu.raster.setup.Triangles`
     window : :class:`raster_edu.raster.edges.WindowVertices`
     perspective : True for perspective-correct weights, False for affine ones
+    pixels : (R, C, 2) int32 where the buffer is a list of fragments laid out in rows (MSAA's
+        extra fragments, :mod:`raster_edu.shade.antialiasing`): the pixel ``(column, window
+        row)`` of each entry; empty (the default) for an image, whose entries are its pixels
+        (:func:`pixel_position`)
     """
 
     buffer: VisibilityBuffer
     triangles: Triangles
     window: WindowVertices
     perspective: bool
+    pixels: np.ndarray = IMAGE_PIXELS
+
+
+@helper(inline=True)
+def pixel_position(visibility, row, col):
+    """``(column, window row)`` of the pixel that entry ``row``, ``col`` of ``visibility``'s buffer
+    shows: of an image, that pixel (window rows count up from the bottom); of a list of
+    fragments, the pixel the list names."""
+    if visibility.pixels.shape[0] == 0:
+        return col, visibility.buffer.clipped_tri_id.shape[0] - 1 - row
+    return np.int64(visibility.pixels[row, col, 0]), np.int64(visibility.pixels[row, col, 1])
 
 
 @helper(inline=True)

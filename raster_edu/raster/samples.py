@@ -14,7 +14,8 @@ that a near-horizontal or near-vertical edge meets every sample at a different o
   edges are smooth for about the cost of the coverage test. :func:`sort_pixel` finds the
   distinct triangles of each pixel (its *fragments*) from the per-sample visibility buffer
   (:class:`raster_edu.raster.coverage.SampleBuffer`), band by band as coverage fills it
-  (:func:`sample_fragments`).
+  (:func:`sample_fragments`): each pixel's main fragment (the one of most samples) in
+  image-sized arrays, the others, which only edge pixels have, in a compact list.
 """
 
 from __future__ import annotations
@@ -73,80 +74,128 @@ def _pattern(count: int) -> tuple:
     return PATTERNS[count]
 
 
-class PixelFragments(NamedTuple):
-    """The distinct triangles seen by the samples of each pixel, in the order of their first
-    sample (row 0 = top). Fragment ``k`` of every pixel forms one image-sized layer; a pixel has
-    as many fragments as distinct triangles among its samples (``layers`` at most).
+class FragmentList(NamedTuple):
+    """Fragments one entry each, in the order :func:`sample_fragments` sorted their pixels.
 
-    clipped_tri_id : (S, H, W) int32 fragment k's triangle, or −1 (the pixel has fewer)
-    face_id : (S, H, W) int32 its source face, or −1
-    depth : (S, H, W) float64 its depth at its first sample
-    count : (S, H, W) int32 how many of the pixel's samples it covers (0 where −1)
-    uncovered : (H, W) int32 how many samples show the background
-    pixel : :class:`raster_edu.raster.coverage.VisibilityBuffer` what the frame's ``face_id`` and
-        ``depth`` report: the fragment that covers the most samples (of two, the one whose first
-        sample comes first in the pattern), or the background where more samples show it than
-        any one triangle (its depth: the clear value); with one sample, that sample
-    layers : int the most fragments any pixel has
+    clipped_tri_id : (n,) int32 the fragment's triangle in :class:`raster_edu.raster.setup.Triangles`
+    face_id : (n,) int32 its source face
+    depth : (n,) float64 its depth at its first sample
+    count : (n,) int32 how many of its pixel's samples it covers
+    pixel : (n, 2) int32 its pixel: ``(column, window row)`` (window rows count up from the bottom)
     """
 
     clipped_tri_id: np.ndarray
     face_id: np.ndarray
     depth: np.ndarray
     count: np.ndarray
-    uncovered: np.ndarray
+    pixel: np.ndarray
+
+
+class PixelFragments(NamedTuple):
+    """The distinct triangles seen by the samples of each pixel (its *fragments*): the main one of
+    every pixel in image-sized arrays, the others, which only pixels on an edge have, in a
+    compact list.
+
+    pixel : :class:`raster_edu.raster.coverage.VisibilityBuffer` each pixel's main fragment, what
+        the frame's ``face_id`` and ``depth`` report: the fragment that covers the most samples
+        (of two, the one whose first sample comes first in the pattern; its depth at that
+        sample), or the background where more samples show it than any one triangle (its depth:
+        the clear value); with one sample, that sample
+    count : (H, W) int32 how many samples the main fragment covers (0 where it is the background)
+    uncovered : (H, W) int32 how many samples show the background
+    extra : :class:`FragmentList` every other fragment, a pixel's in the order of their first
+        sample (rows 0 = top); with one sample, none
+    starts : (chunks + 1,) int64 the list's entries from bands ``[k · BAND_CHUNK, (k + 1) ·
+        BAND_CHUNK)`` are ``extra[starts[k] : starts[k + 1]]``, in the order
+        :func:`draw_fragment_bands` visits their pixels
+    layers : int the most fragments any pixel has
+    """
+
     pixel: VisibilityBuffer
+    count: np.ndarray
+    uncovered: np.ndarray
+    extra: FragmentList
+    starts: np.ndarray
     layers: int
 
-    def layer(self, k: int) -> VisibilityBuffer:
-        """Fragment ``k`` of every pixel as a visibility buffer, ready to shade."""
-        return VisibilityBuffer(self.depth[k], self.clipped_tri_id[k], self.face_id[k])
+    def per_pixel(self) -> np.ndarray:
+        """``(H, W) int64``: how many fragments each pixel has (how often MSAA shades it)."""
+        height, width = self.count.shape
+        shown = (self.pixel.clipped_tri_id >= 0).astype(np.int64)
+        cols, window_rows = self.extra.pixel[:, 0], self.extra.pixel[:, 1]
+        shown += np.bincount((height - 1 - window_rows) * width + cols, minlength=height * width).reshape(
+            height, width
+        )
+        return shown
 
 
 @helper(inline=True)
-def sort_pixel(samples, row, col, out):
+def _samples_of(ids, s, row, col):
+    """``(new, n)``: whether sample ``s`` of the pixel is the first to show its triangle, and how
+    many samples from ``s`` on show it (``ids`` the ``(S, H, W)`` triangle ids)."""
+    t = ids[s, row, col]
+    for earlier in range(s):
+        if ids[earlier, row, col] == t:
+            return False, 0
+    n = 0
+    for later in range(s, ids.shape[0]):
+        if ids[later, row, col] == t:
+            n += 1
+    return True, n
+
+
+@helper(inline=True)
+def sort_pixel(samples, row, col, window_row, pixel, count, uncovered, extra, cursor):
     """Sort the samples of pixel ``row``, ``col`` (``samples`` a :class:`SampleBuffer`) into its
-    distinct triangles, filling the pixel in ``out`` (a :class:`PixelFragments` whose layers are
-    cleared there); returns how many there are."""
-    found = 0
-    uncovered = 0
-    first_uncovered = -1
-    count_samples = samples.clipped_tri_id.shape[0]
-    for s in range(count_samples):
-        t = samples.clipped_tri_id[s, row, col]
-        if t < 0:
-            uncovered += 1
-            if first_uncovered < 0:
-                first_uncovered = s
+    distinct triangles: the main one into ``pixel`` (a
+    :class:`raster_edu.raster.coverage.VisibilityBuffer`), ``count`` and ``uncovered``, the others
+    into ``extra`` (a :class:`FragmentList`) from entry ``cursor`` on. Returns ``(fragments,
+    cursor)``: how many the pixel has, and where the list goes on."""
+    ids = samples.clipped_tri_id
+    first = ids[0, row, col]
+    same = 1
+    while same < ids.shape[0] and ids[same, row, col] == first:
+        same += 1
+    if same == ids.shape[0]:  # one triangle, or the background, at every sample: most pixels
+        pixel.clipped_tri_id[row, col] = first
+        pixel.face_id[row, col] = samples.face_id[0, row, col]
+        pixel.depth[row, col] = samples.depth[0, row, col]
+        count[row, col] = same if first >= 0 else 0
+        uncovered[row, col] = 0 if first >= 0 else same
+        return (1 if first >= 0 else 0), cursor
+    # The main fragment: most samples (the strict comparison keeps the earlier on a tie); the
+    # background only if more samples show it than any one triangle.
+    found, best, best_count, empty, first_empty = 0, -1, 0, 0, -1
+    for s in range(ids.shape[0]):
+        if ids[s, row, col] < 0:
+            empty += 1
+            first_empty = s if first_empty < 0 else first_empty
             continue
-        k = 0
-        while k < found and out.clipped_tri_id[k, row, col] != t:
-            k += 1
-        if k == found:  # a triangle not seen at an earlier sample: a new fragment
-            out.clipped_tri_id[k, row, col] = t
-            out.face_id[k, row, col] = samples.face_id[s, row, col]
-            out.depth[k, row, col] = samples.depth[s, row, col]
-            out.count[k, row, col] = 0
+        new, n = _samples_of(ids, s, row, col)
+        if new:
             found += 1
-        out.count[k, row, col] += 1
-    out.uncovered[row, col] = uncovered
-    # The pixel's record: the fragment of most samples (fragments are in first-sample order, so
-    # the strict comparison keeps the earlier one on a tie); the background only if more
-    # samples show it than any one triangle.
-    best, best_count = -1, uncovered
-    for k in range(found):
-        n = out.count[k, row, col]
-        if n > best_count or (best < 0 and n == best_count):
-            best, best_count = k, n
-    if best < 0:
-        out.pixel.clipped_tri_id[row, col] = -1
-        out.pixel.face_id[row, col] = -1
-        out.pixel.depth[row, col] = samples.depth[first_uncovered, row, col]
-    else:
-        out.pixel.clipped_tri_id[row, col] = out.clipped_tri_id[best, row, col]
-        out.pixel.face_id[row, col] = out.face_id[best, row, col]
-        out.pixel.depth[row, col] = out.depth[best, row, col]
-    return found
+            if n > best_count:
+                best, best_count = s, n
+    if best_count < empty:
+        best, best_count = -1, 0
+    main = best if best >= 0 else first_empty
+    pixel.clipped_tri_id[row, col] = ids[main, row, col]
+    pixel.face_id[row, col] = samples.face_id[main, row, col]
+    pixel.depth[row, col] = samples.depth[main, row, col]
+    count[row, col] = best_count
+    uncovered[row, col] = empty
+    for s in range(ids.shape[0]):
+        if s == best or ids[s, row, col] < 0:
+            continue
+        new, n = _samples_of(ids, s, row, col)
+        if new:
+            extra.clipped_tri_id[cursor] = ids[s, row, col]
+            extra.face_id[cursor] = samples.face_id[s, row, col]
+            extra.depth[cursor] = samples.depth[s, row, col]
+            extra.count[cursor] = n
+            extra.pixel[cursor, 0], extra.pixel[cursor, 1] = col, window_row
+            cursor += 1
+    return found, cursor
 
 
 @kernel
@@ -162,28 +211,45 @@ def draw_fragment_bands(
     offsets,
     depth_clear,
     samples,
-    out,
+    pixel,
+    count,
+    uncovered,
+    extra,
+    capacity,
+    used,
     most,
 ):
     """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them into
-    ``samples``, then each pixel's fragments into ``out`` while the band's rows are in cache;
-    ``most[start // BAND_CHUNK]``: the most fragments a pixel of these bands has."""
+    ``samples``, then each pixel's fragments sorted out while the band's rows are in cache: the
+    main ones into ``pixel``, ``count`` and ``uncovered``, the others into ``extra`` from entry
+    ``k · capacity`` on (``k = start // BAND_CHUNK``: every chunk has its own part of the list).
+    ``used[k]``: how many entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of
+    these bands has."""
+    k = start // BAND_CHUNK
+    cursor = k * capacity
     layers = 0
     for band in range(start, stop):
         draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, samples)
         window_row_lo = band * BAND
-        window_row_hi = min(window_row_lo + BAND, height)
-        # Every layer cleared over the band's rows at once (memory in runs), then the pixels
-        # fill in the fragments they have.
-        rows = slice(height - window_row_hi, height - window_row_lo)
-        out.clipped_tri_id[:, rows] = -1
-        out.face_id[:, rows] = -1
-        out.depth[:, rows] = 1.0
-        out.count[:, rows] = 0
+        window_row_hi = window_row_lo + BAND if window_row_lo + BAND < height else height
         for image_row in range(height - window_row_hi, height - window_row_lo):
             for col in range(width):
-                layers = max(layers, sort_pixel(samples, image_row, col, out))
-    most[start // BAND_CHUNK] = layers
+                found, cursor = sort_pixel(
+                    samples, image_row, col, height - 1 - image_row, pixel, count, uncovered, extra, cursor
+                )
+                layers = found if found > layers else layers
+    used[k] = cursor - k * capacity
+    most[k] = layers
+
+
+def _fragment_list(length: int) -> FragmentList:
+    return FragmentList(
+        np.empty(length, dtype=np.int32),
+        np.empty(length, dtype=np.int32),
+        np.empty(length),
+        np.empty(length, dtype=np.int32),
+        np.empty((length, 2), dtype=np.int32),
+    )
 
 
 def sample_fragments(
@@ -199,23 +265,29 @@ def sample_fragments(
     """The visibility buffer at every sample (as :func:`raster_edu.raster.coverage.sample_coverage`
     draws it) and the :class:`PixelFragments` sorted out of it, in one pass over the bands."""
     count = len(offsets)
-    planes = (count, height, width)
     samples = SampleBuffer.empty(count, height, width)
-    out = PixelFragments(
-        np.empty(planes, dtype=np.int32),
-        np.empty(planes, dtype=np.int32),
-        np.empty(planes),
-        np.empty(planes, dtype=np.int32),
+    pixel = VisibilityBuffer(
+        np.empty((height, width)),
         np.empty((height, width), dtype=np.int32),
-        VisibilityBuffer(
-            np.empty((height, width)),
-            np.empty((height, width), dtype=np.int32),
-            np.empty((height, width), dtype=np.int32),
-        ),
-        0,
+        np.empty((height, width), dtype=np.int32),
     )
+    main_count = np.empty((height, width), dtype=np.int32)
+    uncovered = np.empty((height, width), dtype=np.int32)
     bands = len(bins.offsets) - 1
-    most = np.zeros(max(1, -(-bands // BAND_CHUNK)), dtype=np.int64)
+    chunks = max(1, -(-bands // BAND_CHUNK))
+    # Room for every pixel of a chunk to have count − 1 others (pages never written cost nothing).
+    capacity = BAND_CHUNK * BAND * width * (count - 1)
+    room = _fragment_list(chunks * capacity)
+    used = np.zeros(chunks, dtype=np.int64)
+    most = np.zeros(chunks, dtype=np.int64)
     args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, samples, out, most)
-    return samples, out._replace(layers=int(most.max()))
+    extras = (room, capacity, used, most)
+    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, samples, pixel, main_count, uncovered, *extras)
+    starts = np.zeros(chunks + 1, dtype=np.int64)
+    np.cumsum(used, out=starts[1:])
+    extra = _fragment_list(int(starts[-1]))
+    for k in range(chunks):  # each chunk's part, one after the other
+        for whole, part in zip(room, extra):
+            part[starts[k] : starts[k + 1]] = whole[k * capacity : k * capacity + used[k]]
+    fragments = PixelFragments(pixel, main_count, uncovered, extra, starts, int(most.max()))
+    return samples, fragments

@@ -22,11 +22,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.workers import kernel, run_chunks
-from raster_edu.raster.coverage import SampleBuffer
+from raster_edu.core.workers import helper, kernel, run_chunks
+from raster_edu.raster.binning import BAND
+from raster_edu.raster.coverage import BAND_CHUNK, SampleBuffer, VisibilityBuffer
 from raster_edu.raster.edges import WindowVertices
 from raster_edu.raster.rasterize import ROW_CHUNK, Visibility
-from raster_edu.raster.samples import PixelFragments
+from raster_edu.raster.samples import FragmentList, PixelFragments
 from raster_edu.raster.setup import Triangles
 from raster_edu.shade import views
 from raster_edu.shade.shading import Lighting, shade_fragments
@@ -41,17 +42,16 @@ def moved_window(window: WindowVertices, offset: np.ndarray) -> WindowVertices:
 
 
 @kernel
-def add_fragment_rows(start, stop, color, clipped_tri_id, count, clamp, total):
-    """Rows ``[start, stop)``: ``total += count · colour`` where a fragment was shaded (the colour
+def add_fragment_rows(start, stop, color, clipped_tri_id, clamp, total):
+    """Rows ``[start, stop)``: ``total += colour`` where a fragment was shaded (the colour
     clamped to [0, 1] unless ``clamp`` is off, the ``no_clamp`` mistake)."""
     for row in range(start, stop):
         for col in range(color.shape[1]):
             if clipped_tri_id[row, col] < 0:
                 continue
-            n = count[row, col]
             for c in range(3):
                 value = min(max(color[row, col, c], 0.0), 1.0) if clamp else color[row, col, c]
-                total[row, col, c] += n * value
+                total[row, col, c] += value
 
 
 @kernel
@@ -62,6 +62,75 @@ def box_filter_rows(start, stop, total, uncovered, samples, background, clamp, o
             for c in range(3):
                 back = min(max(background[c], 0.0), 1.0) if clamp else background[c]
                 out[row, col, c] = (total[row, col, c] + uncovered[row, col] * back) / samples
+
+
+@helper(inline=True)
+def clamped(value, clamp):
+    """``value`` clamped to [0, 1], as the plain framebuffer stores it (unless ``clamp`` is off)."""
+    if not clamp:
+        return value
+    return 0.0 if value < 0.0 else (1.0 if value > 1.0 else value)
+
+
+@kernel
+def resolve_fragment_bands(start, stop, color, fragments, extra_color, samples, background, clamp, out):
+    """Bands ``[start, stop)`` of the resolved MSAA image (``fragments`` a
+    :class:`raster_edu.raster.samples.PixelFragments`): the box filter weighted by coverage —
+    each pixel's main fragment's colour (``color``, an image) times the samples it covers, plus
+    each other fragment's (``extra_color[i]`` for entry ``i`` of the list) times its samples,
+    plus the background times the uncovered samples, over S. The list is walked in the order
+    its entries were sorted, band by band, so a pixel's entries are always the next ones."""
+    height, width = fragments.count.shape
+    cursor = fragments.starts[start // BAND_CHUNK]
+    listed = fragments.extra
+    back = (clamped(background[0], clamp), clamped(background[1], clamp), clamped(background[2], clamp))
+    for band in range(start, stop):
+        window_row_lo = band * BAND
+        window_row_hi = window_row_lo + BAND if window_row_lo + BAND < height else height
+        for image_row in range(height - window_row_hi, height - window_row_lo):
+            window_row = height - 1 - image_row
+            for col in range(width):
+                n, empty = fragments.count[image_row, col], fragments.uncovered[image_row, col]
+                r, g, b = empty * back[0], empty * back[1], empty * back[2]
+                if n > 0:
+                    r += n * clamped(color[image_row, col, 0], clamp)
+                    g += n * clamped(color[image_row, col, 1], clamp)
+                    b += n * clamped(color[image_row, col, 2], clamp)
+                while (
+                    cursor < len(listed.count)
+                    and listed.pixel[cursor, 0] == col
+                    and listed.pixel[cursor, 1] == window_row
+                ):
+                    n = listed.count[cursor]
+                    r += n * clamped(extra_color[cursor, 0], clamp)
+                    g += n * clamped(extra_color[cursor, 1], clamp)
+                    b += n * clamped(extra_color[cursor, 2], clamp)
+                    cursor += 1
+                out[image_row, col, 0], out[image_row, col, 1], out[image_row, col, 2] = (
+                    r / samples,
+                    g / samples,
+                    b / samples,
+                )
+
+
+def fragment_list_visibility(
+    extra: FragmentList, triangles: Triangles, window: WindowVertices, perspective: bool, width: int
+) -> Visibility:
+    """The list of fragments laid out in rows of ``width`` entries (the last row filled up with
+    −1) as a :class:`raster_edu.raster.rasterize.Visibility` whose ``pixels`` name each entry's
+    pixel: the shading stage shades it as it shades an image, each entry at its own pixel."""
+    rows = -(-len(extra.count) // width)
+    padded = rows * width - len(extra.count)
+
+    def laid_out(values, fill):
+        return np.concatenate([values, np.full((padded, *values.shape[1:]), fill, values.dtype)]).reshape(
+            rows, width, *values.shape[1:]
+        )
+
+    buffer = VisibilityBuffer(
+        laid_out(extra.depth, 1.0), laid_out(extra.clipped_tri_id, -1), laid_out(extra.face_id, -1)
+    )
+    return Visibility(buffer, triangles, window, perspective, laid_out(extra.pixel, 0))
 
 
 def antialiased_color(
@@ -95,25 +164,26 @@ def antialiased_color(
         raise ValueError(f"render.antialiasing: {method!r} is not one of {', '.join(METHODS)}")
     mode, *arrays = shading
     count, height, width = samples.clipped_tri_id.shape
-    total = np.zeros((height, width, 3))
-    if method == "msaa":  # one shading per fragment, at the pixel centre
-        layers = [
-            (Visibility(fragments.layer(k), triangles, window, perspective), fragments.count[k])
-            for k in range(fragments.layers)
-        ]
-    else:  # one shading per sample, at the sample
-        once = np.ones((height, width), dtype=np.int32)
-        layers = [
-            (Visibility(samples.sample(s), triangles, moved_window(window, offsets[s]), perspective), once)
-            for s in range(count)
-        ]
-    for visibility, covered in layers:
-        color = shade_fragments(mode, visibility, *arrays, lighting)
-        color = views.tone_map(color, tone_mapping)
-        tri = visibility.buffer.clipped_tri_id
-        run_chunks(add_fragment_rows, height, ROW_CHUNK, color, tri, covered, clamp, total)
     out = np.empty((height, width, 3), dtype=np.float32)
     background = np.asarray(background, dtype=np.float64)
+    if method == "msaa":  # one shading per fragment, at the pixel centre
+        main = Visibility(fragments.pixel, triangles, window, perspective)
+        color = views.tone_map(shade_fragments(mode, main, *arrays, lighting), tone_mapping)
+        extra_color = np.zeros((0, 3))
+        if len(fragments.extra.count):  # the edge pixels' other triangles, shaded as a list
+            listed = fragment_list_visibility(fragments.extra, triangles, window, perspective, width)
+            extra_color = shade_fragments(mode, listed, *arrays, lighting).reshape(-1, 3)
+            extra_color = views.tone_map(extra_color, tone_mapping)
+        args = (color, fragments, extra_color, float(count), background, clamp, out)
+        run_chunks(resolve_fragment_bands, -(-height // BAND), BAND_CHUNK, *args)
+        return out
+    # SSAA: one shading per sample, at the sample
+    total = np.zeros((height, width, 3))
+    for s in range(count):
+        visibility = Visibility(samples.sample(s), triangles, moved_window(window, offsets[s]), perspective)
+        color = views.tone_map(shade_fragments(mode, visibility, *arrays, lighting), tone_mapping)
+        tri = visibility.buffer.clipped_tri_id
+        run_chunks(add_fragment_rows, height, ROW_CHUNK, color, tri, clamp, total)
     run_chunks(
         box_filter_rows, height, ROW_CHUNK, total, fragments.uncovered, float(count), background, clamp, out
     )

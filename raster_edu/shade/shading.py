@@ -33,7 +33,7 @@ import numpy as np
 
 from raster_edu.core.vec import cross, dot, normalize, subtract
 from raster_edu.core.workers import helper, kernel, run_chunks
-from raster_edu.raster.rasterize import Visibility, source_weights
+from raster_edu.raster.rasterize import Visibility, pixel_position, source_weights
 from raster_edu.scene.choices import SHADING_MODES
 from raster_edu.shade.lighting import OUT_NORMALS, Materials, shade_with_scratch
 from raster_edu.shade.shadows import ShadowLookup
@@ -169,7 +169,6 @@ def shade_rows(
     textured_row = material_scratch[start // chunk]
     packed, model = lighting.materials.packed, lighting.materials.model
     clipped_tri_id = visibility.buffer.clipped_tri_id
-    height = clipped_tri_id.shape[0]
     for row in range(start, stop):
         for col in range(out.shape[1]):
             if per_pixel:
@@ -177,17 +176,17 @@ def shade_rows(
                 if t < 0:
                     out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
                     continue
+                x, window_row = pixel_position(visibility, row, col)
                 w = source_weights(
-                    visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
+                    visibility.triangles, visibility.window, visibility.perspective, t, x, window_row
                 )
                 f = visibility.triangles.source[t]
                 p, n = interpolated_point(points, normals, faces, f, w)
                 m = material_of[f]
                 material = packed[m]
                 if is_textured(lighting.textures.table, m):
-                    window_row = height - 1 - row
                     n = textured_material(
-                        lighting.textures, visibility, t, f, m, col, window_row, w, packed[m], n, textured_row
+                        lighting.textures, visibility, t, f, m, x, window_row, w, packed[m], n, textured_row
                     )
                     material = textured_row
             else:
@@ -216,7 +215,6 @@ def fill_face_colors(start, stop, visibility, face_color, material_of, textures,
     """Flat shading's second half: each pixel takes its face's colour (times its colour map,
     ``textures`` a :class:`raster_edu.shade.textures.SurfaceTextures`; see :func:`shade_fragments`)."""
     clipped_tri_id = visibility.buffer.clipped_tri_id
-    height = clipped_tri_id.shape[0]
     for row in range(start, stop):
         for col in range(out.shape[1]):
             t = clipped_tri_id[row, col]
@@ -225,15 +223,11 @@ def fill_face_colors(start, stop, visibility, face_color, material_of, textures,
                 color = (face_color[f, 0], face_color[f, 1], face_color[f, 2])
                 m = material_of[f]
                 if textures.table.maps[m, 0] >= 0:
+                    x, window_row = pixel_position(visibility, row, col)
                     w = source_weights(
-                        visibility.triangles,
-                        visibility.window,
-                        visibility.perspective,
-                        t,
-                        col,
-                        height - 1 - row,
+                        visibility.triangles, visibility.window, visibility.perspective, t, x, window_row
                     )
-                    color = modulated(textures, visibility, t, f, m, col, height - 1 - row, w, color)
+                    color = modulated(textures, visibility, t, f, m, x, window_row, w, color)
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = color
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
@@ -244,17 +238,17 @@ def interpolate_vertex_colors(start, stop, visibility, faces, vertex_color, mate
     """Gouraud's second half: each pixel blends its face's three vertex colours (and multiplies
     the blend by its colour map, see :func:`shade_fragments`)."""
     clipped_tri_id = visibility.buffer.clipped_tri_id
-    height = clipped_tri_id.shape[0]
     for row in range(start, stop):
         for col in range(out.shape[1]):
             t = clipped_tri_id[row, col]
             if t >= 0:
+                x, window_row = pixel_position(visibility, row, col)
                 w = source_weights(
-                    visibility.triangles, visibility.window, visibility.perspective, t, col, height - 1 - row
+                    visibility.triangles, visibility.window, visibility.perspective, t, x, window_row
                 )
                 f = visibility.triangles.source[t]
                 color = face_blend(vertex_color, faces, f, w)
-                color = modulated(textures, visibility, t, f, material_of[f], col, height - 1 - row, w, color)
+                color = modulated(textures, visibility, t, f, material_of[f], x, window_row, w, color)
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = color
             else:
                 out[row, col, 0], out[row, col, 1], out[row, col, 2] = 0.0, 0.0, 0.0
