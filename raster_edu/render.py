@@ -169,19 +169,14 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
         clipped, window, width, height, options["cull_backfaces"], sample_reach(offsets)
     )
     bins = bin_triangles(triangles, height)
-    draw = sample_fragments if antialiasing else sample_coverage
-    drawn = draw(
-        triangles,
-        bins,
-        window,
-        width,
-        height,
-        offsets,
-        scanline=options["rasterizer"] == "scanline",
-        depth_clear=0.0 if "depth_cleared_to_near" in mistakes else 1.0,
-    )
-    samples, fragments = drawn if antialiasing else (drawn, None)
-    buffer = fragments.pixel if antialiasing else samples.sample(0)
+    draw_args = (triangles, bins, window, width, height, offsets, options["rasterizer"] == "scanline")
+    depth_clear = 0.0 if "depth_cleared_to_near" in mistakes else 1.0
+    if antialiasing:  # only SSAA shades the samples themselves; MSAA shades the fragments
+        keep_samples = options["antialiasing"] == "ssaa"
+        samples, fragments = sample_fragments(*draw_args, depth_clear, keep_samples)
+        buffer = fragments.pixel
+    else:
+        buffer = sample_coverage(*draw_args, depth_clear).sample(0)
     if buffer.face_id.max(initial=-1) < 0:
         check_depth_range(geometry.vertices_clip)
     perspective = options["interpolation"] == "perspective"

@@ -75,24 +75,17 @@ class SampleBuffer(NamedTuple):
 
 
 @helper(inline=True)
-def depth_test(t, inside, w0, w1, w2, area2, z0, z1, z2, s, window_row, col, height, depth, clipped_tri_id):
+def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
     """Window depth is affine in screen space; keep the fragment at sample ``s`` (a plane of the
-    ``(S, H, W)`` buffers) if it is ``inside`` the triangle (the edge tests passed), nearer (LESS)
-    and not beyond the far plane.
+    ``(S, rows, W)`` buffers) if it is nearer (LESS) and not beyond the far plane.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
-    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores.
-
-    The outcome selects what is written back instead of branching around the write: at the
-    edges of small triangles it is a coin toss, and a mispredicted branch costs more than
-    storing the old values again."""
+    the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
     z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
-    image_row = height - 1 - window_row
-    nearest = depth[s, image_row, col]
-    keep = inside & (z < nearest) & (z <= 1.0)
-    depth[s, image_row, col] = z if keep else nearest
-    clipped_tri_id[s, image_row, col] = t if keep else clipped_tri_id[s, image_row, col]
+    if z < depth[s, buffer_row, col] and z <= 1.0:
+        depth[s, buffer_row, col] = z
+        clipped_tri_id[s, buffer_row, col] = t
 
 
 @helper
@@ -108,23 +101,31 @@ def _span(e_at_0, step, lo, hi):
 
 
 @helper
-def rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, out):
+def band_rows(band, height):
+    """The window rows ``[lo, hi)`` of a band (the last band may be short)."""
+    lo = band * BAND
+    return lo, (lo + BAND if lo + BAND < height else height)
+
+
+@helper
+def rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, deltas, top_row, out):
     """Rasterize the listed triangles into the window rows of one band, in list order, at every
-    sample of ``offsets`` (``out`` is a :class:`SampleBuffer` with one plane per sample).
+    sample of ``offsets`` (``out`` is a :class:`SampleBuffer` with one plane per sample, whose row
+    0 holds window row ``top_row``: ``height − 1`` for the whole image; ``deltas`` (S, 3) int64
+    is scratch).
 
     Sample ``s`` sits ``offsets[s]`` (fixed point, y up) from each pixel centre, so an edge
-    function there is its value at the centre plus a constant of the edge and the sample:
-    ``E(p + d) = E(p) + (b − a) × d``. One setup per triangle (its box from triangle setup, which
-    reaches every sample), one walk over its pixels, and at each pixel the samples tested with
-    the same exact integers as a centre: the top-left rule decides every sample that lies exactly
-    on an edge, and a shared edge stays watertight at every sample. (The standard patterns are
-    multiples of 1/16 pixel, so the offsets are exact in 1/256-pixel fixed point.) A pixel none
-    of whose samples can pass an edge (its value there plus the edge's largest constant is
-    negative) is skipped at once. The order in which one sample meets the triangles is the list
-    order, whatever the loops' nesting, so the depth test keeps the same fragment."""
-    band_row_lo = band * BAND
-    band_row_hi = band_row_lo + BAND - 1
-    band_row_hi = band_row_hi if band_row_hi < height else height - 1
+    function there is its value at the centre plus a constant of the edge and the sample,
+    ``E(p + d) = E(p) + (b − a) × d``, worked out once per triangle. So one setup per triangle
+    (its box from triangle setup, which reaches every sample), one walk over its pixels, and at
+    each pixel every sample tested with the same exact integers as a centre: the top-left rule
+    decides every sample that lies exactly on an edge, and a shared edge stays watertight at
+    every sample. (The standard patterns are multiples of 1/16 pixel, so the offsets are exact in
+    1/256-pixel fixed point.) A pixel none of whose samples can pass an edge (its value at the
+    centre plus the edge's largest constant is negative) is skipped at once. Each sample still
+    meets the triangles in list order, so the depth test keeps the same fragment as one pass per
+    sample would."""
+    band_row_lo, band_row_end = band_rows(band, height)
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
     count = offsets.shape[0]
     for t in tris:
@@ -132,127 +133,117 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
         x0, y0, x1, y1, x2, y2 = x[a], y[a], x[b], y[b], x[c], y[c]
         z0, z1, z2 = z[a], z[b], z[c]
         area2 = triangles.area2[t]
-        # w_k is the edge opposite corner k: from (xa, ya) along (ex_k, ey_k). Stepping one pixel
-        # right adds step_k, one row up adds rise_k; sample s adds ex_k·dy − ey_k·dx.
+        # w_k is the edge opposite corner k, from (xa, ya) along (ex_k, ey_k); stepping one pixel
+        # right adds step_k. The biases make "w_k + bias_k ≥ 0" the top-left inclusion test.
         bias0 = edge_bias(x1, y1, x2, y2)
         bias1 = edge_bias(x2, y2, x0, y0)
         bias2 = edge_bias(x0, y0, x1, y1)
         ex0, ey0, ex1, ey1, ex2, ey2 = x2 - x1, y2 - y1, x0 - x2, y0 - y2, x1 - x0, y1 - y0
         step0, step1, step2 = -ey0 * SUBPIXEL, -ey1 * SUBPIXEL, -ey2 * SUBPIXEL
-        # The largest constant of each edge over the samples: a pixel whose centre value plus it
+        # Each sample's constants, and each edge's largest: a pixel whose centre value plus it
         # fails the test has no sample on the inner side of that edge.
         far0 = far1 = far2 = -FIXED_LIMIT * FIXED_LIMIT
         for s in range(count):
             dx, dy = offsets[s, 0], offsets[s, 1]
             d0, d1, d2 = ex0 * dy - ey0 * dx, ex1 * dy - ey1 * dx, ex2 * dy - ey2 * dx
+            deltas[s, 0], deltas[s, 1], deltas[s, 2] = d0, d1, d2
             far0 = d0 if d0 > far0 else far0
             far1 = d1 if d1 > far1 else far1
             far2 = d2 if d2 > far2 else far2
         i0, i1 = triangles.box[t, 0], triangles.box[t, 1]
         j0 = triangles.box[t, 2] if triangles.box[t, 2] > band_row_lo else band_row_lo
-        j1 = triangles.box[t, 3] if triangles.box[t, 3] < band_row_hi else band_row_hi
+        j1 = triangles.box[t, 3] if triangles.box[t, 3] < band_row_end - 1 else band_row_end - 1
         for j in range(j0, j1 + 1):
-            px, py = HALF, j * SUBPIXEL + HALF  # the centre of column 0
-            e0 = edge_value(x1, y1, x2, y2, px, py)
-            e1 = edge_value(x2, y2, x0, y0, px, py)
-            e2 = edge_value(x0, y0, x1, y1, px, py)
+            # The biased edge values at the centre of column 0 of window row j.
+            e0 = edge_value(x1, y1, x2, y2, HALF, j * SUBPIXEL + HALF) + bias0
+            e1 = edge_value(x2, y2, x0, y0, HALF, j * SUBPIXEL + HALF) + bias1
+            e2 = edge_value(x0, y0, x1, y1, HALF, j * SUBPIXEL + HALF) + bias2
+            row = top_row - j
             if scanline:
                 # Each sample's span is where all three edge tests pass along its row: no test
                 # per pixel.
                 for s in range(count):
-                    dx, dy = offsets[s, 0], offsets[s, 1]
-                    s0, s1, s2 = e0 + ex0 * dy - ey0 * dx, e1 + ex1 * dy - ey1 * dx, e2 + ex2 * dy - ey2 * dx
-                    lo, hi = _span(s0 + bias0, step0, i0, i1)
-                    lo, hi = _span(s1 + bias1, step1, lo, hi)
-                    lo, hi = _span(s2 + bias2, step2, lo, hi)
+                    s0, s1, s2 = e0 + deltas[s, 0], e1 + deltas[s, 1], e2 + deltas[s, 2]
+                    lo, hi = _span(s0, step0, i0, i1)
+                    lo, hi = _span(s1, step1, lo, hi)
+                    lo, hi = _span(s2, step2, lo, hi)
                     for i in range(lo, hi + 1):
-                        w0, w1, w2 = s0 + step0 * i, s1 + step1 * i, s2 + step2 * i
-                        depth_test(
-                            t,
-                            True,
-                            w0,
-                            w1,
-                            w2,
-                            area2,
-                            z0,
-                            z1,
-                            z2,
-                            s,
-                            j,
-                            i,
-                            height,
-                            out.depth,
-                            out.clipped_tri_id,
-                        )
+                        w0, w1, w2 = s0 - bias0 + step0 * i, s1 - bias1 + step1 * i, s2 - bias2 + step2 * i
+                        depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id)
                 continue
             for i in range(i0, i1 + 1):
                 w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
-                if ((w0 + far0 + bias0) | (w1 + far1 + bias1) | (w2 + far2 + bias2)) < 0:
+                # All three tests at once: the OR of the values is negative if any of them is.
+                if ((w0 + far0) | (w1 + far1) | (w2 + far2)) < 0:
                     continue
                 for s in range(count):
-                    dx, dy = offsets[s, 0], offsets[s, 1]
-                    s0, s1, s2 = w0 + ex0 * dy - ey0 * dx, w1 + ex1 * dy - ey1 * dx, w2 + ex2 * dy - ey2 * dx
-                    # All three tests in one: the OR of the biased values is negative if any is.
-                    inside = ((s0 + bias0) | (s1 + bias1) | (s2 + bias2)) >= 0
-                    depth_test(
-                        t,
-                        inside,
-                        s0,
-                        s1,
-                        s2,
-                        area2,
-                        z0,
-                        z1,
-                        z2,
-                        s,
-                        j,
-                        i,
-                        height,
-                        out.depth,
-                        out.clipped_tri_id,
-                    )
+                    s0, s1, s2 = w0 + deltas[s, 0], w1 + deltas[s, 1], w2 + deltas[s, 2]
+                    if (s0 | s1 | s2) >= 0:
+                        w0s, w1s, w2s = s0 - bias0, s1 - bias1, s2 - bias2  # the edge values
+                        depth_test(
+                            t, w0s, w1s, w2s, area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id
+                        )
 
 
 @helper
-def clear_band(band, height, depth_clear, out):
-    """Clear the band's rows of every plane of ``out`` (a :class:`SampleBuffer`)."""
-    # Window rows [lo, hi) of the band are image rows [H - hi, H - lo).
-    window_row_lo = band * BAND
-    window_row_hi = min(window_row_lo + BAND, height)
-    out.depth[:, height - window_row_hi : height - window_row_lo] = depth_clear  # the far plane, 1.0
-    out.clipped_tri_id[:, height - window_row_hi : height - window_row_lo] = -1
+def clear_band(band, height, depth_clear, top_row, out):
+    """Clear the band's rows of every plane of ``out`` (a :class:`SampleBuffer` whose row 0 holds
+    window row ``top_row``)."""
+    window_row_lo, window_row_end = band_rows(band, height)
+    rows = slice(top_row + 1 - window_row_end, top_row + 1 - window_row_lo)
+    out.depth[:, rows] = depth_clear  # the far plane, 1.0
+    out.clipped_tri_id[:, rows] = -1
 
 
 @helper
 def look_up_faces(band, height, source, out):
-    """The source face of each sample's triangle in the band's rows of ``out``."""
-    window_row_lo = band * BAND
-    window_row_hi = min(window_row_lo + BAND, height)
+    """The source face of each sample's triangle in the band's rows of ``out`` (the whole image)."""
+    window_row_lo, window_row_end = band_rows(band, height)
     for s in range(out.clipped_tri_id.shape[0]):
-        for image_row in range(height - window_row_hi, height - window_row_lo):
+        for image_row in range(height - window_row_end, height - window_row_lo):
             for col in range(out.clipped_tri_id.shape[2]):
                 t = out.clipped_tri_id[s, image_row, col]
                 out.face_id[s, image_row, col] = source[t] if t >= 0 else -1
 
 
 @helper
-def draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, out):
-    """One band: clear its rows, rasterize its triangles in list order, look up their faces."""
-    clear_band(band, height, depth_clear, out)
+def draw_band(
+    band, bins, triangles, window, width, height, scanline, offsets, depth_clear, deltas, top_row, out
+):
+    """One band: clear its rows of ``out`` (row 0 holds window row ``top_row``), rasterize its
+    triangles in list order."""
+    clear_band(band, height, depth_clear, top_row, out)
     tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
-    rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, out)
-    look_up_faces(band, height, triangles.source, out)
+    rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, deltas, top_row, out)
 
 
 @kernel
-def draw_bands(start, stop, bins, triangles, window, width, height, scanline, offsets, depth_clear, out):
+def draw_bands(
+    start, stop, bins, triangles, window, width, height, scanline, offsets, depth_clear, deltas, out
+):
     """Bands ``[start, stop)``: clear the band's rows of every sample plane of ``out`` (a
     :class:`SampleBuffer`), then rasterize its triangles in list order and look up the source
     face of each sample's triangle. No two bands share a pixel, so the buffer is the same for
     any number of threads. (Clearing and looking up here rather than with numpy keeps that work
-    parallel and the rows hot in cache.)"""
+    parallel and the rows hot in cache.) ``deltas[start // BAND_CHUNK]`` is this chunk's
+    scratch."""
+    scratch = deltas[start // BAND_CHUNK]
     for band in range(start, stop):
-        draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, out)
+        draw_band(
+            band,
+            bins,
+            triangles,
+            window,
+            width,
+            height,
+            scanline,
+            offsets,
+            depth_clear,
+            scratch,
+            height - 1,
+            out,
+        )
+        look_up_faces(band, height, triangles.source, out)
 
 
 def sample_coverage(
@@ -276,9 +267,12 @@ def sample_coverage(
 
 
 def band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear) -> tuple:
-    """What every band-drawing kernel takes after ``start, stop``, in its order."""
+    """What every band-drawing kernel takes after ``start, stop``, in its order: the last is each
+    chunk of bands' scratch for its triangles' sample constants."""
     offsets = np.ascontiguousarray(offsets, dtype=np.int64)
-    return bins, triangles, window, width, height, scanline, offsets, float(depth_clear)
+    chunks = max(1, -(-(len(bins.offsets) - 1) // BAND_CHUNK))
+    deltas = np.empty((chunks, len(offsets), 3), dtype=np.int64)
+    return bins, triangles, window, width, height, scanline, offsets, float(depth_clear), deltas
 
 
 def coverage_and_depth(

@@ -31,6 +31,7 @@ from raster_edu.raster.coverage import (
     SampleBuffer,
     VisibilityBuffer,
     band_args,
+    band_rows,
     draw_band,
 )
 from raster_edu.raster.edges import SUBPIXEL, WindowVertices
@@ -145,23 +146,26 @@ def _samples_of(ids, s, row, col):
 
 
 @helper(inline=True)
-def sort_pixel(samples, row, col, window_row, pixel, count, uncovered, extra, cursor):
-    """Sort the samples of pixel ``row``, ``col`` (``samples`` a :class:`SampleBuffer`) into its
-    distinct triangles: the main one into ``pixel`` (a
-    :class:`raster_edu.raster.coverage.VisibilityBuffer`), ``count`` and ``uncovered``, the others
-    into ``extra`` (a :class:`FragmentList`) from entry ``cursor`` on. Returns ``(fragments,
-    cursor)``: how many the pixel has, and where the list goes on."""
-    ids = samples.clipped_tri_id
+def sort_pixel(band, buffer_row, col, image_row, window_row, source, pixel, count, uncovered, extra, cursor):
+    """Sort the samples of pixel ``buffer_row``, ``col`` of ``band`` (a :class:`SampleBuffer` of
+    one band's rows; window row ``window_row``) into its distinct triangles: the main one into
+    image row ``image_row`` of
+    ``pixel`` (a :class:`raster_edu.raster.coverage.VisibilityBuffer`), ``count`` and
+    ``uncovered``, the others into ``extra`` (a :class:`FragmentList`) from entry ``cursor`` on
+    (``source``: each triangle's face). Returns ``(fragments, cursor)``: how many the pixel has,
+    and where the list goes on."""
+    ids, depth = band.clipped_tri_id, band.depth
+    row = buffer_row
     first = ids[0, row, col]
     same = 1
     while same < ids.shape[0] and ids[same, row, col] == first:
         same += 1
     if same == ids.shape[0]:  # one triangle, or the background, at every sample: most pixels
-        pixel.clipped_tri_id[row, col] = first
-        pixel.face_id[row, col] = samples.face_id[0, row, col]
-        pixel.depth[row, col] = samples.depth[0, row, col]
-        count[row, col] = same if first >= 0 else 0
-        uncovered[row, col] = 0 if first >= 0 else same
+        pixel.clipped_tri_id[image_row, col] = first
+        pixel.face_id[image_row, col] = source[first] if first >= 0 else -1
+        pixel.depth[image_row, col] = depth[0, row, col]
+        count[image_row, col] = same if first >= 0 else 0
+        uncovered[image_row, col] = 0 if first >= 0 else same
         return (1 if first >= 0 else 0), cursor
     # The main fragment: most samples (the strict comparison keeps the earlier on a tie); the
     # background only if more samples show it than any one triangle.
@@ -179,23 +183,40 @@ def sort_pixel(samples, row, col, window_row, pixel, count, uncovered, extra, cu
     if best_count < empty:
         best, best_count = -1, 0
     main = best if best >= 0 else first_empty
-    pixel.clipped_tri_id[row, col] = ids[main, row, col]
-    pixel.face_id[row, col] = samples.face_id[main, row, col]
-    pixel.depth[row, col] = samples.depth[main, row, col]
-    count[row, col] = best_count
-    uncovered[row, col] = empty
+    t = ids[main, row, col]
+    pixel.clipped_tri_id[image_row, col] = t
+    pixel.face_id[image_row, col] = source[t] if t >= 0 else -1
+    pixel.depth[image_row, col] = depth[main, row, col]
+    count[image_row, col] = best_count
+    uncovered[image_row, col] = empty
     for s in range(ids.shape[0]):
-        if s == best or ids[s, row, col] < 0:
+        t = ids[s, row, col]
+        if s == best or t < 0:
             continue
         new, n = _samples_of(ids, s, row, col)
         if new:
-            extra.clipped_tri_id[cursor] = ids[s, row, col]
-            extra.face_id[cursor] = samples.face_id[s, row, col]
-            extra.depth[cursor] = samples.depth[s, row, col]
+            extra.clipped_tri_id[cursor] = t
+            extra.face_id[cursor] = source[t]
+            extra.depth[cursor] = depth[s, row, col]
             extra.count[cursor] = n
             extra.pixel[cursor, 0], extra.pixel[cursor, 1] = col, window_row
             cursor += 1
     return found, cursor
+
+
+@helper
+def store_band(band, height, source, buffer, out):
+    """Copy one band's buffer (row 0: the band's top row) into its rows of ``out`` (the whole
+    image's :class:`SampleBuffer`), with each sample's source face."""
+    window_row_lo, window_row_end = band_rows(band, height)
+    for s in range(buffer.depth.shape[0]):
+        for row in range(window_row_end - window_row_lo):
+            image_row = height - window_row_end + row
+            for col in range(buffer.depth.shape[2]):
+                t = buffer.clipped_tri_id[s, row, col]
+                out.depth[s, image_row, col] = buffer.depth[s, row, col]
+                out.clipped_tri_id[s, image_row, col] = t
+                out.face_id[s, image_row, col] = source[t] if t >= 0 else -1
 
 
 @kernel
@@ -210,6 +231,9 @@ def draw_fragment_bands(
     scanline,
     offsets,
     depth_clear,
+    deltas,
+    buffers,
+    keep,
     samples,
     pixel,
     count,
@@ -219,23 +243,52 @@ def draw_fragment_bands(
     used,
     most,
 ):
-    """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them into
-    ``samples``, then each pixel's fragments sorted out while the band's rows are in cache: the
-    main ones into ``pixel``, ``count`` and ``uncovered``, the others into ``extra`` from entry
-    ``k · capacity`` on (``k = start // BAND_CHUNK``: every chunk has its own part of the list).
+    """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them, each
+    into this chunk's one-band buffer (``buffers`` holds one :class:`SampleBuffer` plane set per
+    chunk, ``(chunks, S, BAND, W)``), then each pixel's fragments sorted out of it while it is in
+    cache: the main ones into ``pixel``, ``count`` and ``uncovered``, the others into ``extra``
+    from entry ``k · capacity`` on (``k = start // BAND_CHUNK``: every chunk has its own part of
+    the list). If ``keep``, the band is also stored into ``samples`` (the whole image's buffer).
     ``used[k]``: how many entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of
     these bands has."""
     k = start // BAND_CHUNK
+    band_buffer = SampleBuffer(buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k])
     cursor = k * capacity
     layers = 0
     for band in range(start, stop):
-        draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, samples)
-        window_row_lo = band * BAND
-        window_row_hi = window_row_lo + BAND if window_row_lo + BAND < height else height
-        for image_row in range(height - window_row_hi, height - window_row_lo):
+        window_row_lo, window_row_end = band_rows(band, height)
+        top_row = window_row_end - 1
+        draw_band(
+            band,
+            bins,
+            triangles,
+            window,
+            width,
+            height,
+            scanline,
+            offsets,
+            depth_clear,
+            deltas[k],
+            top_row,
+            band_buffer,
+        )
+        if keep:
+            store_band(band, height, triangles.source, band_buffer, samples)
+        for row in range(window_row_end - window_row_lo):
+            image_row = height - window_row_end + row
             for col in range(width):
                 found, cursor = sort_pixel(
-                    samples, image_row, col, height - 1 - image_row, pixel, count, uncovered, extra, cursor
+                    band_buffer,
+                    row,
+                    col,
+                    image_row,
+                    top_row - row,
+                    triangles.source,
+                    pixel,
+                    count,
+                    uncovered,
+                    extra,
+                    cursor,
                 )
                 layers = found if found > layers else layers
     used[k] = cursor - k * capacity
@@ -261,11 +314,13 @@ def sample_fragments(
     offsets: np.ndarray,
     scanline: bool = False,
     depth_clear: float = 1.0,
-) -> tuple[SampleBuffer, PixelFragments]:
+    keep_samples: bool = True,
+) -> tuple[SampleBuffer | None, PixelFragments]:
     """The visibility buffer at every sample (as :func:`raster_edu.raster.coverage.sample_coverage`
-    draws it) and the :class:`PixelFragments` sorted out of it, in one pass over the bands."""
+    draws it; ``None`` unless ``keep_samples``: MSAA needs only the fragments) and the
+    :class:`PixelFragments` sorted out of it, in one pass over the bands."""
     count = len(offsets)
-    samples = SampleBuffer.empty(count, height, width)
+    samples = SampleBuffer.empty(*((count, height, width) if keep_samples else (count, 0, 0)))
     pixel = VisibilityBuffer(
         np.empty((height, width)),
         np.empty((height, width), dtype=np.int32),
@@ -275,14 +330,19 @@ def sample_fragments(
     uncovered = np.empty((height, width), dtype=np.int32)
     bands = len(bins.offsets) - 1
     chunks = max(1, -(-bands // BAND_CHUNK))
+    buffers = SampleBuffer(
+        np.empty((chunks, count, BAND, width)),
+        np.empty((chunks, count, BAND, width), dtype=np.int32),
+        np.empty((chunks, 0, 0, 0), dtype=np.int32),  # the faces are looked up as they are sorted
+    )
     # Room for every pixel of a chunk to have count − 1 others (pages never written cost nothing).
     capacity = BAND_CHUNK * BAND * width * (count - 1)
     room = _fragment_list(chunks * capacity)
     used = np.zeros(chunks, dtype=np.int64)
     most = np.zeros(chunks, dtype=np.int64)
     args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    extras = (room, capacity, used, most)
-    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, samples, pixel, main_count, uncovered, *extras)
+    outputs = (samples, pixel, main_count, uncovered, room, capacity, used, most)
+    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, buffers, keep_samples, *outputs)
     starts = np.zeros(chunks + 1, dtype=np.int64)
     np.cumsum(used, out=starts[1:])
     extra = _fragment_list(int(starts[-1]))
@@ -290,4 +350,4 @@ def sample_fragments(
         for whole, part in zip(room, extra):
             part[starts[k] : starts[k + 1]] = whole[k * capacity : k * capacity + used[k]]
     fragments = PixelFragments(pixel, main_count, uncovered, extra, starts, int(most.max()))
-    return samples, fragments
+    return (samples if keep_samples else None), fragments

@@ -135,7 +135,7 @@ def fragment_list_visibility(
 
 def antialiased_color(
     method: str,
-    samples: SampleBuffer,
+    samples: SampleBuffer | None,
     offsets: np.ndarray,
     fragments: PixelFragments,
     triangles: Triangles,
@@ -152,7 +152,8 @@ def antialiased_color(
     Parameters
     ----------
     method : ``"ssaa"`` or ``"msaa"``
-    samples : the visibility buffer at every sample; offsets : (S, 2) int64 the samples
+    samples : the visibility buffer at every sample (SSAA's; MSAA reads only the fragments, and
+        may pass None); offsets : (S, 2) int64 the samples
     fragments : the pixels' distinct triangles (:func:`raster_edu.raster.samples.sample_fragments`)
     triangles, window, perspective : what :class:`raster_edu.raster.rasterize.Visibility` holds
     shading : ``(mode, vertices_world, normals_world, faces, face_material)``, as
@@ -163,7 +164,7 @@ def antialiased_color(
     if method not in METHODS:
         raise ValueError(f"render.antialiasing: {method!r} is not one of {', '.join(METHODS)}")
     mode, *arrays = shading
-    count, height, width = samples.clipped_tri_id.shape
+    count, (height, width) = len(offsets), fragments.count.shape
     out = np.empty((height, width, 3), dtype=np.float32)
     background = np.asarray(background, dtype=np.float64)
     if method == "msaa":  # one shading per fragment, at the pixel centre
