@@ -78,7 +78,17 @@ def msaa_stage_times(scene, samples: int, repeats: int, clock=time.perf_counter)
         triangles = timed("triangle setup", setup_triangles, clipped, window, width, height, False, reach)
         bins = timed("binning", bin_triangles, triangles, height)
         buffer, fragments = timed(
-            "coverage, depth and fragments", sample_fragments, triangles, bins, window, width, height, offsets
+            "coverage, depth and fragments",
+            sample_fragments,
+            triangles,
+            bins,
+            window,
+            width,
+            height,
+            offsets,
+            False,
+            1.0,
+            False,
         )
         lighting = timed("lighting setup", scene_lighting, scene, geometry)
         shading = (scene.render["shading"], *geometry.shading_args())

@@ -74,18 +74,33 @@ class SampleBuffer(NamedTuple):
         return VisibilityBuffer(self.depth[s], self.clipped_tri_id[s], self.face_id[s])
 
 
+class PixelSamples(NamedTuple):
+    """The z-buffer while it is drawn: each pixel's samples side by side (row 0 = the buffer's
+    top window row). The rasterizer walks a triangle pixel by pixel and tests all of a pixel's
+    samples at once, so they share a cache line; :class:`SampleBuffer`, a plane per sample, is
+    what the later stages read (with one sample the two are the same memory).
+
+    depth : (rows, W, S) float64; clipped_tri_id : (rows, W, S) int32; face_id : (rows, W, S)
+        int32 (or empty, where the faces are looked up later)
+    """
+
+    depth: np.ndarray
+    clipped_tri_id: np.ndarray
+    face_id: np.ndarray
+
+
 @helper(inline=True)
 def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
-    """Window depth is affine in screen space; keep the fragment at sample ``s`` (a plane of the
-    ``(S, rows, W)`` buffers) if it is nearer (LESS) and not beyond the far plane.
+    """Window depth is affine in screen space; keep the fragment at sample ``s`` of the pixel (in
+    the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the far plane.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
     z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
-    if z < depth[s, buffer_row, col] and z <= 1.0:
-        depth[s, buffer_row, col] = z
-        clipped_tri_id[s, buffer_row, col] = t
+    if z < depth[buffer_row, col, s] and z <= 1.0:
+        depth[buffer_row, col, s] = z
+        clipped_tri_id[buffer_row, col, s] = t
 
 
 @helper
@@ -110,9 +125,8 @@ def band_rows(band, height):
 @helper
 def rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, deltas, top_row, out):
     """Rasterize the listed triangles into the window rows of one band, in list order, at every
-    sample of ``offsets`` (``out`` is a :class:`SampleBuffer` with one plane per sample, whose row
-    0 holds window row ``top_row``: ``height − 1`` for the whole image; ``deltas`` (S, 3) int64
-    is scratch).
+    sample of ``offsets`` (``out`` is a :class:`PixelSamples` whose row 0 holds window row
+    ``top_row``: ``height − 1`` for the whole image; ``deltas`` (S, 3) int64 is scratch).
 
     Sample ``s`` sits ``offsets[s]`` (fixed point, y up) from each pixel centre, so an edge
     function there is its value at the centre plus a constant of the edge and the sample,
@@ -187,31 +201,32 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
 
 @helper
 def clear_band(band, height, depth_clear, top_row, out):
-    """Clear the band's rows of every plane of ``out`` (a :class:`SampleBuffer` whose row 0 holds
-    window row ``top_row``)."""
+    """Clear the band's rows of ``out`` (a :class:`PixelSamples` whose row 0 holds window row
+    ``top_row``)."""
     window_row_lo, window_row_end = band_rows(band, height)
     rows = slice(top_row + 1 - window_row_end, top_row + 1 - window_row_lo)
-    out.depth[:, rows] = depth_clear  # the far plane, 1.0
-    out.clipped_tri_id[:, rows] = -1
+    out.depth[rows] = depth_clear  # the far plane, 1.0
+    out.clipped_tri_id[rows] = -1
 
 
 @helper
 def look_up_faces(band, height, source, out):
-    """The source face of each sample's triangle in the band's rows of ``out`` (the whole image)."""
+    """The source face of each sample's triangle in the band's rows of ``out`` (the whole
+    image's :class:`PixelSamples`)."""
     window_row_lo, window_row_end = band_rows(band, height)
-    for s in range(out.clipped_tri_id.shape[0]):
-        for image_row in range(height - window_row_end, height - window_row_lo):
-            for col in range(out.clipped_tri_id.shape[2]):
-                t = out.clipped_tri_id[s, image_row, col]
-                out.face_id[s, image_row, col] = source[t] if t >= 0 else -1
+    for image_row in range(height - window_row_end, height - window_row_lo):
+        for col in range(out.clipped_tri_id.shape[1]):
+            for s in range(out.clipped_tri_id.shape[2]):
+                t = out.clipped_tri_id[image_row, col, s]
+                out.face_id[image_row, col, s] = source[t] if t >= 0 else -1
 
 
 @helper
 def draw_band(
     band, bins, triangles, window, width, height, scanline, offsets, depth_clear, deltas, top_row, out
 ):
-    """One band: clear its rows of ``out`` (row 0 holds window row ``top_row``), rasterize its
-    triangles in list order."""
+    """One band: clear its rows of ``out`` (a :class:`PixelSamples`; row 0 holds window row
+    ``top_row``), rasterize its triangles in list order."""
     clear_band(band, height, depth_clear, top_row, out)
     tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
     rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, deltas, top_row, out)
@@ -221,8 +236,8 @@ def draw_band(
 def draw_bands(
     start, stop, bins, triangles, window, width, height, scanline, offsets, depth_clear, deltas, out
 ):
-    """Bands ``[start, stop)``: clear the band's rows of every sample plane of ``out`` (a
-    :class:`SampleBuffer`), then rasterize its triangles in list order and look up the source
+    """Bands ``[start, stop)``: clear the band's rows of ``out`` (the whole image's
+    :class:`PixelSamples`), then rasterize its triangles in list order and look up the source
     face of each sample's triangle. No two bands share a pixel, so the buffer is the same for
     any number of threads. (Clearing and looking up here rather than with numpy keeps that work
     parallel and the rows hot in cache.) ``deltas[start // BAND_CHUNK]`` is this chunk's
@@ -260,10 +275,17 @@ def sample_coverage(
     fixed point from the pixel centre, y up; :func:`raster_edu.raster.samples.sample_offsets`).
     The triangles must have been set up with a box that reaches the samples
     (:func:`raster_edu.raster.setup.setup_triangles`' ``reach``)."""
-    out = SampleBuffer.empty(len(offsets), height, width)
+    count = len(offsets)
+    pixels = PixelSamples(
+        np.empty((height, width, count)),
+        np.empty((height, width, count), dtype=np.int32),
+        np.empty((height, width, count), dtype=np.int32),
+    )
     args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    run_chunks(draw_bands, len(bins.offsets) - 1, BAND_CHUNK, *args, out)
-    return out
+    run_chunks(draw_bands, len(bins.offsets) - 1, BAND_CHUNK, *args, pixels)
+    # One plane per sample: with one sample the same memory, otherwise a copy (only tests and
+    # lessons draw several samples this way; MSAA sorts each band as it goes).
+    return SampleBuffer(*(np.ascontiguousarray(np.moveaxis(plane, 2, 0)) for plane in pixels))
 
 
 def band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear) -> tuple:

@@ -28,6 +28,7 @@ from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.coverage import (
     BAND_CHUNK,
+    PixelSamples,
     SampleBuffer,
     VisibilityBuffer,
     band_args,
@@ -133,14 +134,14 @@ class PixelFragments(NamedTuple):
 @helper(inline=True)
 def _samples_of(ids, s, row, col):
     """``(new, n)``: whether sample ``s`` of the pixel is the first to show its triangle, and how
-    many samples from ``s`` on show it (``ids`` the ``(S, H, W)`` triangle ids)."""
-    t = ids[s, row, col]
+    many samples from ``s`` on show it (``ids`` the ``(rows, W, S)`` triangle ids)."""
+    t = ids[row, col, s]
     for earlier in range(s):
-        if ids[earlier, row, col] == t:
+        if ids[row, col, earlier] == t:
             return False, 0
     n = 0
-    for later in range(s, ids.shape[0]):
-        if ids[later, row, col] == t:
+    for later in range(s, ids.shape[2]):
+        if ids[row, col, later] == t:
             n += 1
     return True, n
 
@@ -156,22 +157,22 @@ def sort_pixel(band, buffer_row, col, image_row, window_row, source, pixel, coun
     and where the list goes on."""
     ids, depth = band.clipped_tri_id, band.depth
     row = buffer_row
-    first = ids[0, row, col]
+    first = ids[row, col, 0]
     same = 1
-    while same < ids.shape[0] and ids[same, row, col] == first:
+    while same < ids.shape[2] and ids[row, col, same] == first:
         same += 1
-    if same == ids.shape[0]:  # one triangle, or the background, at every sample: most pixels
+    if same == ids.shape[2]:  # one triangle, or the background, at every sample: most pixels
         pixel.clipped_tri_id[image_row, col] = first
         pixel.face_id[image_row, col] = source[first] if first >= 0 else -1
-        pixel.depth[image_row, col] = depth[0, row, col]
+        pixel.depth[image_row, col] = depth[row, col, 0]
         count[image_row, col] = same if first >= 0 else 0
         uncovered[image_row, col] = 0 if first >= 0 else same
         return (1 if first >= 0 else 0), cursor
     # The main fragment: most samples (the strict comparison keeps the earlier on a tie); the
     # background only if more samples show it than any one triangle.
     found, best, best_count, empty, first_empty = 0, -1, 0, 0, -1
-    for s in range(ids.shape[0]):
-        if ids[s, row, col] < 0:
+    for s in range(ids.shape[2]):
+        if ids[row, col, s] < 0:
             empty += 1
             first_empty = s if first_empty < 0 else first_empty
             continue
@@ -183,21 +184,21 @@ def sort_pixel(band, buffer_row, col, image_row, window_row, source, pixel, coun
     if best_count < empty:
         best, best_count = -1, 0
     main = best if best >= 0 else first_empty
-    t = ids[main, row, col]
+    t = ids[row, col, main]
     pixel.clipped_tri_id[image_row, col] = t
     pixel.face_id[image_row, col] = source[t] if t >= 0 else -1
-    pixel.depth[image_row, col] = depth[main, row, col]
+    pixel.depth[image_row, col] = depth[row, col, main]
     count[image_row, col] = best_count
     uncovered[image_row, col] = empty
-    for s in range(ids.shape[0]):
-        t = ids[s, row, col]
+    for s in range(ids.shape[2]):
+        t = ids[row, col, s]
         if s == best or t < 0:
             continue
         new, n = _samples_of(ids, s, row, col)
         if new:
             extra.clipped_tri_id[cursor] = t
             extra.face_id[cursor] = source[t]
-            extra.depth[cursor] = depth[s, row, col]
+            extra.depth[cursor] = depth[row, col, s]
             extra.count[cursor] = n
             extra.pixel[cursor, 0], extra.pixel[cursor, 1] = col, window_row
             cursor += 1
@@ -206,15 +207,16 @@ def sort_pixel(band, buffer_row, col, image_row, window_row, source, pixel, coun
 
 @helper
 def store_band(band, height, source, buffer, out):
-    """Copy one band's buffer (row 0: the band's top row) into its rows of ``out`` (the whole
-    image's :class:`SampleBuffer`), with each sample's source face."""
+    """Copy one band's buffer (a :class:`raster_edu.raster.coverage.PixelSamples`, row 0 the
+    band's top row) into its rows of ``out`` (the whole image's :class:`SampleBuffer`), with each
+    sample's source face."""
     window_row_lo, window_row_end = band_rows(band, height)
-    for s in range(buffer.depth.shape[0]):
+    for s in range(buffer.depth.shape[2]):
         for row in range(window_row_end - window_row_lo):
             image_row = height - window_row_end + row
-            for col in range(buffer.depth.shape[2]):
-                t = buffer.clipped_tri_id[s, row, col]
-                out.depth[s, image_row, col] = buffer.depth[s, row, col]
+            for col in range(buffer.depth.shape[1]):
+                t = buffer.clipped_tri_id[row, col, s]
+                out.depth[s, image_row, col] = buffer.depth[row, col, s]
                 out.clipped_tri_id[s, image_row, col] = t
                 out.face_id[s, image_row, col] = source[t] if t >= 0 else -1
 
@@ -244,15 +246,15 @@ def draw_fragment_bands(
     most,
 ):
     """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them, each
-    into this chunk's one-band buffer (``buffers`` holds one :class:`SampleBuffer` plane set per
-    chunk, ``(chunks, S, BAND, W)``), then each pixel's fragments sorted out of it while it is in
-    cache: the main ones into ``pixel``, ``count`` and ``uncovered``, the others into ``extra``
-    from entry ``k · capacity`` on (``k = start // BAND_CHUNK``: every chunk has its own part of
-    the list). If ``keep``, the band is also stored into ``samples`` (the whole image's buffer).
-    ``used[k]``: how many entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of
-    these bands has."""
+    into this chunk's one-band buffer (``buffers`` holds one
+    :class:`raster_edu.raster.coverage.PixelSamples` per chunk, ``(chunks, BAND, W, S)``), then
+    each pixel's fragments sorted out of it while it is in cache: the main ones into ``pixel``,
+    ``count`` and ``uncovered``, the others into ``extra`` from entry ``k · capacity`` on
+    (``k = start // BAND_CHUNK``: every chunk has its own part of the list). If ``keep``, the
+    band is also stored into ``samples`` (the whole image's buffer). ``used[k]``: how many
+    entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of these bands has."""
     k = start // BAND_CHUNK
-    band_buffer = SampleBuffer(buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k])
+    band_buffer = PixelSamples(buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k])
     cursor = k * capacity
     layers = 0
     for band in range(start, stop):
@@ -330,9 +332,9 @@ def sample_fragments(
     uncovered = np.empty((height, width), dtype=np.int32)
     bands = len(bins.offsets) - 1
     chunks = max(1, -(-bands // BAND_CHUNK))
-    buffers = SampleBuffer(
-        np.empty((chunks, count, BAND, width)),
-        np.empty((chunks, count, BAND, width), dtype=np.int32),
+    buffers = PixelSamples(
+        np.empty((chunks, BAND, width, count)),
+        np.empty((chunks, BAND, width, count), dtype=np.int32),
         np.empty((chunks, 0, 0, 0), dtype=np.int32),  # the faces are looked up as they are sorted
     )
     # Room for every pixel of a chunk to have count − 1 others (pages never written cost nothing).
