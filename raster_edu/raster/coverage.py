@@ -33,7 +33,10 @@ from raster_edu.raster.edges import (
 from raster_edu.raster.setup import Triangles
 
 BAND_CHUNK = 4  # bands per unit of parallel work in drawing (each call of a kernel costs ~20 µs)
-PIXEL_CENTRE = np.zeros((1, 2), dtype=np.int64)  # one sample, at the pixel centre: no anti-aliasing
+PIXEL_CENTRE = np.zeros((1, 2), dtype=np.int64)
+# How much nearer than its nearest corner a triangle's early depth test takes it to be, relative
+# to its depths' size: sample depths are a few float64 roundings (2^-53 each) from exact.
+EARLY_DEPTH_MARGIN = 2.0**-40  # one sample, at the pixel centre: no anti-aliasing
 
 
 class VisibilityBuffer(NamedTuple):
@@ -82,17 +85,22 @@ class PixelSamples(NamedTuple):
 
     depth : (rows, W, S) float64; clipped_tri_id : (rows, W, S) int32; face_id : (rows, W, S)
         int32 (or empty, where the faces are looked up later)
+    farthest : (rows, W) float64 each pixel's farthest sample depth, for the early depth test of
+        :func:`rasterize_band`; empty (0, 0): no early test (one sample, where it would be the
+        depth test itself)
     """
 
     depth: np.ndarray
     clipped_tri_id: np.ndarray
     face_id: np.ndarray
+    farthest: np.ndarray
 
 
 @helper(inline=True)
 def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
     """Window depth is affine in screen space; keep the fragment at sample ``s`` of the pixel (in
-    the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the far plane.
+    the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the far plane; returns
+    whether it did.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
@@ -101,6 +109,8 @@ def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clip
     if z < depth[buffer_row, col, s] and z <= 1.0:
         depth[buffer_row, col, s] = z
         clipped_tri_id[buffer_row, col, s] = t
+        return True
+    return False
 
 
 @helper
@@ -136,12 +146,16 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
     decides every sample that lies exactly on an edge, and a shared edge stays watertight at
     every sample. (The standard patterns are multiples of 1/16 pixel, so the offsets are exact in
     1/256-pixel fixed point.) A pixel none of whose samples can pass an edge (its value at the
-    centre plus the edge's largest constant is negative) is skipped at once. Each sample still
-    meets the triangles in list order, so the depth test keeps the same fragment as one pass per
-    sample would."""
+    centre plus the edge's largest constant is negative) is skipped at once, and so is one whose
+    every sample already holds something nearer than the triangle can be anywhere (an early,
+    per-pixel depth test, as GPUs keep a coarse depth per tile: a triangle behind the surface
+    drawn before it costs one comparison per pixel instead of S). Each sample still meets the
+    triangles in list order and the skipped tests could not have passed, so the depth test
+    keeps the same fragment as one pass per sample would."""
     band_row_lo, band_row_end = band_rows(band, height)
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
     count = offsets.shape[0]
+    early = out.farthest.shape[0] > 0
     for t in tris:
         a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
         x0, y0, x1, y1, x2, y2 = x[a], y[a], x[b], y[b], x[c], y[c]
@@ -164,6 +178,14 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
             far0 = d0 if d0 > far0 else far0
             far1 = d1 if d1 > far1 else far1
             far2 = d2 if d2 > far2 else far2
+        # The nearest the triangle's depth can be computed anywhere, a hair nearer than its
+        # nearest corner: the rounding of a sample's depth stays far inside that margin.
+        nearest = z0 if z0 < z1 else z1
+        nearest = nearest if nearest < z2 else z2
+        size = z0 if z0 > -z0 else -z0  # the largest |z_k|
+        size = z1 if z1 > size else (-z1 if -z1 > size else size)
+        size = z2 if z2 > size else (-z2 if -z2 > size else size)
+        nearest -= (1.0 + size) * EARLY_DEPTH_MARGIN
         i0, i1 = triangles.box[t, 0], triangles.box[t, 1]
         j0 = triangles.box[t, 2] if triangles.box[t, 2] > band_row_lo else band_row_lo
         j1 = triangles.box[t, 3] if triangles.box[t, 3] < band_row_end - 1 else band_row_end - 1
@@ -190,13 +212,21 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
                 # All three tests at once: the OR of the values is negative if any of them is.
                 if ((w0 + far0) | (w1 + far1) | (w2 + far2)) < 0:
                     continue
+                if early and nearest > out.farthest[row, i]:
+                    continue
+                kept = False
                 for s in range(count):
                     s0, s1, s2 = w0 + deltas[s, 0], w1 + deltas[s, 1], w2 + deltas[s, 2]
                     if (s0 | s1 | s2) >= 0:
                         w0s, w1s, w2s = s0 - bias0, s1 - bias1, s2 - bias2  # the edge values
-                        depth_test(
+                        kept |= depth_test(
                             t, w0s, w1s, w2s, area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id
                         )
+                if early and kept:
+                    farthest = out.depth[row, i, 0]
+                    for s in range(1, count):
+                        farthest = out.depth[row, i, s] if out.depth[row, i, s] > farthest else farthest
+                    out.farthest[row, i] = farthest
 
 
 @helper
@@ -207,6 +237,8 @@ def clear_band(band, height, depth_clear, top_row, out):
     rows = slice(top_row + 1 - window_row_end, top_row + 1 - window_row_lo)
     out.depth[rows] = depth_clear  # the far plane, 1.0
     out.clipped_tri_id[rows] = -1
+    if out.farthest.shape[0] > 0:
+        out.farthest[rows] = depth_clear
 
 
 @helper
@@ -280,12 +312,14 @@ def sample_coverage(
         np.empty((height, width, count)),
         np.empty((height, width, count), dtype=np.int32),
         np.empty((height, width, count), dtype=np.int32),
+        np.empty((0, 0)),  # rasterize_band's early depth test pays only with several samples
     )
     args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
     run_chunks(draw_bands, len(bins.offsets) - 1, BAND_CHUNK, *args, pixels)
     # One plane per sample: with one sample the same memory, otherwise a copy (only tests and
     # lessons draw several samples this way; MSAA sorts each band as it goes).
-    return SampleBuffer(*(np.ascontiguousarray(np.moveaxis(plane, 2, 0)) for plane in pixels))
+    planes = (pixels.depth, pixels.clipped_tri_id, pixels.face_id)
+    return SampleBuffer(*(np.ascontiguousarray(np.moveaxis(plane, 2, 0)) for plane in planes))
 
 
 def band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear) -> tuple:

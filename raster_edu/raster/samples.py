@@ -254,7 +254,9 @@ def draw_fragment_bands(
     band is also stored into ``samples`` (the whole image's buffer). ``used[k]``: how many
     entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of these bands has."""
     k = start // BAND_CHUNK
-    band_buffer = PixelSamples(buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k])
+    band_buffer = PixelSamples(
+        buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k], buffers.farthest[k]
+    )
     cursor = k * capacity
     layers = 0
     for band in range(start, stop):
@@ -336,6 +338,7 @@ def sample_fragments(
         np.empty((chunks, BAND, width, count)),
         np.empty((chunks, BAND, width, count), dtype=np.int32),
         np.empty((chunks, 0, 0, 0), dtype=np.int32),  # the faces are looked up as they are sorted
+        np.empty((chunks, BAND, width) if count > 1 else (chunks, 0, 0)),
     )
     # Room for every pixel of a chunk to have count − 1 others (pages never written cost nothing).
     capacity = BAND_CHUNK * BAND * width * (count - 1)
