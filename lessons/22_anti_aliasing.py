@@ -206,10 +206,10 @@ for count in (4, 16):
     )
     counts[count] = {
         "plain (one per covered pixel)": int(np.count_nonzero(render(sphere).face_id >= 0)),
-        "MSAA (one per fragment)": int(np.count_nonzero(fragments.clipped_tri_id >= 0)),
+        "MSAA (one per fragment)": int(fragments.per_pixel().sum()),
         "SSAA (one per covered sample)": int(np.count_nonzero(samples.clipped_tri_id >= 0)),
     }
-per_fragment = np.count_nonzero(fragments.clipped_tri_id >= 0, axis=0)  # 16x, fragments per pixel
+per_fragment = fragments.per_pixel()  # 16x: how many fragments each pixel has
 figure = Figure(figsize=(10.0, 3.6), layout="constrained")
 left, right = figure.subplots(1, 2, width_ratios=(1.6, 1))
 width = 0.38

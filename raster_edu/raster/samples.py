@@ -12,9 +12,9 @@ that a near-horizontal or near-vertical edge meets every sample at a different o
 - **MSAA** (multisampling) tests coverage and depth at every sample but shades each triangle
   once per pixel, at the pixel centre, and gives that colour to all the samples it covers: the
   edges are smooth for about the cost of the coverage test. :func:`sort_pixel` finds the
-  distinct triangles of each pixel (its *fragments*) from the per-sample visibility buffer
-  (:class:`raster_edu.raster.coverage.SampleBuffer`), band by band as coverage fills it
-  (:func:`sample_fragments`): each pixel's main fragment (the one of most samples) in
+  distinct triangles of each pixel (its *fragments*) among its samples, band by band as
+  coverage fills them (:class:`raster_edu.raster.coverage.PixelSamples`,
+  :func:`sample_fragments`): each pixel's main fragment (the one of most samples) in
   image-sized arrays, the others, which only edge pixels have, in a compact list.
 """
 
@@ -106,7 +106,7 @@ class PixelFragments(NamedTuple):
     count : (H, W) int32 how many samples the main fragment covers (0 where it is the background)
     uncovered : (H, W) int32 how many samples show the background
     extra : :class:`FragmentList` every other fragment, a pixel's in the order of their first
-        sample (rows 0 = top); with one sample, none
+        sample; with one sample, none
     starts : (chunks + 1,) int64 the list's entries from bands ``[k · BAND_CHUNK, (k + 1) ·
         BAND_CHUNK)`` are ``extra[starts[k] : starts[k + 1]]``, in the order
         :func:`draw_fragment_bands` visits their pixels

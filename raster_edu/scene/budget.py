@@ -34,8 +34,9 @@ LIMIT_VARIABLE = "RASTER_EDU_MEMORY_LIMIT"
 DEFAULT_LIMIT_GIB = 4.0
 BYTES_PER_PIXEL = 100
 BYTES_PER_SHADOW_TEXEL = 8
-# Anti-aliasing holds, per sample, the sample's z-buffer (16 bytes) and the pixel's fragments (20)
-BYTES_PER_SAMPLE = 40
+# Anti-aliasing holds, per sample, at most the sample's z-buffer (16 bytes; SSAA keeps the whole
+# image's) and one listed fragment (28 bytes, where every sample of a pixel shows another triangle)
+BYTES_PER_SAMPLE = 44
 BYTES_PER_KEPT_PIXEL = 24  # colour (3 float32), depth (float32), face id (int32), figure's copy
 PARSE_BYTES_PER_FILE_BYTE = 16
 # Pixel tests (a pixel inside a triangle's bounding box) one render may ask of the rasterizer:

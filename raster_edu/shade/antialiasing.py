@@ -1,6 +1,6 @@
 """Anti-aliased colour: shade the samples (SSAA) or each pixel's fragments (MSAA), then resolve.
 
-Both start from the visibility buffer at every sample of the pattern
+Both start from coverage and depth at every sample of the pattern
 (:func:`raster_edu.raster.coverage.sample_coverage`, :mod:`raster_edu.raster.samples`):
 
 - ``ssaa`` shades every sample where it lies: sample ``s`` is the pixel centre of the triangles
@@ -10,11 +10,15 @@ Both start from the visibility buffer at every sample of the pattern
 - ``msaa`` shades each pixel's fragments (its distinct triangles,
   :func:`raster_edu.raster.samples.sample_fragments`) once each, at the pixel centre, as OpenGL
   does without ``centroid`` sampling: a triangle that covers samples but not the centre is
-  evaluated on its plane slightly outside itself (its weights are extrapolated). A pixel inside
-  one triangle is shaded once, an edge pixel once per triangle that reaches it.
+  evaluated on its plane slightly outside itself (its weights are extrapolated). The main
+  fragment of every pixel (the triangle of most samples) is shaded exactly as a plain frame is
+  shaded, in one pass over the image; the others, which only edge pixels have, are a compact
+  list that the same shading stage shades laid out in rows (:func:`fragment_list_visibility`).
+  A pixel inside one triangle is shaded once, an edge pixel once per triangle that reaches it.
 
 The resolve is a box filter: the mean over the pixel's samples of what each shows — its
-fragment's colour (tone-mapped and clamped as the plain framebuffer does it) or the background.
+fragment's colour (tone-mapped and clamped as the plain framebuffer does it) or the background;
+MSAA weighs each fragment's colour by the samples it covers (:func:`resolve_fragment_bands`).
 It runs in linear light, before gamma, as an sRGB framebuffer resolves.
 """
 

@@ -150,7 +150,9 @@ def shade_rows(
     """The lighting equation for rows ``[start, stop)`` of ``out``, an ``(rows, columns, 3)`` array.
 
     - ``per_pixel`` (Phong): ``out`` is the image. At a pixel of the visibility buffer that
-      shows a triangle, the weights of its source face are resolved (``source_weights``) and
+      shows a triangle (or an entry of a list of fragments, at the pixel it names:
+      :func:`raster_edu.raster.rasterize.pixel_position`), the weights of its source face are
+      resolved (``source_weights``) and
       the surface point and normal interpolated from the face's corners (rows of ``faces``
       index ``points`` and ``normals``, the mesh's vertices); other pixels get 0. The point
       takes the material row ``material_of[f]`` of its source face ``f``; where that material
