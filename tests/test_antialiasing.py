@@ -232,3 +232,62 @@ def test_command_line_flags(tmp_path, capsys):
     assert main([*args, "--antialiasing", "msaa", "--samples", "3"]) == 2
     error = capsys.readouterr().err.strip().splitlines()
     assert len(error) == 1 and "render.samples: 3 is not a sample count" in error[0]
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_listed_fragments_shade_as_they_would_in_an_image(shading):
+    # MSAA shades the edge pixels' other fragments as a compact list, each entry at the pixel it
+    # names; put each of them in an image-sized layer at its own pixel instead, and the shading
+    # stage must give it the same colour, bit for bit (textured, so the quad derivatives of the
+    # texture lookup are taken at the named pixel too).
+    from raster_edu.raster.binning import bin_triangles
+    from raster_edu.raster.clipping import clip_mesh
+    from raster_edu.raster.coverage import VisibilityBuffer
+    from raster_edu.raster.edges import window_coordinates
+    from raster_edu.raster.rasterize import Visibility
+    from raster_edu.raster.samples import sample_fragments, sample_reach
+    from raster_edu.raster.setup import setup_triangles
+    from raster_edu.render import scene_lighting, transform_mesh
+    from raster_edu.shade.antialiasing import fragment_list_visibility
+    from raster_edu.shade.shading import shade_fragments
+
+    width, height = 48, 40
+    scene = load_scene(
+        {
+            "image": {"width": width, "height": height},
+            "mesh": {"primitive": "teapot"},
+            "camera": {"eye": [1, 2, 4]},
+            "material": {"color_map": {"pattern": "uv-test"}},
+        }
+    )
+    geometry = transform_mesh(scene)
+    lighting = scene_lighting(scene, geometry)
+    offsets = sample_offsets(8)
+    clipped = clip_mesh(geometry.vertices_clip, geometry.faces)
+    window = window_coordinates(clipped.vertices_clip, width, height)
+    triangles = setup_triangles(clipped, window, width, height, False, sample_reach(offsets))
+    bins = bin_triangles(triangles, height)
+    _, fragments = sample_fragments(triangles, bins, window, width, height, offsets, keep_samples=False)
+    extra = fragments.extra
+    assert len(extra.count) > 100
+    listed = fragment_list_visibility(extra, triangles, window, True, width)
+    ours = shade_fragments(shading, listed, *geometry.shading_args(), lighting).reshape(-1, 3)
+    # Entry i goes into layer k, k the number of entries of its pixel before it.
+    image_rows = height - 1 - extra.pixel[:, 1]
+    cols = extra.pixel[:, 0]
+    layer_of = np.zeros(len(cols), dtype=int)
+    seen = {}
+    for i, key in enumerate(zip(image_rows.tolist(), cols.tolist())):
+        layer_of[i] = seen.get(key, 0)
+        seen[key] = layer_of[i] + 1
+    assert layer_of.max() >= 1  # some pixel has two others: the layers are not the list
+    for k in range(layer_of.max() + 1):
+        mine = layer_of == k
+        ids = np.full((height, width), -1, dtype=np.int32)
+        ids[image_rows[mine], cols[mine]] = extra.clipped_tri_id[mine]
+        faces = np.where(ids >= 0, triangles.source[ids], -1).astype(np.int32)
+        layer = Visibility(VisibilityBuffer(np.ones((height, width)), ids, faces), triangles, window, True)
+        theirs = shade_fragments(shading, layer, *geometry.shading_args(), lighting)
+        np.testing.assert_array_equal(ours[: len(cols)][mine], theirs[image_rows[mine], cols[mine]])
+    # The padding after the last entry shows nothing.
+    assert np.all(ours[len(cols) :] == 0)
