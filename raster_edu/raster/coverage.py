@@ -180,12 +180,14 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
             far2 = d2 if d2 > far2 else far2
         # The nearest the triangle's depth can be computed anywhere, a hair nearer than its
         # nearest corner: the rounding of a sample's depth stays far inside that margin.
-        nearest = z0 if z0 < z1 else z1
-        nearest = nearest if nearest < z2 else z2
-        size = z0 if z0 > -z0 else -z0  # the largest |z_k|
-        size = z1 if z1 > size else (-z1 if -z1 > size else size)
-        size = z2 if z2 > size else (-z2 if -z2 > size else size)
-        nearest -= (1.0 + size) * EARLY_DEPTH_MARGIN
+        nearest = 0.0
+        if early:
+            nearest = z0 if z0 < z1 else z1
+            nearest = nearest if nearest < z2 else z2
+            size = z0 if z0 > -z0 else -z0  # the largest |z_k|
+            size = z1 if z1 > size else (-z1 if -z1 > size else size)
+            size = z2 if z2 > size else (-z2 if -z2 > size else size)
+            nearest -= (1.0 + size) * EARLY_DEPTH_MARGIN
         i0, i1 = triangles.box[t, 0], triangles.box[t, 1]
         j0 = triangles.box[t, 2] if triangles.box[t, 2] > band_row_lo else band_row_lo
         j1 = triangles.box[t, 3] if triangles.box[t, 3] < band_row_end - 1 else band_row_end - 1
@@ -211,6 +213,10 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
                 w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
                 # All three tests at once: the OR of the values is negative if any of them is.
                 if ((w0 + far0) | (w1 + far1) | (w2 + far2)) < 0:
+                    continue
+                if count == 1:  # then that was the sample's own test (the plain frame)
+                    w0s, w1s, w2s = w0 + far0 - bias0, w1 + far1 - bias1, w2 + far2 - bias2
+                    depth_test(t, w0s, w1s, w2s, area2, z0, z1, z2, 0, row, i, out.depth, out.clipped_tri_id)
                     continue
                 if early and nearest > out.farthest[row, i]:
                     continue
