@@ -132,29 +132,16 @@ class PixelFragments(NamedTuple):
 
 
 @helper(inline=True)
-def _samples_of(ids, s, row, col):
-    """``(new, n)``: whether sample ``s`` of the pixel is the first to show its triangle, and how
-    many samples from ``s`` on show it (``ids`` the ``(rows, W, S)`` triangle ids)."""
-    t = ids[row, col, s]
-    for earlier in range(s):
-        if ids[row, col, earlier] == t:
-            return False, 0
-    n = 0
-    for later in range(s, ids.shape[2]):
-        if ids[row, col, later] == t:
-            n += 1
-    return True, n
-
-
-@helper(inline=True)
-def sort_pixel(band, buffer_row, col, image_row, window_row, source, pixel, count, uncovered, extra, cursor):
-    """Sort the samples of pixel ``buffer_row``, ``col`` of ``band`` (a :class:`SampleBuffer` of
-    one band's rows; window row ``window_row``) into its distinct triangles: the main one into
-    image row ``image_row`` of
+def sort_pixel(
+    band, buffer_row, col, image_row, window_row, source, pixel, count, uncovered, extra, cursor, seen
+):
+    """Sort the samples of pixel ``buffer_row``, ``col`` of ``band`` (a
+    :class:`raster_edu.raster.coverage.PixelSamples` of one band's rows; window row
+    ``window_row``) into its distinct triangles: the main one into image row ``image_row`` of
     ``pixel`` (a :class:`raster_edu.raster.coverage.VisibilityBuffer`), ``count`` and
     ``uncovered``, the others into ``extra`` (a :class:`FragmentList`) from entry ``cursor`` on
-    (``source``: each triangle's face). Returns ``(fragments, cursor)``: how many the pixel has,
-    and where the list goes on."""
+    (``source``: each triangle's face; ``seen`` (2, S) int64 scratch). Returns ``(fragments,
+    cursor)``: how many the pixel has, and where the list goes on."""
     ids, depth = band.clipped_tri_id, band.depth
     row = buffer_row
     first = ids[row, col, 0]
@@ -168,38 +155,43 @@ def sort_pixel(band, buffer_row, col, image_row, window_row, source, pixel, coun
         count[image_row, col] = same if first >= 0 else 0
         uncovered[image_row, col] = 0 if first >= 0 else same
         return (1 if first >= 0 else 0), cursor
-    # The main fragment: most samples (the strict comparison keeps the earlier on a tie); the
-    # background only if more samples show it than any one triangle.
-    found, best, best_count, empty, first_empty = 0, -1, 0, 0, -1
+    # The distinct triangles in the order of their first sample: seen[0, k] is fragment k's
+    # first sample, seen[1, k] how many samples it covers.
+    found, empty, first_empty = 0, 0, -1
     for s in range(ids.shape[2]):
-        if ids[row, col, s] < 0:
+        t = ids[row, col, s]
+        if t < 0:
             empty += 1
             first_empty = s if first_empty < 0 else first_empty
             continue
-        new, n = _samples_of(ids, s, row, col)
-        if new:
+        k = 0
+        while k < found and ids[row, col, seen[0, k]] != t:
+            k += 1
+        if k == found:
+            seen[0, k], seen[1, k] = s, 0
             found += 1
-            if n > best_count:
-                best, best_count = s, n
-    if best_count < empty:
-        best, best_count = -1, 0
-    main = best if best >= 0 else first_empty
+        seen[1, k] += 1
+    # The main fragment: most samples (the strict comparison keeps the earlier on a tie); the
+    # background only if more samples show it than any one triangle.
+    best, best_count = -1, empty
+    for k in range(found):
+        if seen[1, k] > best_count or (best < 0 and seen[1, k] == best_count):
+            best, best_count = k, seen[1, k]
+    main = seen[0, best] if best >= 0 else first_empty
     t = ids[row, col, main]
     pixel.clipped_tri_id[image_row, col] = t
     pixel.face_id[image_row, col] = source[t] if t >= 0 else -1
     pixel.depth[image_row, col] = depth[row, col, main]
-    count[image_row, col] = best_count
+    count[image_row, col] = best_count if best >= 0 else 0
     uncovered[image_row, col] = empty
-    for s in range(ids.shape[2]):
-        t = ids[row, col, s]
-        if s == best or t < 0:
-            continue
-        new, n = _samples_of(ids, s, row, col)
-        if new:
+    for k in range(found):
+        if k != best:
+            s = seen[0, k]
+            t = ids[row, col, s]
             extra.clipped_tri_id[cursor] = t
             extra.face_id[cursor] = source[t]
             extra.depth[cursor] = depth[row, col, s]
-            extra.count[cursor] = n
+            extra.count[cursor] = seen[1, k]
             extra.pixel[cursor, 0], extra.pixel[cursor, 1] = col, window_row
             cursor += 1
     return found, cursor
@@ -244,6 +236,7 @@ def draw_fragment_bands(
     capacity,
     used,
     most,
+    seen,
 ):
     """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them, each
     into this chunk's one-band buffer (``buffers`` holds one
@@ -252,11 +245,13 @@ def draw_fragment_bands(
     ``count`` and ``uncovered``, the others into ``extra`` from entry ``k · capacity`` on
     (``k = start // BAND_CHUNK``: every chunk has its own part of the list). If ``keep``, the
     band is also stored into ``samples`` (the whole image's buffer). ``used[k]``: how many
-    entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of these bands has."""
+    entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of these bands has;
+    ``seen[k]``: the chunk's scratch for :func:`sort_pixel`."""
     k = start // BAND_CHUNK
     band_buffer = PixelSamples(
         buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k], buffers.farthest[k]
     )
+    pixel_scratch = seen[k]
     cursor = k * capacity
     layers = 0
     for band in range(start, stop):
@@ -293,6 +288,7 @@ def draw_fragment_bands(
                     uncovered,
                     extra,
                     cursor,
+                    pixel_scratch,
                 )
                 layers = found if found > layers else layers
     used[k] = cursor - k * capacity
@@ -346,7 +342,8 @@ def sample_fragments(
     used = np.zeros(chunks, dtype=np.int64)
     most = np.zeros(chunks, dtype=np.int64)
     args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    outputs = (samples, pixel, main_count, uncovered, room, capacity, used, most)
+    seen = np.empty((chunks, 2, count), dtype=np.int64)
+    outputs = (samples, pixel, main_count, uncovered, room, capacity, used, most, seen)
     run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, buffers, keep_samples, *outputs)
     starts = np.zeros(chunks + 1, dtype=np.int64)
     np.cumsum(used, out=starts[1:])
