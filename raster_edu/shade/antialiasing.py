@@ -37,6 +37,9 @@ from raster_edu.shade import views
 from raster_edu.shade.shading import Lighting, shade_fragments
 
 METHODS = ("ssaa", "msaa")
+# Entries per row of the fragment list as the shading stage sees it: short rows make many chunks
+# of ROW_CHUNK rows, so that the threads share the list evenly.
+LIST_ROW = 256
 
 
 def moved_window(window: WindowVertices, offset: np.ndarray) -> WindowVertices:
@@ -118,7 +121,11 @@ def resolve_fragment_bands(start, stop, color, fragments, extra_color, samples, 
 
 
 def fragment_list_visibility(
-    extra: FragmentList, triangles: Triangles, window: WindowVertices, perspective: bool, width: int
+    extra: FragmentList,
+    triangles: Triangles,
+    window: WindowVertices,
+    perspective: bool,
+    width: int = LIST_ROW,
 ) -> Visibility:
     """The list of fragments laid out in rows of ``width`` entries (the last row filled up with
     −1) as a :class:`raster_edu.raster.rasterize.Visibility` whose ``pixels`` name each entry's
@@ -176,7 +183,7 @@ def antialiased_color(
         color = views.tone_map(shade_fragments(mode, main, *arrays, lighting), tone_mapping)
         extra_color = np.zeros((0, 3))
         if len(fragments.extra.count):  # the edge pixels' other triangles, shaded as a list
-            listed = fragment_list_visibility(fragments.extra, triangles, window, perspective, width)
+            listed = fragment_list_visibility(fragments.extra, triangles, window, perspective)
             extra_color = shade_fragments(mode, listed, *arrays, lighting).reshape(-1, 3)
             extra_color = views.tone_map(extra_color, tone_mapping)
         args = (color, fragments, extra_color, float(count), background, clamp, out)
