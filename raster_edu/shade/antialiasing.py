@@ -28,7 +28,7 @@ import numpy as np
 
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND
-from raster_edu.raster.coverage import BAND_CHUNK, SampleBuffer, VisibilityBuffer
+from raster_edu.raster.coverage import BAND_CHUNK, SampleBuffer, VisibilityBuffer, band_rows
 from raster_edu.raster.edges import WindowVertices
 from raster_edu.raster.rasterize import ROW_CHUNK, Visibility
 from raster_edu.raster.samples import FragmentList, PixelFragments
@@ -92,9 +92,8 @@ def resolve_fragment_bands(start, stop, color, fragments, extra_color, samples, 
     listed = fragments.extra
     back = (clamped(background[0], clamp), clamped(background[1], clamp), clamped(background[2], clamp))
     for band in range(start, stop):
-        window_row_lo = band * BAND
-        window_row_hi = window_row_lo + BAND if window_row_lo + BAND < height else height
-        for image_row in range(height - window_row_hi, height - window_row_lo):
+        window_row_lo, window_row_end = band_rows(band, height)
+        for image_row in range(height - window_row_end, height - window_row_lo):
             window_row = height - 1 - image_row
             for col in range(width):
                 n, empty = fragments.count[image_row, col], fragments.uncovered[image_row, col]
