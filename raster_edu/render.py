@@ -13,6 +13,7 @@ import numpy as np
 from raster_edu.core.errors import SceneError
 from raster_edu.core.images import png_bytes
 from raster_edu.core.mistakes import check_mistakes
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.gi import ambient as ao_term
 from raster_edu.gi.pathtrace import path_trace
@@ -449,4 +450,4 @@ def _frame_rows(start, stop, color, face_id, depth, background, with_background,
             drawn = face_id[row, col] >= 0 or not with_background
             for c in range(3):
                 value = color[row, col, c] if drawn else background[c]
-                out_color[row, col, c] = min(max(value, 0.0), 1.0) if clamp else value
+                out_color[row, col, c] = smaller(larger(value, 0.0), 1.0) if clamp else value

@@ -34,13 +34,16 @@ from __future__ import annotations
 
 import functools
 import threading
+import types as types_module
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, wait
 from functools import lru_cache
 
 import numba
 from numba import njit
-from numba.extending import overload
+from numba.core import types
+from numba.core.datamodel.models import OpaqueModel, register_default
+from numba.core.typing.typeof import typeof_impl
 
 
 def thread_count() -> int:
@@ -118,21 +121,74 @@ def kernel(function: Callable) -> Callable:
     return njit(**KERNEL_FLAGS)(function)
 
 
+def _renamed(function: Callable, suffix: str) -> Callable:
+    """The same function under another qualified name. Numba names a function's cache files after
+    it, and keys their entries on the argument types alone: a build without the Python wrapper
+    must not share them with the wrapped one (Python would load it and crash calling it)."""
+    code, defaults, closure = function.__code__, function.__defaults__, function.__closure__
+    copy = types_module.FunctionType(code, function.__globals__, function.__name__, defaults, closure)
+    copy.__qualname__ = function.__qualname__ + suffix
+    copy.__doc__, copy.__kwdefaults__ = function.__doc__, function.__kwdefaults__
+    return copy
+
+
+class Helper:
+    """What ``@helper`` makes of a function: one build for compiled callers, one for Python.
+
+    Numba types a global of this class as its wrapper-less build (registered below), so every
+    kernel and helper that calls it links that one build, compiled once per argument types.
+    (Through ``numba.extending.overload`` each kind of caller — a kernel, a helper — got a
+    build of its own, since an overload's builds are keyed on the caller's compile flags as
+    well: a tenth of the compiles were such duplicates.) A call from Python goes to the
+    wrapped build instead, compiled the first time Python calls it with those argument types.
+    """
+
+    def __init__(self, function: Callable) -> None:
+        functools.update_wrapper(self, function)
+        self.kernel_build = njit(no_cpython_wrapper=True, **COMPILE_FLAGS)(_renamed(function, "_in_kernels"))
+        self.python_build = njit(**COMPILE_FLAGS)(function)
+
+    def __call__(self, *args, **kwargs):
+        return self.python_build(*args, **kwargs)
+
+    def __reduce__(self):  # pickled by name, like the function it stands for
+        return self.__qualname__
+
+
+class _HelperType(types.Dispatcher):
+    """A helper's build as Numba types it: one build per argument types, constants included.
+
+    A compiled call would otherwise compile a build for each constant a caller passes (a
+    ``shadow=True`` here, ``False`` there); the kernels branch on such flags at run time."""
+
+    def get_call_type(self, context, args, kws):
+        args = tuple(types.unliteral(a) for a in args)
+        return super().get_call_type(context, args, {k: types.unliteral(v) for k, v in kws.items()})
+
+
+register_default(_HelperType)(OpaqueModel)  # no run-time value, as for any compiled function
+
+
+@typeof_impl.register(Helper)
+def _typeof_helper(value: Helper, context) -> types.Dispatcher:
+    return _HelperType(value.kernel_build)
+
+
 def helper(function: Callable | None = None, *, inline: bool = False) -> Callable:
     """``@helper``: a function that kernels call and that Python code may call too.
 
     Numba gives every compiled function a wrapper that converts Python objects to machine
     values and back; compiled callers never use it, yet building it is up to half the compile
     time of a small function, and the lighting code has dozens. So the two kinds of caller get
-    two builds of the same source:
+    two builds of the same source (:class:`Helper`):
 
-    - inside a kernel the name resolves to a Numba *overload* whose build has no wrappers;
-    - from Python it is an ordinary function that calls a second, fully wrapped ``njit`` build,
-      compiled (and cached) the first time Python calls it with those argument types.
+    - inside a kernel the name stands for a build without the wrapper;
+    - from Python it calls a second, fully wrapped build, compiled (and cached) the first
+      time Python calls it with those argument types.
 
     Both builds run without reference counting, like the kernels that call them: a helper may
-    return numbers and tuples, not new arrays. Without JIT (``NUMBA_DISABLE_JIT=1``) the Python
-    build is the plain function.
+    return numbers and tuples, not new arrays. Without JIT (``NUMBA_DISABLE_JIT=1``) the
+    helper is the plain function.
 
     ``@helper(inline=True)`` pastes the function into each caller before compiling it. A call to
     a compiled function passes every array argument as a block of seven machine words, so a
@@ -146,15 +202,6 @@ def helper(function: Callable | None = None, *, inline: bool = False) -> Callabl
         # Numba inlines an njit function into each caller's IR; its Python build is the same
         # dispatcher (an overload with inline="always" cost several times the compile time).
         return njit(inline="always", **COMPILE_FLAGS)(function)
-    python_build = njit(**COMPILE_FLAGS)(function)
-
-    @functools.wraps(function)
-    def call(*args, **kwargs):
-        return python_build(*args, **kwargs)
-
-    @functools.wraps(function)  # the same signature, which Numba matches against the function's
-    def kernel_build(*args, **kwargs):
+    if numba.config.DISABLE_JIT:
         return function
-
-    overload(call, jit_options={"no_cfunc_wrapper": True, "_nrt": False})(kernel_build)
-    return call
+    return Helper(function)

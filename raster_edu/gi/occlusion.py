@@ -161,8 +161,8 @@ def _ssao_rows(start, stop, clip_from_world, points, normals, drawn, depth, samp
                 x = (m[0, 0] * q[0] + m[0, 1] * q[1] + m[0, 2] * q[2] + m[0, 3]) / w
                 y = (m[1, 0] * q[0] + m[1, 1] * q[1] + m[1, 2] * q[2] + m[1, 3]) / w
                 z = 0.5 * (m[2, 0] * q[0] + m[2, 1] * q[1] + m[2, 2] * q[2] + m[2, 3]) / w + 0.5
-                c = int(np.floor((x + 1.0) * 0.5 * width))
-                j = int(np.floor((y + 1.0) * 0.5 * height))
+                c = np.int64(np.floor((x + 1.0) * 0.5 * width))
+                j = np.int64(np.floor((y + 1.0) * 0.5 * height))
                 if c < 0 or c >= width or j < 0 or j >= height:
                     continue  # off screen: counted open
                 stored = depth[height - 1 - j, c]

@@ -36,6 +36,7 @@ from __future__ import annotations
 import numpy as np
 from tqdm.auto import tqdm
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
@@ -78,7 +79,7 @@ def cosine_direction(n, u1, u2):
     on the unit disc, lifted onto the hemisphere)."""
     r, phi = np.sqrt(u1), 2.0 * np.pi * u2
     x, y = r * np.cos(phi), r * np.sin(phi)
-    z = np.sqrt(max(0.0, 1.0 - u1))
+    z = np.sqrt(larger(0.0, 1.0 - u1))
     helper_axis = (1.0, 0.0, 0.0) if abs(n[0]) < 0.9 else (0.0, 1.0, 0.0)
     t = normalize(cross(helper_axis, n))
     b = cross(n, t)
@@ -105,7 +106,7 @@ def emitter_sample(world, emitters, u0, u1, u2, p, stack):
     faces_of, cdf, emission = emitters
     if faces_of.shape[0] == 0:
         return (0.0, 0.0, 1.0), (0.0, 0.0, 0.0), 0.0
-    k = min(np.searchsorted(cdf, u0 * cdf[-1], side="right"), faces_of.shape[0] - 1)
+    k = smaller(np.searchsorted(cdf, u0 * cdf[-1], side="right"), faces_of.shape[0] - 1)
     chosen = cdf[k] - (cdf[k - 1] if k > 0 else 0.0)
     face = faces_of[k]
     vertices, faces, face_material, offset = world[5], world[7], world[8], world[15]
@@ -196,7 +197,7 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
         f = brdf_cosine(model, material, n, d, view)
         weight = (weight[0] * f[0] / cos_out, weight[1] * f[1] / cos_out, weight[2] * f[2] / cos_out)
         if bounce >= ROULETTE_AFTER:
-            keep = min(max(weight[0], weight[1], weight[2]), 0.95)
+            keep = smaller(larger(larger(weight[0], weight[1]), weight[2]), 0.95)
             if random_unit(seed, h + 2, 6) >= keep:
                 break
             weight = (weight[0] / keep, weight[1] / keep, weight[2] / keep)
@@ -234,7 +235,7 @@ def path_rows(start, stop, row0, camera, world, lighting, emitters, k, flat, out
                 m = s1[c] / n
                 mean[row, col, c] = m
                 # the sample variance over n, the squared error of the mean (0 for one sample)
-                error2[row, col, c] = max(s2[c] / n - m * m, 0.0) / max(n - 1, 1)
+                error2[row, col, c] = larger(s2[c] / n - m * m, 0.0) / larger(n - 1, 1)
             o, d, length = camera_ray(
                 world_from_clip, 2.0 * (col + 0.5) / width - 1.0, 2.0 * (window_row + 0.5) / height - 1.0
             )

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm.auto import tqdm
 
+from raster_edu.core.scalars import larger
 from raster_edu.core.workers import helper
 from raster_edu.gi.emitters import with_emitter_form_factors
 from raster_edu.gi.hemicube import form_factors
@@ -121,7 +122,7 @@ def _gauss_seidel_sweep(form, emission, reflectance, radiance):
             blue += f * radiance[j, 2]
         for c, gathered in ((0, red), (1, green), (2, blue)):
             value = emission[i, c] + reflectance[i, c] * gathered
-            change = max(change, abs(value - radiance[i, c]))
+            change = larger(change, abs(value - radiance[i, c]))
             radiance[i, c] = value
     return change
 
@@ -154,7 +155,7 @@ def _shoot(form, areas, reflectance, radiance, unshot, steps, tolerance):
             p = areas[i] * (unshot[i, 0] + unshot[i, 1] + unshot[i, 2])
             if p > power:
                 best, power = i, p
-        if best < 0 or max(unshot[best, 0], unshot[best, 1], unshot[best, 2]) <= tolerance:
+        if best < 0 or larger(larger(unshot[best, 0], unshot[best, 1]), unshot[best, 2]) <= tolerance:
             return step
         for j in range(n):
             # F_ji from reciprocity: the share of j's hemisphere that `best` fills.

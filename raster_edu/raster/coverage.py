@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.edges import (
@@ -82,7 +83,7 @@ def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, window_row, col, height, dep
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
-    z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
+    z = larger((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
     image_row = height - 1 - window_row
     if z < depth[s, image_row, col] and z <= 1.0:
         depth[s, image_row, col] = z
@@ -93,9 +94,9 @@ def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, window_row, col, height, dep
 def _span(e_at_0, step, lo, hi):
     """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
     if step > 0:
-        lo = max(lo, ceil_div(-e_at_0, step))
+        lo = larger(lo, ceil_div(-e_at_0, step))
     elif step < 0:
-        hi = min(hi, floor_div(e_at_0, -step))
+        hi = smaller(hi, floor_div(e_at_0, -step))
     elif e_at_0 < 0:
         return lo, lo - 1
     return lo, hi
@@ -112,7 +113,7 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
     lies exactly on an edge, and a shared edge stays watertight at every sample. (The standard
     patterns are multiples of 1/16 pixel, so the move is exact in 1/256-pixel fixed point.)"""
     band_row_lo = band * BAND
-    band_row_hi = min(band_row_lo + BAND, height) - 1
+    band_row_hi = smaller(band_row_lo + BAND, height) - 1
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
     for t in tris:
         a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
@@ -158,7 +159,7 @@ def clear_band(band, height, depth_clear, out):
     """Clear the band's rows of every plane of ``out`` (a :class:`SampleBuffer`)."""
     # Window rows [lo, hi) of the band are image rows [H - hi, H - lo).
     window_row_lo = band * BAND
-    window_row_hi = min(window_row_lo + BAND, height)
+    window_row_hi = smaller(window_row_lo + BAND, height)
     out.depth[:, height - window_row_hi : height - window_row_lo] = depth_clear  # the far plane, 1.0
     out.clipped_tri_id[:, height - window_row_hi : height - window_row_lo] = -1
 
@@ -167,7 +168,7 @@ def clear_band(band, height, depth_clear, out):
 def look_up_faces(band, height, source, out):
     """The source face of each sample's triangle in the band's rows of ``out``."""
     window_row_lo = band * BAND
-    window_row_hi = min(window_row_lo + BAND, height)
+    window_row_hi = smaller(window_row_lo + BAND, height)
     for s in range(out.clipped_tri_id.shape[0]):
         for image_row in range(height - window_row_hi, height - window_row_lo):
             for col in range(out.clipped_tri_id.shape[2]):

@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 
 SUBPIXEL = 256  # fixed-point steps per pixel
@@ -61,8 +62,8 @@ def project_to_window(start, stop, vertices_clip, width, height, divide_by_w, ou
         xy_scale = inv_w if divide_by_w else 1.0
         x_window = (vertices_clip[i, 0] * xy_scale + 1.0) * (0.5 * width)
         y_window = (vertices_clip[i, 1] * xy_scale + 1.0) * (0.5 * height)
-        out.x_fixed[i] = np.int64(np.rint(min(max(x_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
-        out.y_fixed[i] = np.int64(np.rint(min(max(y_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
+        out.x_fixed[i] = np.int64(np.rint(smaller(larger(x_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
+        out.y_fixed[i] = np.int64(np.rint(smaller(larger(y_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
         out.z_window[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
         out.inv_w[i] = inv_w
 
@@ -140,8 +141,8 @@ def bounding_box(x0, y0, x1, y1, x2, y2, width, window_row_lo, window_row_hi, re
     """Pixel columns and window rows whose centres, or a sample up to ``reach`` (fixed point)
     from them, can lie inside the triangle, clamped to the columns ``[0, width)`` and the window
     rows ``[window_row_lo, window_row_hi]``."""
-    i0 = max(ceil_div(min(x0, x1, x2) - HALF - reach, SUBPIXEL), 0)
-    i1 = min(floor_div(max(x0, x1, x2) - HALF + reach, SUBPIXEL), width - 1)
-    j0 = max(ceil_div(min(y0, y1, y2) - HALF - reach, SUBPIXEL), window_row_lo)
-    j1 = min(floor_div(max(y0, y1, y2) - HALF + reach, SUBPIXEL), window_row_hi)
+    i0 = larger(ceil_div(smaller(smaller(x0, x1), x2) - HALF - reach, SUBPIXEL), 0)
+    i1 = smaller(floor_div(larger(larger(x0, x1), x2) - HALF + reach, SUBPIXEL), width - 1)
+    j0 = larger(ceil_div(smaller(smaller(y0, y1), y2) - HALF - reach, SUBPIXEL), window_row_lo)
+    j1 = smaller(floor_div(larger(larger(y0, y1), y2) - HALF + reach, SUBPIXEL), window_row_hi)
     return i0, i1, j0, j1

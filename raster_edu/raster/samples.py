@@ -23,6 +23,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.coverage import (
@@ -172,7 +173,7 @@ def draw_fragment_bands(
     for band in range(start, stop):
         draw_band(band, bins, triangles, window, width, height, scanline, offsets, depth_clear, samples)
         window_row_lo = band * BAND
-        window_row_hi = min(window_row_lo + BAND, height)
+        window_row_hi = smaller(window_row_lo + BAND, height)
         # Every layer cleared over the band's rows at once (memory in runs), then the pixels
         # fill in the fragments they have.
         rows = slice(height - window_row_hi, height - window_row_lo)
@@ -182,7 +183,7 @@ def draw_fragment_bands(
         out.count[:, rows] = 0
         for image_row in range(height - window_row_hi, height - window_row_lo):
             for col in range(width):
-                layers = max(layers, sort_pixel(samples, image_row, col, out))
+                layers = larger(layers, sort_pixel(samples, image_row, col, out))
     most[start // BAND_CHUNK] = layers
 
 

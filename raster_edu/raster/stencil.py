@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, bin_triangles
 from raster_edu.raster.clipping import clip_mesh
@@ -59,7 +60,7 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
         edge_bias(x[a], y[a], x[b], y[b]),
     )
     step0, step1, step2 = (y[b] - y[c]) * SUBPIXEL, (y[c] - y[a]) * SUBPIXEL, (y[a] - y[b]) * SUBPIXEL
-    for j in range(max(triangles.box[t, 2], band_row_lo), min(triangles.box[t, 3], band_row_hi) + 1):
+    for j in range(larger(triangles.box[t, 2], band_row_lo), smaller(triangles.box[t, 3], band_row_hi) + 1):
         py = j * SUBPIXEL + HALF
         e0 = edge_value(x[b], y[b], x[c], y[c], HALF, py)  # at the centre of column 0
         e1 = edge_value(x[c], y[c], x[a], y[a], HALF, py)
@@ -71,7 +72,7 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
         for i in range(lo, hi + 1):
             # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
             w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
-            fragment_z = min(max((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0), 1.0)
+            fragment_z = smaller(larger((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0), 1.0)
             if (fragment_z < depth[image_row, i]) != z_fail:
                 out[image_row, i] += delta
 
@@ -87,7 +88,7 @@ def stencil_bands(start, stop, bins, triangles, window, signs, z_fail, depth, ou
     height = depth.shape[0]
     for band in range(start, stop):
         window_row_lo = band * BAND
-        window_row_hi = min(window_row_lo + BAND, height)
+        window_row_hi = smaller(window_row_lo + BAND, height)
         out[height - window_row_hi : height - window_row_lo] = 0
         for k in range(bins.offsets[band], bins.offsets[band + 1]):
             t = bins.members[k]

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper
 
 BINS = 16  # candidate split planes per axis: 15
@@ -146,7 +147,7 @@ def _triangle_boxes(vertices, faces, boxes):
     for f in range(faces.shape[0]):
         for a in range(3):
             x, y, z = vertices[faces[f, 0], a], vertices[faces[f, 1], a], vertices[faces[f, 2], a]
-            boxes[f, a], boxes[f, 3 + a] = min(x, y, z), max(x, y, z)
+            boxes[f, a], boxes[f, 3 + a] = smaller(smaller(x, y), z), larger(larger(x, y), z)
             boxes[f, 6 + a] = (x + y + z) / 3.0
 
 
@@ -173,16 +174,16 @@ def _empty(boxes, row):
 def _grow(boxes, row, other, other_row):
     """Grow the box ``boxes[row]`` (min xyz, max xyz) to contain the box ``other[other_row, :6]``."""
     for k in range(3):
-        boxes[row, k] = min(boxes[row, k], other[other_row, k])
-        boxes[row, 3 + k] = max(boxes[row, 3 + k], other[other_row, 3 + k])
+        boxes[row, k] = smaller(boxes[row, k], other[other_row, k])
+        boxes[row, 3 + k] = larger(boxes[row, 3 + k], other[other_row, 3 + k])
 
 
 @helper(inline=True)
 def _grow_to_centroid(boxes, row, triangle_boxes, t):
     """Grow the box ``boxes[row]`` to contain triangle ``t``'s centroid."""
     for k in range(3):
-        boxes[row, k] = min(boxes[row, k], triangle_boxes[t, 6 + k])
-        boxes[row, 3 + k] = max(boxes[row, 3 + k], triangle_boxes[t, 6 + k])
+        boxes[row, k] = smaller(boxes[row, k], triangle_boxes[t, 6 + k])
+        boxes[row, 3 + k] = larger(boxes[row, 3 + k], triangle_boxes[t, 6 + k])
 
 
 @helper(inline=True)
@@ -198,7 +199,7 @@ def _area(boxes, row):
 @helper(inline=True)
 def _bin_of(boxes, t, a, c_lo, scale):
     """Which of the BINS slabs along axis ``a`` triangle ``t``'s centroid falls in."""
-    return min(int((boxes[t, 6 + a] - c_lo) * scale), BINS - 1)
+    return smaller(np.int64((boxes[t, 6 + a] - c_lo) * scale), BINS - 1)
 
 
 # Rows of the build's scratch boxes: the node, its centroids, a running side, then the bins.
@@ -219,7 +220,7 @@ def _build_nodes(boxes, order, bounds, first, count, todo, work, bin_n, right_ar
     while top > 0:
         top -= 1
         node, level = todo[top, 0], todo[top, 1]
-        depth = max(depth, level)
+        depth = larger(depth, level)
         start, n = first[node], count[node]
         _empty(work, NODE)
         _empty(work, CENTROIDS)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper
 from raster_edu.shade.microfacet import fresnel_dielectric, schlick_fresnel
 from raster_edu.shade.reflection import dot
@@ -77,7 +78,7 @@ def hit_sphere(spheres, k, o, d, t_min, t_max):
         return np.inf
     q = -b - np.sqrt(disc) if b > 0.0 else -b + np.sqrt(disc)
     t0, t1 = q, c / q if q != 0.0 else q
-    near, far = min(t0, t1), max(t0, t1)
+    near, far = smaller(t0, t1), larger(t0, t1)
     if t_min < near < t_max:
         return near
     if t_min < far < t_max:

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.traversal import MISS, _safe_inverse
 
@@ -71,9 +72,9 @@ def _enter_box(bounds, node, rays, n):
             lo_z * rays[P_INV + 2, i] - rays[P_O_INV + 2, i],
             hi_z * rays[P_INV + 2, i] - rays[P_O_INV + 2, i],
         )
-        near = max(max(min(ax, bx), min(ay, by)), min(az, bz))
-        far = min(min(max(ax, bx), max(ay, by)), max(az, bz))
-        inside = far >= max(near, 0.0) and near <= rays[P_T, i]
+        near = larger(larger(smaller(ax, bx), smaller(ay, by)), smaller(az, bz))
+        far = smaller(smaller(larger(ax, bx), larger(ay, by)), larger(az, bz))
+        inside = far >= larger(near, 0.0) and near <= rays[P_T, i]
         rays[P_ENTRY, i] = near if inside else np.inf
         entering += inside
     return entering
@@ -144,4 +145,4 @@ def trace_packet(bounds, first, count, triangles, face_of_slot, rays, n, stack):
             if top == 0:
                 return
             top -= 1
-            node = int(stack[top, 0])
+            node = np.int64(stack[top, 0])

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.optics import hit_plane, hit_sphere
 from raster_edu.raytrace.traversal import traverse
@@ -52,7 +53,7 @@ def window_depth(clip_from_world, p):
     m = clip_from_world
     z = m[2, 0] * p[0] + m[2, 1] * p[1] + m[2, 2] * p[2] + m[2, 3]
     w = m[3, 0] * p[0] + m[3, 1] * p[1] + m[3, 2] * p[2] + m[3, 3]
-    return min(max(0.5 * z / w + 0.5, 0.0), 1.0)
+    return smaller(larger(0.5 * z / w + 0.5, 0.0), 1.0)
 
 
 @helper
@@ -85,7 +86,7 @@ def nearer_shape(world, o, d, t_min, face, t, u, v):
     return face, t, u, v
 
 
-@helper
+@helper(inline=True)
 def transmittance(world, o, d, t_max, stack):
     """The share of light that travels from ``o`` along ``d`` for ``t_max``: the product of the
     transparencies of everything in the way (0 at the first opaque surface; 1 if nothing)."""
@@ -118,7 +119,7 @@ def transmittance(world, o, d, t_max, stack):
     return passed
 
 
-@helper
+@helper(inline=True)
 def surface(world, face, o, d, t, u, v, flat):
     """What lies at a hit: ``(p, n, n_geometric, material row)``.
 

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import smaller
 from raster_edu.core.workers import helper, kernel
 from raster_edu.raytrace.optics import fresnel_weight, mirror, refract
 from raster_edu.raytrace.packets import P_D, P_FACE, P_O, P_T, P_T_MAX, P_U, P_V, TILE, set_ray, trace_packet
@@ -101,7 +102,7 @@ def unit_hash(a, b, c):
     return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@helper
+@helper(inline=True)
 def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
     """The lighting equation at a hit (the ``output`` view of it), with shadow rays if on.
 
@@ -158,7 +159,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hi
         o = (rays[top, 0], rays[top, 1], rays[top, 2])
         d = (rays[top, 3], rays[top, 4], rays[top, 5])
         w = (rays[top, 6], rays[top, 7], rays[top, 8])
-        depth, medium = int(rays[top, R_DEPTH]), int(rays[top, R_MEDIUM])
+        depth, medium = np.int64(rays[top, R_DEPTH]), np.int64(rays[top, R_MEDIUM])
         me = logged[0]
         if me < log.shape[0]:
             logged[0] += 1
@@ -235,7 +236,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hi
     return color, first[0], first[1], first[2], first[3]
 
 
-@helper
+@helper(inline=True)
 def primary_tile(world, world_from_clip, width, height, row, rows, col, cols, rays, stack):
     """The rays through the centres of image pixels ``[row, row + rows) × [col, col + cols)``
     (row 0 = top) into the packet ``rays``, pixel ``p`` of the block (row by row) in column
@@ -273,9 +274,9 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     rays = scratch[5][slot]
     cell, scale = 1.0 / k, 1.0 / (k * k)
     for tile_row in range(start, stop, TILE):
-        rows = min(TILE, stop - tile_row)
+        rows = smaller(TILE, stop - tile_row)
         for tile_col in range(col0, col0 + columns, TILE):
-            cols = min(TILE, col0 + columns - tile_col)
+            cols = smaller(TILE, col0 + columns - tile_col)
             primary_tile(
                 world, world_from_clip, width, height, row0 + tile_row, rows, tile_col, cols, rays, own[1]
             )
@@ -285,12 +286,12 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                 d = (rays[P_D, p], rays[P_D + 1, p], rays[P_D + 2, p])
                 length = rays[P_T_MAX, p]
                 first_hit = nearer_shape(
-                    world, o, d, 0.0, int(rays[P_FACE, p]), rays[P_T, p], rays[P_U, p], rays[P_V, p]
+                    world, o, d, 0.0, np.int64(rays[P_FACE, p]), rays[P_T, p], rays[P_U, p], rays[P_V, p]
                 )
                 r, g, b = 0.0, 0.0, 0.0
                 for sample in range(k * k if shade else 0):
                     if k == 1:  # the pixel centre, whose first hit the packet found
-                        rgb = trace_tree(world, lighting, options, o, d, length, sample, own, first_hit)[0]
+                        o_s, d_s, length_s, hit_s = o, d, length, first_hit
                     else:
                         pixel = (row0 + i) * width + col
                         jx = (sample % k + unit_hash(pixel, sample, 0)) * cell
@@ -298,10 +299,8 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                         x_ndc = 2.0 * (col + jx) / width - 1.0
                         y_ndc = 2.0 * (height - 1 - (row0 + i) + jy) / height - 1.0
                         o_s, d_s, length_s = camera_ray(world_from_clip, x_ndc, y_ndc)
-                        unknown = (UNKNOWN, length_s, 0.0, 0.0)
-                        rgb = trace_tree(world, lighting, options, o_s, d_s, length_s, sample, own, unknown)[
-                            0
-                        ]
+                        hit_s = (UNKNOWN, length_s, 0.0, 0.0)
+                    rgb = trace_tree(world, lighting, options, o_s, d_s, length_s, sample, own, hit_s)[0]
                     r, g, b = r + rgb[0], g + rgb[1], b + rgb[2]
                 face, t, u, v = first_hit  # the buffers come from the ray through the pixel centre
                 j = col - col0

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.bvh import CROSSINGS
 
@@ -41,18 +42,16 @@ def _box_entry(bounds, node, inv, o_inv, near_planes, t_max):
     minimum where ``d`` is positive, the maximum where negative), so no min/max is needed to
     sort the two planes of a slab."""
     x, y, z = near_planes
-    near = max(
-        bounds[node, x] * inv[0] - o_inv[0],
-        bounds[node, y] * inv[1] - o_inv[1],
+    near = larger(
+        larger(bounds[node, x] * inv[0] - o_inv[0], bounds[node, y] * inv[1] - o_inv[1]),
         bounds[node, z] * inv[2] - o_inv[2],
     )
     # the far planes are the other three columns: 0 <-> 3, 1 <-> 4, 2 <-> 5
-    far = min(
-        bounds[node, 3 - x] * inv[0] - o_inv[0],
-        bounds[node, 5 - y] * inv[1] - o_inv[1],
+    far = smaller(
+        smaller(bounds[node, 3 - x] * inv[0] - o_inv[0], bounds[node, 5 - y] * inv[1] - o_inv[1]),
         bounds[node, 7 - z] * inv[2] - o_inv[2],
     )
-    if far < max(near, 0.0) or near > t_max:
+    if far < larger(near, 0.0) or near > t_max:
         return np.inf
     return near
 
@@ -153,7 +152,7 @@ def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, 
             near, far, t_far = left, left + 1, t_right
             if t_right < t_left:
                 near, far, t_far = left + 1, left, t_left
-            if min(t_left, t_right) == np.inf:
+            if smaller(t_left, t_right) == np.inf:
                 node = -1
             else:
                 node = near
@@ -165,4 +164,4 @@ def traverse(bounds, first, count, triangles, face_of_slot, o, d, t_min, t_max, 
                 return best_face, best_t, best_u, best_v, passed
             top -= 1
             if stack[top, 1] <= best_t:  # not beyond the nearest hit found since it was pushed
-                node = int(stack[top, 0])
+                node = np.int64(stack[top, 0])

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.raster.coverage import SampleBuffer
 from raster_edu.raster.edges import WindowVertices
@@ -50,7 +51,7 @@ def add_fragment_rows(start, stop, color, clipped_tri_id, count, clamp, total):
                 continue
             n = count[row, col]
             for c in range(3):
-                value = min(max(color[row, col, c], 0.0), 1.0) if clamp else color[row, col, c]
+                value = smaller(larger(color[row, col, c], 0.0), 1.0) if clamp else color[row, col, c]
                 total[row, col, c] += n * value
 
 
@@ -60,7 +61,7 @@ def box_filter_rows(start, stop, total, uncovered, samples, background, clamp, o
     for row in range(start, stop):
         for col in range(total.shape[1]):
             for c in range(3):
-                back = min(max(background[c], 0.0), 1.0) if clamp else background[c]
+                back = smaller(larger(background[c], 0.0), 1.0) if clamp else background[c]
                 out[row, col, c] = (total[row, col, c] + uncovered[row, col] * back) / samples
 
 

@@ -30,6 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.vec import dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.shade.microfacet import metallic_material
@@ -206,7 +207,7 @@ def attenuation(light, distance):
     c = light[L_ATTENUATION]
     lin = light[L_ATTENUATION + 1]
     quad = light[L_ATTENUATION + 2]
-    return 1.0 / max(c + lin * distance + quad * distance * distance, MIN_FALLOFF)
+    return 1.0 / larger(c + lin * distance + quad * distance * distance, MIN_FALLOFF)
 
 
 @helper(inline=True)
@@ -237,7 +238,7 @@ def spot_factor(light, l):
     if kind == SPOT:
         return cone_falloff(-axis_dot(light, l), light[L_CONE], light[L_CONE + 1])
     if kind == AREA_SAMPLE:
-        return max(-axis_dot(light, l), 0.0)
+        return larger(-axis_dot(light, l), 0.0)
     return 1.0
 
 
@@ -264,7 +265,7 @@ def light_shadow(light, p, n, l, shadows):
     arrays costs more than the rest of a light's share at a pixel."""
     if light[L_SHADOW] < 0:
         return 1.0
-    return visibility(shadows, int(light[L_SHADOW]), int(light[L_SHADOW + 1]), p, n, l)
+    return visibility(shadows, np.int64(light[L_SHADOW]), np.int64(light[L_SHADOW + 1]), p, n, l)
 
 
 @helper(inline=True)
@@ -331,9 +332,9 @@ def output_of_terms(output, n, terms):
         return (terms[k, 0], terms[k, 1], terms[k, 2])
     high = 1.0 if output == OUT_COLOR else np.inf
     return (
-        min(max(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0), high),
-        min(max(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), high),
-        min(max(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), high),
+        smaller(larger(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0), high),
+        smaller(larger(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), high),
+        smaller(larger(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), high),
     )
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES
 
@@ -62,7 +63,7 @@ def schlick_fresnel(cos_theta, f0):
     Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering". ``f0`` is the
     reflectance at normal incidence; ``cos θ`` is clamped to [0, 1].
     """
-    c = min(max(cos_theta, 0.0), 1.0)
+    c = smaller(larger(cos_theta, 0.0), 1.0)
     return f0 + (1.0 - f0) * (1.0 - c) ** 5
 
 
@@ -79,7 +80,7 @@ def fresnel_dielectric(cos_theta, eta):
     ``g² < 0`` is total internal reflection (light inside the denser medium): ``F = 1``. At normal
     incidence ``F = ((η − 1)/(η + 1))²``, :func:`f0_from_ior`.
     """
-    c = min(max(cos_theta, 0.0), 1.0)
+    c = smaller(larger(cos_theta, 0.0), 1.0)
     g2 = eta * eta - 1.0 + c * c
     if g2 < 0.0:
         return 1.0
@@ -102,7 +103,7 @@ def gaussian_facets(n_dot_h, m, norm):
     """
     if n_dot_h <= 0.0:
         return 0.0
-    angle = np.arccos(min(n_dot_h, 1.0))
+    angle = np.arccos(smaller(n_dot_h, 1.0))
     return np.exp(-((angle / m) ** 2)) / norm
 
 
@@ -134,7 +135,7 @@ def cook_torrance_geometry(n_dot_l, n_dot_v, n_dot_h, v_dot_h):
         return 0.0
     masking = 2.0 * n_dot_h * n_dot_v / v_dot_h
     shadowing = 2.0 * n_dot_h * n_dot_l / v_dot_h
-    return max(min(1.0, masking, shadowing), 0.0)
+    return larger(smaller(smaller(1.0, masking), shadowing), 0.0)
 
 
 @helper

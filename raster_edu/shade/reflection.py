@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.vec import cross, dot, halfway, normalize, reflect
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
@@ -83,11 +84,11 @@ def cosine_power(cosine, shininess):
     A whole exponent up to 1024 (the usual case: 8, 32, 128) is taken by repeated squaring —
     ten products at most, several times quicker than ``pow`` at every pixel — which differs
     from ``pow`` only in the last bits. ``0^0`` is 1."""
-    base = max(cosine, 0.0)
+    base = larger(cosine, 0.0)
     if shininess != np.floor(shininess) or not 0.0 <= shininess <= 1024.0:
         return base**shininess
     result = 1.0
-    k = int(shininess)
+    k = np.int64(shininess)
     while k > 0:
         if k & 1:
             result *= base
@@ -117,7 +118,7 @@ def lambert(n, l):
     float
         The diffuse factor in [0, 1], which the lighting equation multiplies by ``kd·C``.
     """
-    return max(dot(n, l), 0.0)
+    return larger(dot(n, l), 0.0)
 
 
 @helper
@@ -261,7 +262,7 @@ def gaussian(n, l, v, m):
     """
     if dot(n, l) <= 0.0:
         return 0.0
-    angle = np.arccos(min(max(dot(n, halfway(l, v)), -1.0), 1.0))
+    angle = np.arccos(smaller(larger(dot(n, halfway(l, v)), -1.0), 1.0))
     return np.exp(-((angle / m) ** 2))
 
 
@@ -366,11 +367,11 @@ def oren_nayar(n, l, v, sigma):
     length = np.sqrt(dot(l_t, l_t) * dot(v_t, v_t))
     cos_phi = dot(l_t, v_t) / length if length > 1e-12 else 0.0
     # α = max(θi, θr) has the smaller cosine, β = min(θi, θr) the larger (which is > 0 here).
-    cos_alpha = min(n_dot_l, max(n_dot_v, 0.0))
-    cos_beta = max(n_dot_l, n_dot_v)
-    sin_alpha = np.sqrt(max(1.0 - cos_alpha * cos_alpha, 0.0))
-    tan_beta = np.sqrt(max(1.0 - cos_beta * cos_beta, 0.0)) / cos_beta
-    return n_dot_l * (a + b * max(cos_phi, 0.0) * sin_alpha * tan_beta)
+    cos_alpha = smaller(n_dot_l, larger(n_dot_v, 0.0))
+    cos_beta = larger(n_dot_l, n_dot_v)
+    sin_alpha = np.sqrt(larger(1.0 - cos_alpha * cos_alpha, 0.0))
+    tan_beta = np.sqrt(larger(1.0 - cos_beta * cos_beta, 0.0)) / cos_beta
+    return n_dot_l * (a + b * larger(cos_phi, 0.0) * sin_alpha * tan_beta)
 
 
 @helper
@@ -479,7 +480,7 @@ def lafortune(n, l, v, params):
     lx, ly, lz = dot(l, t), dot(l, b), n_dot_l
     vx, vy, vz = dot(v, t), dot(v, b), dot(v, n)
     f = 0.0
-    for i in range(int(params[P_N_LOBES])):
+    for i in range(np.int64(params[P_N_LOBES])):
         k = P_LOBES + 4 * i
         base = params[k] * lx * vx + params[k + 1] * ly * vy + params[k + 2] * lz * vz
         if base > 0.0:
@@ -543,11 +544,11 @@ def cook_torrance(n, l, v, params):
         v,
         params[P_ROUGHNESS],
         params[P_F0],
-        int(params[P_DISTRIBUTION]),
-        int(params[P_GEOMETRY]),
-        int(params[P_DENOMINATOR]),
+        np.int64(params[P_DISTRIBUTION]),
+        np.int64(params[P_GEOMETRY]),
+        np.int64(params[P_DENOMINATOR]),
     )
-    return np.pi * rho_s * max(dot(n, l), 0.0)
+    return np.pi * rho_s * larger(dot(n, l), 0.0)
 
 
 @helper(inline=True)

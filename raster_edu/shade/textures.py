@@ -48,6 +48,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.vec import cross, dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.raster.rasterize import source_weights
@@ -149,14 +150,14 @@ def _bounded(coordinate, wrap):
         if abs(coordinate) > MAX_TURNS:
             return coordinate - np.floor(coordinate)
         return coordinate
-    return min(max(coordinate, -CLAMP_RANGE), CLAMP_RANGE)
+    return smaller(larger(coordinate, -CLAMP_RANGE), CLAMP_RANGE)
 
 
 @helper(inline=True)
 def _index(i, size, wrap):
     if wrap == REPEAT:
         return i % size
-    return min(max(i, 0), size - 1)
+    return smaller(larger(i, 0), size - 1)
 
 
 @helper(inline=True)
@@ -171,8 +172,8 @@ def fetch(table, level, i, j, wrap):
 def nearest(table, level, u, v, wrap):
     """``GL_NEAREST`` in ``level``: the texel whose square holds ``(u, v)``."""
     width, height = table.levels[level, 1], table.levels[level, 2]
-    i = int(np.floor(_bounded(u, wrap) * width))
-    j = int(np.floor(_bounded(v, wrap) * height))
+    i = np.int64(np.floor(_bounded(u, wrap) * width))
+    j = np.int64(np.floor(_bounded(v, wrap) * height))
     return fetch(table, level, i, j, wrap)
 
 
@@ -183,7 +184,7 @@ def bilinear(table, level, u, v, wrap):
     y = _bounded(v, wrap) * table.levels[level, 2] - 0.5
     fx, fy = np.floor(x), np.floor(y)
     a, b = x - fx, y - fy
-    i, j = int(fx), int(fy)
+    i, j = np.int64(fx), np.int64(fy)
     t00 = fetch(table, level, i, j, wrap)
     t10 = fetch(table, level, i + 1, j, wrap)
     t01 = fetch(table, level, i, j + 1, wrap)
@@ -202,7 +203,7 @@ def level_of_detail(width, height, dudx, dvdx, dudy, dvdy):
     (−inf for a zero step; NaN where a derivative is not finite)."""
     along_x = np.sqrt((dudx * width) ** 2 + (dvdx * height) ** 2)
     along_y = np.sqrt((dudy * width) ** 2 + (dvdy * height) ** 2)
-    rho = max(along_x, along_y)
+    rho = larger(along_x, along_y)
     if rho == 0.0:
         return -np.inf
     return np.log2(rho)
@@ -220,8 +221,8 @@ def sample(table, texture, filter_mode, wrap, u, v, dudx, dvdx, dudy, dvdy):
     lod = level_of_detail(table.levels[first, 1], table.levels[first, 2], dudx, dvdx, dudy, dvdy)
     if not lod > 0.0:  # magnification (or no finite derivative)
         return bilinear(table, first, u, v, wrap)
-    lod = min(lod, count - 1.0)
-    d = int(np.floor(lod))
+    lod = smaller(lod, count - 1.0)
+    d = np.int64(np.floor(lod))
     blend = lod - d
     near = bilinear(table, first + d, u, v, wrap)
     if blend == 0.0:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.vec import dot
 from raster_edu.core.workers import helper
 
@@ -38,10 +39,10 @@ def map_visibility(shadows, m, p, tan_theta):
     if w_clip <= 0.0:
         return 1.0  # behind the light's eye: outside every frustum, nothing there to block it
     # The same viewport transform as the rasterizer; texel (col, row) holds pixel centre (i+½, j+½).
-    x_window = min(max((x_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
-    y_window = min(max((y_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
-    col = int(np.floor(x_window))
-    row = size - 1 - int(np.floor(y_window))
+    x_window = smaller(larger((x_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
+    y_window = smaller(larger((y_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
+    col = np.int64(np.floor(x_window))
+    row = size - 1 - np.int64(np.floor(y_window))
     if shadows.radial[m]:
         d = np.sqrt((p[0] - centre[m, 0]) ** 2 + (p[1] - centre[m, 1]) ** 2 + (p[2] - centre[m, 2]) ** 2)
     else:
@@ -50,12 +51,12 @@ def map_visibility(shadows, m, p, tan_theta):
     # texel[m, 1] · d bounds the texel's width anywhere in a perspective map: the width shrinks
     # off the axis (by cos α at a fixed radial distance), so the bias is never too small.
     bias = settings[0] + settings[1] * (texel[m, 0] + texel[m, 1] * d) * tan_theta
-    radius = int(settings[2])
+    radius = np.int64(settings[2])
     lit = 0
     for dr in range(-radius, radius + 1):
-        r = min(max(row + dr, 0), size - 1)
+        r = smaller(larger(row + dr, 0), size - 1)
         for dc in range(-radius, radius + 1):
-            q = min(max(col + dc, 0), size - 1)
+            q = smaller(larger(col + dc, 0), size - 1)
             if d - bias <= distance[m, r, q]:
                 lit += 1
     side = 2 * radius + 1
@@ -75,7 +76,7 @@ def visibility(shadows, first, count, p, n, l):
     cos_theta = dot(n, l)
     if cos_theta <= 0.0:
         return 1.0
-    tan_theta = min(np.sqrt(max(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, MAX_SLOPE)
+    tan_theta = smaller(np.sqrt(larger(1.0 - cos_theta * cos_theta, 0.0)) / cos_theta, MAX_SLOPE)
     m = first
     if count == 6:
         centre = shadows.centre[first]
