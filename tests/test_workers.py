@@ -1,5 +1,9 @@
 """The thread pool split: every item is handled exactly once, whatever the thread count."""
 
+import os
+import subprocess
+import sys
+
 import numpy as np
 import pytest
 from numba import njit
@@ -145,3 +149,35 @@ def test_the_split_is_fixed_before_the_threads_start(monkeypatch):
     workers.run_chunks(lambda start, stop: done.append(start), 12, 1)
     assert shares == [[(1, 2), (4, 5), (7, 8), (10, 11)], [(2, 3), (5, 6), (8, 9), (11, 12)]]
     assert sorted(done) == list(range(12)) and done[-4:] == [0, 3, 6, 9]  # the caller's share
+
+
+HELPER_MODULE = """
+import numpy as np
+from numba import njit
+from raster_edu.core.workers import helper
+
+@helper
+def twice(x):
+    return 2.0 * x
+
+@njit(cache=True, no_cfunc_wrapper=True)
+def total(values):
+    s = 0.0
+    for v in values:
+        s += twice(v)
+    return s
+"""
+
+
+def test_a_helper_called_from_python_never_loads_the_build_without_its_wrapper(tmp_path):
+    # Both builds of a helper are cached on disk and Numba keys cache entries on the argument
+    # types alone: had they shared files, the second process below would load the kernel build
+    # for its Python call and crash the interpreter.
+    (tmp_path / "helper_module.py").write_text(HELPER_MODULE)
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache"), "PYTHONPATH": str(tmp_path)}
+    first = "import numpy as np, helper_module as m; print(m.total(np.array([1.0, 2.0])))"
+    second = "import helper_module as m; print(m.twice(4.0))"
+    for code, expected in ((first, "6.0"), (second, "8.0")):
+        done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+        assert done.returncode == 0, done.stderr
+        assert done.stdout.strip() == expected
