@@ -86,7 +86,7 @@ def nearer_shape(world, o, d, t_min, face, t, u, v):
     return face, t, u, v
 
 
-@helper(inline=True)
+@helper
 def transmittance(world, o, d, t_max, stack):
     """The share of light that travels from ``o`` along ``d`` for ``t_max``: the product of the
     transparencies of everything in the way (0 at the first opaque surface; 1 if nothing)."""
@@ -119,7 +119,7 @@ def transmittance(world, o, d, t_max, stack):
     return passed
 
 
-@helper(inline=True)
+@helper
 def surface(world, face, o, d, t, u, v, flat):
     """What lies at a hit: ``(p, n, n_geometric, material row)``.
 

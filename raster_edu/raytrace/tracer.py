@@ -102,7 +102,7 @@ def unit_hash(a, b, c):
     return np.float64(x >> np.uint64(11)) * (1.0 / 9007199254740992.0)
 
 
-@helper(inline=True)
+@helper
 def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
     """The lighting equation at a hit (the ``output`` view of it), with shadow rays if on.
 
@@ -236,7 +236,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hi
     return color, first[0], first[1], first[2], first[3]
 
 
-@helper(inline=True)
+@helper
 def primary_tile(world, world_from_clip, width, height, row, rows, col, cols, rays, stack):
     """The rays through the centres of image pixels ``[row, row + rows) × [col, col + cols)``
     (row 0 = top) into the packet ``rays``, pixel ``p`` of the block (row by row) in column
