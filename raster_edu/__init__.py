@@ -8,10 +8,11 @@ raster_edu.show("teapot")  # a Figure of the render (in Jupyter: drawn in the ce
 
 from importlib.metadata import version
 
-from raster_edu.core import compile_notice, jit_cache
+from raster_edu.core import compile_notice, jit_cache, typing_memo
 
 jit_cache.configure()
 compile_notice.install()
+typing_memo.install()
 
 from raster_edu.core.errors import SceneError  # noqa: E402
 from raster_edu.render import Frame, render  # noqa: E402
