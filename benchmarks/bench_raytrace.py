@@ -23,8 +23,11 @@ printed too: on a shared, loaded machine it says more about the work each does t
 clock, which depends on how many cores each gets.
 
 Also measured, each in a fresh process with an empty kernel cache (``--probe``): the first
-compile of the ray kernels (the first ``trace_scene`` minus the same call warm), and the BVH
-build for 1 310 720 triangles (subdivisions 8; median of three, compiled beforehand).
+compile of the ray kernels (the first ``trace_scene`` minus the same call warm; wall clock and
+the process's CPU time), and the BVH build for 1 310 720 triangles (subdivisions 8; median of
+three, compiled beforehand). The compile is measured twice: into an empty cache, and into a
+cache where one rasterizer render ran first (a course renders with the rasterizer before it
+traces rays; the lighting and reflection helpers the two share are then cached already).
 """
 
 from __future__ import annotations
@@ -124,12 +127,12 @@ def probe() -> dict:
 
     imported = time.perf_counter() - start
     scene = raster_edu.load_scene({**bench_scene(64, 3), "render": {"method": "raytrace"}})
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     trace_scene(scene)
-    first = time.perf_counter() - start
-    start = time.perf_counter()
+    first, first_cpu = time.perf_counter() - start, time.process_time() - cpu
+    start, cpu = time.perf_counter(), time.process_time()
     trace_scene(scene)
-    warm = time.perf_counter() - start
+    warm, warm_cpu = time.perf_counter() - start, time.process_time() - cpu
     sphere = icosphere(8)
     builds = []
     for _ in range(3):
@@ -139,14 +142,23 @@ def probe() -> dict:
     return {
         "import_s": imported,
         "compile_s": first - warm,
+        "compile_cpu_s": first_cpu - warm_cpu,
         "bvh_build_1.3M_s": float(np.median(builds)),
         "triangles": len(sphere.faces),
     }
 
 
-def run_probe() -> dict:
+RASTER_FIRST = (
+    "import raster_edu, sys; sys.path.insert(0, sys.argv[1]); from bench_raytrace import bench_scene; "
+    "raster_edu.render({**bench_scene(64, 3), 'render': {'output': 'color'}})"
+)
+
+
+def run_probe(after_raster: bool = False) -> dict:
     with tempfile.TemporaryDirectory() as cache:
         env = {**os.environ, "NUMBA_CACHE_DIR": cache}
+        if after_raster:
+            subprocess.run([sys.executable, "-c", RASTER_FIRST, str(HERE.parent)], env=env, check=True)
         done = subprocess.run(
             [sys.executable, str(HERE), "--probe"], env=env, capture_output=True, text=True, check=True
         )
@@ -180,9 +192,11 @@ def main() -> None:
         f"  CPU time per million rays (all threads): raster_edu {pair['raster_edu_cpu_s_per_mray']:.2f} s, "
         f"Embree {pair['embree_cpu_s_per_mray']:.2f} s"
     )
-    start = run_probe()
+    start, after = run_probe(), run_probe(after_raster=True)
     print(
-        f"first compile of the ray kernels {start['compile_s']:.1f} s (target <= 10 s); "
+        f"first compile of the ray kernels (target <= 10 s): {start['compile_s']:.1f} s "
+        f"(CPU {start['compile_cpu_s']:.1f} s) into an empty cache, {after['compile_s']:.1f} s "
+        f"(CPU {after['compile_cpu_s']:.1f} s) after a rasterizer render\n"
         f"BVH build for {start['triangles']:,} triangles {start['bvh_build_1.3M_s']:.2f} s (target <= 3 s)"
     )
     print(f"load average after: {os.getloadavg()[0]:.2f}")
