@@ -28,9 +28,7 @@ from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_face_tables
 from raster_edu.scene import budget
-from raster_edu.scene.choices import TEXTURE_FILTERS, TEXTURE_WRAPS
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
-from raster_edu.scene.texture_images import MAP_KEYS, map_image
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.uvs import tangent_frames
 from raster_edu.scene.validation import did_you_mean
@@ -40,7 +38,7 @@ from raster_edu.shade.light_passes import shade_light_by_light, volume_masks
 from raster_edu.shade.lighting import assign_shadow_maps, pack_lights, pack_materials
 from raster_edu.shade.shading import Lighting, shade_fragments
 from raster_edu.shade.shadows import ShadowMaps, bounding_sphere, no_shadow_maps, stack_shadow_maps
-from raster_edu.shade.textures import SurfaceTextures, pack_textures, untextured
+from raster_edu.shade.textures import SurfaceTextures, has_maps, material_textures, untextured
 
 RENDER_OVERRIDES = (
     *("shading", "model", "rasterizer", "interpolation", "cull_backfaces", "gamma"),
@@ -334,32 +332,19 @@ def scene_textures(scene: Scene, geometry: Geometry | None = None) -> SurfaceTex
     filter and wrap, the mesh's corner UVs and, if a material has a normal map, its world-space
     tangent frames. Without maps, nothing is loaded or transformed."""
     materials = [material for material, _ in scene.object_materials()]
-    if not any(key in material for material in materials for key in MAP_KEYS):
+    if not has_maps(materials):
         return untextured(len(materials))
-    maps, modes = [], []
-    for index, material in enumerate(materials):
-        section = f"objects[{index}].material" if scene.objects else "material"
-        maps.append(
-            [
-                map_image(material[key], scene.base_dir, f"{section}.{key}", srgb=key == "color_map")
-                if key in material
-                else None
-                for key in MAP_KEYS
-            ]
-        )
-        modes.append(
-            (
-                TEXTURE_FILTERS[material.get("texture_filter", "trilinear")],
-                TEXTURE_WRAPS[material.get("texture_wrap", "repeat")],
-            )
-        )
+    sections = [
+        f"objects[{index}].material" if scene.objects else "material" for index in range(len(materials))
+    ]
+    table = material_textures(materials, scene.base_dir, sections)
     geometry = geometry or transform_mesh(scene)
     tangents = np.zeros((0, 3, 4))
     if any("normal_map" in material for material in materials):
         tangents = tangent_frames(
             geometry.vertices_world, geometry.faces, geometry.normals_world, geometry.uvs
         )
-    return SurfaceTextures(pack_textures(maps, modes), np.ascontiguousarray(geometry.uvs), tangents)
+    return SurfaceTextures(table, np.ascontiguousarray(geometry.uvs), tangents)
 
 
 def shadow_pass(scene: Scene, geometry: Geometry, lights: np.ndarray) -> ShadowMaps:

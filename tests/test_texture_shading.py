@@ -117,3 +117,40 @@ def test_explain_reports_the_texture_and_gives_the_rendered_pixel(shading):
         assert explained.data["color"] == frame.color[y, x].tolist()
         assert 0.0 <= explained.data["texture"]["uv"][0] <= 1.0
         assert "color_map_lambda" in explained.data["texture"]
+
+
+# Each model with a roughness, its widths (the keys a roughness map scales) and a point light
+# whose highlight the widths shape.
+ROUGH_MATERIALS = {
+    "cook-torrance": {"roughness": 0.4},
+    "torrance-sparrow": {"roughness": 0.4},
+    "gaussian": {"m": 0.4},
+    "oren-nayar": {"sigma": 0.8},
+    "ward": {"alpha_x": 0.4, "alpha_y": 0.6},
+}
+
+
+@pytest.mark.parametrize("model", sorted(ROUGH_MATERIALS))
+def test_a_constant_roughness_map_of_a_half_renders_the_roughness_halved(model):
+    lights = [{"type": "ambient", "intensity": 0.1}, {"type": "point", "position": [0.6, 0.4, 1.2]}]
+    widths = ROUGH_MATERIALS[model]
+    lit = {"ka": 0.2, "kd": 0.6, "ks": 0.8}
+    half = {"pattern": "checker", "size": [4, 4], "colors": [[0.5, 0.5, 0.5], [0.5, 0.5, 0.5]]}
+    mapped = render(facing_square({**lit, **widths, "roughness_map": half}, lights=lights, model=model))
+    halved = {key: value / 2.0 for key, value in widths.items()}
+    expected = render(facing_square({**lit, **halved}, lights=lights, model=model))
+    np.testing.assert_allclose(mapped.color, expected.color, atol=1e-6)
+    unmapped = render(facing_square({**lit, **widths}, lights=lights, model=model))
+    assert np.abs(unmapped.color - expected.color).max() > 0.01  # halving the widths shows
+
+
+def test_a_roughness_map_sharpens_the_highlight_where_it_is_dark():
+    light = [{"type": "point", "position": [0.0, 0.0, 2.0]}]  # its highlight at the centre
+    rough = {"ka": 0.0, "kd": 0.0, "ks": 1.0, "roughness": 0.5}
+    stripes = {"pattern": "checker", "squares": [2, 1], "colors": [[0.2, 0.2, 0.2], [1.0, 1.0, 1.0]]}
+    frame = render(facing_square({**rough, "roughness_map": stripes}, lights=light, model="cook-torrance"))
+    plain = render(facing_square(rough, lights=light, model="cook-torrance"))
+    left, right = frame.color[:, : SIDE // 2], frame.color[:, SIDE // 2 :]
+    np.testing.assert_allclose(right, plain.color[:, SIDE // 2 :], atol=1e-6)  # grey 1: unchanged
+    centre = SIDE // 2 - 1  # next to the highlight's peak, in the left (grey 0.2) half
+    assert left[centre, centre, 0] > plain.color[centre, centre, 0]

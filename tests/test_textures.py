@@ -6,6 +6,7 @@ import pytest
 
 from raster_edu.core.errors import SceneError
 from raster_edu.scene import meshes, uvs
+from raster_edu.scene.choices import MODELS, ROUGHNESS_KEYS
 from raster_edu.scene.materials import validate_material
 from raster_edu.scene.schema import DEFAULTS
 from raster_edu.scene.texture_images import pattern_image, srgb_to_linear, validate_map
@@ -88,9 +89,9 @@ def test_trilinear_blends_the_two_levels_around_lambda():
 
 def test_a_shared_image_is_stored_once():
     table = textures.pack_textures(
-        [[TWO_BY_TWO, None, TWO_BY_TWO], [TWO_BY_TWO, None, None]], [(0, 0), (1, 1)]
+        [[TWO_BY_TWO, None, TWO_BY_TWO, None], [TWO_BY_TWO, None, None, TWO_BY_TWO]], [(0, 0), (1, 1)]
     )
-    assert len(table.textures) == 1 and table.maps.tolist() == [[0, -1, 0], [0, -1, -1]]
+    assert len(table.textures) == 1 and table.maps.tolist() == [[0, -1, 0, -1], [0, -1, -1, 0]]
     assert len(table.texels) == 4 + 1
 
 
@@ -172,7 +173,27 @@ def test_the_material_names_a_bad_texture_key():
         ),
         ({"color_map": {"pattern": "grid", "squares": [2, 2]}}, "objects[1].material.color_map.squares"),
         ({"specular_map": 3}, "objects[1].material.specular_map"),
+        ({"roughness_map": {"pattern": "checker"}}, "objects[1].material.roughness_map"),  # phong has none
     ]:
         with pytest.raises(SceneError) as error:
             material(**keys)
+        assert str(error.value).startswith(field + ":"), error.value
+
+
+def test_a_roughness_map_is_checked_like_the_other_maps_and_needs_a_roughness():
+    def material(model, **keys):
+        return validate_material(keys, model, DEFAULTS["material"], section="objects[1].material")
+
+    for model in ROUGHNESS_KEYS:
+        assert material(model, roughness_map={"pattern": "grid"})["roughness_map"]["lines"] == [8, 8]
+    for model in set(MODELS) - set(ROUGHNESS_KEYS):
+        with pytest.raises(SceneError, match=rf"^objects\[1\]\.material\.roughness_map: .*{model!r} has no"):
+            material(model, roughness_map={"pattern": "grid"})
+    for value, field in [
+        (3, "objects[1].material.roughness_map"),
+        ("", "objects[1].material.roughness_map"),
+        ({"pattern": "checker", "size": [0, 4]}, "objects[1].material.roughness_map.size[0]"),
+    ]:
+        with pytest.raises(SceneError) as error:
+            material("cook-torrance", roughness_map=value)
         assert str(error.value).startswith(field + ":"), error.value

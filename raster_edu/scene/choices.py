@@ -62,6 +62,16 @@ MODEL_KEYS = {
     "torrance-sparrow": ("roughness", "f0", "ior"),
 }
 
+# What a material's roughness_map scales in each model that has a roughness (the map is refused
+# with the others): the grey value multiplies these keys' values (raster_edu.shade.reflection.roughen).
+ROUGHNESS_KEYS = {
+    "gaussian": ("m",),
+    "cook-torrance": ("roughness",),
+    "oren-nayar": ("sigma",),
+    "ward": ("alpha_x", "alpha_y"),
+    "torrance-sparrow": ("roughness",),
+}
+
 # Selectors of the Cook-Torrance terms (raster_edu.shade.microfacet): name -> id.
 DISTRIBUTIONS = {"beckmann": 0, "ggx": 1}
 GEOMETRIES = {"cook-torrance": 0, "smith-ggx": 1}

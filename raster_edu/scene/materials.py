@@ -19,6 +19,7 @@ from raster_edu.scene.choices import (
     DISTRIBUTIONS,
     GEOMETRIES,
     MODEL_KEYS,
+    ROUGHNESS_KEYS,
     TEXTURE_FILTERS,
     TEXTURE_WRAPS,
 )
@@ -53,13 +54,16 @@ def as_lobes(value, field: str) -> list:
     return lobes
 
 
+# Roughness, αx and αy stop here: below it D's peak 1/(π α²) grows without bound. A roughness map
+# scales them down no further (raster_edu.shade.reflection.roughen).
+MIN_ROUGHNESS = 0.01
+
 # Reflection-model parameters: default and how each is checked. ``ior`` has no default: it is the
 # alternative to ``f0`` (f0 = ((ior − 1)/(ior + 1))²).
 MATERIAL_PARAMETERS: dict = {
     "shininess": (32.0, lambda v, f: as_number(v, f, minimum=0.0)),
     "m": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0, exclusive_minimum=True)),
-    # Roughness, αx and αy stop at 0.01: below it D's peak 1/(π α²) grows without bound.
-    "roughness": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
+    "roughness": (0.3, lambda v, f: as_number(v, f, minimum=MIN_ROUGHNESS, maximum=1.0)),
     "metallic": (0.0, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0)),
     "f0": (0.04, lambda v, f: as_number(v, f, minimum=0.0, maximum=1.0)),
     "ior": (None, lambda v, f: as_number(v, f, minimum=1.0)),
@@ -67,8 +71,8 @@ MATERIAL_PARAMETERS: dict = {
     "geometry": ("cook-torrance", lambda v, f: as_choice(v, GEOMETRIES, f)),
     "denominator": ("four", lambda v, f: as_choice(v, DENOMINATORS, f)),
     "sigma": (0.3, lambda v, f: as_number(v, f, minimum=0.0, maximum=np.pi / 2)),
-    "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
-    "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=0.01, maximum=1.0)),
+    "alpha_x": (0.1, lambda v, f: as_number(v, f, minimum=MIN_ROUGHNESS, maximum=1.0)),
+    "alpha_y": (0.3, lambda v, f: as_number(v, f, minimum=MIN_ROUGHNESS, maximum=1.0)),
     "tangent_axis": ([0.0, 1.0, 0.0], lambda v, f: as_direction(v, f)),
     "lobes": (DEFAULT_LOBES, as_lobes),
 }
@@ -147,6 +151,11 @@ def validate_material(table: Mapping, model: str, defaults: Mapping, section: st
         if key in MATERIAL_PARAMETERS and key not in reads and key not in TRACE_PARAMETERS:
             used = ", ".join(reads) or "no parameters"
             raise SceneError(f"{section}.{key}: not used by render.model {model!r} (it reads {used})")
+    if "roughness_map" in table and model not in ROUGHNESS_KEYS:
+        raise SceneError(
+            f"{section}.roughness_map: render.model {model!r} has no roughness to scale (a roughness "
+            f"map is for {', '.join(ROUGHNESS_KEYS)})"
+        )
     if "f0" in table and "ior" in table:
         raise SceneError(f"{section}.ior: give f0 or ior, not both (f0 = ((ior - 1)/(ior + 1))^2)")
     t = {**copy.deepcopy(defaults), **table}

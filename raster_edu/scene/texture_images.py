@@ -1,7 +1,7 @@
 """The images a material's texture maps are made of: image files (Pillow) or procedural patterns.
 
-A map (``color_map``, ``normal_map``, ``specular_map``) is either a path to an image, relative
-to the scene file, or a table naming a pattern:
+A map (``color_map``, ``normal_map``, ``specular_map``, ``roughness_map``) is either a path to
+an image, relative to the scene file, or a table naming a pattern:
 
 - ``{ pattern = "checker", squares = [8, 8], colors = [[0.9, 0.9, 0.9], [0.1, 0.1, 0.1]] }``:
   ``squares[0]`` across by ``squares[1]`` up, the first colour in the bottom-left square;
@@ -13,7 +13,8 @@ to the scene file, or a table naming a pattern:
 Every pattern takes ``size = [width, height]`` in texels (default 256 × 256). Pattern colours
 are linear, as ``material.color`` is. An image file's colours are sRGB-encoded (as every 8-bit
 image is): a ``color_map`` is decoded to linear (the sRGB curve) before it multiplies
-``material.color``; a normal or specular map holds data, not colours, and stays as stored.
+``material.color``; a normal, specular or roughness map holds data, not colours, and stays as
+stored (a roughness map is read as grey: the mean of its three channels).
 Images are ``(H, W, 3) float64`` with row 0 at the top (as the file has it); alpha is dropped.
 """
 
@@ -30,7 +31,7 @@ from raster_edu.core.errors import SceneError
 from raster_edu.scene.choices import TEXTURE_PATTERNS
 from raster_edu.scene.validation import as_choice, as_color, as_int, check_keys, check_regular_file
 
-MAP_KEYS = ("color_map", "normal_map", "specular_map")
+MAP_KEYS = ("color_map", "normal_map", "specular_map", "roughness_map")
 MAX_TEXTURE_SIDE = 8192
 MAX_TEXELS = 4096 * 4096
 PATTERN_KEYS = {

@@ -107,14 +107,24 @@ def gaussian_facets(n_dot_h, m, norm):
     return np.exp(-((angle / m) ** 2)) / norm
 
 
-def gaussian_facets_norm(m: float, nodes: int = 512) -> float:
-    """The normalisation ``K`` of :func:`gaussian_facets` for width ``m``, by Gauss-Legendre
-    quadrature over α in [0, π/2] (the integral has no closed form on the hemisphere; for small
-    ``m`` it tends to ``π m²``)."""
-    x, w = np.polynomial.legendre.leggauss(nodes)
-    alpha = 0.25 * np.pi * (x + 1.0)
-    integrand = np.exp(-((alpha / m) ** 2)) * np.cos(alpha) * np.sin(alpha)
-    return float(2.0 * np.pi * 0.25 * np.pi * np.dot(w, integrand))
+# Gauss-Legendre nodes over α in [0, π/2] for gaussian_facets_norm, each weight times the rest of
+# the integrand (2π · the interval's half-width · cos α sin α), so that K is one sum of exponentials.
+_FACET_NODES, _FACET_WEIGHTS = np.polynomial.legendre.leggauss(512)
+FACET_ANGLES = 0.25 * np.pi * (_FACET_NODES + 1.0)
+FACET_WEIGHTS = 2.0 * np.pi * 0.25 * np.pi * _FACET_WEIGHTS * np.cos(FACET_ANGLES) * np.sin(FACET_ANGLES)
+
+
+@helper
+def gaussian_facets_norm(m):
+    """The normalisation ``K`` of :func:`gaussian_facets` for width ``m``, by 512-node
+    Gauss-Legendre quadrature over α in [0, π/2] (the integral has no closed form on the
+    hemisphere; for small ``m`` it tends to ``π m²``). Compiled: a roughness map changes ``m``
+    at every pixel (:func:`raster_edu.shade.reflection.roughen`)."""
+    total = 0.0
+    for k in range(FACET_ANGLES.shape[0]):
+        x = FACET_ANGLES[k] / m
+        total += FACET_WEIGHTS[k] * np.exp(-x * x)
+    return total
 
 
 def ior_from_f0(f0: float) -> float:

@@ -33,7 +33,7 @@ from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.vec import cross, dot, halfway, normalize, reflect
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
-from raster_edu.scene.materials import MAX_LOBES
+from raster_edu.scene.materials import MAX_LOBES, MIN_ROUGHNESS
 from raster_edu.shade.microfacet import (
     D_GGX,
     DENOM_PI,
@@ -581,6 +581,37 @@ def reflection_factors(model, n, l, v, params):
     if model == TORRANCE_SPARROW:
         return diffuse, torrance_sparrow(n, l, v, params[P_ROUGHNESS], params[P_IOR], params[P_FACET_NORM])
     return diffuse, 0.0
+
+
+@helper(inline=True)
+def _scaled_width(width, factor):
+    """``width · factor``, but not below MIN_ROUGHNESS (nor below ``width`` itself if that is
+    already less, as the Gaussian's ``m`` may be)."""
+    low = width if width < MIN_ROUGHNESS else MIN_ROUGHNESS
+    scaled = width * factor
+    return scaled if scaled > low else low
+
+
+@helper
+def roughen(params, model, factor):
+    """Scale the roughness of the material parameter vector ``params`` in place by ``factor`` (a
+    roughness map's grey value, in [0, 1]), as :data:`raster_edu.scene.choices.ROUGHNESS_KEYS`
+    lists: ``roughness`` (Cook-Torrance, Torrance-Sparrow, whose facet normalisation ``K`` is
+    computed again for the new width), ``m`` (Gaussian), ``sigma`` (Oren-Nayar), ``αx`` and ``αy``
+    (Ward). A scaled width stops at the least the scene file accepts for a roughness,
+    :data:`raster_edu.scene.materials.MIN_ROUGHNESS` (``σ`` may reach 0: Lambert). Other models
+    have no roughness and are left as they are."""
+    if model == COOK_TORRANCE or model == TORRANCE_SPARROW:
+        params[P_ROUGHNESS] = _scaled_width(params[P_ROUGHNESS], factor)
+        if model == TORRANCE_SPARROW:
+            params[P_FACET_NORM] = gaussian_facets_norm(params[P_ROUGHNESS])
+    elif model == GAUSSIAN:
+        params[P_M] = _scaled_width(params[P_M], factor)
+    elif model == OREN_NAYAR:
+        params[P_SIGMA] = params[P_SIGMA] * factor
+    elif model == WARD:
+        params[P_ALPHA_X] = _scaled_width(params[P_ALPHA_X], factor)
+        params[P_ALPHA_Y] = _scaled_width(params[P_ALPHA_Y], factor)
 
 
 def material_params(model: str, material: dict) -> np.ndarray:

@@ -187,7 +187,18 @@ def shade_rows(
                 if is_textured(lighting.textures.table, m):
                     window_row = height - 1 - row
                     n = textured_material(
-                        lighting.textures, visibility, t, f, m, col, window_row, w, packed[m], n, textured_row
+                        lighting.textures,
+                        visibility,
+                        t,
+                        f,
+                        m,
+                        model[m],
+                        col,
+                        window_row,
+                        w,
+                        packed[m],
+                        n,
+                        textured_row,
                     )
                     material = textured_row
             else:

@@ -35,6 +35,11 @@ texel), down to 1 × 1.
 at each of their call sites, the three map slots' filters made that kernel many times slower to
 compile, for no measurable gain per textured pixel.
 
+**Roughness maps** are grey: the mean of a texel's three channels scales the material's
+roughness at the pixel (:func:`raster_edu.shade.reflection.roughen`: Cook-Torrance's and
+Torrance-Sparrow's ``roughness``, the Gaussian's ``m``, Oren-Nayar's ``σ``, Ward's ``αx`` and
+``αy``), so a constant map of ½ renders the material with its roughness halved.
+
 **Normal maps** hold tangent-space normals as colours ``(n + 1)/2``: x along the tangent ``T``
 (the direction u grows), y along the bitangent ``B = w·N × T`` (v grows), z along the
 interpolated normal ``N``. At a pixel, ``T`` is interpolated, made perpendicular to ``N`` again
@@ -53,11 +58,13 @@ from raster_edu.core.vec import cross, dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.raster.rasterize import source_weights
 from raster_edu.scene.choices import TEXTURE_FILTERS, TEXTURE_WRAPS
-from raster_edu.shade.lighting import M_COLOR, M_SPECULAR
+from raster_edu.scene.texture_images import MAP_KEYS, map_image
+from raster_edu.shade.lighting import M_COLOR, M_PARAMS, M_SPECULAR
+from raster_edu.shade.reflection import roughen
 
 # Map slots (the order of raster_edu.scene.texture_images.MAP_KEYS).
-COLOR_MAP, NORMAL_MAP, SPECULAR_MAP = 0, 1, 2
-MAP_SLOTS = 3
+COLOR_MAP, NORMAL_MAP, SPECULAR_MAP, ROUGHNESS_MAP = 0, 1, 2, 3
+MAP_SLOTS = 4
 NEAREST, BILINEAR, TRILINEAR = (
     TEXTURE_FILTERS["nearest"],
     TEXTURE_FILTERS["bilinear"],
@@ -76,7 +83,7 @@ class TextureTable(NamedTuple):
     levels : (L, 3) int64, ``[first texel, width, height]`` of each level
     textures : (T, 2) int64, ``[first level, level count]`` of each texture
     maps : (k, MAP_SLOTS) int64, per material row the texture of each slot (``COLOR_MAP``,
-        ``NORMAL_MAP``, ``SPECULAR_MAP``), −1 for none
+        ``NORMAL_MAP``, ``SPECULAR_MAP``, ``ROUGHNESS_MAP``), −1 for none
     modes : (k, 2) int64, per material row its filter (``NEAREST`` …) and wrap (``REPEAT``, ``CLAMP``)
     """
 
@@ -130,6 +137,35 @@ def pack_textures(maps: list[list], modes: list[tuple[int, int]]) -> TextureTabl
         table,
         np.array(modes, dtype=np.int64).reshape(len(maps), 2),
     )
+
+
+def has_maps(materials: list[dict]) -> bool:
+    """Whether any of the validated material dicts has a texture map."""
+    return any(key in material for material in materials for key in MAP_KEYS)
+
+
+def material_textures(materials: list[dict], base_dir: str, sections: list[str]) -> TextureTable:
+    """The :class:`TextureTable` of validated material dicts, one per material row: their maps
+    loaded (:func:`raster_edu.scene.texture_images.map_image`, paths relative to ``base_dir``;
+    errors name ``sections[row].key``), with each row's filter (default trilinear) and wrap
+    (default repeat)."""
+    maps = [
+        [
+            map_image(material[key], base_dir, f"{section}.{key}", srgb=key == "color_map")
+            if key in material
+            else None
+            for key in MAP_KEYS
+        ]
+        for material, section in zip(materials, sections)
+    ]
+    modes = [
+        (
+            TEXTURE_FILTERS[material.get("texture_filter", "trilinear")],
+            TEXTURE_WRAPS[material.get("texture_wrap", "repeat")],
+        )
+        for material in materials
+    ]
+    return pack_textures(maps, modes)
 
 
 def no_textures(material_rows: int) -> TextureTable:
@@ -325,19 +361,33 @@ def untextured(material_rows: int) -> SurfaceTextures:
 @helper(inline=True)
 def is_textured(table, m):
     """Whether material row ``m`` has any map."""
-    return table.maps[m, COLOR_MAP] >= 0 or table.maps[m, NORMAL_MAP] >= 0 or table.maps[m, SPECULAR_MAP] >= 0
+    return (
+        table.maps[m, COLOR_MAP] >= 0
+        or table.maps[m, NORMAL_MAP] >= 0
+        or table.maps[m, SPECULAR_MAP] >= 0
+        or table.maps[m, ROUGHNESS_MAP] >= 0
+    )
 
 
 @helper
-def textured_material(surface, visibility, t, f, m, col, window_row, w, material, n, out_material):
+def textured_material(surface, visibility, t, f, m, model, col, window_row, w, material, n, out_material):
     """Per-pixel (Phong) texturing at pixel ``col``, ``window_row`` of triangle ``t`` (source face
-    ``f``, weights ``w``, material row ``m``): ``out_material`` gets a copy of the packed
-    ``material`` with ``C`` multiplied by the colour map and ``S`` by the specular map; returns
-    the normal, perturbed by the normal map (``n`` without one)."""
+    ``f``, weights ``w``, material row ``m`` of reflection model ``model``): the lookups of
+    :func:`mapped_material` at the pixel's UV, with its 2×2-quad derivatives."""
+    u, v, dudx, dvdx, dudy, dvdy = pixel_uv(visibility, surface.uvs, t, f, col, window_row, w)
+    return mapped_material(surface, f, m, model, w, u, v, dudx, dvdx, dudy, dvdy, material, n, out_material)
+
+
+@helper
+def mapped_material(surface, f, m, model, w, u, v, dudx, dvdx, dudy, dvdy, material, n, out_material):
+    """Material row ``m``'s maps at ``(u, v)`` (derivatives as :func:`sample` takes them) on
+    face ``f`` at weights ``w``: ``out_material`` gets a copy of the packed ``material`` with
+    ``C`` multiplied by the colour map, ``S`` by the specular map and the roughness of ``model``
+    scaled by the roughness map (:func:`raster_edu.shade.reflection.roughen`); returns the
+    normal, perturbed by the normal map (``n`` without one)."""
     for k in range(material.shape[0]):
         out_material[k] = material[k]
     table = surface.table
-    u, v, dudx, dvdx, dudy, dvdy = pixel_uv(visibility, surface.uvs, t, f, col, window_row, w)
     if table.maps[m, COLOR_MAP] >= 0:
         texel = map_sample(table, m, COLOR_MAP, u, v, dudx, dvdx, dudy, dvdy)
         for c in range(3):
@@ -346,6 +396,9 @@ def textured_material(surface, visibility, t, f, m, col, window_row, w, material
         texel = map_sample(table, m, SPECULAR_MAP, u, v, dudx, dvdx, dudy, dvdy)
         for c in range(3):
             out_material[M_SPECULAR + c] *= texel[c]
+    if table.maps[m, ROUGHNESS_MAP] >= 0:
+        texel = map_sample(table, m, ROUGHNESS_MAP, u, v, dudx, dvdx, dudy, dvdy)
+        roughen(out_material[M_PARAMS:], model, (texel[0] + texel[1] + texel[2]) / 3.0)
     if table.maps[m, NORMAL_MAP] >= 0:
         texel = map_sample(table, m, NORMAL_MAP, u, v, dudx, dvdx, dudy, dvdy)
         return perturbed_normal(n, surface.tangents, f, w, texel)

@@ -284,6 +284,7 @@ def _shade_pixel(
             t,
             face,
             m,
+            lighting.materials.model[m],
             col,
             window_row,
             tuple(bary),
