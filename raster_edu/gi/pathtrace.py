@@ -173,7 +173,7 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
         )
         material, model = materials[row], world[16][row]
         # the [[lights]], with shadow rays, as the Whitted tracer lights a hit (no ambient)
-        direct = local_color(world, lighting, lift, n, n_geometric, view, row, terms, stack)
+        direct = local_color(world, lighting, lift, n, n_geometric, view, material, model, terms, stack)
         h = 4 * bounce
         u0, u1, u2 = random_unit(seed, h, 1), random_unit(seed, h, 2), random_unit(seed, h, 3)
         l, radiance, pdf = emitter_sample(world, emitters, u0, u1, u2, lift, stack)

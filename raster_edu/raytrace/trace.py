@@ -15,11 +15,13 @@ from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.optics import FRESNEL_EXACT, FRESNEL_SCHLICK
 from raster_edu.raytrace.packets import TILE, packet_scratch
+from raster_edu.raytrace.texturing import traced_textures
 from raster_edu.raytrace.tracer import LOG_WIDTH, RAY_WIDTH, trace_rows
 from raster_edu.raytrace.world import TracedObject, World, build_world, scene_objects
 from raster_edu.scene.schema import Scene, light_output_index
 from raster_edu.shade import views
 from raster_edu.shade.lighting import OUT_COLOR, OUT_RADIANCE, pack_lights
+from raster_edu.shade.textures import SurfaceTextures
 
 ROW_CHUNK = TILE  # image rows per unit of parallel work: one row of tiles of primary rays
 SCRATCH_ROW = 16  # doubles per row of the lighting scratch: chunks never share a cache line
@@ -36,6 +38,7 @@ class Tracing:
     options: tuple
     clip_from_world: np.ndarray
     size: tuple
+    textures: SurfaceTextures | None = None
 
 
 def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool = True) -> Tracing:
@@ -50,7 +53,13 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
             "render.shading: 'gouraud' interpolates vertex colours across a triangle, which a ray "
             "tracer does not do; use 'phong' (lit at every hit) or 'flat' with render.method = 'raytrace'"
         )
-    world = build_world(scene_objects(scene) if objects is None else objects, render["model"])
+    if objects is None:
+        objects = scene_objects(scene)
+        sections = [f"objects[{i}].material" if scene.objects else "material" for i in range(len(objects))]
+    else:
+        sections = [f"objects[{i}].material" for i in range(len(objects))]
+    world = build_world(objects, render["model"])
+    textures = traced_textures(objects, world, scene.base_dir, sections)
     output = views.kernel_output(render, clamp)
     ambient, lights = pack_lights(scene.lights, only=light_output_index(render["output"]))
     lighting = (ambient, lights, output, bool(render["shadows"]))
@@ -66,7 +75,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
         render["output"] not in views.BUFFER_OUTPUTS,
     )
     clip_from_world = scene.projection_matrix() @ scene.view_matrix()
-    return Tracing(world, lighting, options, clip_from_world, scene.size)
+    return Tracing(world, lighting, options, clip_from_world, scene.size, textures)
 
 
 def _run(tracing: Tracing, rows: range, col0: int, columns: int, log: np.ndarray) -> tuple:
@@ -84,8 +93,10 @@ def _run(tracing: Tracing, rows: range, col0: int, columns: int, log: np.ndarray
         log,
         np.zeros(1, dtype=np.int64),
         packet_scratch(chunks),
+        np.zeros((chunks, tracing.world.materials.shape[1])),  # a textured hit's material
     )
-    args = (camera, tracing.world.kernel_args(), tracing.lighting, tracing.options, out, scratch)
+    world, textures = tracing.world.kernel_args(), tracing.textures
+    args = (camera, world, tracing.lighting, tracing.options, textures, out, scratch)
     run_chunks(trace_rows, len(rows), ROW_CHUNK, *args)
     return out, int(scratch[4][0])
 

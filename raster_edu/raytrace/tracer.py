@@ -41,6 +41,7 @@ from raster_edu.raytrace.rays import (
     transmittance,
     window_depth,
 )
+from raster_edu.raytrace.texturing import hit_material
 from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_REFLECTIVITY, O_TRANSPARENCY
 from raster_edu.shade.lighting import add_light, ambient_term, light_sample, output_of_terms
 from raster_edu.shade.reflection import dot
@@ -103,14 +104,14 @@ def unit_hash(a, b, c):
 
 
 @helper
-def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
-    """The lighting equation at a hit (the ``output`` view of it), with shadow rays if on.
+def local_color(world, lighting, p, n, n_geometric, v, material, model, terms, stack):
+    """The lighting equation at a hit (the ``output`` view of it) for the packed ``material`` of
+    reflection model ``model``, with shadow rays if on.
 
     A shadow ray starts a hair off the surface (``offset``, on the light's side of the true
     surface) so that it does not hit the surface it starts on."""
     ambient, lights, output, shadows_on = lighting
-    materials, offset = world[12], world[15]
-    material, model = materials[row], world[16][row]
+    offset = world[15]
     ambient_term(material, ambient, terms)
     for i in range(lights.shape[0]):
         light = lights[i]
@@ -140,15 +141,17 @@ def _push(rays, top, o, d, w, depth, medium, parent, kind):
 
 
 @helper
-def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hit):
+def trace_tree(world, lighting, options, textures, o, d, length, sample, scratch, first_hit):
     """The colour one primary ray brings back, and its first hit: ``(rgb, face, t, u, v)``.
 
-    ``scratch = (terms, bvh stack, ray stack, log, log count)``; with a log of ≥ 1 rows every
-    ray traced is written to it (:data:`LOG_WIDTH` columns, ``G_*``) for explain.
+    ``textures``: the world's maps (:func:`raster_edu.raytrace.texturing.traced_textures`; ``None``
+    without any). ``scratch = (terms, bvh stack, ray stack, log, log count, material row)``; with
+    a log of ≥ 1 rows every ray traced is written to it (:data:`LOG_WIDTH` columns, ``G_*``) for
+    explain; the material row holds a textured hit's material.
     ``first_hit``: the primary ray's ``(face, t, u, v)`` if already found (by its tile's
     packet), face :data:`UNKNOWN` if it is still to be traced.
     """
-    terms, stack, rays, log, logged = scratch
+    terms, stack, rays, log, logged, textured_row = scratch
     max_depth, fresnel, flat, whitted, background = options[1], options[2], options[3], options[4], options[5]
     optics, offset = world[13], world[15]
     top = _push(rays, 0, o, d, (1.0, 1.0, 1.0), 0, -1, -1, PRIMARY)
@@ -194,7 +197,11 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hi
                 w[1] * np.exp(-optics[medium, O_ABSORPTION + 1] * t),
                 w[2] * np.exp(-optics[medium, O_ABSORPTION + 2] * t),
             )
-        local = local_color(world, lighting, p, n, n_geometric, (-d[0], -d[1], -d[2]), row, terms, stack)
+        model = world[16][row]
+        material, n = hit_material(textures, world[12], face, u, v, row, model, n, flat, textured_row)
+        local = local_color(
+            world, lighting, p, n, n_geometric, (-d[0], -d[1], -d[2]), material, model, terms, stack
+        )
         kr, kt = (optics[row, O_REFLECTIVITY], optics[row, O_TRANSPARENCY]) if whitted else (0.0, 0.0)
         # Turn the normals to the side the ray comes from; a ray hitting the back of the true
         # surface is leaving the material.
@@ -251,7 +258,7 @@ def primary_tile(world, world_from_clip, width, height, row, rows, col, cols, ra
 
 
 @kernel
-def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
+def trace_rows(start, stop, camera, world, lighting, options, textures, out, scratch):
     """Rows ``[start, stop)`` of ``out``: every pixel's colour, window depth, face and barycentrics.
 
     camera : ``(clip_from_world, world_from_clip, width, height, row0, col0, columns)``; ``out``
@@ -259,9 +266,10 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
         width; explain: one pixel)
     options : ``(k, max_depth, fresnel, flat, whitted, background, chunk, shade)``; without
         ``shade`` only the first hit is found (the depth and face-id views need no more)
+    textures : the world's texture maps, or ``None`` (see :func:`trace_tree`)
     out : ``(color (·, ·, 3), depth, face_id, bary (·, ·, 3))``
     scratch : per-chunk ``(terms, bvh stacks, ray stacks)``, then ``(log, log count)``, then
-        per-chunk packets (:func:`raster_edu.raytrace.packets.packet_scratch`)
+        per-chunk packets (:func:`raster_edu.raytrace.packets.packet_scratch`) and material rows
 
     The rays through the pixel centres go in tiles of TILE × TILE, one packet each; the
     jittered rays of ``samples > 1`` one by one.
@@ -270,7 +278,7 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     k, chunk, shade = options[0], options[6], options[7]
     color, depth, face_id, bary = out
     slot = start // chunk
-    own = (scratch[0][slot], scratch[1][slot], scratch[2][slot], scratch[3], scratch[4])
+    own = (scratch[0][slot], scratch[1][slot], scratch[2][slot], scratch[3], scratch[4], scratch[6][slot])
     rays = scratch[5][slot]
     cell, scale = 1.0 / k, 1.0 / (k * k)
     for tile_row in range(start, stop, TILE):
@@ -300,7 +308,9 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                         y_ndc = 2.0 * (height - 1 - (row0 + i) + jy) / height - 1.0
                         o_s, d_s, length_s = camera_ray(world_from_clip, x_ndc, y_ndc)
                         hit_s = (UNKNOWN, length_s, 0.0, 0.0)
-                    rgb = trace_tree(world, lighting, options, o_s, d_s, length_s, sample, own, hit_s)[0]
+                    rgb = trace_tree(
+                        world, lighting, options, textures, o_s, d_s, length_s, sample, own, hit_s
+                    )[0]
                     r, g, b = r + rgb[0], g + rgb[1], b + rgb[2]
                 face, t, u, v = first_hit  # the buffers come from the ray through the pixel centre
                 j = col - col0

@@ -34,7 +34,8 @@ class TracedObject:
     kind : "mesh", "sphere" or "plane"
     materials : validated material dicts (:func:`raster_edu.scene.materials.validate_material`);
         one, or one per ``face_material`` value for a mesh whose faces differ (a checkerboard)
-    mesh: vertices (n, 3), normals (n, 3) unit, faces (m, 3) int — world space
+    mesh: vertices (n, 3), normals (n, 3) unit, faces (m, 3) int — world space; uvs (m, 3, 2)
+        corner texture coordinates (None: none, for an object without texture maps)
     sphere: centre (3,), radius; plane: point (3,), normal (3,), size (inf: infinite)
     model : the reflection model of its materials (None: :func:`build_world`'s default)
     """
@@ -45,6 +46,7 @@ class TracedObject:
     normals: np.ndarray | None = None
     faces: np.ndarray | None = None
     face_material: np.ndarray | None = None
+    uvs: np.ndarray | None = None
     centre: np.ndarray | None = None
     radius: float = 0.0
     normal: np.ndarray | None = None
@@ -126,7 +128,7 @@ def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> Trac
     mesh = scene.mesh_of(spec)
     vertices = transform_points(model, mesh.vertices)[:, :3]  # an affine model: w stays 1
     normals = transform_normals(normal_matrix(model), mesh.normals)
-    return TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces)
+    return TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces, uvs=mesh.uvs)
 
 
 def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
