@@ -17,8 +17,8 @@ magnifies). So minified textures alias here where the rasterizer's mipmaps blur 
 
 Only triangles have UVs: a material with maps on an exact ``shape`` (sphere, plane) is refused
 (:func:`traced_textures`). Without any map the tracer gets ``None`` for the textures, and Numba
-compiles its kernels without any of this code (the ``is None`` test below is decided at compile
-time).
+compiles its kernels without any of this code (the tracer's ``textures is not None`` test is
+decided at compile time, :func:`raster_edu.raytrace.tracer.trace_tree`).
 """
 
 from __future__ import annotations
@@ -74,9 +74,7 @@ def hit_material(textures, materials, face, u, v, row, model, n, flat, out_mater
     """``(material, n)`` at a hit on ``face`` with barycentrics ``(1 − u − v, u, v)``: the packed
     material ``materials[row]`` (reflection model ``model``) and shading normal ``n``, or, where
     the row has maps, ``out_material`` filled with the textured copy and the mapped normal
-    (``n`` itself when ``flat``). ``textures`` is ``None`` for a world without maps."""
-    if textures is None:
-        return materials[row], n
+    (``n`` itself when ``flat``)."""
     if face >= textures.uvs.shape[0] or not is_textured(textures.table, row):
         return materials[row], n
     w = (1.0 - u - v, u, v)

@@ -197,8 +197,9 @@ def trace_tree(world, lighting, options, textures, o, d, length, sample, scratch
                 w[1] * np.exp(-optics[medium, O_ABSORPTION + 1] * t),
                 w[2] * np.exp(-optics[medium, O_ABSORPTION + 2] * t),
             )
-        model = world[16][row]
-        material, n = hit_material(textures, world[12], face, u, v, row, model, n, flat, textured_row)
+        material, model = world[12][row], world[16][row]
+        if textures is not None:  # decided when compiling: an untextured world has no texture code
+            material, n = hit_material(textures, world[12], face, u, v, row, model, n, flat, textured_row)
         local = local_color(
             world, lighting, p, n, n_geometric, (-d[0], -d[1], -d[2]), material, model, terms, stack
         )
