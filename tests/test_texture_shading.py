@@ -154,3 +154,40 @@ def test_a_roughness_map_sharpens_the_highlight_where_it_is_dark():
     np.testing.assert_allclose(right, plain.color[:, SIDE // 2 :], atol=1e-6)  # grey 1: unchanged
     centre = SIDE // 2 - 1  # next to the highlight's peak, in the left (grey 0.2) half
     assert left[centre, centre, 0] > plain.color[centre, centre, 0]
+
+
+@pytest.mark.parametrize("texture_filter", ["nearest", "bilinear"])
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_textured_shading_matches_the_numpy_twin(shading, texture_filter):
+    from raster_edu.checks import reference
+
+    lights = [{"type": "ambient", "intensity": 0.2}, {"type": "point", "position": [0.5, 1.0, 1.5]}]
+    maps = {
+        "color_map": {"pattern": "uv-test", "size": [16, 16]},
+        "normal_map": {"pattern": "uv-test", "squares": [2, 2], "size": [16, 16]},
+        "specular_map": {"pattern": "grid", "lines": [2, 2], "size": [16, 16]},
+        "texture_filter": texture_filter,
+        "texture_wrap": "clamp",
+    }
+    square = facing_square({**maps, "ka": 0.5, "kd": 0.6, "ks": 0.4}, shading, lights, model="phong")
+    scene = square.with_values({"camera.projection": "perspective", "camera.eye": [0.3, -1.5, 1.2]})
+    ours, theirs = render(scene), reference.render(scene)
+    np.testing.assert_array_equal(ours.face_id, theirs.face_id)
+    difference = np.abs(ours.color - theirs.color).max(axis=2)
+    if texture_filter == "bilinear":
+        assert difference.max() < 1e-5
+    else:  # a UV within rounding of a texel edge may pick the neighbour: only a few pixels
+        assert np.mean(difference > 1e-5) < 0.01
+    plain = reference.render(
+        facing_square({"ka": 0.5, "kd": 0.6, "ks": 0.4}, shading, lights, model="phong").with_values(
+            {"camera.projection": "perspective", "camera.eye": [0.3, -1.5, 1.2]}
+        )
+    )
+    assert np.abs(plain.color - theirs.color).max() > 0.1  # the twin's maps are seen
+
+
+def test_the_numpy_twin_refuses_trilinear_maps_naming_the_field():
+    from raster_edu.checks import reference
+
+    with pytest.raises(ValueError, match=r"^material.texture_filter: 'trilinear'"):
+        reference.render(facing_square({"color_map": CHECKER}))

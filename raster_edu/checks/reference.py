@@ -4,7 +4,9 @@ It is the test oracle for the compiled kernels and a lesson in what they do. Eac
 clipped, snapped to the same 1/256-pixel grid, and its bounding box tested against the three
 edge functions with the top-left rule, all as whole-array numpy operations. Shading evaluates the
 lighting equation with numpy over all covered pixels at once. It supports what the core renderer
-supports: the lambert, phong and blinn-phong models, ambient, directional and point lights.
+supports: the lambert, phong and blinn-phong models, ambient, directional and point lights, and
+colour, specular and normal maps read with the nearest or bilinear filter (trilinear needs the
+2×2 quad's derivatives, which it does not take; these three models have no roughness to map).
 
 It shares only the scene and transform stage with the compiled renderer
 (:func:`raster_edu.render.transform_mesh`), so a mistake in a kernel shows up as a difference.
@@ -17,7 +19,8 @@ import numpy as np
 from raster_edu.raster.clipping import GUARD
 from raster_edu.render import Frame, apply_overrides, encode_gamma, face_tables, split_objects, transform_mesh
 from raster_edu.scene.schema import load_scene
-from raster_edu.scene.texture_images import MAP_KEYS
+from raster_edu.scene.texture_images import MAP_KEYS, map_image
+from raster_edu.scene.uvs import tangent_frames
 from raster_edu.shade.lighting import MIN_FALLOFF, attenuation_coefficients
 
 SUBPIXEL = 256
@@ -128,11 +131,14 @@ def _unit(v):
     return np.divide(v, length, out=np.zeros_like(v), where=length > 0)
 
 
-def lighting(points, normals, scene, mat: dict, model: str) -> np.ndarray:
+def lighting(points, normals, scene, mat: dict, model: str, color=None, specular_color=None) -> np.ndarray:
     """The lighting equation at ``(k, 3)`` points with ``(k, 3)`` unit normals, clamped, for
-    one validated material ``mat`` and reflection model ``model``."""
+    one validated material ``mat`` and reflection model ``model``; ``color`` and
+    ``specular_color`` ``(k, 3)``, if given, replace the material's C and S point by point
+    (textured by the colour and specular maps)."""
     cam = scene.camera
-    color, specular_color = np.array(mat["color"]), np.array(mat["specular_color"])
+    color = np.array(mat["color"]) if color is None else color
+    specular_color = np.array(mat["specular_color"]) if specular_color is None else specular_color
     eye, target = np.array(cam["eye"]), np.array(cam["target"])
     if cam["projection"] == "orthographic":
         v = np.broadcast_to(_unit(eye - target), points.shape)
@@ -168,14 +174,85 @@ def lighting(points, normals, scene, mat: dict, model: str) -> np.ndarray:
     return np.clip(total, 0, 1)
 
 
-def object_lighting(points, normals, owner, scene) -> np.ndarray:
+def object_lighting(points, normals, owner, scene, color=None, specular_color=None) -> np.ndarray:
     """:func:`lighting` at ``(k, 3)`` points of objects ``owner`` ((k,) int), each object's points
-    with its own material and model."""
-    color = np.zeros_like(points)
+    with its own material and model (and ``(k, 3)`` per-point C and S, if given)."""
+    lit = np.zeros_like(points)
     for index, (material, model) in enumerate(scene.object_materials()):
         mine = owner == index
-        color[mine] = lighting(points[mine], normals[mine], scene, material, model)
-    return color
+        c = None if color is None else color[mine]
+        s = None if specular_color is None else specular_color[mine]
+        lit[mine] = lighting(points[mine], normals[mine], scene, material, model, c, s)
+    return lit
+
+
+def naive_sample(image: np.ndarray, uv: np.ndarray, filter_name: str, wrap: str) -> np.ndarray:
+    """``(k, 3)``: an ``(H, W, 3)`` image (row 0 at the top) at ``(k, 2)`` texture coordinates,
+    ``nearest`` (the texel whose square holds the point) or ``bilinear`` (the four nearest texel
+    centres weighted by nearness), indices wrapped by ``repeat`` (mod the size) or clamped."""
+    texels = np.asarray(image, dtype=float)[::-1]  # row 0 at v = 0
+    height, width = texels.shape[:2]
+
+    def fetch(i, j):
+        if wrap == "repeat":
+            return texels[j % height, i % width]
+        return texels[np.clip(j, 0, height - 1), np.clip(i, 0, width - 1)]
+
+    u, v = uv[:, 0], uv[:, 1]
+    if filter_name == "nearest":
+        return fetch(np.floor(u * width).astype(np.int64), np.floor(v * height).astype(np.int64))
+    x, y = u * width - 0.5, v * height - 0.5
+    i, j = np.floor(x).astype(np.int64), np.floor(y).astype(np.int64)
+    a, b = (x - i)[:, None], (y - j)[:, None]
+    return (
+        (1 - a) * (1 - b) * fetch(i, j)
+        + a * (1 - b) * fetch(i + 1, j)
+        + (1 - a) * b * fetch(i, j + 1)
+        + a * b * fetch(i + 1, j + 1)
+    )
+
+
+def naive_normal_map(normals, tangents, texels) -> np.ndarray:
+    """``(k, 3)`` normals bent by normal-map ``texels`` (colours ``(n + 1)/2``): x along the
+    interpolated tangent made perpendicular to the normal, y along ``w · N × T``, z along N; the
+    normal unchanged where that frame degenerates. ``tangents`` (k, 4): interpolated T and the
+    face's handedness w."""
+    t = tangents[:, :3] - np.sum(normals * tangents[:, :3], axis=1, keepdims=True) * normals
+    t = _unit(t)
+    b = tangents[:, 3:4] * np.cross(normals, t)
+    x, y, z = (2 * texels - 1).T
+    mapped = _unit(x[:, None] * t + y[:, None] * b + z[:, None] * normals)
+    fine = (np.linalg.norm(t, axis=1) > 0) & (np.linalg.norm(mapped, axis=1) > 0)
+    return np.where(fine[:, None], mapped, normals)
+
+
+def _maps_at(scene, geometry, faces, w, owner) -> dict:
+    """Each map at the pixels showing ``faces`` ((k,) source faces, weights ``w`` (k, 3, 1), of
+    objects ``owner``): ``{key: (k, 3) texels}``, 1 where an object has no such map (the normal
+    map's entry is None if no object has one), and the interpolated tangent frames."""
+    uv = np.sum(w * geometry.uvs[faces], axis=1)
+    found = {key: np.ones((len(faces), 3)) for key in MAP_KEYS}
+    found["normal_map"] = None
+    for index, (material, _) in enumerate(scene.object_materials()):
+        section = f"objects[{index}].material" if scene.objects else "material"
+        mine = owner == index
+        for key in MAP_KEYS:
+            if key not in material:
+                continue
+            image = map_image(material[key], scene.base_dir, f"{section}.{key}", srgb=key == "color_map")
+            texels = naive_sample(
+                image, uv[mine], material.get("texture_filter"), material.get("texture_wrap", "repeat")
+            )
+            if found[key] is None:
+                found[key] = np.full((len(faces), 3), 0.5)
+                found[key][:, 2] = 1.0  # the flat normal (0, 0, 1)
+            found[key][mine] = texels
+    if found["normal_map"] is not None:
+        frames = tangent_frames(geometry.vertices_world, geometry.faces, geometry.normals_world, geometry.uvs)
+        found["tangents"] = np.concatenate(
+            [np.sum(w * frames[faces][..., :3], axis=1), frames[faces][:, 0, 3:4]], axis=1
+        )
+    return found
 
 
 def _unsupported(scene) -> str | None:
@@ -187,11 +264,12 @@ def _unsupported(scene) -> str | None:
         if scene.render[key] != plain:
             return f"render.{key}: {scene.render[key]!r}"
     for index, (material, _) in enumerate(scene.object_materials()):
-        for key in MAP_KEYS:
-            if key in material:
-                return (
-                    f"{'objects[' + str(index) + '].' if scene.objects else ''}material.{key} (texture maps)"
-                )
+        if (
+            any(key in material for key in MAP_KEYS)
+            and material.get("texture_filter", "trilinear") == "trilinear"
+        ):
+            section = f"objects[{index}].material" if scene.objects else "material"
+            return f"{section}.texture_filter: 'trilinear' (mipmaps need the 2x2 quad's derivatives)"
     return None
 
 
@@ -202,7 +280,7 @@ def render(scene, **overrides) -> Frame:
     if unsupported:
         raise ValueError(
             f"{unsupported}: the numpy reference has ambient, directional and point lights only, "
-            "without shadows, other views, tone mapping or textures"
+            "and nearest or bilinear texture maps, without shadows, other views or tone mapping"
         )
     for index, (_, model) in enumerate(scene.object_materials()):
         if model not in ("lambert", "phong", "blinn-phong"):
@@ -226,20 +304,33 @@ def render(scene, **overrides) -> Frame:
     w = bary[covered][:, :, None]
     mode = scene.render["shading"]
     color = np.zeros((height, width, 3))
+    shown = face_id[covered]
+    maps = _maps_at(scene, geometry, shown, w, owner[shown])
     if mode == "flat":
         tri = geometry.vertices_world[geometry.faces]
         centroid = tri.mean(axis=1)
         normal = _unit(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]))
-        color[covered] = object_lighting(centroid, normal, owner, scene)[face_id[covered]]
+        color[covered] = object_lighting(centroid, normal, owner, scene)[shown] * maps["color_map"]
     elif mode == "gouraud":
         vertex_owner = np.zeros(len(geometry.vertices_world), dtype=int)
         vertex_owner[geometry.faces] = owner[:, None]  # objects share no vertex
         vertex_color = object_lighting(geometry.vertices_world, geometry.normals_world, vertex_owner, scene)
-        color[covered] = np.sum(w * vertex_color[corners], axis=1)
+        color[covered] = np.sum(w * vertex_color[corners], axis=1) * maps["color_map"]
     else:
         points = np.sum(w * geometry.vertices_world[corners], axis=1)
         normals = _unit(np.sum(w * geometry.normals_world[corners], axis=1))
-        color[covered] = object_lighting(points, normals, owner[face_id[covered]], scene)
+        if maps["normal_map"] is not None:
+            normals = naive_normal_map(normals, maps["tangents"], maps["normal_map"])
+        base = np.array([material["color"] for material, _ in scene.object_materials()])[owner[shown]]
+        specular = np.array([material["specular_color"] for material, _ in scene.object_materials()])
+        color[covered] = object_lighting(
+            points,
+            normals,
+            owner[shown],
+            scene,
+            base * maps["color_map"],
+            specular[owner[shown]] * maps["specular_map"],
+        )
     color[~covered] = scene.image["background"]
     color = encode_gamma(np.clip(color, 0, 1), scene.render["gamma"])
     frame = Frame(color.astype(np.float32), depth.astype(np.float32), face_id)
