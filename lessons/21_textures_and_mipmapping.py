@@ -251,3 +251,41 @@ print(f"same coverage: {same_coverage}, same depth: {same_depth}")
 shading_changed = np.abs(spheres[1] - spheres[0]).max(axis=2)
 flip_changed = np.abs(spheres[2] - spheres[1]).max(axis=2)
 assert same_coverage and same_depth and shading_changed.max() > 0.1 and flip_changed.max() > 0.05
+
+# %% [markdown]
+# ## 6. Roughness maps
+# A roughness map is grey: its value at a pixel multiplies the material's roughness there
+# (`raster_edu/shade/reflection.py::roughen` — Cook-Torrance's `roughness`, the Gaussian's `m`,
+# Oren-Nayar's σ, Ward's αx and αy). Dark squares make a tight, bright highlight; light ones
+# leave the broad one. The map only scales a width, so a model without one (Phong) refuses it.
+#
+# The ray tracer (`render.method = "raytrace"`) reads the same maps at each hit, at the UV its
+# barycentrics give. A ray has no footprint to choose a mipmap level with, so it reads the base
+# level — its trilinear is bilinear, and a far floor aliases there as `nearest` does here.
+
+# %%
+metal = {"ka": 0.1, "kd": 0.5, "ks": 1.0, "color": [0.7, 0.75, 0.8], "roughness": 0.5}
+patches = {"pattern": "checker", "squares": [8, 4], "colors": [[0.2, 0.2, 0.2], [1.0, 1.0, 1.0]]}
+smooth = scene(ball, metal, model="cook-torrance")
+patched = scene(ball, {**metal, "roughness_map": patches}, model="cook-torrance")
+lesson.save(
+    image_grid(
+        [[render(smooth).color, render(patched).color]],
+        [["roughness 0.5", "roughness 0.5 × a checker of 0.2 and 1"]],
+    ),
+    "roughness_map",
+)
+
+# %% [markdown]
+# ## Exercise 5: a map of one grey
+# What does a roughness map of a single grey, 0.5 everywhere, do to the picture? Predict the
+# largest difference from the same sphere with `roughness = 0.25` and no map, then check.
+
+# %%
+your_guess = None  # the largest difference of a channel
+half = {"pattern": "checker", "colors": [[0.5, 0.5, 0.5], [0.5, 0.5, 0.5]]}
+halved = render(scene(ball, {**metal, "roughness_map": half}, model="cook-torrance")).color
+quarter = render(scene(ball, {**metal, "roughness": 0.25}, model="cook-torrance")).color
+largest = float(np.abs(halved - quarter).max())
+predict("largest difference from roughness 0.25", your_guess, largest, tolerance=1e-3)
+assert largest < 1e-5 and np.abs(halved - render(smooth).color).max() > 0.05
