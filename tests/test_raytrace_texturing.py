@@ -131,3 +131,39 @@ def test_a_textured_trace_does_not_depend_on_the_thread_count():
         for n in ("1", "2")
     ]
     assert outputs[0] == outputs[1] and len(outputs[0]) > 0
+
+
+def test_the_path_tracer_multiplies_the_colour_by_the_colour_map():
+    # A checker of one colour k is k everywhere: the path-traced floor is the floor of colour
+    # color·k, path for path (the same random numbers), and a real checker shows its squares.
+    scene, data = textured_floor("nearest")
+    data["image"] = {**data["image"], "width": 32, "height": 24}
+    data["render"] = {**data["render"], "samples": 1}
+    floor = data["objects"][0]["material"]
+    k = [0.5, 0.25, 0.75]
+    mapped = {
+        **data,
+        "objects": [
+            {
+                **data["objects"][0],
+                "material": {**floor, "color_map": {"pattern": "checker", "colors": [k, k]}},
+            },
+            *data["objects"][1:],
+        ],
+    }
+    plain_floor = {key: value for key, value in floor.items() if key != "color_map"}
+    plain_floor["color"] = [c * kc for c, kc in zip(floor.get("color", [1.0, 1.0, 1.0]), k)]
+    plain = {**data, "objects": [{**data["objects"][0], "material": plain_floor}, *data["objects"][1:]]}
+    base = scene.base_dir
+    one_colour = render(load_scene(mapped, base_dir=base), method="pathtrace").color
+    recoloured = render(load_scene(plain, base_dir=base), method="pathtrace").color
+    assert np.allclose(one_colour, recoloured, atol=1e-6)
+    checker = render(load_scene(data, base_dir=base), method="pathtrace").color
+    assert np.abs(checker - one_colour).max() > 0.2
+
+
+def test_radiosity_refuses_texture_maps_naming_the_map():
+    scene, data = textured_floor("bilinear")
+    with pytest.raises(SceneError) as caught:
+        render(load_scene(data, base_dir=scene.base_dir), method="radiosity")
+    assert caught.value.field == "objects[0].material.color_map"

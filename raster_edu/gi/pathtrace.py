@@ -29,6 +29,8 @@ finaliser (Steele, Lea & Flood 2014; Vigna's ``splitmix64`` constants) in turn, 
 one in any of them changes every output bit. Alongside the mean, each pixel's standard error
 ``s/√n`` is returned: the reference's own error bar. Mirror and glass weights
 (``reflectivity``, ``transparency``) are not followed here (the Whitted tracer does them).
+Texture maps are looked up at every hit as the Whitted tracer looks them up (the base level:
+:mod:`raster_edu.raytrace.texturing`).
 """
 
 from __future__ import annotations
@@ -41,9 +43,10 @@ from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.rasterize import Fragments
 from raster_edu.raytrace.bvh import traversal_stack
 from raster_edu.raytrace.rays import camera_ray, nearest_hit, surface, window_depth
+from raster_edu.raytrace.texturing import hit_material, traced_textures
 from raster_edu.raytrace.trace import SCRATCH_ROW
 from raster_edu.raytrace.tracer import local_color
-from raster_edu.raytrace.world import build_world, scene_objects
+from raster_edu.raytrace.world import build_world, material_sections, scene_objects
 from raster_edu.scene.schema import Scene
 from raster_edu.shade.lighting import M_COLOR, M_KD, M_KS, M_PARAMS, M_SPECULAR, OUT_RADIANCE, pack_lights
 from raster_edu.shade.reflection import cross, dot, normalize, reflection_factors
@@ -138,8 +141,14 @@ def emitter_sample(world, emitters, u0, u1, u2, p, stack):
 
 
 @helper
-def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack):
-    """The radiance one path from the eye brings back, and its first hit ``(rgb, face, t, u, v)``."""
+def trace_path(world, lighting, emitters, textures, o, d, length, seed, flat, scratch):
+    """The radiance one path from the eye brings back, and its first hit ``(rgb, face, t, u, v)``.
+
+    ``textures``: the world's texture maps, looked up at every hit as the Whitted tracer does
+    (base level, :mod:`raster_edu.raytrace.texturing`), or ``None`` for a world without maps
+    (then no texture code is compiled). ``scratch = (terms, bvh stack, textured material row)``.
+    """
+    terms, stack, textured_row = scratch
     materials, offset, emission = world[12], world[15], emitters[2]
     n_triangles = world[7].shape[0]
     weight = (1.0, 1.0, 1.0)
@@ -153,6 +162,9 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
         if face < 0:
             break
         p, n, n_geometric, row = surface(world, face, o, d, t, u, v, flat)
+        material, model = materials[row], world[16][row]
+        if textures is not None:  # decided when compiling, as in the Whitted tracer
+            material, n = hit_material(textures, materials, face, u, v, row, model, n, flat, textured_row)
         front = dot(d, n_geometric) < 0.0
         if front and (bounce == 0 or face >= n_triangles):  # found by this path, not by NEE
             total = (
@@ -171,7 +183,6 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
             p[1] + offset * n_geometric[1],
             p[2] + offset * n_geometric[2],
         )
-        material, model = materials[row], world[16][row]
         # the [[lights]], with shadow rays, as the Whitted tracer lights a hit (no ambient)
         direct = local_color(world, lighting, lift, n, n_geometric, view, material, model, terms, stack)
         h = 4 * bounce
@@ -206,14 +217,15 @@ def trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack
 
 
 @kernel
-def path_rows(start, stop, row0, camera, world, lighting, emitters, k, flat, out, scratch):
+def path_rows(start, stop, row0, camera, world, lighting, emitters, textures, k, flat, out, scratch):
     """Image rows ``[row0 + start, row0 + stop)``: each pixel's mean radiance over ``k × k``
     stratified paths, its squared standard error, and the centre ray's depth, face and
     barycentrics (scratch slot ``start // ROW_CHUNK``)."""
     clip_from_world, world_from_clip, width, height = camera
     mean, error2, depth, face_id, bary = out
     slot = start // ROW_CHUNK
-    terms, stack = scratch[0][slot], scratch[1][slot]
+    own = (scratch[0][slot], scratch[1][slot], scratch[2][slot])
+    stack = own[1]
     n = k * k
     for row in range(row0 + start, row0 + stop):
         window_row = height - 1 - row
@@ -228,7 +240,7 @@ def path_rows(start, stop, row0, camera, world, lighting, emitters, k, flat, out
                 o, d, length = camera_ray(
                     world_from_clip, 2.0 * (col + jx) / width - 1.0, 2.0 * (window_row + jy) / height - 1.0
                 )
-                rgb = trace_path(world, lighting, emitters, o, d, length, seed, flat, terms, stack)[0]
+                rgb = trace_path(world, lighting, emitters, textures, o, d, length, seed, flat, own)[0]
                 s1 = (s1[0] + rgb[0], s1[1] + rgb[1], s1[2] + rgb[2])
                 s2 = (s2[0] + rgb[0] * rgb[0], s2[1] + rgb[1] * rgb[1], s2[2] + rgb[2] * rgb[2])
             for c in range(3):
@@ -273,6 +285,7 @@ def path_trace(scene: Scene, progress: bool = True) -> tuple[np.ndarray, np.ndar
     with ``[render] samples`` paths per pixel (a k × k stratified grid)."""
     objects = scene_objects(scene)
     world = build_world(objects, scene.render["model"])
+    textures = traced_textures(objects, world, scene.base_dir, material_sections(scene, len(objects)))
     _, lights = pack_lights(scene.lights)
     lighting = (np.zeros(3), lights, OUT_RADIANCE, True)
     emitters = _emitters(world, objects)
@@ -289,9 +302,13 @@ def path_trace(scene: Scene, progress: bool = True) -> tuple[np.ndarray, np.ndar
     )
     band = 8 * ROW_CHUNK  # rows between progress-bar updates
     chunks = -(-band // ROW_CHUNK)
-    scratch = (np.zeros((chunks, 3, SCRATCH_ROW)), traversal_stack(world.bvh, chunks))
+    scratch = (
+        np.zeros((chunks, 3, SCRATCH_ROW)),
+        traversal_stack(world.bvh, chunks),
+        np.zeros((chunks, world.materials.shape[1])),  # a textured hit's material
+    )
     flat = scene.render["shading"] == "flat"  # flat: the face normal; else the interpolated one
-    args = (camera, world.kernel_args(), lighting, emitters, k, flat, out, scratch)
+    args = (camera, world.kernel_args(), lighting, emitters, textures, k, flat, out, scratch)
     for row0 in tqdm(
         range(0, height, band), desc="path tracing", unit="band", disable=not progress, leave=False
     ):

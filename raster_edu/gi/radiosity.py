@@ -31,13 +31,16 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm.auto import tqdm
 
+from raster_edu.core.errors import SceneError
 from raster_edu.core.scalars import larger
 from raster_edu.core.workers import helper
 from raster_edu.gi.emitters import with_emitter_form_factors
 from raster_edu.gi.hemicube import form_factors
 from raster_edu.gi.patches import Patches, make_patches
 from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.raytrace.world import material_sections
 from raster_edu.scene.schema import Scene, load_scene
+from raster_edu.scene.texture_images import MAP_KEYS
 
 
 @dataclass(frozen=True)
@@ -196,9 +199,22 @@ def ambient_estimate(patches: Patches, unshot: np.ndarray) -> np.ndarray:
     return (weights @ unshot) / (1.0 - mean_rho)
 
 
+def _refuse_maps(scene: Scene) -> None:
+    """Radiosity gives each patch one reflectance, kd·C: a texture map would be silently lost."""
+    materials = [material for material, _ in scene.object_materials()]
+    for material, section in zip(materials, material_sections(scene, len(materials))):
+        for key in MAP_KEYS:
+            if key in material:
+                raise SceneError(
+                    f"{section}.{key}: radiosity gives each patch one reflectance (kd·color) and "
+                    "does not sample texture maps; use render.method = 'pathtrace' or 'raytrace'"
+                )
+
+
 def radiosity(scene, solver: str | None = None, progress: bool = True) -> Solution:
     """Solve the scene's radiosity (``[radiosity]`` settings; ``solver`` overrides its solver)."""
     scene = load_scene(scene)
+    _refuse_maps(scene)
     settings = scene.radiosity
     if solver is not None:
         settings = scene.with_values({"radiosity.solver": solver}).radiosity

@@ -17,7 +17,7 @@ from raster_edu.raytrace.optics import FRESNEL_EXACT, FRESNEL_SCHLICK
 from raster_edu.raytrace.packets import TILE, packet_scratch
 from raster_edu.raytrace.texturing import traced_textures
 from raster_edu.raytrace.tracer import LOG_WIDTH, RAY_WIDTH, trace_rows
-from raster_edu.raytrace.world import TracedObject, World, build_world, scene_objects
+from raster_edu.raytrace.world import TracedObject, World, build_world, material_sections, scene_objects
 from raster_edu.scene.schema import Scene, light_output_index
 from raster_edu.shade import views
 from raster_edu.shade.lighting import OUT_COLOR, OUT_RADIANCE, pack_lights
@@ -55,7 +55,7 @@ def prepare(scene: Scene, objects: list[TracedObject] | None = None, clamp: bool
         )
     if objects is None:
         objects = scene_objects(scene)
-        sections = [f"objects[{i}].material" if scene.objects else "material" for i in range(len(objects))]
+        sections = material_sections(scene, len(objects))
     else:
         sections = [f"objects[{i}].material" for i in range(len(objects))]
     world = build_world(objects, render["model"])

@@ -115,6 +115,12 @@ def scene_objects(scene: Scene) -> list[TracedObject]:
     ]
 
 
+def material_sections(scene: Scene, count: int) -> list[str]:
+    """How errors name the material of each of the scene's ``count`` objects: ``objects[i].material``,
+    or ``material`` for the one-object shorthand."""
+    return [f"objects[{i}].material" if scene.objects else "material" for i in range(count)]
+
+
 def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> TracedObject:
     materials = (material,)
     if spec.get("shape") == "sphere":
