@@ -31,12 +31,16 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm.auto import tqdm
 
+from raster_edu.core.errors import SceneError
+from raster_edu.core.scalars import larger
 from raster_edu.core.workers import helper
 from raster_edu.gi.emitters import with_emitter_form_factors
 from raster_edu.gi.hemicube import form_factors
 from raster_edu.gi.patches import Patches, make_patches
 from raster_edu.raster.rasterize import Fragments, rasterize
+from raster_edu.raytrace.world import material_sections
 from raster_edu.scene.schema import Scene, load_scene
+from raster_edu.scene.texture_images import MAP_KEYS
 
 
 @dataclass(frozen=True)
@@ -121,7 +125,7 @@ def _gauss_seidel_sweep(form, emission, reflectance, radiance):
             blue += f * radiance[j, 2]
         for c, gathered in ((0, red), (1, green), (2, blue)):
             value = emission[i, c] + reflectance[i, c] * gathered
-            change = max(change, abs(value - radiance[i, c]))
+            change = larger(change, abs(value - radiance[i, c]))
             radiance[i, c] = value
     return change
 
@@ -154,7 +158,7 @@ def _shoot(form, areas, reflectance, radiance, unshot, steps, tolerance):
             p = areas[i] * (unshot[i, 0] + unshot[i, 1] + unshot[i, 2])
             if p > power:
                 best, power = i, p
-        if best < 0 or max(unshot[best, 0], unshot[best, 1], unshot[best, 2]) <= tolerance:
+        if best < 0 or larger(larger(unshot[best, 0], unshot[best, 1]), unshot[best, 2]) <= tolerance:
             return step
         for j in range(n):
             # F_ji from reciprocity: the share of j's hemisphere that `best` fills.
@@ -195,9 +199,22 @@ def ambient_estimate(patches: Patches, unshot: np.ndarray) -> np.ndarray:
     return (weights @ unshot) / (1.0 - mean_rho)
 
 
+def _refuse_maps(scene: Scene) -> None:
+    """Radiosity gives each patch one reflectance, kd·C: a texture map would be silently lost."""
+    materials = [material for material, _ in scene.object_materials()]
+    for material, section in zip(materials, material_sections(scene, len(materials))):
+        for key in MAP_KEYS:
+            if key in material:
+                raise SceneError(
+                    f"{section}.{key}: radiosity gives each patch one reflectance (kd·color) and "
+                    "does not sample texture maps; use render.method = 'pathtrace' or 'raytrace'"
+                )
+
+
 def radiosity(scene, solver: str | None = None, progress: bool = True) -> Solution:
     """Solve the scene's radiosity (``[radiosity]`` settings; ``solver`` overrides its solver)."""
     scene = load_scene(scene)
+    _refuse_maps(scene)
     settings = scene.radiosity
     if solver is not None:
         settings = scene.with_values({"radiosity.solver": solver}).radiosity

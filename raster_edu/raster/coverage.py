@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.edges import (
@@ -33,10 +34,10 @@ from raster_edu.raster.edges import (
 from raster_edu.raster.setup import Triangles
 
 BAND_CHUNK = 4  # bands per unit of parallel work in drawing (each call of a kernel costs ~20 µs)
-PIXEL_CENTRE = np.zeros((1, 2), dtype=np.int64)
+PIXEL_CENTRE = np.zeros((1, 2), dtype=np.int64)  # one sample, at the pixel centre: no anti-aliasing
 # How much nearer than its nearest corner a triangle's early depth test takes it to be, relative
 # to its depths' size: sample depths are a few float64 roundings (2^-53 each) from exact.
-EARLY_DEPTH_MARGIN = 2.0**-40  # one sample, at the pixel centre: no anti-aliasing
+EARLY_DEPTH_MARGIN = 2.0**-40
 
 
 class VisibilityBuffer(NamedTuple):
@@ -105,7 +106,7 @@ def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clip
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
-    z = max((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
+    z = larger((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
     if z < depth[buffer_row, col, s] and z <= 1.0:
         depth[buffer_row, col, s] = z
         clipped_tri_id[buffer_row, col, s] = t
@@ -117,9 +118,9 @@ def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clip
 def _span(e_at_0, step, lo, hi):
     """Columns ``i`` in ``[lo, hi]`` with ``e_at_0 + step·i ≥ 0`` (exact integer arithmetic)."""
     if step > 0:
-        lo = max(lo, ceil_div(-e_at_0, step))
+        lo = larger(lo, ceil_div(-e_at_0, step))
     elif step < 0:
-        hi = min(hi, floor_div(e_at_0, -step))
+        hi = smaller(hi, floor_div(e_at_0, -step))
     elif e_at_0 < 0:
         return lo, lo - 1
     return lo, hi

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from raster_edu.core.scalars import smaller
 from raster_edu.core.workers import helper, kernel
 from raster_edu.raytrace.optics import fresnel_weight, mirror, refract
 from raster_edu.raytrace.packets import P_D, P_FACE, P_O, P_T, P_T_MAX, P_U, P_V, TILE, set_ray, trace_packet
@@ -40,6 +41,7 @@ from raster_edu.raytrace.rays import (
     transmittance,
     window_depth,
 )
+from raster_edu.raytrace.texturing import hit_material
 from raster_edu.raytrace.world import O_ABSORPTION, O_F0, O_IOR, O_REFLECTIVITY, O_TRANSPARENCY
 from raster_edu.shade.lighting import add_light, ambient_term, light_sample, output_of_terms
 from raster_edu.shade.reflection import dot
@@ -102,14 +104,14 @@ def unit_hash(a, b, c):
 
 
 @helper
-def local_color(world, lighting, p, n, n_geometric, v, row, terms, stack):
-    """The lighting equation at a hit (the ``output`` view of it), with shadow rays if on.
+def local_color(world, lighting, p, n, n_geometric, v, material, model, terms, stack):
+    """The lighting equation at a hit (the ``output`` view of it) for the packed ``material`` of
+    reflection model ``model``, with shadow rays if on.
 
     A shadow ray starts a hair off the surface (``offset``, on the light's side of the true
     surface) so that it does not hit the surface it starts on."""
     ambient, lights, output, shadows_on = lighting
-    materials, offset = world[12], world[15]
-    material, model = materials[row], world[16][row]
+    offset = world[15]
     ambient_term(material, ambient, terms)
     for i in range(lights.shape[0]):
         light = lights[i]
@@ -139,15 +141,17 @@ def _push(rays, top, o, d, w, depth, medium, parent, kind):
 
 
 @helper
-def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hit):
+def trace_tree(world, lighting, options, textures, o, d, length, sample, scratch, first_hit):
     """The colour one primary ray brings back, and its first hit: ``(rgb, face, t, u, v)``.
 
-    ``scratch = (terms, bvh stack, ray stack, log, log count)``; with a log of ≥ 1 rows every
-    ray traced is written to it (:data:`LOG_WIDTH` columns, ``G_*``) for explain.
+    ``textures``: the world's maps (:func:`raster_edu.raytrace.texturing.traced_textures`; ``None``
+    without any). ``scratch = (terms, bvh stack, ray stack, log, log count, material row)``; with
+    a log of ≥ 1 rows every ray traced is written to it (:data:`LOG_WIDTH` columns, ``G_*``) for
+    explain; the material row holds a textured hit's material.
     ``first_hit``: the primary ray's ``(face, t, u, v)`` if already found (by its tile's
     packet), face :data:`UNKNOWN` if it is still to be traced.
     """
-    terms, stack, rays, log, logged = scratch
+    terms, stack, rays, log, logged, textured_row = scratch
     max_depth, fresnel, flat, whitted, background = options[1], options[2], options[3], options[4], options[5]
     optics, offset = world[13], world[15]
     top = _push(rays, 0, o, d, (1.0, 1.0, 1.0), 0, -1, -1, PRIMARY)
@@ -158,7 +162,7 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hi
         o = (rays[top, 0], rays[top, 1], rays[top, 2])
         d = (rays[top, 3], rays[top, 4], rays[top, 5])
         w = (rays[top, 6], rays[top, 7], rays[top, 8])
-        depth, medium = int(rays[top, R_DEPTH]), int(rays[top, R_MEDIUM])
+        depth, medium = np.int64(rays[top, R_DEPTH]), np.int64(rays[top, R_MEDIUM])
         me = logged[0]
         if me < log.shape[0]:
             logged[0] += 1
@@ -193,7 +197,12 @@ def trace_tree(world, lighting, options, o, d, length, sample, scratch, first_hi
                 w[1] * np.exp(-optics[medium, O_ABSORPTION + 1] * t),
                 w[2] * np.exp(-optics[medium, O_ABSORPTION + 2] * t),
             )
-        local = local_color(world, lighting, p, n, n_geometric, (-d[0], -d[1], -d[2]), row, terms, stack)
+        material, model = world[12][row], world[16][row]
+        if textures is not None:  # decided when compiling: an untextured world has no texture code
+            material, n = hit_material(textures, world[12], face, u, v, row, model, n, flat, textured_row)
+        local = local_color(
+            world, lighting, p, n, n_geometric, (-d[0], -d[1], -d[2]), material, model, terms, stack
+        )
         kr, kt = (optics[row, O_REFLECTIVITY], optics[row, O_TRANSPARENCY]) if whitted else (0.0, 0.0)
         # Turn the normals to the side the ray comes from; a ray hitting the back of the true
         # surface is leaving the material.
@@ -250,7 +259,7 @@ def primary_tile(world, world_from_clip, width, height, row, rows, col, cols, ra
 
 
 @kernel
-def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
+def trace_rows(start, stop, camera, world, lighting, options, textures, out, scratch):
     """Rows ``[start, stop)`` of ``out``: every pixel's colour, window depth, face and barycentrics.
 
     camera : ``(clip_from_world, world_from_clip, width, height, row0, col0, columns)``; ``out``
@@ -258,9 +267,10 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
         width; explain: one pixel)
     options : ``(k, max_depth, fresnel, flat, whitted, background, chunk, shade)``; without
         ``shade`` only the first hit is found (the depth and face-id views need no more)
+    textures : the world's texture maps, or ``None`` (see :func:`trace_tree`)
     out : ``(color (·, ·, 3), depth, face_id, bary (·, ·, 3))``
     scratch : per-chunk ``(terms, bvh stacks, ray stacks)``, then ``(log, log count)``, then
-        per-chunk packets (:func:`raster_edu.raytrace.packets.packet_scratch`)
+        per-chunk packets (:func:`raster_edu.raytrace.packets.packet_scratch`) and material rows
 
     The rays through the pixel centres go in tiles of TILE × TILE, one packet each; the
     jittered rays of ``samples > 1`` one by one.
@@ -269,13 +279,13 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
     k, chunk, shade = options[0], options[6], options[7]
     color, depth, face_id, bary = out
     slot = start // chunk
-    own = (scratch[0][slot], scratch[1][slot], scratch[2][slot], scratch[3], scratch[4])
+    own = (scratch[0][slot], scratch[1][slot], scratch[2][slot], scratch[3], scratch[4], scratch[6][slot])
     rays = scratch[5][slot]
     cell, scale = 1.0 / k, 1.0 / (k * k)
     for tile_row in range(start, stop, TILE):
-        rows = min(TILE, stop - tile_row)
+        rows = smaller(TILE, stop - tile_row)
         for tile_col in range(col0, col0 + columns, TILE):
-            cols = min(TILE, col0 + columns - tile_col)
+            cols = smaller(TILE, col0 + columns - tile_col)
             primary_tile(
                 world, world_from_clip, width, height, row0 + tile_row, rows, tile_col, cols, rays, own[1]
             )
@@ -285,12 +295,12 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                 d = (rays[P_D, p], rays[P_D + 1, p], rays[P_D + 2, p])
                 length = rays[P_T_MAX, p]
                 first_hit = nearer_shape(
-                    world, o, d, 0.0, int(rays[P_FACE, p]), rays[P_T, p], rays[P_U, p], rays[P_V, p]
+                    world, o, d, 0.0, np.int64(rays[P_FACE, p]), rays[P_T, p], rays[P_U, p], rays[P_V, p]
                 )
                 r, g, b = 0.0, 0.0, 0.0
                 for sample in range(k * k if shade else 0):
                     if k == 1:  # the pixel centre, whose first hit the packet found
-                        rgb = trace_tree(world, lighting, options, o, d, length, sample, own, first_hit)[0]
+                        o_s, d_s, length_s, hit_s = o, d, length, first_hit
                     else:
                         pixel = (row0 + i) * width + col
                         jx = (sample % k + unit_hash(pixel, sample, 0)) * cell
@@ -298,10 +308,10 @@ def trace_rows(start, stop, camera, world, lighting, options, out, scratch):
                         x_ndc = 2.0 * (col + jx) / width - 1.0
                         y_ndc = 2.0 * (height - 1 - (row0 + i) + jy) / height - 1.0
                         o_s, d_s, length_s = camera_ray(world_from_clip, x_ndc, y_ndc)
-                        unknown = (UNKNOWN, length_s, 0.0, 0.0)
-                        rgb = trace_tree(world, lighting, options, o_s, d_s, length_s, sample, own, unknown)[
-                            0
-                        ]
+                        hit_s = (UNKNOWN, length_s, 0.0, 0.0)
+                    rgb = trace_tree(
+                        world, lighting, options, textures, o_s, d_s, length_s, sample, own, hit_s
+                    )[0]
                     r, g, b = r + rgb[0], g + rgb[1], b + rgb[2]
                 face, t, u, v = first_hit  # the buffers come from the ray through the pixel centre
                 j = col - col0

@@ -188,7 +188,18 @@ def shade_rows(
                 material = packed[m]
                 if is_textured(lighting.textures.table, m):
                     n = textured_material(
-                        lighting.textures, visibility, t, f, m, x, window_row, w, packed[m], n, textured_row
+                        lighting.textures,
+                        visibility,
+                        t,
+                        f,
+                        m,
+                        model[m],
+                        x,
+                        window_row,
+                        w,
+                        packed[m],
+                        n,
+                        textured_row,
                     )
                     material = textured_row
             else:

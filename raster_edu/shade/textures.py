@@ -35,6 +35,11 @@ texel), down to 1 × 1.
 at each of their call sites, the three map slots' filters made that kernel many times slower to
 compile, for no measurable gain per textured pixel.
 
+**Roughness maps** are grey: the mean of a texel's three channels scales the material's
+roughness at the pixel (:func:`raster_edu.shade.reflection.roughen`: Cook-Torrance's and
+Torrance-Sparrow's ``roughness``, the Gaussian's ``m``, Oren-Nayar's ``σ``, Ward's ``αx`` and
+``αy``), so a constant map of ½ renders the material with its roughness halved.
+
 **Normal maps** hold tangent-space normals as colours ``(n + 1)/2``: x along the tangent ``T``
 (the direction u grows), y along the bitangent ``B = w·N × T`` (v grows), z along the
 interpolated normal ``N``. At a pixel, ``T`` is interpolated, made perpendicular to ``N`` again
@@ -48,15 +53,18 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.vec import cross, dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.raster.rasterize import source_weights
 from raster_edu.scene.choices import TEXTURE_FILTERS, TEXTURE_WRAPS
-from raster_edu.shade.lighting import M_COLOR, M_SPECULAR
+from raster_edu.scene.texture_images import MAP_KEYS, map_image
+from raster_edu.shade.lighting import M_COLOR, M_PARAMS, M_SPECULAR
+from raster_edu.shade.reflection import roughen
 
 # Map slots (the order of raster_edu.scene.texture_images.MAP_KEYS).
-COLOR_MAP, NORMAL_MAP, SPECULAR_MAP = 0, 1, 2
-MAP_SLOTS = 3
+COLOR_MAP, NORMAL_MAP, SPECULAR_MAP, ROUGHNESS_MAP = 0, 1, 2, 3
+MAP_SLOTS = 4
 NEAREST, BILINEAR, TRILINEAR = (
     TEXTURE_FILTERS["nearest"],
     TEXTURE_FILTERS["bilinear"],
@@ -75,7 +83,7 @@ class TextureTable(NamedTuple):
     levels : (L, 3) int64, ``[first texel, width, height]`` of each level
     textures : (T, 2) int64, ``[first level, level count]`` of each texture
     maps : (k, MAP_SLOTS) int64, per material row the texture of each slot (``COLOR_MAP``,
-        ``NORMAL_MAP``, ``SPECULAR_MAP``), −1 for none
+        ``NORMAL_MAP``, ``SPECULAR_MAP``, ``ROUGHNESS_MAP``), −1 for none
     modes : (k, 2) int64, per material row its filter (``NEAREST`` …) and wrap (``REPEAT``, ``CLAMP``)
     """
 
@@ -131,6 +139,35 @@ def pack_textures(maps: list[list], modes: list[tuple[int, int]]) -> TextureTabl
     )
 
 
+def has_maps(materials: list[dict]) -> bool:
+    """Whether any of the validated material dicts has a texture map."""
+    return any(key in material for material in materials for key in MAP_KEYS)
+
+
+def material_textures(materials: list[dict], base_dir: str, sections: list[str]) -> TextureTable:
+    """The :class:`TextureTable` of validated material dicts, one per material row: their maps
+    loaded (:func:`raster_edu.scene.texture_images.map_image`, paths relative to ``base_dir``;
+    errors name ``sections[row].key``), with each row's filter (default trilinear) and wrap
+    (default repeat)."""
+    maps = [
+        [
+            map_image(material[key], base_dir, f"{section}.{key}", srgb=key == "color_map")
+            if key in material
+            else None
+            for key in MAP_KEYS
+        ]
+        for material, section in zip(materials, sections)
+    ]
+    modes = [
+        (
+            TEXTURE_FILTERS[material.get("texture_filter", "trilinear")],
+            TEXTURE_WRAPS[material.get("texture_wrap", "repeat")],
+        )
+        for material in materials
+    ]
+    return pack_textures(maps, modes)
+
+
 def no_textures(material_rows: int) -> TextureTable:
     """A table in which no material has a map."""
     return pack_textures(
@@ -149,14 +186,14 @@ def _bounded(coordinate, wrap):
         if abs(coordinate) > MAX_TURNS:
             return coordinate - np.floor(coordinate)
         return coordinate
-    return min(max(coordinate, -CLAMP_RANGE), CLAMP_RANGE)
+    return smaller(larger(coordinate, -CLAMP_RANGE), CLAMP_RANGE)
 
 
 @helper(inline=True)
 def _index(i, size, wrap):
     if wrap == REPEAT:
         return i % size
-    return min(max(i, 0), size - 1)
+    return smaller(larger(i, 0), size - 1)
 
 
 @helper(inline=True)
@@ -171,8 +208,8 @@ def fetch(table, level, i, j, wrap):
 def nearest(table, level, u, v, wrap):
     """``GL_NEAREST`` in ``level``: the texel whose square holds ``(u, v)``."""
     width, height = table.levels[level, 1], table.levels[level, 2]
-    i = int(np.floor(_bounded(u, wrap) * width))
-    j = int(np.floor(_bounded(v, wrap) * height))
+    i = np.int64(np.floor(_bounded(u, wrap) * width))
+    j = np.int64(np.floor(_bounded(v, wrap) * height))
     return fetch(table, level, i, j, wrap)
 
 
@@ -183,7 +220,7 @@ def bilinear(table, level, u, v, wrap):
     y = _bounded(v, wrap) * table.levels[level, 2] - 0.5
     fx, fy = np.floor(x), np.floor(y)
     a, b = x - fx, y - fy
-    i, j = int(fx), int(fy)
+    i, j = np.int64(fx), np.int64(fy)
     t00 = fetch(table, level, i, j, wrap)
     t10 = fetch(table, level, i + 1, j, wrap)
     t01 = fetch(table, level, i, j + 1, wrap)
@@ -202,7 +239,7 @@ def level_of_detail(width, height, dudx, dvdx, dudy, dvdy):
     (−inf for a zero step; NaN where a derivative is not finite)."""
     along_x = np.sqrt((dudx * width) ** 2 + (dvdx * height) ** 2)
     along_y = np.sqrt((dudy * width) ** 2 + (dvdy * height) ** 2)
-    rho = max(along_x, along_y)
+    rho = larger(along_x, along_y)
     if rho == 0.0:
         return -np.inf
     return np.log2(rho)
@@ -220,8 +257,8 @@ def sample(table, texture, filter_mode, wrap, u, v, dudx, dvdx, dudy, dvdy):
     lod = level_of_detail(table.levels[first, 1], table.levels[first, 2], dudx, dvdx, dudy, dvdy)
     if not lod > 0.0:  # magnification (or no finite derivative)
         return bilinear(table, first, u, v, wrap)
-    lod = min(lod, count - 1.0)
-    d = int(np.floor(lod))
+    lod = smaller(lod, count - 1.0)
+    d = np.int64(np.floor(lod))
     blend = lod - d
     near = bilinear(table, first + d, u, v, wrap)
     if blend == 0.0:
@@ -324,19 +361,33 @@ def untextured(material_rows: int) -> SurfaceTextures:
 @helper(inline=True)
 def is_textured(table, m):
     """Whether material row ``m`` has any map."""
-    return table.maps[m, COLOR_MAP] >= 0 or table.maps[m, NORMAL_MAP] >= 0 or table.maps[m, SPECULAR_MAP] >= 0
+    return (
+        table.maps[m, COLOR_MAP] >= 0
+        or table.maps[m, NORMAL_MAP] >= 0
+        or table.maps[m, SPECULAR_MAP] >= 0
+        or table.maps[m, ROUGHNESS_MAP] >= 0
+    )
 
 
 @helper
-def textured_material(surface, visibility, t, f, m, col, window_row, w, material, n, out_material):
+def textured_material(surface, visibility, t, f, m, model, col, window_row, w, material, n, out_material):
     """Per-pixel (Phong) texturing at pixel ``col``, ``window_row`` of triangle ``t`` (source face
-    ``f``, weights ``w``, material row ``m``): ``out_material`` gets a copy of the packed
-    ``material`` with ``C`` multiplied by the colour map and ``S`` by the specular map; returns
-    the normal, perturbed by the normal map (``n`` without one)."""
+    ``f``, weights ``w``, material row ``m`` of reflection model ``model``): the lookups of
+    :func:`mapped_material` at the pixel's UV, with its 2×2-quad derivatives."""
+    u, v, dudx, dvdx, dudy, dvdy = pixel_uv(visibility, surface.uvs, t, f, col, window_row, w)
+    return mapped_material(surface, f, m, model, w, u, v, dudx, dvdx, dudy, dvdy, material, n, out_material)
+
+
+@helper
+def mapped_material(surface, f, m, model, w, u, v, dudx, dvdx, dudy, dvdy, material, n, out_material):
+    """Material row ``m``'s maps at ``(u, v)`` (derivatives as :func:`sample` takes them) on
+    face ``f`` at weights ``w``: ``out_material`` gets a copy of the packed ``material`` with
+    ``C`` multiplied by the colour map, ``S`` by the specular map and the roughness of ``model``
+    scaled by the roughness map (:func:`raster_edu.shade.reflection.roughen`); returns the
+    normal, perturbed by the normal map (``n`` without one)."""
     for k in range(material.shape[0]):
         out_material[k] = material[k]
     table = surface.table
-    u, v, dudx, dvdx, dudy, dvdy = pixel_uv(visibility, surface.uvs, t, f, col, window_row, w)
     if table.maps[m, COLOR_MAP] >= 0:
         texel = map_sample(table, m, COLOR_MAP, u, v, dudx, dvdx, dudy, dvdy)
         for c in range(3):
@@ -345,6 +396,9 @@ def textured_material(surface, visibility, t, f, m, col, window_row, w, material
         texel = map_sample(table, m, SPECULAR_MAP, u, v, dudx, dvdx, dudy, dvdy)
         for c in range(3):
             out_material[M_SPECULAR + c] *= texel[c]
+    if table.maps[m, ROUGHNESS_MAP] >= 0:
+        texel = map_sample(table, m, ROUGHNESS_MAP, u, v, dudx, dvdx, dudy, dvdy)
+        roughen(out_material[M_PARAMS:], model, (texel[0] + texel[1] + texel[2]) / 3.0)
     if table.maps[m, NORMAL_MAP] >= 0:
         texel = map_sample(table, m, NORMAL_MAP, u, v, dudx, dvdx, dudy, dvdy)
         return perturbed_normal(n, surface.tangents, f, w, texel)
