@@ -38,6 +38,7 @@ PIXEL_CENTRE = np.zeros((1, 2), dtype=np.int64)  # one sample, at the pixel cent
 # How much nearer than its nearest corner a triangle's early depth test takes it to be, relative
 # to its depths' size: sample depths are a few float64 roundings (2^-53 each) from exact.
 EARLY_DEPTH_MARGIN = 2.0**-40
+SCRATCH_PAD = 8  # rows (of 3 int64) after each chunk's scratch: no two chunks share a cache line
 
 
 class VisibilityBuffer(NamedTuple):
@@ -334,7 +335,10 @@ def band_args(triangles, bins, window, width, height, offsets, scanline, depth_c
     chunk of bands' scratch for its triangles' sample constants."""
     offsets = np.ascontiguousarray(offsets, dtype=np.int64)
     chunks = max(1, -(-(len(bins.offsets) - 1) // BAND_CHUNK))
-    deltas = np.empty((chunks, len(offsets), 3), dtype=np.int64)
+    # Each chunk's rows padded by a cache line's worth: neighbouring chunks run on different
+    # threads and write their scratch for every triangle; in one line, each write would take the
+    # line from the other core (false sharing, see raster_edu.shade.shading._scratch).
+    deltas = np.empty((chunks, len(offsets) + SCRATCH_PAD, 3), dtype=np.int64)
     return bins, triangles, window, width, height, scanline, offsets, float(depth_clear), deltas
 
 

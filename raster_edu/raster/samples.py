@@ -28,6 +28,7 @@ from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
 from raster_edu.raster.coverage import (
     BAND_CHUNK,
+    SCRATCH_PAD,
     PixelSamples,
     SampleBuffer,
     VisibilityBuffer,
@@ -342,7 +343,7 @@ def sample_fragments(
     used = np.zeros(chunks, dtype=np.int64)
     most = np.zeros(chunks, dtype=np.int64)
     args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    seen = np.empty((chunks, 2, count), dtype=np.int64)
+    seen = np.empty((chunks, 2, count + SCRATCH_PAD), dtype=np.int64)  # padded as band_args' scratch
     outputs = (samples, pixel, main_count, uncovered, room, capacity, used, most, seen)
     run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, buffers, keep_samples, *outputs)
     starts = np.zeros(chunks + 1, dtype=np.int64)
