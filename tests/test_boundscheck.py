@@ -52,12 +52,12 @@ def checked_env(tmp_path):
 
 
 def test_boundscheck_is_in_force(tmp_path):
-    # The switch itself, on one of the package's own kernels: the depth test called for a window
-    # row outside the image raises instead of writing past the buffer.
+    # The switch itself, on one of the package's own kernels: the depth test called for a buffer
+    # row outside the (rows, W, S) buffers raises instead of writing past them.
     probe = (
         "import numpy as np\nfrom raster_edu.raster.coverage import depth_test\n"
         "depth, tri = np.ones((1, 4, 4)), np.full((1, 4, 4), -1, dtype=np.int32)\n"
-        "try:\n    depth_test(0, 1, 1, 1, 3, 0.5, 0.5, 0.5, 0, -10, 2, 4, depth, tri)\n"
+        "try:\n    depth_test(0, 1, 1, 1, 3, 0.5, 0.5, 0.5, 0, 10, 2, depth, tri)\n"
         "except IndexError:\n    print('checked')\n"
     )
     result = subprocess.run(
