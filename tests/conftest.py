@@ -1,6 +1,8 @@
 """Shared test set-up: a headless matplotlib backend, small scenes, the OpenGL reference."""
 
 import os
+import subprocess
+import sys
 
 import pytest
 
@@ -18,3 +20,15 @@ def gl():
     except OpenGLUnavailable as error:
         pytest.skip(f"no OpenGL 3.3 context for the reference renderer: {error}")
     return render_reference
+
+
+@pytest.fixture
+def output_with_threads():
+    """``run(code, threads)``: what ``python -c code`` writes to its standard output (bytes) with
+    ``NUMBA_NUM_THREADS = threads``, for the tests that compare frames across thread counts."""
+
+    def run(code: str, threads: str) -> bytes:
+        env = {**os.environ, "NUMBA_NUM_THREADS": threads}
+        return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, check=True).stdout
+
+    return run

@@ -4,8 +4,6 @@ rasterizer reads the base level (bilinear), trilinear read as base-level bilinea
 an exact shape refused."""
 
 import os
-import subprocess
-import sys
 
 import numpy as np
 import pytest
@@ -113,7 +111,7 @@ def test_a_map_on_an_exact_shape_is_refused_by_the_ray_tracer():
 
 
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
-def test_a_textured_trace_does_not_depend_on_the_thread_count():
+def test_a_textured_trace_does_not_depend_on_the_thread_count(output_with_threads):
     code = (
         "import sys\n"
         f"sys.path.insert(0, {HERE!r})\n"
@@ -121,15 +119,7 @@ def test_a_textured_trace_does_not_depend_on_the_thread_count():
         "f = render(slanted_square(MAPS, samples=4), method='raytrace')\n"
         "sys.stdout.buffer.write(f.color.tobytes() + f.depth.tobytes() + f.face_id.tobytes())\n"
     )
-    outputs = [
-        subprocess.run(
-            [sys.executable, "-c", code],
-            env={**os.environ, "NUMBA_NUM_THREADS": n},
-            capture_output=True,
-            check=True,
-        ).stdout
-        for n in ("1", "2")
-    ]
+    outputs = [output_with_threads(code, n) for n in ("1", "2")]
     assert outputs[0] == outputs[1] and len(outputs[0]) > 0
 
 
