@@ -1,6 +1,7 @@
 """The typing memo answers what Numba answers, and keeps nothing an @overload resolved."""
 
 import operator
+import os
 
 import numpy as np
 import pytest
@@ -47,6 +48,7 @@ def _add_pairs(a, b):
         return lambda a, b: 0
 
 
+@pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="an overload is typed by compiling it")
 def test_an_operator_resolved_by_an_overload_is_not_kept():
     context = cpu_target.typing_context
     context.refresh()  # the registries load at the first compile otherwise
