@@ -1,4 +1,4 @@
-"""``larger`` and ``smaller``: the compiled code's ``max`` and ``min`` of two numbers.
+"""``larger``, ``smaller`` and ``clamp``: the compiled code's ``max``, ``min`` and ``min(max(·))``.
 
 Numba builds the built-in ``max``, ``min`` and ``int`` of compiled code as functions of their
 own, once per argument types *and* per kind of caller — thirty small compiles, about two seconds
@@ -23,3 +23,9 @@ def larger(a, b):
 def smaller(a, b):
     """``min(a, b)``."""
     return b if b < a else a
+
+
+@helper
+def clamp(x, low, high):
+    """``x`` held in ``[low, high]``: ``min(max(x, low), high)``."""
+    return smaller(larger(x, low), high)

@@ -12,7 +12,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 
 SUBPIXEL = 256  # fixed-point steps per pixel
@@ -62,8 +62,8 @@ def project_to_window(start, stop, vertices_clip, width, height, divide_by_w, ou
         xy_scale = inv_w if divide_by_w else 1.0
         x_window = (vertices_clip[i, 0] * xy_scale + 1.0) * (0.5 * width)
         y_window = (vertices_clip[i, 1] * xy_scale + 1.0) * (0.5 * height)
-        out.x_fixed[i] = np.int64(np.rint(smaller(larger(x_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
-        out.y_fixed[i] = np.int64(np.rint(smaller(larger(y_window * SUBPIXEL, -FIXED_LIMIT), FIXED_LIMIT)))
+        out.x_fixed[i] = np.int64(np.rint(clamp(x_window * SUBPIXEL, -FIXED_LIMIT, FIXED_LIMIT)))
+        out.y_fixed[i] = np.int64(np.rint(clamp(y_window * SUBPIXEL, -FIXED_LIMIT, FIXED_LIMIT)))
         out.z_window[i] = (vertices_clip[i, 2] * inv_w + 1.0) * 0.5
         out.inv_w[i] = inv_w
 

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, bin_triangles
 from raster_edu.raster.clipping import clip_mesh
@@ -72,7 +72,7 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
         for i in range(lo, hi + 1):
             # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
             w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
-            fragment_z = smaller(larger((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0), 1.0)
+            fragment_z = clamp((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0, 1.0)
             if (fragment_z < depth[image_row, i]) != z_fail:
                 out[image_row, i] += delta
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp
 from raster_edu.core.workers import helper
 from raster_edu.raytrace.optics import hit_plane, hit_sphere
 from raster_edu.raytrace.traversal import traverse
@@ -53,7 +53,7 @@ def window_depth(clip_from_world, p):
     m = clip_from_world
     z = m[2, 0] * p[0] + m[2, 1] * p[1] + m[2, 2] * p[2] + m[2, 3]
     w = m[3, 0] * p[0] + m[3, 1] * p[1] + m[3, 2] * p[2] + m[3, 3]
-    return smaller(larger(0.5 * z / w + 0.5, 0.0), 1.0)
+    return clamp(0.5 * z / w + 0.5, 0.0, 1.0)
 
 
 @helper

@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND
 from raster_edu.raster.coverage import BAND_CHUNK, SampleBuffer, VisibilityBuffer, band_rows
@@ -58,7 +57,7 @@ def add_fragment_rows(start, stop, color, clipped_tri_id, clamp, total):
             if clipped_tri_id[row, col] < 0:
                 continue
             for c in range(3):
-                value = smaller(larger(color[row, col, c], 0.0), 1.0) if clamp else color[row, col, c]
+                value = clamped(color[row, col, c], clamp)
                 total[row, col, c] += value
 
 
@@ -68,7 +67,7 @@ def box_filter_rows(start, stop, total, uncovered, samples, background, clamp, o
     for row in range(start, stop):
         for col in range(total.shape[1]):
             for c in range(3):
-                back = smaller(larger(background[c], 0.0), 1.0) if clamp else background[c]
+                back = clamped(background[c], clamp)
                 out[row, col, c] = (total[row, col, c] + uncovered[row, col] * back) / samples
 
 

@@ -30,7 +30,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger
 from raster_edu.core.vec import dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.shade.microfacet import metallic_material
@@ -332,9 +332,9 @@ def output_of_terms(output, n, terms):
         return (terms[k, 0], terms[k, 1], terms[k, 2])
     high = 1.0 if output == OUT_COLOR else np.inf
     return (
-        smaller(larger(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0), high),
-        smaller(larger(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0), high),
-        smaller(larger(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0), high),
+        clamp(terms[0, 0] + terms[1, 0] + terms[2, 0], 0.0, high),
+        clamp(terms[0, 1] + terms[1, 1] + terms[2, 1], 0.0, high),
+        clamp(terms[0, 2] + terms[1, 2] + terms[2, 2], 0.0, high),
     )
 
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES
 
@@ -63,7 +63,7 @@ def schlick_fresnel(cos_theta, f0):
     Schlick 1994, "An Inexpensive BRDF Model for Physically-based Rendering". ``f0`` is the
     reflectance at normal incidence; ``cos θ`` is clamped to [0, 1].
     """
-    c = smaller(larger(cos_theta, 0.0), 1.0)
+    c = clamp(cos_theta, 0.0, 1.0)
     return f0 + (1.0 - f0) * (1.0 - c) ** 5
 
 
@@ -80,7 +80,7 @@ def fresnel_dielectric(cos_theta, eta):
     ``g² < 0`` is total internal reflection (light inside the denser medium): ``F = 1``. At normal
     incidence ``F = ((η − 1)/(η + 1))²``, :func:`f0_from_ior`.
     """
-    c = smaller(larger(cos_theta, 0.0), 1.0)
+    c = clamp(cos_theta, 0.0, 1.0)
     g2 = eta * eta - 1.0 + c * c
     if g2 < 0.0:
         return 1.0

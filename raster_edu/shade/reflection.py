@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.vec import cross, dot, halfway, normalize, reflect
 from raster_edu.core.workers import helper
 from raster_edu.scene.choices import DENOMINATORS, DISTRIBUTIONS, GEOMETRIES, MODEL_KEYS, MODELS
@@ -262,7 +262,7 @@ def gaussian(n, l, v, m):
     """
     if dot(n, l) <= 0.0:
         return 0.0
-    angle = np.arccos(smaller(larger(dot(n, halfway(l, v)), -1.0), 1.0))
+    angle = np.arccos(clamp(dot(n, halfway(l, v)), -1.0, 1.0))
     return np.exp(-((angle / m) ** 2))
 
 

@@ -53,7 +53,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.vec import cross, dot, normalize
 from raster_edu.core.workers import helper
 from raster_edu.raster.rasterize import source_weights
@@ -186,14 +186,14 @@ def _bounded(coordinate, wrap):
         if abs(coordinate) > MAX_TURNS:
             return coordinate - np.floor(coordinate)
         return coordinate
-    return smaller(larger(coordinate, -CLAMP_RANGE), CLAMP_RANGE)
+    return clamp(coordinate, -CLAMP_RANGE, CLAMP_RANGE)
 
 
 @helper(inline=True)
 def _index(i, size, wrap):
     if wrap == REPEAT:
         return i % size
-    return smaller(larger(i, 0), size - 1)
+    return clamp(i, 0, size - 1)
 
 
 @helper(inline=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.core.scalars import larger, smaller
+from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.vec import dot
 from raster_edu.core.workers import helper
 
@@ -39,8 +39,8 @@ def map_visibility(shadows, m, p, tan_theta):
     if w_clip <= 0.0:
         return 1.0  # behind the light's eye: outside every frustum, nothing there to block it
     # The same viewport transform as the rasterizer; texel (col, row) holds pixel centre (i+½, j+½).
-    x_window = smaller(larger((x_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
-    y_window = smaller(larger((y_clip / w_clip + 1.0) * 0.5 * size, -1.0), size + 1.0)
+    x_window = clamp((x_clip / w_clip + 1.0) * 0.5 * size, -1.0, size + 1.0)
+    y_window = clamp((y_clip / w_clip + 1.0) * 0.5 * size, -1.0, size + 1.0)
     col = np.int64(np.floor(x_window))
     row = size - 1 - np.int64(np.floor(y_window))
     if shadows.radial[m]:
@@ -54,9 +54,9 @@ def map_visibility(shadows, m, p, tan_theta):
     radius = np.int64(settings[2])
     lit = 0
     for dr in range(-radius, radius + 1):
-        r = smaller(larger(row + dr, 0), size - 1)
+        r = clamp(row + dr, 0, size - 1)
         for dc in range(-radius, radius + 1):
-            q = smaller(larger(col + dc, 0), size - 1)
+            q = clamp(col + dc, 0, size - 1)
             if d - bias <= distance[m, r, q]:
                 lit += 1
     side = 2 * radius + 1
