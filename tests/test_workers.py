@@ -127,28 +127,40 @@ def test_an_interrupt_stops_every_thread_after_its_current_chunk(monkeypatch):
     started = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
         workers.run_chunks(slow, 400, 1)
-    # A shared iterator let the other thread work through the remaining ~400 chunks (4 s).
+    # Without the stop flag the other thread would work through the remaining ~400 chunks (4 s).
     assert len(calls) < 10 and time.monotonic() - started < 0.5
 
 
-def test_the_split_is_fixed_before_the_threads_start(monkeypatch):
-    from concurrent.futures import Future
+def test_every_chunk_runs_once_whichever_thread_takes_it(monkeypatch):
+    import threading
 
     monkeypatch.setattr(workers, "thread_count", lambda: 3)
-    shares = []
+    done, lock = [], threading.Lock()
 
-    class RecordingPool:  # runs each task at once, after noting the chunks it was handed
-        def submit(self, work, share):
-            shares.append(list(share))
-            future = Future()
-            future.set_result(work(share))
-            return future
+    def record(start, stop):
+        with lock:
+            done.append((start, stop, threading.current_thread().name))
 
-    monkeypatch.setattr(workers, "_pool", lambda threads: RecordingPool())
-    done = []
-    workers.run_chunks(lambda start, stop: done.append(start), 12, 1)
-    assert shares == [[(1, 2), (4, 5), (7, 8), (10, 11)], [(2, 3), (5, 6), (8, 9), (11, 12)]]
-    assert sorted(done) == list(range(12)) and done[-4:] == [0, 3, 6, 9]  # the caller's share
+    workers.run_chunks(record, 100, 7)
+    assert sorted((start, stop) for start, stop, _ in done) == workers.chunk_bounds(100, 7)
+
+
+def test_a_slow_thread_leaves_its_chunks_to_the_others(monkeypatch):
+    import threading
+    import time
+
+    # The calling thread's chunks take 50 ms, the other thread's none: handed out one at a
+    # time, nearly all of them go to the other thread (a fixed split would give each half).
+    monkeypatch.setattr(workers, "thread_count", lambda: 2)
+    by_caller = []
+
+    def work(start, stop):
+        if threading.current_thread() is threading.main_thread():
+            by_caller.append(start)
+            time.sleep(0.05)
+
+    workers.run_chunks(work, 40, 1)
+    assert len(by_caller) <= 8  # of 40; 20 with a fixed split
 
 
 HELPER_MODULE = """

@@ -65,16 +65,17 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
     """Call ``kernel(start, stop, *args)`` for every chunk of ``range(count)``, on all threads.
 
     ``kernel`` must write only outputs that belong to its own items (that is what makes the
-    result independent of the thread count) and must be compiled with ``nogil=True``.
+    result independent of the thread count, and of which thread runs which chunk) and must be
+    compiled with ``nogil=True``.
 
-    The split is fixed before any thread starts: of ``T`` threads, thread ``t`` runs chunks
-    ``t, t + T, t + 2T, ...`` (interleaved, so each gets a share of the expensive rows wherever
-    they are). Nothing is shared between the threads but a stop flag, so this does not rely on
-    the GIL to hand out work. The calling thread is thread 0; one task per thread rather than
-    one per chunk, since handing each of a render's few hundred chunks to the pool on its own
-    costs milliseconds.
+    The chunks are handed out in order, one at a time, to whichever thread is free (under a
+    lock: a few microseconds per chunk against the chunk's milliseconds). A fixed split would
+    leave one thread idle whenever the other's share turns out slower — rows that cross more of
+    the mesh, or a core that another process is using for a while. The calling thread is one of
+    the workers; the others are one task each in a pool, since handing each of a render's few
+    hundred chunks to the pool on its own costs milliseconds.
 
-    Every thread checks the stop flag between chunks. An exception in any of them (in the
+    Every thread checks a stop flag between chunks. An exception in any of them (in the
     calling thread that includes ``KeyboardInterrupt``: Ctrl-C) sets it, so the others finish
     only the chunk they are in — a chunk is milliseconds of work — and the exception reaches
     the caller at once instead of after the whole kernel.
@@ -86,20 +87,24 @@ def run_chunks(kernel: Callable, count: int, chunk: int, *args) -> None:
             kernel(start, end, *args)
         return
     stop = threading.Event()
+    pending = iter(bounds)
+    handing_out = threading.Lock()
 
-    def work(share: list[tuple[int, int]]) -> None:
+    def work() -> None:
         try:
-            for start, end in share:
-                if stop.is_set():
+            while not stop.is_set():
+                with handing_out:
+                    bound = next(pending, None)
+                if bound is None:
                     return
-                kernel(start, end, *args)
+                kernel(bound[0], bound[1], *args)
         except BaseException:
             stop.set()
             raise
 
-    others = [_pool(threads - 1).submit(work, bounds[t::threads]) for t in range(1, threads)]
+    others = [_pool(threads - 1).submit(work) for _ in range(1, threads)]
     try:
-        work(bounds[0::threads])
+        work()
         for future in others:
             future.result()  # re-raises a kernel's error here
     except BaseException:  # also Ctrl-C while this thread waits for the others
