@@ -106,7 +106,7 @@ lesson.save(compare(sphere, vary="mesh.subdivisions", values=[1, 3, 5, 7]), "sam
 
 # %% [markdown]
 # ## Exercise 2: the band lists
-# Bin a 20 480-triangle sphere into bands of 8 rows. Every band lists its triangles in the
+# Bin a 20 480-triangle sphere into bands of 16 rows. Every band lists its triangles in the
 # mesh's order: when two triangles are equally near at a pixel the depth test keeps the first,
 # so the order must not depend on who draws the band. A small triangle lands in one band; a
 # triangle crossing a band boundary lands in two. The bars show each band's share of the work
@@ -124,7 +124,7 @@ assert all(np.all(np.diff(members[offsets[b] : offsets[b + 1]]) > 0) for b in ra
 print(
     f"{len(members)} band entries for {len(geometry.faces)} triangles in {len(per_band)} bands of {BAND} rows"
 )
-# Band 0 holds window rows 0..7, which are the *bottom* rows of the image (window y is up).
+# Band 0 holds window rows 0..15, which are the *bottom* rows of the image (window y is up).
 rows_work = np.repeat(per_band, BAND)[:height][::-1]
 bars = (np.arange(width)[None, :] < (width * rows_work / rows_work.max())[:, None]).astype(float)
 lesson.save(

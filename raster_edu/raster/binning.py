@@ -15,7 +15,7 @@ import numpy as np
 from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.raster.setup import TRIANGLE_CHUNK, Triangles
 
-BAND = 8  # window rows per band; bands are the unit of parallel work
+BAND = 16  # window rows per band; bands are the unit of parallel work
 
 
 class Bins(NamedTuple):

@@ -18,6 +18,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from raster_edu.core.prefetch import prefetch
 from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, Bins
@@ -98,16 +99,41 @@ class PixelSamples(NamedTuple):
     farthest: np.ndarray
 
 
+class BandDrawing(NamedTuple):
+    """What every band-drawing kernel reads besides its output: the binned triangles and how to
+    draw them (:func:`band_drawing` builds it).
+
+    bins : :class:`raster_edu.raster.binning.Bins`; triangles : :class:`raster_edu.raster.setup.Triangles`
+    window : :class:`raster_edu.raster.edges.WindowVertices`
+    width, height : the image in pixels; scanline : True for the scanline rasterizer
+    offsets : (S, 2) int64 the samples, fixed point from the pixel centre, y up
+    depth_clear : what the z-buffer is cleared to (1.0, the far plane)
+    deltas : (chunks, S + SCRATCH_PAD, 3) int64, each chunk of bands' scratch for its
+        triangles' sample constants
+    """
+
+    bins: Bins
+    triangles: Triangles
+    window: WindowVertices
+    width: int
+    height: int
+    scanline: bool
+    offsets: np.ndarray
+    depth_clear: float
+    deltas: np.ndarray
+
+
 @helper(inline=True)
-def depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
+def depth_test(t, w0, w1, w2, inverse_area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
     """Window depth is affine in screen space; keep the fragment at sample ``s`` of the pixel (in
     the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the far plane; returns
-    whether it did.
+    whether it did. ``inverse_area2`` is ``1 / area2``, worked out once per triangle: a
+    multiplication per sample instead of a division.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
-    z = larger((w0 * z0 + w1 * z1 + w2 * z2) / area2, 0.0)
+    z = larger((w0 * z0 + w1 * z1 + w2 * z2) * inverse_area2, 0.0)
     if z < depth[buffer_row, col, s] and z <= 1.0:
         depth[buffer_row, col, s] = z
         clipped_tri_id[buffer_row, col, s] = t
@@ -135,10 +161,11 @@ def band_rows(band, height):
 
 
 @helper
-def rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, deltas, top_row, out):
+def rasterize_band(band, tris, drawing, deltas, top_row, out):
     """Rasterize the listed triangles into the window rows of one band, in list order, at every
-    sample of ``offsets`` (``out`` is a :class:`PixelSamples` whose row 0 holds window row
-    ``top_row``: ``height − 1`` for the whole image; ``deltas`` (S, 3) int64 is scratch).
+    sample of ``drawing.offsets`` (``drawing`` a :class:`BandDrawing`; ``out`` is a
+    :class:`PixelSamples` whose row 0 holds window row ``top_row``: ``height − 1`` for the whole
+    image; ``deltas`` (S, 3) int64 is scratch).
 
     Sample ``s`` sits ``offsets[s]`` (fixed point, y up) from each pixel centre, so an edge
     function there is its value at the centre plus a constant of the edge and the sample,
@@ -153,16 +180,36 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
     per-pixel depth test, as GPUs keep a coarse depth per tile: a triangle behind the surface
     drawn before it costs one comparison per pixel instead of S). Each sample still meets the
     triangles in list order and the skipped tests could not have passed, so the depth test
-    keeps the same fragment as one pass per sample would."""
-    band_row_lo, band_row_end = band_rows(band, height)
+    keeps the same fragment as one pass per sample would. The triangles' corners and window
+    coordinates lie scattered in arrays larger than the caches, so the loop prefetches them a
+    few triangles ahead (:func:`raster_edu.core.prefetch.prefetch`)."""
+    triangles, window, offsets, scanline = (
+        drawing.triangles,
+        drawing.window,
+        drawing.offsets,
+        drawing.scanline,
+    )
+    band_row_lo, band_row_end = band_rows(band, drawing.height)
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
     count = offsets.shape[0]
     early = out.farthest.shape[0] > 0
-    for t in tris:
+    listed = len(tris)
+    for k in range(listed):
+        # Two triangles ahead, their corners' coordinates; four ahead, their corner indices.
+        if k + 4 < listed:
+            prefetch(triangles.corners, tris[k + 4])
+        if k + 2 < listed:
+            ahead = tris[k + 2]
+            for corner in range(3):
+                v = triangles.corners[ahead, corner]
+                prefetch(x, v)
+                prefetch(y, v)
+                prefetch(z, v)
+        t = tris[k]
         a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
         x0, y0, x1, y1, x2, y2 = x[a], y[a], x[b], y[b], x[c], y[c]
         z0, z1, z2 = z[a], z[b], z[c]
-        area2 = triangles.area2[t]
+        inverse_area2 = 1.0 / triangles.area2[t]
         # w_k is the edge opposite corner k, from (xa, ya) along (ex_k, ey_k); stepping one pixel
         # right adds step_k. The biases make "w_k + bias_k ≥ 0" the top-left inclusion test.
         bias0 = edge_bias(x1, y1, x2, y2)
@@ -209,7 +256,9 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
                     lo, hi = _span(s2, step2, lo, hi)
                     for i in range(lo, hi + 1):
                         w0, w1, w2 = s0 - bias0 + step0 * i, s1 - bias1 + step1 * i, s2 - bias2 + step2 * i
-                        depth_test(t, w0, w1, w2, area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id)
+                        depth_test(
+                            t, w0, w1, w2, inverse_area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id
+                        )
                 continue
             for i in range(i0, i1 + 1):
                 w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
@@ -218,7 +267,9 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
                     continue
                 if count == 1:  # then that was the sample's own test (the plain frame)
                     w0s, w1s, w2s = w0 + far0 - bias0, w1 + far1 - bias1, w2 + far2 - bias2
-                    depth_test(t, w0s, w1s, w2s, area2, z0, z1, z2, 0, row, i, out.depth, out.clipped_tri_id)
+                    depth_test(
+                        t, w0s, w1s, w2s, inverse_area2, z0, z1, z2, 0, row, i, out.depth, out.clipped_tri_id
+                    )
                     continue
                 if early and nearest > out.farthest[row, i]:
                     continue
@@ -228,7 +279,19 @@ def rasterize_band(band, tris, triangles, window, width, height, scanline, offse
                     if (s0 | s1 | s2) >= 0:
                         w0s, w1s, w2s = s0 - bias0, s1 - bias1, s2 - bias2  # the edge values
                         kept |= depth_test(
-                            t, w0s, w1s, w2s, area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id
+                            t,
+                            w0s,
+                            w1s,
+                            w2s,
+                            inverse_area2,
+                            z0,
+                            z1,
+                            z2,
+                            s,
+                            row,
+                            i,
+                            out.depth,
+                            out.clipped_tri_id,
                         )
                 if early and kept:
                     farthest = out.depth[row, i, 0]
@@ -262,43 +325,27 @@ def look_up_faces(band, height, source, out):
 
 
 @helper
-def draw_band(
-    band, bins, triangles, window, width, height, scanline, offsets, depth_clear, deltas, top_row, out
-):
+def draw_band(band, drawing, deltas, top_row, out):
     """One band: clear its rows of ``out`` (a :class:`PixelSamples`; row 0 holds window row
-    ``top_row``), rasterize its triangles in list order."""
-    clear_band(band, height, depth_clear, top_row, out)
+    ``top_row``), rasterize its triangles (``drawing``, a :class:`BandDrawing`) in list order."""
+    clear_band(band, drawing.height, drawing.depth_clear, top_row, out)
+    bins = drawing.bins
     tris = bins.members[bins.offsets[band] : bins.offsets[band + 1]]
-    rasterize_band(band, tris, triangles, window, width, height, scanline, offsets, deltas, top_row, out)
+    rasterize_band(band, tris, drawing, deltas, top_row, out)
 
 
 @kernel
-def draw_bands(
-    start, stop, bins, triangles, window, width, height, scanline, offsets, depth_clear, deltas, out
-):
-    """Bands ``[start, stop)``: clear the band's rows of ``out`` (the whole image's
-    :class:`PixelSamples`), then rasterize its triangles in list order and look up the source
-    face of each sample's triangle. No two bands share a pixel, so the buffer is the same for
-    any number of threads. (Clearing and looking up here rather than with numpy keeps that work
-    parallel and the rows hot in cache.) ``deltas[start // BAND_CHUNK]`` is this chunk's
-    scratch."""
-    scratch = deltas[start // BAND_CHUNK]
+def draw_bands(start, stop, drawing, out):
+    """Bands ``[start, stop)`` of ``drawing`` (a :class:`BandDrawing`): clear the band's rows of
+    ``out`` (the whole image's :class:`PixelSamples`), then rasterize its triangles in list order
+    and look up the source face of each sample's triangle. No two bands share a pixel, so the
+    buffer is the same for any number of threads. (Clearing and looking up here rather than with
+    numpy keeps that work parallel and the rows hot in cache.) ``drawing.deltas[start //
+    BAND_CHUNK]`` is this chunk's scratch."""
+    scratch = drawing.deltas[start // BAND_CHUNK]
     for band in range(start, stop):
-        draw_band(
-            band,
-            bins,
-            triangles,
-            window,
-            width,
-            height,
-            scanline,
-            offsets,
-            depth_clear,
-            scratch,
-            height - 1,
-            out,
-        )
-        look_up_faces(band, height, triangles.source, out)
+        draw_band(band, drawing, scratch, drawing.height - 1, out)
+        look_up_faces(band, drawing.height, drawing.triangles.source, out)
 
 
 def sample_coverage(
@@ -322,24 +369,25 @@ def sample_coverage(
         np.empty((height, width, count), dtype=np.int32),
         np.empty((0, 0)),  # rasterize_band's early depth test pays only with several samples
     )
-    args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    run_chunks(draw_bands, len(bins.offsets) - 1, BAND_CHUNK, *args, pixels)
+    drawing = band_drawing(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    run_chunks(draw_bands, len(bins.offsets) - 1, BAND_CHUNK, drawing, pixels)
     # One plane per sample: with one sample the same memory, otherwise a copy (only tests and
     # lessons draw several samples this way; MSAA sorts each band as it goes).
     planes = (pixels.depth, pixels.clipped_tri_id, pixels.face_id)
     return SampleBuffer(*(np.ascontiguousarray(np.moveaxis(plane, 2, 0)) for plane in planes))
 
 
-def band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear) -> tuple:
-    """What every band-drawing kernel takes after ``start, stop``, in its order: the last is each
-    chunk of bands' scratch for its triangles' sample constants."""
+def band_drawing(triangles, bins, window, width, height, offsets, scanline, depth_clear) -> BandDrawing:
+    """The :class:`BandDrawing` of binned triangles, with a scratch for every chunk of bands."""
     offsets = np.ascontiguousarray(offsets, dtype=np.int64)
     chunks = max(1, -(-(len(bins.offsets) - 1) // BAND_CHUNK))
     # Each chunk's rows padded by a cache line's worth: neighbouring chunks run on different
     # threads and write their scratch for every triangle; in one line, each write would take the
     # line from the other core (false sharing, see raster_edu.shade.shading._scratch).
     deltas = np.empty((chunks, len(offsets) + SCRATCH_PAD, 3), dtype=np.int64)
-    return bins, triangles, window, width, height, scanline, offsets, float(depth_clear), deltas
+    return BandDrawing(
+        bins, triangles, window, int(width), int(height), bool(scanline), offsets, float(depth_clear), deltas
+    )
 
 
 def coverage_and_depth(

@@ -32,7 +32,7 @@ from raster_edu.raster.coverage import (
     PixelSamples,
     SampleBuffer,
     VisibilityBuffer,
-    band_args,
+    band_drawing,
     band_rows,
     draw_band,
 )
@@ -218,15 +218,7 @@ def store_band(band, height, source, buffer, out):
 def draw_fragment_bands(
     start,
     stop,
-    bins,
-    triangles,
-    window,
-    width,
-    height,
-    scanline,
-    offsets,
-    depth_clear,
-    deltas,
+    drawing,
     buffers,
     keep,
     samples,
@@ -239,8 +231,9 @@ def draw_fragment_bands(
     most,
     seen,
 ):
-    """Bands ``[start, stop)`` as :func:`raster_edu.raster.coverage.draw_bands` draws them, each
-    into this chunk's one-band buffer (``buffers`` holds one
+    """Bands ``[start, stop)`` of ``drawing`` (a :class:`raster_edu.raster.coverage.BandDrawing`)
+    as :func:`raster_edu.raster.coverage.draw_bands` draws them, each into this chunk's one-band
+    buffer (``buffers`` holds one
     :class:`raster_edu.raster.coverage.PixelSamples` per chunk, ``(chunks, BAND, W, S)``), then
     each pixel's fragments sorted out of it while it is in cache: the main ones into ``pixel``,
     ``count`` and ``uncovered``, the others into ``extra`` from entry ``k · capacity`` on
@@ -249,6 +242,7 @@ def draw_fragment_bands(
     entries chunk ``k`` wrote; ``most[k]``: the most fragments a pixel of these bands has;
     ``seen[k]``: the chunk's scratch for :func:`sort_pixel`."""
     k = start // BAND_CHUNK
+    height, width, source = drawing.height, drawing.width, drawing.triangles.source
     band_buffer = PixelSamples(
         buffers.depth[k], buffers.clipped_tri_id[k], buffers.face_id[k], buffers.farthest[k]
     )
@@ -258,22 +252,9 @@ def draw_fragment_bands(
     for band in range(start, stop):
         window_row_lo, window_row_end = band_rows(band, height)
         top_row = window_row_end - 1
-        draw_band(
-            band,
-            bins,
-            triangles,
-            window,
-            width,
-            height,
-            scanline,
-            offsets,
-            depth_clear,
-            deltas[k],
-            top_row,
-            band_buffer,
-        )
+        draw_band(band, drawing, drawing.deltas[k], top_row, band_buffer)
         if keep:
-            store_band(band, height, triangles.source, band_buffer, samples)
+            store_band(band, height, source, band_buffer, samples)
         for row in range(window_row_end - window_row_lo):
             image_row = height - window_row_end + row
             for col in range(width):
@@ -283,7 +264,7 @@ def draw_fragment_bands(
                     col,
                     image_row,
                     top_row - row,
-                    triangles.source,
+                    source,
                     pixel,
                     count,
                     uncovered,
@@ -342,10 +323,10 @@ def sample_fragments(
     room = _fragment_list(chunks * capacity)
     used = np.zeros(chunks, dtype=np.int64)
     most = np.zeros(chunks, dtype=np.int64)
-    args = band_args(triangles, bins, window, width, height, offsets, scanline, depth_clear)
-    seen = np.empty((chunks, 2, count + SCRATCH_PAD), dtype=np.int64)  # padded as band_args' scratch
+    drawing = band_drawing(triangles, bins, window, width, height, offsets, scanline, depth_clear)
+    seen = np.empty((chunks, 2, count + SCRATCH_PAD), dtype=np.int64)  # padded as the drawing's scratch
     outputs = (samples, pixel, main_count, uncovered, room, capacity, used, most, seen)
-    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, *args, buffers, keep_samples, *outputs)
+    run_chunks(draw_fragment_bands, bands, BAND_CHUNK, drawing, buffers, keep_samples, *outputs)
     starts = np.zeros(chunks + 1, dtype=np.int64)
     np.cumsum(used, out=starts[1:])
     extra = _fragment_list(int(starts[-1]))

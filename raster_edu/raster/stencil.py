@@ -51,7 +51,7 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
     walls are long, thin triangles whose boxes are mostly empty."""
     a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
-    area2 = triangles.area2[t]
+    inverse_area2 = 1.0 / triangles.area2[t]  # as the z-buffer's depth_test takes it
     height = depth.shape[0]
     # Edge k is opposite corner k; one pixel to the right adds step_k to its value.
     bias0, bias1, bias2 = (
@@ -72,7 +72,7 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
         for i in range(lo, hi + 1):
             # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
             w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
-            fragment_z = clamp((w0 * z[a] + w1 * z[b] + w2 * z[c]) / area2, 0.0, 1.0)
+            fragment_z = clamp((w0 * z[a] + w1 * z[b] + w2 * z[c]) * inverse_area2, 0.0, 1.0)
             if (fragment_z < depth[image_row, i]) != z_fail:
                 out[image_row, i] += delta
 
