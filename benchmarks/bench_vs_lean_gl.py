@@ -49,7 +49,7 @@ import numpy as np
 HERE = Path(__file__).resolve()
 sys.path.insert(0, str(HERE.parent))
 from lean_gl import LeanGL, create_context  # noqa: E402
-from lean_gl_scene import TRIANGLE_COUNTS, raster_edu_scene  # noqa: E402
+from lean_gl_scene import LIGHT_POSITION, TRIANGLE_COUNTS, raster_edu_scene  # noqa: E402
 from stages import breakdown, print_breakdown  # noqa: E402
 
 MODES = ("flat", "gouraud", "phong")
@@ -243,18 +243,29 @@ def startup(runs: int) -> None:
 
 
 def overhead_ms(repeats: int) -> dict:
-    """Per-call cost of render() beyond its kernels: the 20k scene at 16×16 (the kernels have next
-    to nothing to do) on one thread, and the viewer's slider step (change the light, render the
-    teapot at 640×480)."""
+    """Per-call cost of render() beyond its kernels, on one thread: a 20-triangle icosahedron at
+    16×16 (the kernels have next to nothing to do: what is left is render()'s Python work and
+    the kernel calls), the 20k scene at 16×16 (the same plus the geometry stages of 20 480
+    triangles); and the viewer's slider step (change the light, render the teapot at 640×480)."""
     import raster_edu
     from raster_edu.core import workers
 
     tiny = raster_edu.load_scene(raster_edu_scene("20k", "phong", 16))
+    smallest = raster_edu.load_scene(
+        {
+            "image": {"width": 16, "height": 16},
+            "mesh": {"primitive": "icosphere", "subdivisions": 0},
+            "lights": [{"type": "point", "position": list(LIGHT_POSITION)}],
+            "render": {"shading": "phong", "model": "blinn-phong"},
+        }
+    )
     all_threads = workers.thread_count
     workers.thread_count = lambda: 1
     try:
         raster_edu.render(tiny)
         overhead = median_ms(lambda: raster_edu.render(tiny), 5 * repeats)
+        raster_edu.render(smallest)
+        python_work = median_ms(lambda: raster_edu.render(smallest), 20 * repeats)
     finally:
         workers.thread_count = all_threads
     teapot = raster_edu.load_scene(
@@ -272,6 +283,7 @@ def overhead_ms(repeats: int) -> dict:
         raster_edu.render(teapot.with_values({"lights.1.position": [next(positions), 2.0, 3.0]}))
 
     return {
+        "render_20_triangles_16px_1_thread_ms": python_work,
         "render_16px_1_thread_ms": overhead,
         "viewer_teapot_640x480_ms": median_ms(slider_step, 3 * repeats),
     }
@@ -329,8 +341,9 @@ def main(argv=None) -> int:
     result = {"load_average_start": load_average(), "cases": rows, "stages": stages}
     extra = overhead_ms(repeats)
     print(
-        f"\nrender() of the 20k scene at 16×16 on one thread (Python work + kernel calls): "
-        f"{extra['render_16px_1_thread_ms']:.2f} ms; viewer slider step, teapot 640×480: "
+        f"\nrender() at 16×16 on one thread: 20 triangles (render()'s Python work and kernel calls) "
+        f"{extra['render_20_triangles_16px_1_thread_ms']:.2f} ms, the 20k scene (the same plus its "
+        f"geometry stages) {extra['render_16px_1_thread_ms']:.2f} ms; viewer slider step, teapot 640×480: "
         f"{extra['viewer_teapot_640x480_ms']:.1f} ms"
     )
     result.update(extra)
