@@ -28,6 +28,7 @@ from raster_edu.raster.setup import setup_triangles
 from raster_edu.raytrace.trace import trace_scene
 from raster_edu.raytrace.world import face_tables as traced_face_tables
 from raster_edu.scene import budget
+from raster_edu.scene.meshes import UVSource, uvs_of
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
 from raster_edu.scene.transforms import check_depth_range, normal_matrix, transform_normals, world_and_clip
 from raster_edu.scene.uvs import tangent_frames
@@ -88,14 +89,19 @@ class Geometry:
     """The mesh carried through the transforms: world-space vertices and unit normals, clip-space
     vertices and the faces (shared by all three); ``face_material`` (F,) int32 is each face's
     row of the materials table (its object, :meth:`Scene.face_objects`); ``uvs`` (F, 3, 2) the
-    faces' corner texture coordinates."""
+    faces' corner texture coordinates, computed from the mesh's ``uv_source`` when first read
+    (only a textured material reads them)."""
 
     vertices_world: np.ndarray
     normals_world: np.ndarray
     vertices_clip: np.ndarray
     faces: np.ndarray
     face_material: np.ndarray
-    uvs: np.ndarray
+    uv_source: UVSource
+
+    @property
+    def uvs(self) -> np.ndarray:
+        return uvs_of(self.uv_source)
 
     def shading_args(self) -> tuple:
         return self.vertices_world, self.normals_world, self.faces, self.face_material
@@ -289,7 +295,9 @@ def transform_mesh(scene: Scene, renormalize: bool = True) -> Geometry:
             "mesh: clip-space coordinates overflow float32; bring mesh.scale, the mesh "
             "coordinates and camera.fov_y/height nearer to ordinary values"
         )
-    return Geometry(vertices_world, normals_world, vertices_clip, mesh.faces, scene.face_objects(), mesh.uvs)
+    return Geometry(
+        vertices_world, normals_world, vertices_clip, mesh.faces, scene.face_objects(), mesh.uv_source
+    )
 
 
 def scene_lighting(scene: Scene, geometry: Geometry | None = None, clamp: bool = True) -> Lighting:

@@ -15,6 +15,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from raster_edu.raytrace.bvh import Bvh, build_bvh
+from raster_edu.scene.meshes import UVSource, uvs_of
 from raster_edu.scene.schema import Scene
 from raster_edu.scene.shapes import plane_axes
 from raster_edu.scene.transforms import normal_matrix, transform_normals, transform_points
@@ -34,8 +35,9 @@ class TracedObject:
     kind : "mesh", "sphere" or "plane"
     materials : validated material dicts (:func:`raster_edu.scene.materials.validate_material`);
         one, or one per ``face_material`` value for a mesh whose faces differ (a checkerboard)
-    mesh: vertices (n, 3), normals (n, 3) unit, faces (m, 3) int — world space; uvs (m, 3, 2)
-        corner texture coordinates (None: none, for an object without texture maps)
+    mesh: vertices (n, 3), normals (n, 3) unit, faces (m, 3) int — world space; uv_source the
+        mesh's (:class:`raster_edu.scene.meshes.Mesh`), whose (m, 3, 2) corner texture coordinates
+        :attr:`uvs` computes when first read (None: none, for an object without texture maps)
     sphere: centre (3,), radius; plane: point (3,), normal (3,), size (inf: infinite)
     model : the reflection model of its materials (None: :func:`build_world`'s default)
     """
@@ -46,12 +48,16 @@ class TracedObject:
     normals: np.ndarray | None = None
     faces: np.ndarray | None = None
     face_material: np.ndarray | None = None
-    uvs: np.ndarray | None = None
+    uv_source: UVSource = None
     centre: np.ndarray | None = None
     radius: float = 0.0
     normal: np.ndarray | None = None
     size: float = np.inf
     model: str | None = None
+
+    @property
+    def uvs(self) -> np.ndarray | None:
+        return uvs_of(self.uv_source)
 
 
 @dataclass(frozen=True)
@@ -134,7 +140,9 @@ def _traced(scene: Scene, spec: dict, material: dict, model: np.ndarray) -> Trac
     mesh = scene.mesh_of(spec)
     vertices = transform_points(model, mesh.vertices)[:, :3]  # an affine model: w stays 1
     normals = transform_normals(normal_matrix(model), mesh.normals)
-    return TracedObject("mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces, uvs=mesh.uvs)
+    return TracedObject(
+        "mesh", materials, vertices=vertices, normals=normals, faces=mesh.faces, uv_source=mesh.uv_source
+    )
 
 
 def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:

@@ -4,10 +4,16 @@
 A mesh is four arrays: ``vertices (n, 3) float64``, ``faces (m, 3) int32`` (counter-clockwise
 seen from outside), ``normals (n, 3) float64`` (unit vertex normals) and ``uvs (m, 3, 2) float64``
 (texture coordinates per face corner, :mod:`raster_edu.scene.uvs`).
+
+The UVs are computed when first read, not when the mesh is built: only a textured material reads
+them, and at a million faces they and their temporaries are the largest arrays of the load (60 MB
+kept, twice that while they are computed). A mesh file's own UVs are checked at load all the same.
 """
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +21,9 @@ import numpy as np
 from raster_edu.core.errors import SceneError
 from raster_edu.scene import uvs as texture_coordinates
 from raster_edu.scene.validation import MAX_MAGNITUDE, as_int, as_number, check_mesh_size
+
+# Corner UVs, or the function that computes them on its first call (see :func:`lazy_uvs`).
+UVSource = np.ndarray | Callable[[], np.ndarray] | None
 
 
 @dataclass(frozen=True)
@@ -26,14 +35,20 @@ class Mesh:
     vertices : (n, 3) float64
     faces : (m, 3) int32, indices into ``vertices``, counter-clockwise seen from the outside
     normals : (n, 3) float64, unit vertex normals (zero where a vertex has no defined normal)
-    uvs : (m, 3, 2) float64, texture coordinates of each face's corners (``None`` only for a
-        mesh built without :func:`make_mesh` that no texture reads)
+    uv_source : the (m, 3, 2) float64 texture coordinates of each face's corners, or a function
+        (:func:`lazy_uvs`) that computes them once, when :attr:`uvs` is first read (``None`` only
+        for a mesh built without :func:`make_mesh` that no texture reads)
     """
 
     vertices: np.ndarray
     faces: np.ndarray
     normals: np.ndarray
-    uvs: np.ndarray | None = None
+    uv_source: UVSource = None
+
+    @property
+    def uvs(self) -> np.ndarray | None:
+        """``(m, 3, 2) float64`` corner UVs (computed on first use, then kept)."""
+        return uvs_of(self.uv_source)
 
     @property
     def face_normals(self) -> np.ndarray:
@@ -41,11 +56,32 @@ class Mesh:
         return _normalize_rows(_face_cross(self.vertices, self.faces))
 
 
+def uvs_of(source: UVSource) -> np.ndarray | None:
+    """The corner UVs a :data:`UVSource` holds or computes."""
+    return source() if callable(source) else source
+
+
+def lazy_uvs(compute: Callable[[], np.ndarray]) -> Callable[[], np.ndarray]:
+    """A function that calls ``compute()`` the first time it is called and from then on returns
+    that same array, made read-only (every reader of the mesh shares it)."""
+
+    @functools.cache
+    def computed() -> np.ndarray:
+        uvs = compute()
+        uvs.setflags(write=False)
+        return uvs
+
+    return computed
+
+
 def make_mesh(vertices, faces, normals=None, field: str = "mesh", uvs=None) -> Mesh:
     """Validate arrays and build a :class:`Mesh`.
 
-    ``uvs`` are ``(m, 3, 2)`` corner texture coordinates; without them the mesh is projected
-    onto its two widest axes (:func:`raster_edu.scene.uvs.planar_uvs`). Missing normals become
+    ``uvs`` are ``(m, 3, 2)`` corner texture coordinates (checked here), or a function
+    ``uvs(vertices, faces)`` of the checked arrays that computes them (a primitive's
+    parametrisation), run when they are first read (:func:`lazy_uvs`); without them the mesh is
+    projected onto its two widest axes (:func:`raster_edu.scene.uvs.planar_uvs`, also when first
+    read). Missing normals become
     area-weighted ones; so do given normals of zero length, which have no
     direction to shade with. Where even the area-weighted normal is zero (the faces around a
     vertex cancel, as the two faces of a double-sided sheet do), see :func:`split_unshaded_corners`.
@@ -101,8 +137,13 @@ def make_mesh(vertices, faces, normals=None, field: str = "mesh", uvs=None) -> M
         if np.any(missing):
             normals[missing] = area_weighted_normals(vertices, faces)[missing]
     if uvs is None:
-        uvs = texture_coordinates.planar_uvs(vertices, faces)
-    uvs = texture_coordinates.check_uvs(uvs, len(faces), f"{field}.uvs")
+        uvs = texture_coordinates.planar_uvs
+    if callable(uvs):
+        # The arrays before split_unshaded_corners, whose faces index the vertices a primitive
+        # gave (without a split, which primitives never need, they are the mesh's own).
+        uvs = lazy_uvs(functools.partial(uvs, vertices, faces))
+    else:
+        uvs = texture_coordinates.check_uvs(uvs, len(faces), f"{field}.uvs")
     return Mesh(*split_unshaded_corners(vertices, faces, normals), uvs)
 
 
@@ -139,9 +180,10 @@ def read_only(mesh: Mesh) -> Mesh:
     """``mesh`` with its arrays made read-only (in place; returned for chaining).
 
     Cached meshes are shared by every later render of the same primitive or file; a caller that
-    changed ``vertices`` in place would change all of those images."""
-    for array in (mesh.vertices, mesh.faces, mesh.normals, mesh.uvs):
-        if array is not None:
+    changed ``vertices`` in place would change all of those images. UVs not yet computed are
+    left so: :func:`lazy_uvs` makes them read-only when it computes them."""
+    for array in (mesh.vertices, mesh.faces, mesh.normals, mesh.uv_source):
+        if isinstance(array, np.ndarray):
             array.setflags(write=False)
     return mesh
 
@@ -219,8 +261,13 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0) -> Mesh:
     for _ in range(subdivisions):
         vertices, faces = _split_in_four(vertices, faces)
     vertices, faces = _in_first_use_order(vertices, faces)
-    uvs = texture_coordinates.spherical_uvs(vertices, faces)
-    return make_mesh(vertices * radius, faces, vertices, uvs=uvs)
+    if radius == 1.0:  # the UVs can read the mesh's own vertices: no unit copy is kept for them
+        return make_mesh(vertices, faces, vertices, uvs=texture_coordinates.spherical_uvs)
+
+    def unit_sphere_uvs(_, faces):  # those of the unit sphere, bit for bit, at any radius
+        return texture_coordinates.spherical_uvs(vertices, faces)
+
+    return make_mesh(vertices * radius, faces, vertices, uvs=unit_sphere_uvs)
 
 
 def _in_first_use_order(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -265,7 +312,7 @@ def uv_sphere(rows: int = 32, columns: int = 64, radius: float = 1.0) -> Mesh:
     import trimesh
 
     sphere = trimesh.creation.uv_sphere(radius=radius, count=[rows, columns])
-    uvs = texture_coordinates.spherical_uvs(sphere.vertices, sphere.faces, up=2)  # trimesh's is z-up
+    uvs = functools.partial(texture_coordinates.spherical_uvs, up=2)  # trimesh's sphere is z-up
     return make_mesh(sphere.vertices, sphere.faces, sphere.vertices / radius, uvs=uvs)
 
 
@@ -278,7 +325,7 @@ def cube(size: float = 2.0) -> Mesh:
     vertices = box.vertices[box.faces].reshape(-1, 3)
     faces = np.arange(len(vertices)).reshape(-1, 3)
     normals = np.repeat(box.face_normals, 3, axis=0)
-    return make_mesh(vertices, faces, normals, uvs=texture_coordinates.box_uvs(vertices, faces, size))
+    return make_mesh(vertices, faces, normals, uvs=functools.partial(texture_coordinates.box_uvs, size=size))
 
 
 def plane(size: float = 2.0, subdivisions: int = 1) -> Mesh:
@@ -291,7 +338,10 @@ def plane(size: float = 2.0, subdivisions: int = 1) -> Mesh:
     x, y = np.meshgrid(ticks, ticks)
     vertices = np.stack([x.ravel(), y.ravel(), np.zeros(x.size)], axis=1)
     faces = _grid_faces(n, n, wrap_columns=False)
-    uvs = texture_coordinates.corner_uvs(vertices[:, :2] / size + 0.5, faces)
+
+    def uvs(vertices, faces):
+        return texture_coordinates.corner_uvs(vertices[:, :2] / size + 0.5, faces)
+
     return make_mesh(vertices, faces, np.tile([0.0, 0.0, 1.0], (len(vertices), 1)), uvs=uvs)
 
 
@@ -340,9 +390,12 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
     )
     vertices = (centre_line[:, None, :] + radius * ring).reshape(-1, 3)
     faces = _grid_faces(k, sides, wrap_columns=True) % (k * sides)
-    ring_of, side_of = np.divmod(np.arange(k * sides), sides)
-    uvs = texture_coordinates.corner_uvs(np.stack([ring_of / k, 1.0 - side_of / sides], axis=1), faces)
-    uvs = texture_coordinates.unwrap(texture_coordinates.unwrap(uvs, axis=0), axis=1)
+
+    def uvs(_, faces):
+        ring_of, side_of = np.divmod(np.arange(k * sides), sides)
+        uvs = texture_coordinates.corner_uvs(np.stack([ring_of / k, 1.0 - side_of / sides], axis=1), faces)
+        return texture_coordinates.unwrap(texture_coordinates.unwrap(uvs, axis=0), axis=1)
+
     return make_mesh(vertices, faces, ring.reshape(-1, 3), uvs=uvs)
 
 

@@ -363,7 +363,7 @@ class Scene:
             transforms.transform_points(model, mesh.vertices)[:, :3],
             mesh.faces,
             transforms.transform_normals(transforms.normal_matrix(model), mesh.normals),
-            mesh.uvs,
+            mesh.uv_source,  # placing the mesh moves no texture coordinate: computed when read
         )
 
     def object_face_counts(self) -> np.ndarray:
@@ -673,13 +673,15 @@ def _placed_at_origin() -> dict:
 
 
 def merge_meshes(parts: list) -> meshes.Mesh:
-    """One mesh of several: vertices stacked, each part's faces offset by the vertices before it."""
+    """One mesh of several: vertices stacked, each part's faces offset by the vertices before it,
+    the parts' UVs concatenated when they are first read."""
     offsets = np.cumsum([0] + [len(part.vertices) for part in parts[:-1]])
+    sources = [part.uv_source for part in parts]  # not the parts: their vertices can go
     return meshes.Mesh(
         np.concatenate([part.vertices for part in parts]),
         np.concatenate([part.faces + offset for part, offset in zip(parts, offsets)]).astype(np.int32),
         np.concatenate([part.normals for part in parts]),
-        np.concatenate([part.uvs for part in parts]),
+        meshes.lazy_uvs(lambda: np.concatenate([meshes.uvs_of(source) for source in sources])),
     )
 
 

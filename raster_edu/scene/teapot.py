@@ -77,4 +77,4 @@ def teapot(subdivisions: int = 8) -> Mesh:
     normals = normals @ z_up_to_y_up.T
     low, high = vertices.min(axis=0), vertices.max(axis=0)
     vertices = (vertices - (low + high) / 2) * (2.0 / np.max(high - low))
-    return make_mesh(vertices, faces, normals, uvs=corner_uvs(vertex_uv, faces))
+    return make_mesh(vertices, faces, normals, uvs=lambda _, faces: corner_uvs(vertex_uv, faces))
