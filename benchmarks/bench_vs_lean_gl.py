@@ -145,10 +145,10 @@ def cpu_seconds() -> float:
 def primitive_scene(label: str, mode: str, size: int) -> dict:
     """The benchmark scene with the icosphere built by raster_edu instead of read from a PLY file:
     the probes measure the renderer, not trimesh's import and parser (whose peak memory alone
-    is above the renderer's)."""
-    scene = raster_edu_scene(label, mode, size)
-    scene["mesh"] = {"primitive": "icosphere", "subdivisions": TRIANGLE_COUNTS[label]}
-    return scene
+    is above the renderer's; so the PLY file is not even written)."""
+    return raster_edu_scene(
+        label, mode, size, mesh={"primitive": "icosphere", "subdivisions": TRIANGLE_COUNTS[label]}
+    )
 
 
 def probe(kind: str) -> dict:

@@ -55,8 +55,9 @@ def mesh_file(label: str) -> str:
     return str(path)
 
 
-def raster_edu_scene(label: str, mode: str, size: int, **camera) -> dict:
-    """The scene as a raster_edu scene dict; ``camera`` may move the eye or change fov_y."""
+def raster_edu_scene(label: str, mode: str, size: int, mesh: dict | None = None, **camera) -> dict:
+    """The scene as a raster_edu scene dict; ``camera`` may move the eye or change fov_y. ``mesh``
+    replaces the ``[mesh]`` table (the PLY file of :func:`mesh_file`, written only when used)."""
     return {
         "image": {"width": size, "height": size, "background": [0.0, 0.0, 0.0]},
         "camera": {
@@ -68,7 +69,7 @@ def raster_edu_scene(label: str, mode: str, size: int, **camera) -> dict:
             "near": NEAR,
             "far": FAR,
         },
-        "mesh": {"file": mesh_file(label)},
+        "mesh": mesh if mesh is not None else {"file": mesh_file(label)},
         "material": {
             "color": list(BASE_COLOR),
             "specular_color": [1.0, 1.0, 1.0],
