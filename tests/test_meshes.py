@@ -4,8 +4,10 @@ import numpy as np
 import pytest
 import trimesh
 
-from raster_edu.scene import meshes, teapot
+from raster_edu import render
+from raster_edu.scene import meshes, schema, teapot, uvs
 from raster_edu.scene.mesh_files import load_mesh
+from raster_edu.scene.schema import load_scene
 
 
 def outward_fraction(mesh):
@@ -132,3 +134,115 @@ def test_inline_mesh_validation():
         meshes.make_mesh([[0, 0, np.nan], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
     with pytest.raises(ValueError, match=r"mesh\.vertices: shape"):
         meshes.make_mesh([[0, 0], [1, 0], [0, 1]], [[0, 1, 2]])
+
+
+def counting(monkeypatch, name):
+    """``raster_edu.scene.uvs.<name>`` replaced by a twin that counts its calls (a list of 1s)."""
+    original, calls = getattr(uvs, name), []
+
+    def counted(*args, **kwargs):
+        calls.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(uvs, name, counted)
+    return calls
+
+
+@pytest.mark.parametrize("radius", [1.0, 2.5])
+def test_sphere_uvs_are_computed_when_first_read_then_kept(monkeypatch, radius):
+    calls = counting(monkeypatch, "spherical_uvs")
+    sphere = meshes.icosphere(2, radius)
+    assert calls == []  # built, not yet read
+    first = sphere.uvs
+    assert len(calls) == 1 and sphere.uvs is first and len(calls) == 1
+    assert not first.flags.writeable  # shared by every reader
+    unit = meshes.icosphere(2)  # the same faces; its vertices are the unit sphere's
+    np.testing.assert_array_equal(first, uvs.spherical_uvs(unit.vertices, unit.faces))
+
+
+def test_lazy_uvs_equal_the_uv_functions_on_the_mesh():
+    plane = meshes.plane(3.0, 4)
+    np.testing.assert_array_equal(plane.uvs, uvs.corner_uvs(plane.vertices[:, :2] / 3.0 + 0.5, plane.faces))
+    cube = meshes.cube(1.5)
+    np.testing.assert_array_equal(cube.uvs, uvs.box_uvs(cube.vertices, cube.faces, 1.5))
+    ball = meshes.uv_sphere(6, 12)
+    trimesh_ball = trimesh.creation.uv_sphere(radius=1.0, count=[6, 12])
+    np.testing.assert_array_equal(
+        ball.uvs, uvs.spherical_uvs(trimesh_ball.vertices, trimesh_ball.faces, up=2)
+    )
+    tent = meshes.triangle([[0, 0, 0], [2, 0, 0], [0, 1, 3], [1, 1, 1]], [[0, 1, 2], [1, 3, 2]])
+    np.testing.assert_array_equal(tent.uvs, uvs.planar_uvs(tent.vertices, tent.faces))
+    for mesh in (plane, cube, ball, tent, meshes.torus_knot(segments=32, sides=6), teapot.teapot(2)):
+        assert mesh.uvs.shape == (len(mesh.faces), 3, 2) and np.all(np.isfinite(mesh.uvs))
+
+
+def test_planar_uvs_of_a_split_mesh_are_those_before_the_split():
+    # Two faces of a double-sided sheet: every vertex normal cancels, so each corner is split.
+    vertices = [[0.0, 0.0, 0.0], [2.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+    sheet = meshes.make_mesh(vertices, [[0, 1, 2], [0, 2, 1]])
+    assert len(sheet.vertices) > 3
+    np.testing.assert_array_equal(
+        sheet.uvs, uvs.planar_uvs(np.array(vertices), np.array([[0, 1, 2], [0, 2, 1]]))
+    )
+
+
+def test_given_uvs_are_checked_when_the_mesh_is_built():
+    square = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]
+    with pytest.raises(ValueError, match=r"mesh\.uvs: contains NaN"):
+        meshes.make_mesh(square, [[0, 1, 2]], uvs=[[[0, 0], [np.nan, 0], [0, 1]]])
+    with pytest.raises(ValueError, match=r"mesh\.uvs: shape \(1, 2, 2\) must be \(1, 3, 2\)"):
+        meshes.make_mesh(square, [[0, 1, 2]], uvs=[[[0, 0], [1, 0]]])
+
+
+def test_texture_coordinates_of_an_obj_file_are_checked_at_load(tmp_path):
+    path = tmp_path / "bad.obj"
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt nan 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    with pytest.raises(ValueError, match=r"mesh\.file\.uvs: contains NaN"):
+        load_mesh(path)
+    path.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 0.5 0\nvt 0 1\nf 1/1 2/2 3/3\n")
+    np.testing.assert_allclose(load_mesh(path).uvs, [[[0, 0], [0.5, 0], [0, 1]]])
+
+
+@pytest.fixture
+def fresh_primitives():
+    """The scenes' cache of built primitives emptied before and after the test."""
+    schema._cached_primitive.cache_clear()
+    yield
+    schema._cached_primitive.cache_clear()
+
+
+def test_only_a_textured_render_computes_the_uvs_and_only_once(monkeypatch, fresh_primitives):
+    calls = counting(monkeypatch, "spherical_uvs")
+    scene = {"image": {"width": 24, "height": 24}, "mesh": {"primitive": "icosphere", "subdivisions": 2}}
+    for method in ("raster", "raytrace"):
+        render(scene, method=method)
+    assert calls == []
+    textured = {**scene, "material": {"color_map": {"pattern": "checker"}}}
+    for method in ("raster", "raytrace"):
+        render(textured, method=method)
+    assert len(calls) == 1  # kept by the cached mesh that both renders read
+
+
+def test_the_objects_uvs_are_each_meshs_in_object_order(monkeypatch, fresh_primitives):
+    calls = counting(monkeypatch, "spherical_uvs")
+    scene = load_scene(
+        {
+            "objects": [
+                {"primitive": "icosphere", "subdivisions": 1, "translate": [1.0, 0.0, 0.0]},
+                {"primitive": "plane", "subdivisions": 2, "scale": 2.0, "rotate_deg": [30.0, 0.0, 0.0]},
+                {"primitive": "icosphere", "subdivisions": 2, "radius": 0.5},
+            ]
+        }
+    )
+    merged = scene.build_mesh()
+    assert calls == []  # merged, not yet read
+    small, plane, large = meshes.icosphere(1), meshes.plane(2.0, 2), meshes.icosphere(2)
+    expected = np.concatenate(
+        [
+            uvs.spherical_uvs(small.vertices, small.faces),
+            uvs.corner_uvs(plane.vertices[:, :2] / 2.0 + 0.5, plane.faces),
+            uvs.spherical_uvs(large.vertices, large.faces),
+        ]
+    )
+    np.testing.assert_array_equal(merged.uvs, expected)
+    assert merged.uvs.shape == (len(merged.faces), 3, 2)
