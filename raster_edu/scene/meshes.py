@@ -394,7 +394,8 @@ def tube(centre_line: np.ndarray, radius: float, sides: int) -> Mesh:
     def uvs(_, faces):
         ring_of, side_of = np.divmod(np.arange(k * sides), sides)
         uvs = texture_coordinates.corner_uvs(np.stack([ring_of / k, 1.0 - side_of / sides], axis=1), faces)
-        return texture_coordinates.unwrap(texture_coordinates.unwrap(uvs, axis=0), axis=1)
+        texture_coordinates.unwrap(uvs, axis=0, in_place=True)
+        return texture_coordinates.unwrap(uvs, axis=1, in_place=True)
 
     return make_mesh(vertices, faces, ring.reshape(-1, 3), uvs=uvs)
 

@@ -23,14 +23,16 @@ def corner_uvs(vertex_uv: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return np.asarray(vertex_uv, dtype=np.float64)[faces]
 
 
-def unwrap(uvs: np.ndarray, axis: int) -> np.ndarray:
-    """Corner UVs of a periodic coordinate (period 1) made continuous within each face.
+def unwrap(uvs: np.ndarray, axis: int, in_place: bool = False) -> np.ndarray:
+    """Corner UVs of a periodic coordinate (period 1) made continuous within each face (in a
+    copy, or in ``uvs`` itself if ``in_place``: a million faces' UVs are 60 MB).
 
     A face that crosses the seam has corners near 1 and near 0 (0.97, 0.98, 0.01); without this
     it would show the whole texture squeezed backwards in one face. The corners more than half
     a period below the face's largest get + 1 (0.97, 0.98, 1.01), and repeat wrapping finds the
     right texels."""
-    uvs = uvs.copy()
+    if not in_place:
+        uvs = uvs.copy()
     coordinate = uvs[..., axis]
     coordinate += coordinate < coordinate.max(axis=1, keepdims=True) - 0.5
     return uvs
@@ -48,10 +50,12 @@ def spherical_uvs(vertices: np.ndarray, faces: np.ndarray, up: int = 1) -> np.nd
     r = np.where(r > 0, r, 1.0)
     u = 0.5 + np.arctan2(vertices[:, across], vertices[:, towards]) / (2 * np.pi)
     v = 0.5 + np.arcsin(np.clip(vertices[:, up] / r, -1.0, 1.0)) / np.pi
-    uvs = unwrap(corner_uvs(np.stack([u, v], axis=1), faces), axis=0)
+    uvs = unwrap(corner_uvs(np.stack([u, v], axis=1), faces), axis=0, in_place=True)
     at_pole = (np.hypot(vertices[:, across], vertices[:, towards]) < 1e-9 * r)[faces]
-    others = np.where(at_pole, 0.0, uvs[..., 0]).sum(axis=1) / np.maximum((~at_pole).sum(axis=1), 1)
-    uvs[..., 0] = np.where(at_pole, others[:, None], uvs[..., 0])
+    touching = np.flatnonzero(at_pole.any(axis=1))  # the few faces around the poles
+    at_pole, u_corners = at_pole[touching], uvs[touching, :, 0]
+    others = np.where(at_pole, 0.0, u_corners).sum(axis=1) / np.maximum((~at_pole).sum(axis=1), 1)
+    uvs[touching, :, 0] = np.where(at_pole, others[:, None], u_corners)
     return uvs
 
 
