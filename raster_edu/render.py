@@ -217,6 +217,9 @@ def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:
     if ao_term.weighs_ambient(options):  # AO on the ambient term (raster_edu.gi.ambient)
         ambient = ao_term.raster_ambient(options["shading"], visibility, geometry.shading_args(), lighting)
         color = ao_term.weigh(color, ambient, ao_term.measure(scene)[0])
+    # What the stages handed each other is read no more: at a million triangles it is over
+    # 100 MB, freed here before the frame's own buffers are made (a large render's peak memory).
+    del geometry, clipped, window, triangles, bins, draw_args, visibility, lighting
     return framebuffer(color, buffer, scene, clamp=clamp)
 
 
