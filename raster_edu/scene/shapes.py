@@ -63,5 +63,8 @@ def tessellate(spec: Mapping) -> meshes.Mesh:
     n, u, v = plane_axes(spec["normal"])
     to_plane = np.stack([u, v, n], axis=1)  # x → u, y → v, z → n
     return meshes.make_mesh(
-        square.vertices @ to_plane.T, square.faces, square.normals @ to_plane.T, uvs=square.uvs
+        square.vertices @ to_plane.T,
+        square.faces,
+        square.normals @ to_plane.T,
+        uvs=lambda _vertices, _faces: square.uvs,  # turning the square moves no texture coordinate
     )

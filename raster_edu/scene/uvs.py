@@ -5,10 +5,11 @@ as an OBJ file stores them: a vertex on a texture seam (the sphere's date line, 
 has a different UV in each face around it, with no vertex split. ``(0, 0)`` is the bottom-left of
 the image and ``v`` points up the image (OpenGL's and OBJ's convention).
 
-Every mesh gets UVs (:func:`raster_edu.scene.meshes.make_mesh`): a mesh file's own (trimesh keeps
+Every mesh has UVs (:func:`raster_edu.scene.meshes.make_mesh`): a mesh file's own (trimesh keeps
 them as ``visual.uv``), each primitive's natural parametrisation (the teapot's Bézier patch
 parameters, latitude and longitude on a sphere, the plane's x and y, a tube's length and angle),
 or, for a mesh with none, a planar projection onto its two widest axes (:func:`planar_uvs`).
+All but a file's are computed when ``mesh.uvs`` is first read, by a textured material.
 """
 
 from __future__ import annotations
