@@ -180,8 +180,8 @@ def read_only(mesh: Mesh) -> Mesh:
     """``mesh`` with its arrays made read-only (in place; returned for chaining).
 
     Cached meshes are shared by every later render of the same primitive or file; a caller that
-    changed ``vertices`` in place would change all of those images. UVs not yet computed are
-    left so: :func:`lazy_uvs` makes them read-only when it computes them."""
+    changed ``vertices`` in place would change all of those images. UVs that a function
+    computes on first use are made read-only then, by :func:`lazy_uvs`."""
     for array in (mesh.vertices, mesh.faces, mesh.normals, mesh.uv_source):
         if isinstance(array, np.ndarray):
             array.setflags(write=False)
