@@ -107,9 +107,45 @@ def gaussian_facets(n_dot_h, m, norm):
     return np.exp(-((angle / m) ** 2)) / norm
 
 
+def gauss_legendre(count: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(nodes, weights)`` of ``count``-point Gauss-Legendre quadrature on [−1, 1], nodes rising.
+
+    The nodes are the roots of the Legendre polynomial ``P_n``, found by Newton's method from
+    Tricomi's estimates ``cos(π(k − ¼)/(n + ½))`` (only the upper half: the rule is symmetric);
+    ``P_j`` and ``P_j′`` come from the recurrences ``j P_j = (2j − 1) x P_{j−1} − (j − 1) P_{j−2}``
+    and ``P_j′ = P_{j−2}′ + (2j − 1) P_{j−1}``, and the weights are ``2 / (n P_{n−1}(x) P_n′(x))``
+    (equal to ``2 / ((1 − x²) P_n′²)`` at a root, without the cancellation in ``1 − x²`` near the
+    ends). What ``numpy.polynomial.legendre.leggauss`` gives, to rounding, without its
+    eigenvalues of an n×n matrix: milliseconds for 512 nodes instead of a seventh of a second
+    (LAPACK's start-up included) at every ``import raster_edu``."""
+
+    def legendre(x):  # P_n(x), P_{n-1}(x), P_n'(x)
+        before, value = np.ones_like(x), x.copy()
+        slope_before, slope = np.zeros_like(x), np.ones_like(x)
+        for j in range(2, count + 1):
+            slope_before, slope = slope, slope_before + (2 * j - 1) * value
+            before, value = value, ((2 * j - 1) * x * value - (j - 1) * before) / j
+        return value, before, slope
+
+    upper = np.cos(np.pi * (np.arange(1, (count + 1) // 2 + 1) - 0.25) / (count + 0.5))  # falling
+    for _ in range(100):
+        value, before, slope = legendre(upper)
+        step = value / slope
+        upper = upper - step
+        if np.max(np.abs(step)) < 1e-15:  # the weights from this last evaluation: a step this
+            break  # small changes them by less than their rounding
+    weights = 2.0 / (count * before * slope)
+    if count % 2:  # the smallest of them is the middle root, 0 exactly
+        upper[-1] = 0.0
+        lower, lower_weights = -upper[:-1], weights[:-1]
+    else:
+        lower, lower_weights = -upper, weights
+    return np.concatenate([lower, upper[::-1]]), np.concatenate([lower_weights, weights[::-1]])
+
+
 # Gauss-Legendre nodes over α in [0, π/2] for gaussian_facets_norm, each weight times the rest of
 # the integrand (2π · the interval's half-width · cos α sin α), so that K is one sum of exponentials.
-_FACET_NODES, _FACET_WEIGHTS = np.polynomial.legendre.leggauss(512)
+_FACET_NODES, _FACET_WEIGHTS = gauss_legendre(512)
 FACET_ANGLES = 0.25 * np.pi * (_FACET_NODES + 1.0)
 FACET_WEIGHTS = 2.0 * np.pi * 0.25 * np.pi * _FACET_WEIGHTS * np.cos(FACET_ANGLES) * np.sin(FACET_ANGLES)
 
