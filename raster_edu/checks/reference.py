@@ -419,7 +419,7 @@ def naive_sample_coverage(window, corners, area2, offsets, width: int, height: i
                 top_left = y[b] < y[a] or (y[b] == y[a] and x[b] < x[a])
                 inside &= e >= (0 if top_left else 1)
                 w.append(e)
-            z_here = np.maximum((w[0] * z[0] + w[1] * z[1] + w[2] * z[2]) * (1.0 / area2[t]), 0.0)
+            z_here = np.maximum(z[0] + (w[1] * (z[1] - z[0]) + w[2] * (z[2] - z[0])) * (1.0 / area2[t]), 0.0)
             nearer = inside & (z_here < depth[s]) & (z_here <= 1.0)
             depth[s][nearer], kept[s][nearer] = z_here[nearer], t
     return kept

@@ -124,16 +124,21 @@ class BandDrawing(NamedTuple):
 
 
 @helper(inline=True)
-def depth_test(t, w0, w1, w2, inverse_area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
+def depth_test(t, w1, w2, inverse_area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
     """Window depth is affine in screen space; keep the fragment at sample ``s`` of the pixel (in
     the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the far plane; returns
-    whether it did. ``inverse_area2`` is ``1 / area2``, worked out once per triangle: a
-    multiplication per sample instead of a division.
+    whether it did.
+
+    The depth is ``z0 + (w1·(z1 − z0) + w2·(z2 − z0)) / area2``: the weights' sum is ``area2``
+    exactly (integer edge values), so this is the barycentric blend, written from corner 0 so
+    that a triangle whose corners share one depth gives that depth to the last bit (a mesh whose
+    float32 depth rounds to the far plane draws nothing, as OpenGL's would not). ``inverse_area2``
+    is ``1 / area2``, worked out once per triangle: a multiplication per sample, not a division.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
-    z = larger((w0 * z0 + w1 * z1 + w2 * z2) * inverse_area2, 0.0)
+    z = larger(z0 + (w1 * (z1 - z0) + w2 * (z2 - z0)) * inverse_area2, 0.0)
     if z < depth[buffer_row, col, s] and z <= 1.0:
         depth[buffer_row, col, s] = z
         clipped_tri_id[buffer_row, col, s] = t
@@ -255,9 +260,9 @@ def rasterize_band(band, tris, drawing, deltas, top_row, out):
                     lo, hi = _span(s1, step1, lo, hi)
                     lo, hi = _span(s2, step2, lo, hi)
                     for i in range(lo, hi + 1):
-                        w0, w1, w2 = s0 - bias0 + step0 * i, s1 - bias1 + step1 * i, s2 - bias2 + step2 * i
+                        w1, w2 = s1 - bias1 + step1 * i, s2 - bias2 + step2 * i
                         depth_test(
-                            t, w0, w1, w2, inverse_area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id
+                            t, w1, w2, inverse_area2, z0, z1, z2, s, row, i, out.depth, out.clipped_tri_id
                         )
                 continue
             for i in range(i0, i1 + 1):
@@ -266,9 +271,9 @@ def rasterize_band(band, tris, drawing, deltas, top_row, out):
                 if ((w0 + far0) | (w1 + far1) | (w2 + far2)) < 0:
                     continue
                 if count == 1:  # then that was the sample's own test (the plain frame)
-                    w0s, w1s, w2s = w0 + far0 - bias0, w1 + far1 - bias1, w2 + far2 - bias2
+                    w1s, w2s = w1 + far1 - bias1, w2 + far2 - bias2
                     depth_test(
-                        t, w0s, w1s, w2s, inverse_area2, z0, z1, z2, 0, row, i, out.depth, out.clipped_tri_id
+                        t, w1s, w2s, inverse_area2, z0, z1, z2, 0, row, i, out.depth, out.clipped_tri_id
                     )
                     continue
                 if early and nearest > out.farthest[row, i]:
@@ -277,10 +282,9 @@ def rasterize_band(band, tris, drawing, deltas, top_row, out):
                 for s in range(count):
                     s0, s1, s2 = w0 + deltas[s, 0], w1 + deltas[s, 1], w2 + deltas[s, 2]
                     if (s0 | s1 | s2) >= 0:
-                        w0s, w1s, w2s = s0 - bias0, s1 - bias1, s2 - bias2  # the edge values
+                        w1s, w2s = s1 - bias1, s2 - bias2  # the edge values (w0's is not needed)
                         kept |= depth_test(
                             t,
-                            w0s,
                             w1s,
                             w2s,
                             inverse_area2,

@@ -71,8 +71,8 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
         image_row = height - 1 - j
         for i in range(lo, hi + 1):
             # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
-            w0, w1, w2 = e0 + step0 * i, e1 + step1 * i, e2 + step2 * i
-            fragment_z = clamp((w0 * z[a] + w1 * z[b] + w2 * z[c]) * inverse_area2, 0.0, 1.0)
+            w1, w2 = e1 + step1 * i, e2 + step2 * i
+            fragment_z = clamp(z[a] + (w1 * (z[b] - z[a]) + w2 * (z[c] - z[a])) * inverse_area2, 0.0, 1.0)
             if (fragment_z < depth[image_row, i]) != z_fail:
                 out[image_row, i] += delta
 
