@@ -242,7 +242,7 @@ def spot_factor(light, l):
     return 1.0
 
 
-@helper
+@helper(inline=True)  # pasted in: as a call, it cost Phong shading ~5 % per light
 def light_sample(light, p, n, v, material, model):
     """One light's share at one point, with every intermediate value a lesson may show.
 
