@@ -317,7 +317,8 @@ def main(argv=None) -> int:
         f"raster_edu threads: {thread_count()}, OpenGL: {context.info['GL_RENDERER']}, "
         f"cores: {os.cpu_count()}"
     )
-    print(f"load average at start (other work on this machine slows both renderers): {load_average()}")
+    load_at_start = load_average()
+    print(f"load average at start (other work on this machine slows both renderers): {load_at_start}")
     raster_edu.render(raster_edu_scene("20k", "phong", 64))  # compile (or load) the kernels first
     cases = [(label, mode, "standard") for label in TRIANGLE_COUNTS for mode in MODES]
     cases += [("20k", mode, "fill-bound") for mode in MODES] + [
@@ -338,7 +339,7 @@ def main(argv=None) -> int:
     counts = ("20k", "320k") if args.quick else tuple(TRIANGLE_COUNTS)
     stages = breakdown(counts, ("phong",) if args.quick else MODES, 1024, repeats)
     print_breakdown(stages)
-    result = {"load_average_start": load_average(), "cases": rows, "stages": stages}
+    result = {"load_average_start": load_at_start, "cases": rows, "stages": stages}
     extra = overhead_ms(repeats)
     print(
         f"\nrender() at 16×16 on one thread: 20 triangles (render()'s Python work and kernel calls) "
