@@ -57,7 +57,7 @@ def test_boundscheck_is_in_force(tmp_path):
     probe = (
         "import numpy as np\nfrom raster_edu.raster.coverage import depth_test\n"
         "depth, tri = np.ones((1, 4, 4)), np.full((1, 4, 4), -1, dtype=np.int32)\n"
-        "try:\n    depth_test(0, 1, 1, 1, 3, 0.5, 0.5, 0.5, 0, 10, 2, depth, tri)\n"
+        "try:\n    depth_test(0, 1, 1, 1.0 / 3, 0.5, 0.5, 0.5, 0, 10, 2, depth, tri)\n"
         "except IndexError:\n    print('checked')\n"
     )
     result = subprocess.run(
