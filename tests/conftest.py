@@ -23,12 +23,23 @@ def gl():
 
 
 @pytest.fixture
-def output_with_threads():
-    """``run(code, threads)``: what ``python -c code`` writes to its standard output (bytes) with
-    ``NUMBA_NUM_THREADS = threads``, for the tests that compare frames across thread counts."""
+def frame_bytes_per_thread_count():
+    """``run(code)``: for ``NUMBA_NUM_THREADS`` 1 and 2, the bytes of the Frame ``f`` that
+    ``python -c code`` makes (colour, depth, face ids), for the tests that compare frames across
+    thread counts."""
+    write = (
+        "\nimport sys\nsys.stdout.buffer.write(f.color.tobytes() + f.depth.tobytes() + f.face_id.tobytes())\n"
+    )
 
-    def run(code: str, threads: str) -> bytes:
-        env = {**os.environ, "NUMBA_NUM_THREADS": threads}
-        return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, check=True).stdout
+    def run(code: str) -> list[bytes]:
+        return [
+            subprocess.run(
+                [sys.executable, "-c", code + write],
+                env={**os.environ, "NUMBA_NUM_THREADS": threads},
+                capture_output=True,
+                check=True,
+            ).stdout
+            for threads in ("1", "2")
+        ]
 
     return run

@@ -307,14 +307,13 @@ def test_supersampling_is_deterministic_and_smooths_the_outline():
     assert edge.sum() > 20
 
 
-def test_the_image_does_not_depend_on_the_thread_count(output_with_threads):
+def test_the_image_does_not_depend_on_the_thread_count(frame_bytes_per_thread_count):
     code = (
-        "import raster_edu, numpy, sys\n"
+        "import raster_edu\n"
         "f = raster_edu.render({'image': {'width': 48, 'height': 40}, 'material': {'reflectivity': 0.3},"
         " 'render': {'method': 'raytrace', 'shadows': True, 'samples': 4}})\n"
-        "sys.stdout.buffer.write(f.color.tobytes() + f.depth.tobytes() + f.face_id.tobytes())\n"
     )
-    outputs = [output_with_threads(code, n) for n in ("1", "2")]
+    outputs = frame_bytes_per_thread_count(code)
     assert outputs[0] == outputs[1] and len(outputs[0]) > 0
 
 

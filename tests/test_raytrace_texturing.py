@@ -111,15 +111,14 @@ def test_a_map_on_an_exact_shape_is_refused_by_the_ray_tracer():
 
 
 @pytest.mark.skipif(os.environ.get("NUMBA_DISABLE_JIT") == "1", reason="about the compiled kernels' threads")
-def test_a_textured_trace_does_not_depend_on_the_thread_count(output_with_threads):
+def test_a_textured_trace_does_not_depend_on_the_thread_count(frame_bytes_per_thread_count):
     code = (
         "import sys\n"
         f"sys.path.insert(0, {HERE!r})\n"
         "from test_raytrace_texturing import MAPS, render, slanted_square\n"
         "f = render(slanted_square(MAPS, samples=4), method='raytrace')\n"
-        "sys.stdout.buffer.write(f.color.tobytes() + f.depth.tobytes() + f.face_id.tobytes())\n"
     )
-    outputs = [output_with_threads(code, n) for n in ("1", "2")]
+    outputs = frame_bytes_per_thread_count(code)
     assert outputs[0] == outputs[1] and len(outputs[0]) > 0
 
 

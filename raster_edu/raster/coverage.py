@@ -124,21 +124,30 @@ class BandDrawing(NamedTuple):
 
 
 @helper(inline=True)
-def depth_test(t, w1, w2, inverse_area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
-    """Window depth is affine in screen space; keep the fragment at sample ``s`` of the pixel (in
-    the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the far plane; returns
-    whether it did.
+def sample_depth(w1, w2, inverse_area2, z0, z1, z2):
+    """Window depth at a sample with edge values ``w1``, ``w2`` (opposite corners 1 and 2):
+    ``z0 + (w1·(z1 − z0) + w2·(z2 − z0)) / area2``.
 
-    The depth is ``z0 + (w1·(z1 − z0) + w2·(z2 − z0)) / area2``: the weights' sum is ``area2``
-    exactly (integer edge values), so this is the barycentric blend, written from corner 0 so
-    that a triangle whose corners share one depth gives that depth to the last bit (a mesh whose
-    float32 depth rounds to the far plane draws nothing, as OpenGL's would not). ``inverse_area2``
-    is ``1 / area2``, worked out once per triangle: a multiplication per sample, not a division.
+    The three edge values sum to ``area2`` exactly (integers), so this is the barycentric blend
+    ``(w0·z0 + w1·z1 + w2·z2) / area2``, written from corner 0 so that a triangle whose corners
+    share one depth gives that depth to the last bit (a mesh whose float32 depth rounds to the
+    far plane draws nothing, as OpenGL's would not). ``inverse_area2`` is ``1 / area2``, worked
+    out once per triangle: a multiplication per sample, not a division. The z-buffer
+    (:func:`depth_test`) and the stencil pass (:mod:`raster_edu.raster.stencil`) both take their
+    depth from here, so they agree bit for bit on the same triangle."""
+    return z0 + (w1 * (z1 - z0) + w2 * (z2 - z0)) * inverse_area2
+
+
+@helper(inline=True)
+def depth_test(t, w1, w2, inverse_area2, z0, z1, z2, s, buffer_row, col, depth, clipped_tri_id):
+    """Window depth is affine in screen space (:func:`sample_depth`); keep the fragment at sample
+    ``s`` of the pixel (in the ``(rows, W, S)`` buffers) if it is nearer (LESS) and not beyond the
+    far plane; returns whether it did.
 
     Clipping at the near plane makes z ≥ 0 in exact arithmetic. In floating point a crossing
     computed between clip coordinates of very different size (w = 1e30 and w = 1) can land off
     the plane, so depth is clamped at 0, as a depth buffer clamps what it stores."""
-    z = larger(z0 + (w1 * (z1 - z0) + w2 * (z2 - z0)) * inverse_area2, 0.0)
+    z = larger(sample_depth(w1, w2, inverse_area2, z0, z1, z2), 0.0)
     if z < depth[buffer_row, col, s] and z <= 1.0:
         depth[buffer_row, col, s] = z
         clipped_tri_id[buffer_row, col, s] = t

@@ -33,7 +33,7 @@ from raster_edu.core.scalars import clamp, larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.binning import BAND, bin_triangles
 from raster_edu.raster.clipping import clip_mesh
-from raster_edu.raster.coverage import BAND_CHUNK, _span
+from raster_edu.raster.coverage import BAND_CHUNK, _span, sample_depth
 from raster_edu.raster.edges import HALF, SUBPIXEL, edge_bias, edge_value, window_coordinates
 from raster_edu.raster.setup import setup_triangles
 
@@ -51,7 +51,7 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
     walls are long, thin triangles whose boxes are mostly empty."""
     a, b, c = triangles.corners[t, 0], triangles.corners[t, 1], triangles.corners[t, 2]
     x, y, z = window.x_fixed, window.y_fixed, window.z_window
-    inverse_area2 = 1.0 / triangles.area2[t]  # as the z-buffer's depth_test takes it
+    inverse_area2 = 1.0 / triangles.area2[t]  # as the z-buffer takes it (sample_depth)
     height = depth.shape[0]
     # Edge k is opposite corner k; one pixel to the right adds step_k to its value.
     bias0, bias1, bias2 = (
@@ -70,9 +70,9 @@ def count_triangle(t, band_row_lo, band_row_hi, triangles, window, delta, z_fail
         lo, hi = _span(e2 + bias2, step2, lo, hi)
         image_row = height - 1 - j
         for i in range(lo, hi + 1):
-            # The z-buffer's own depth (raster_edu.raster.coverage.depth_test), then clamped.
+            # The z-buffer's own depth, then clamped.
             w1, w2 = e1 + step1 * i, e2 + step2 * i
-            fragment_z = clamp(z[a] + (w1 * (z[b] - z[a]) + w2 * (z[c] - z[a])) * inverse_area2, 0.0, 1.0)
+            fragment_z = clamp(sample_depth(w1, w2, inverse_area2, z[a], z[b], z[c]), 0.0, 1.0)
             if (fragment_z < depth[image_row, i]) != z_fail:
                 out[image_row, i] += delta
 
