@@ -12,6 +12,7 @@ import numpy as np
 
 from raster_edu.core.errors import SceneError
 from raster_edu.core.images import png_bytes
+from raster_edu.core.memory import keep_freed_memory
 from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import kernel, run_chunks
@@ -131,6 +132,7 @@ def render(scene, mistakes=(), **overrides) -> Frame:
         ``color`` (H, W, 3) float32 in [0, 1], ``depth`` (H, W) float32, ``face_id`` (H, W)
         int32, row 0 at the top.
     """
+    keep_freed_memory()  # a dropped frame's pages stay for the next one (raster_edu.core.memory)
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
     budget.check_render(scene)
