@@ -34,7 +34,7 @@ from raster_edu.raster.rasterize import ROW_CHUNK, Visibility
 from raster_edu.raster.samples import FragmentList, PixelFragments
 from raster_edu.raster.setup import Triangles
 from raster_edu.shade import views
-from raster_edu.shade.shading import Lighting, shade_fragments
+from raster_edu.shade.shading import Lighting, shade_fragment_sets, shade_fragments
 
 METHODS = ("ssaa", "msaa")
 # Entries per row of the fragment list as the shading stage sees it: short rows make many chunks
@@ -178,13 +178,14 @@ def antialiased_color(
     out = np.empty((height, width, 3), dtype=np.float32)
     background = np.asarray(background, dtype=np.float64)
     if method == "msaa":  # one shading per fragment, at the pixel centre
-        main = Visibility(fragments.pixel, triangles, window, perspective)
-        color = views.tone_map(shade_fragments(mode, main, *arrays, lighting), tone_mapping)
-        extra_color = np.zeros((0, 3))
+        sets = [Visibility(fragments.pixel, triangles, window, perspective)]
         if len(fragments.extra.count):  # the edge pixels' other triangles, shaded as a list
-            listed = fragment_list_visibility(fragments.extra, triangles, window, perspective)
-            extra_color = shade_fragments(mode, listed, *arrays, lighting).reshape(-1, 3)
-            extra_color = views.tone_map(extra_color, tone_mapping)
+            sets.append(fragment_list_visibility(fragments.extra, triangles, window, perspective))
+        # Both at once: flat and Gouraud light each face or vertex the two show only once.
+        color, *listed = (
+            views.tone_map(c, tone_mapping) for c in shade_fragment_sets(mode, sets, *arrays, lighting)
+        )
+        extra_color = listed[0].reshape(-1, 3) if listed else np.zeros((0, 3))
         args = (color, fragments, extra_color, float(count), background, clamp, out)
         run_chunks(resolve_fragment_bands, -(-height // BAND), BAND_CHUNK, *args)
         return out

@@ -330,11 +330,13 @@ def _shade_points(
     return colors
 
 
-def visible_faces(visibility: Visibility, face_count: int) -> np.ndarray:
-    """``(face_count,) bool``: which source faces some pixel shows."""
+def visible_faces(visibilities, face_count: int) -> np.ndarray:
+    """``(face_count,) bool``: which source faces some pixel of any of ``visibilities`` (a
+    sequence of :class:`Visibility` of one mesh) shows."""
     out = np.zeros(face_count, dtype=np.bool_)
-    height = len(visibility.buffer.clipped_tri_id)
-    run_chunks(mark_visible_faces, height, ROW_CHUNK, visibility, out)
+    for visibility in visibilities:
+        height = len(visibility.buffer.clipped_tri_id)
+        run_chunks(mark_visible_faces, height, ROW_CHUNK, visibility, out)
     return out
 
 
@@ -357,38 +359,55 @@ def shade_fragments(
     float32 image would compile the lighting kernel a second time (1.6 s of the first compile)
     to save ~2 ms a frame.
     """
-    height, width = visibility.buffer.clipped_tri_id.shape
-    color = np.empty((height, width, 3))  # every kernel below writes every pixel
-    if mode in ("flat", "gouraud"):
-        shown = visible_faces(visibility, len(faces))
-        # The colour map multiplies the lit colour; a view of the normals shows them as they are.
-        textures = lighting.textures
-        if lighting.output == OUT_NORMALS:
-            textures = untextured(len(lighting.materials.model))
+    arrays = (vertices_world, normals_world, faces, face_material)
+    return shade_fragment_sets(mode, (visibility,), *arrays, lighting)[0]
+
+
+def shade_fragment_sets(
+    mode: str,
+    visibilities,
+    vertices_world: np.ndarray,
+    normals_world: np.ndarray,
+    faces: np.ndarray,
+    face_material: np.ndarray,
+    lighting: Lighting,
+) -> list[np.ndarray]:
+    """:func:`shade_fragments` of each of ``visibilities`` (a sequence of :class:`Visibility` of one
+    mesh), with each face (flat) or vertex (Gouraud) that any of them shows lit once: MSAA's
+    main fragments and its list of edge fragments show mostly the same faces."""
+    if mode not in ("flat", "gouraud", "phong"):  # the scene's names, resolved (lambert is flat)
+        raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
+    images = [np.empty((*visibility.buffer.clipped_tri_id.shape, 3)) for visibility in visibilities]
+    if mode == "phong":
+        args = (vertices_world, normals_world, faces, face_material, lighting)
+        for visibility, color in zip(visibilities, images):
+            _shade_rows(True, visibility, *args, color, ROW_CHUNK)
+        return images
+    shown = visible_faces(visibilities, len(faces))
+    # The colour map multiplies the lit colour; a view of the normals shows them as they are.
+    textures = lighting.textures
+    if lighting.output == OUT_NORMALS:
+        textures = untextured(len(lighting.materials.model))
     if mode == "flat":
         ids = np.flatnonzero(shown).astype(np.int32)
         points, normals = np.empty((len(ids), 3)), np.empty((len(ids), 3))
         run_chunks(face_frames, len(ids), ITEM_CHUNK, ids, vertices_world, faces, points, normals)
         face_color = np.zeros((len(faces), 3))
-        face_color[ids] = _shade_points(points, normals, face_material[ids], visibility, faces, lighting)
-        run_chunks(
-            fill_face_colors, height, ROW_CHUNK, visibility, face_color, face_material, textures, color
-        )
-    elif mode == "gouraud":
-        visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
-        visible_vertices[faces[shown].ravel()] = True
-        ids = np.flatnonzero(visible_vertices)
-        vertex_material = np.zeros(len(vertices_world), dtype=np.int32)
-        vertex_material[faces[shown]] = face_material[shown, None]
-        vertex_color = np.zeros((len(vertices_world), 3))
-        vertex_color[ids] = _shade_points(
-            vertices_world[ids], normals_world[ids], vertex_material[ids], visibility, faces, lighting
-        )
+        face_color[ids] = _shade_points(points, normals, face_material[ids], visibilities[0], faces, lighting)
+        for visibility, color in zip(visibilities, images):
+            args = (visibility, face_color, face_material, textures, color)
+            run_chunks(fill_face_colors, len(color), ROW_CHUNK, *args)
+        return images
+    visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
+    visible_vertices[faces[shown].ravel()] = True
+    ids = np.flatnonzero(visible_vertices)
+    vertex_material = np.zeros(len(vertices_world), dtype=np.int32)
+    vertex_material[faces[shown]] = face_material[shown, None]
+    vertex_color = np.zeros((len(vertices_world), 3))
+    vertex_color[ids] = _shade_points(
+        vertices_world[ids], normals_world[ids], vertex_material[ids], visibilities[0], faces, lighting
+    )
+    for visibility, color in zip(visibilities, images):
         args = (visibility, faces, vertex_color, face_material, textures, color)
-        run_chunks(interpolate_vertex_colors, height, ROW_CHUNK, *args)
-    elif mode == "phong":
-        args = (vertices_world, normals_world, faces, face_material, lighting, color)
-        _shade_rows(True, visibility, *args, ROW_CHUNK)
-    else:
-        raise ValueError(f"render.shading: {mode!r} is not one of {', '.join(SHADING_MODES)}")
-    return color
+        run_chunks(interpolate_vertex_colors, len(color), ROW_CHUNK, *args)
+    return images
