@@ -279,6 +279,19 @@ def mark_visible_faces(start, stop, visibility, out_visible):
                 out_visible[visibility.triangles.source[t]] = True
 
 
+@kernel
+def mark_face_vertices(start, stop, shown, faces, face_material, out_visible, out_material):
+    """For faces ``[start, stop)`` that ``shown`` marks: their vertices are visible
+    (``out_visible``) and take their material row (``out_material``; the objects of a scene share
+    no vertex, so every face of a vertex names the same row, whichever chunk writes it)."""
+    for f in range(start, stop):
+        if shown[f]:
+            for corner in range(3):
+                v = faces[f, corner]
+                out_visible[v] = True
+                out_material[v] = face_material[f]
+
+
 def _scratch(count: int, chunk: int) -> np.ndarray:
     """One light_terms scratch per chunk of ``count`` items (chunks never share one).
 
@@ -399,13 +412,15 @@ def shade_fragment_sets(
             run_chunks(fill_face_colors, len(color), ROW_CHUNK, *args)
         return images
     visible_vertices = np.zeros(len(vertices_world), dtype=np.bool_)
-    visible_vertices[faces[shown].ravel()] = True
-    ids = np.flatnonzero(visible_vertices)
     vertex_material = np.zeros(len(vertices_world), dtype=np.int32)
-    vertex_material[faces[shown]] = face_material[shown, None]
+    args = (shown, faces, face_material, visible_vertices, vertex_material)
+    run_chunks(mark_face_vertices, len(faces), ITEM_CHUNK * 8, *args)
+    ids = np.flatnonzero(visible_vertices)
+    # np.take, not fancy indexing: a third of the time on rows of a (n, 3) array.
+    points, normals = np.take(vertices_world, ids, axis=0), np.take(normals_world, ids, axis=0)
     vertex_color = np.zeros((len(vertices_world), 3))
     vertex_color[ids] = _shade_points(
-        vertices_world[ids], normals_world[ids], vertex_material[ids], visibilities[0], faces, lighting
+        points, normals, np.take(vertex_material, ids), visibilities[0], faces, lighting
     )
     for visibility, color in zip(visibilities, images):
         args = (visibility, faces, vertex_color, face_material, textures, color)
