@@ -240,6 +240,8 @@ def face_tables(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
 def split_objects(frame: Frame, object_of_face: np.ndarray, local_face: np.ndarray) -> Frame:
     """The frame with ``face_id`` counted within each object and ``object_id`` filled in."""
     if object_of_face is None:  # one object: its face ids are the frame's, its id is 0
+        if frame.object_id is not None:  # the framebuffer's pass wrote it
+            return frame
         return Frame(frame.color, frame.depth, frame.face_id, np.minimum(frame.face_id, 0))
     drawn = frame.face_id >= 0
     ids = frame.face_id[drawn]
@@ -413,6 +415,7 @@ def framebuffer(color: np.ndarray, fragments, scene: Scene, clamp: bool = True) 
         color = views.tone_map(color, scene.render["tone_mapping"])
     linear = np.empty(color.shape, dtype=np.float32)
     depth_frame = np.empty(depth.shape, dtype=np.float32)
+    object_id = np.empty(face_id.shape, dtype=np.int32)
     background = np.asarray(scene.image["background"], dtype=np.float64)
     with_background = output != "depth"
     run_chunks(
@@ -427,19 +430,25 @@ def framebuffer(color: np.ndarray, fragments, scene: Scene, clamp: bool = True) 
         clamp,
         linear,
         depth_frame,
+        object_id,
     )
     color = encode_gamma(linear, scene.render["gamma"]) if is_light else linear
-    return Frame(color.astype(np.float32, copy=False), depth_frame, face_id)
+    # object_id as one object sees it; split_objects gives a scene of several their own ids.
+    return Frame(color.astype(np.float32, copy=False), depth_frame, face_id, object_id)
 
 
 @kernel
-def _frame_rows(start, stop, color, face_id, depth, background, with_background, clamp, out_color, out_depth):
+def _frame_rows(
+    start, stop, color, face_id, depth, background, with_background, clamp, out_color, out_depth, out_object
+):
     """Image rows ``[start, stop)`` of the frame: the background where ``face_id`` is −1 (if
     ``with_background``), else the colour clamped to [0, 1] (unless ``clamp`` is off), as
-    float32, and the depth as float32 — one pass instead of numpy's where, clip and astype."""
+    float32, the depth as float32, and the object id of a one-object scene (0 where a face
+    shows, −1 elsewhere) — one pass instead of numpy's where, clip, astype and minimum."""
     for row in range(start, stop):
         for col in range(color.shape[1]):
             out_depth[row, col] = depth[row, col]
+            out_object[row, col] = 0 if face_id[row, col] >= 0 else -1
             drawn = face_id[row, col] >= 0 or not with_background
             for c in range(3):
                 value = color[row, col, c] if drawn else background[c]

@@ -45,7 +45,7 @@ MAX_PIXEL_TESTS = 1e10
 # Shadow volumes hold, besides one byte per pixel per light, a stencil (4 bytes a pixel) and one
 # light pass's colour (24) at a time.
 BYTES_PER_VOLUME_PASS = 28
-WORK_SAMPLE = 4096  # faces measured to estimate the work (a few milliseconds)
+WORK_SAMPLE = 1024  # faces measured to estimate the work (a third of a millisecond)
 GIB = 2**30
 
 
