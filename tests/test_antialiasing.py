@@ -234,24 +234,16 @@ def test_command_line_flags(tmp_path, capsys):
     assert len(error) == 1 and "render.samples: 3 is not a sample count" in error[0]
 
 
-@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
-def test_listed_fragments_shade_as_they_would_in_an_image(shading):
-    # MSAA shades the edge pixels' other fragments as a compact list, each entry at the pixel it
-    # names; put each of them in an image-sized layer at its own pixel instead, and the shading
-    # stage must give it the same colour, bit for bit (textured, so the quad derivatives of the
-    # texture lookup are taken at the named pixel too).
+def msaa_fragments_of_textured_teapot(width=48, height=40):
+    """The pieces MSAA hands the shading stage for an 8x textured teapot: ``(geometry, lighting,
+    triangles, window, fragments)``."""
     from raster_edu.raster.binning import bin_triangles
     from raster_edu.raster.clipping import clip_mesh
-    from raster_edu.raster.coverage import VisibilityBuffer
     from raster_edu.raster.edges import window_coordinates
-    from raster_edu.raster.rasterize import Visibility
     from raster_edu.raster.samples import sample_fragments, sample_reach
     from raster_edu.raster.setup import setup_triangles
     from raster_edu.render import scene_lighting, transform_mesh
-    from raster_edu.shade.antialiasing import fragment_list_visibility
-    from raster_edu.shade.shading import shade_fragments
 
-    width, height = 48, 40
     scene = load_scene(
         {
             "image": {"width": width, "height": height},
@@ -268,6 +260,22 @@ def test_listed_fragments_shade_as_they_would_in_an_image(shading):
     triangles = setup_triangles(clipped, window, width, height, False, sample_reach(offsets))
     bins = bin_triangles(triangles, height)
     _, fragments = sample_fragments(triangles, bins, window, width, height, offsets, keep_samples=False)
+    return geometry, lighting, triangles, window, fragments
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_listed_fragments_shade_as_they_would_in_an_image(shading):
+    # MSAA shades the edge pixels' other fragments as a compact list, each entry at the pixel it
+    # names; put each of them in an image-sized layer at its own pixel instead, and the shading
+    # stage must give it the same colour, bit for bit (textured, so the quad derivatives of the
+    # texture lookup are taken at the named pixel too).
+    from raster_edu.raster.coverage import VisibilityBuffer
+    from raster_edu.raster.rasterize import Visibility
+    from raster_edu.shade.antialiasing import fragment_list_visibility
+    from raster_edu.shade.shading import shade_fragments
+
+    width, height = 48, 40
+    geometry, lighting, triangles, window, fragments = msaa_fragments_of_textured_teapot(width, height)
     extra = fragments.extra
     assert len(extra.count) > 100
     listed = fragment_list_visibility(extra, triangles, window, True, width)
@@ -291,3 +299,23 @@ def test_listed_fragments_shade_as_they_would_in_an_image(shading):
         np.testing.assert_array_equal(ours[: len(cols)][mine], theirs[image_rows[mine], cols[mine]])
     # The padding after the last entry shows nothing.
     assert np.all(ours[len(cols) :] == 0)
+
+
+@pytest.mark.parametrize("shading", ["flat", "gouraud", "phong"])
+def test_main_and_listed_fragments_shaded_together_as_apart(shading):
+    # MSAA shades its two sets of fragments in one call, so that flat and Gouraud light each
+    # face or vertex once: the colours must be those of shading each set on its own, bit for bit.
+    from raster_edu.raster.rasterize import Visibility
+    from raster_edu.shade.antialiasing import fragment_list_visibility
+    from raster_edu.shade.shading import shade_fragment_sets, shade_fragments
+
+    geometry, lighting, triangles, window, fragments = msaa_fragments_of_textured_teapot()
+    main = Visibility(fragments.pixel, triangles, window, True)
+    listed = fragment_list_visibility(fragments.extra, triangles, window, True)
+    together = shade_fragment_sets(shading, (main, listed), *geometry.shading_args(), lighting)
+    for visibility, color in zip((main, listed), together):
+        alone = shade_fragments(shading, visibility, *geometry.shading_args(), lighting)
+        np.testing.assert_array_equal(color, alone)
+    assert np.count_nonzero(together[1]) > 100  # the list was shaded, not left black
+    with pytest.raises(ValueError, match="^render.shading: 'toon' is not one of"):
+        shade_fragment_sets("toon", (main,), *geometry.shading_args(), lighting)
