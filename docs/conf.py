@@ -69,7 +69,16 @@ html_favicon = "_static/favicon.svg"
 html_context = {"default_mode": "light"}
 # Pages outside a section have no section list to show; the gallery's grid needs the width.
 html_sidebars = {
-    page: [] for page in ("index", "getting_started", "viewer", "conventions", "architecture", "reference/*")
+    page: []
+    for page in (
+        "index",
+        "getting_started",
+        "viewer",
+        "conventions",
+        "architecture",
+        "performance",
+        "reference/*",
+    )
 } | {"gallery/index": []}
 html_theme_options = {
     "navigation_with_keys": False,
