@@ -38,6 +38,11 @@ import time
 
 import numpy as np
 
+try:
+    import resource  # page-fault counts (Linux and macOS; not on Windows)
+except ImportError:
+    resource = None
+
 from raster_edu import render
 from raster_edu.core import workers
 from raster_edu.raster.binning import BAND, bin_triangles
@@ -203,3 +208,46 @@ stages = {
 }
 for name, call in stages.items():
     print(f"{name:>60}: {milliseconds(call):7.2f} ms")
+
+
+# %% [markdown]
+# ## Exercise 6: memory that comes back
+# Memory a process has just been given is not there yet: the first write to each of its pages
+# is a *page fault*, in which the kernel stops the program, finds a page and fills it with
+# zeros. Writing the same buffer a second time costs only the writing. A 1024² frame makes
+# about 50 MB of buffers and frees most of them as `render` returns; if every frame's buffers
+# were new memory, a caller who drops each frame (`render(scene).save(...)` in a loop) would pay
+# the first-write price every frame. So `render` asks the C library's allocator to keep freed
+# frame memory for the next frame (`raster_edu/core/memory.py`): on the machines these lessons
+# were written on, that was 3 000 page faults and 15 ms of a 50 ms frame. Predict first: of two
+# writes over the same new 100 MB buffer, which is slower, the first or the second?
+
+# %%
+my_slower_write = None  # "first" or "second"
+
+
+# %%
+def page_faults() -> int:
+    """Page faults of this process so far that needed no disk (0 where ``resource`` is missing)."""
+    return resource.getrusage(resource.RUSAGE_SELF).ru_minflt if resource else 0
+
+
+buffer_100mb = np.empty(100 * 2**20 // 8)  # given, not yet touched
+write_ms, write_faults = [], []
+for value in (1.0, 2.0):
+    faults, start = page_faults(), time.perf_counter()
+    buffer_100mb.fill(value)
+    write_ms.append(1000 * (time.perf_counter() - start))
+    write_faults.append(page_faults() - faults)
+for name, ms, faults in zip(("first", "second"), write_ms, write_faults):
+    print(f"{name} write over 100 MB: {ms:6.1f} ms, {faults:5d} page faults")
+predict("the slower write", my_slower_write, "first" if write_ms[0] > write_ms[1] else "second")
+del buffer_100mb
+large = {**sphere, "image": {"width": 1024, "height": 1024}}
+render(large)  # a first frame, dropped at once
+faults = page_faults()
+render(large)
+print(f"a 1024² render after a dropped frame: {page_faults() - faults} page faults")
+# The kernel may hand out 2 MB pages (transparent huge pages) for a large buffer, so the first
+# write can fault far fewer times than 100 MB / 4 KB = 25 600, and still cost more than the
+# second: each fault zeroes its whole page. The render reuses the pages its predecessor freed.
