@@ -17,8 +17,6 @@ from raster_edu.core.mistakes import check_mistakes
 from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import kernel, run_chunks
 from raster_edu.gi import ambient as ao_term
-from raster_edu.gi.pathtrace import path_trace
-from raster_edu.gi.radiosity import radiosity_image
 from raster_edu.raster.binning import bin_triangles
 from raster_edu.raster.clipping import clip_mesh
 from raster_edu.raster.coverage import PIXEL_CENTRE, sample_coverage
@@ -26,8 +24,6 @@ from raster_edu.raster.edges import window_coordinates
 from raster_edu.raster.rasterize import ROW_CHUNK, Visibility, resolve
 from raster_edu.raster.samples import sample_fragments, sample_offsets, sample_reach
 from raster_edu.raster.setup import setup_triangles
-from raster_edu.raytrace.trace import trace_scene
-from raster_edu.raytrace.world import face_tables as traced_face_tables
 from raster_edu.scene import budget
 from raster_edu.scene.meshes import UVSource, uvs_of
 from raster_edu.scene.schema import Scene, light_output_index, load_scene
@@ -136,6 +132,21 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     mistakes = check_mistakes(mistakes)
     scene = apply_overrides(load_scene(scene), overrides)
     budget.check_render(scene)
+    if scene.render["method"] != "raster" or scene.render["output"] == "ambient_occlusion":
+        return render_by_rays(scene, mistakes)
+    return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
+
+
+def render_by_rays(scene: Scene, mistakes: frozenset) -> Frame:
+    """The frame of a ray-traced method (``raytrace``, ``pathtrace``), of radiosity, or of the
+    ambient-occlusion view (the same for every method: geometry only)."""
+    # Imported on first use: the tracers' modules are a fifth of ``import raster_edu``, which a
+    # rasterizer-only session need not pay.
+    from raster_edu.gi.pathtrace import path_trace
+    from raster_edu.gi.radiosity import radiosity_image
+    from raster_edu.raytrace.trace import trace_scene
+    from raster_edu.raytrace.world import face_tables as traced_face_tables
+
     if scene.render["output"] == "ambient_occlusion":  # geometry only: the same for every method
         ao, fragments = ao_term.measure(scene)
         frame = framebuffer(np.repeat(ao[..., None], 3, axis=2), fragments, scene)
@@ -152,10 +163,8 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     if scene.render["method"] == "pathtrace":  # the reference: Monte Carlo paths (raster_edu.gi)
         color, _, fragments = path_trace(scene)
         return split_objects(framebuffer(color, fragments, scene), *traced_face_tables(scene))
-    if scene.render["method"] == "radiosity":
-        color, fragments = radiosity_image(scene)
-        return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
-    return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
+    color, fragments = radiosity_image(scene)  # method = "radiosity"
+    return split_objects(framebuffer(color, fragments, scene), *face_tables(scene))
 
 
 def rasterize_and_shade(scene: Scene, mistakes: frozenset) -> Frame:

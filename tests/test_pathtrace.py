@@ -9,7 +9,8 @@ import pytest
 from raster_edu import load_scene, render
 from raster_edu.gi import radiosity as rad
 from raster_edu.gi.pathtrace import cosine_direction, path_trace, random_unit
-from raster_edu.render import Frame, face_tables, split_objects, traced_face_tables
+from raster_edu.raytrace.world import face_tables as traced_face_tables
+from raster_edu.render import Frame, face_tables, split_objects
 
 SCENES = Path(__file__).resolve().parent.parent / "scenes"
 PATCHES = 2000  # the radiosity patches of the Cornell box check (the performance scale)

@@ -19,7 +19,6 @@ from collections.abc import Callable, Iterator, Mapping, Sequence
 from functools import lru_cache
 
 import numpy as np
-from PIL import Image
 
 from raster_edu.core.errors import SceneError
 
@@ -63,15 +62,24 @@ def _identity(path: str | os.PathLike) -> str:
     return os.path.normcase(os.path.realpath(os.fspath(path)))
 
 
+def _pillow():
+    """Pillow's ``Image`` module, imported on first use: it costs ~35 ms, a tenth of
+    ``import raster_edu``, which most renders never need."""
+    from PIL import Image
+
+    return Image
+
+
 @lru_cache(maxsize=64)
 def image_format(extension: str) -> str | None:
     """The Pillow format that writes an RGB image to files ending in ``extension``, or None."""
-    Image.init()
-    name = Image.registered_extensions().get(extension.lower())
-    if name is None or name not in Image.SAVE:
+    pillow = _pillow()
+    pillow.init()
+    name = pillow.registered_extensions().get(extension.lower())
+    if name is None or name not in pillow.SAVE:
         return None
     try:  # some formats Pillow knows take only other modes (XBM: 1-bit) or need a library
-        Image.new("RGB", (1, 1)).save(io.BytesIO(), format=name)
+        pillow.new("RGB", (1, 1)).save(io.BytesIO(), format=name)
     except (OSError, ValueError, KeyError):
         return None
     return name
@@ -97,7 +105,7 @@ def to_uint8(image: np.ndarray) -> np.ndarray:
 def png_bytes(image: np.ndarray) -> bytes:
     """An ``(H, W, 3)`` float image (row 0 = top) encoded as 8-bit PNG, in memory."""
     buffer = io.BytesIO()
-    Image.fromarray(to_uint8(image)).save(buffer, format="PNG")
+    _pillow().fromarray(to_uint8(image)).save(buffer, format="PNG")
     return buffer.getvalue()
 
 
@@ -112,7 +120,7 @@ def image_writer(path: str | os.PathLike, image: np.ndarray) -> Writer:
     name = image_format(os.path.splitext(os.fspath(path))[1])
     if name is None:
         check_image_path(path, "output")  # raises, naming the extension
-    pixels = Image.fromarray(to_uint8(image))
+    pixels = _pillow().fromarray(to_uint8(image))
     return lambda temporary: pixels.save(temporary, format=name)
 
 

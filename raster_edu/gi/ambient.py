@@ -36,8 +36,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from raster_edu.gi.occlusion import occlusion_view, screen_space_view
-from raster_edu.raytrace.world import face_tables as traced_face_tables
 from raster_edu.scene.schema import Scene, light_output_index
 from raster_edu.shade import views
 from raster_edu.shade.lighting import (
@@ -73,6 +71,10 @@ def kernel_output(render: dict, clamp: bool = True) -> int:
 def measure(scene: Scene) -> tuple[np.ndarray, object]:
     """``(ao (H, W), fragments)`` by ``render.ambient_occlusion`` (ray-traced when it is
     ``"none"``: what the ``ambient_occlusion`` view shows then)."""
+    # Imported here: the tracer's modules are a fifth of ``import raster_edu``, and a render
+    # without AO only asks this module whether to weigh its ambient term.
+    from raster_edu.gi.occlusion import occlusion_view, screen_space_view
+
     if scene.render["ambient_occlusion"] == "screen-space":
         return screen_space_view(scene)
     return occlusion_view(scene)
@@ -97,6 +99,8 @@ def traced_ambient(scene: Scene, face_id: np.ndarray) -> np.ndarray:
     colour: ``(1 − kr − kt) · ka·I_a·C`` of the hit object's material (``kr = kt = 0`` for a
     term view, which shows the first hit alone); 0 where the ray met nothing. ``face_id`` holds
     the tracer's face ids (:func:`raster_edu.raytrace.trace.trace_scene`)."""
+    from raster_edu.raytrace.world import face_tables as traced_face_tables  # see measure()
+
     ambient, _ = pack_lights(scene.lights, only=light_output_index(scene.render["output"]))
     whitted = views.kernel_output(scene.render) in (OUT_COLOR, OUT_RADIANCE)
     materials = scene.object_materials()

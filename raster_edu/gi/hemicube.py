@@ -20,8 +20,8 @@ hemicube``) trades time for accuracy; reciprocity ``A_i F_ij = A_j F_ji`` holds 
 from __future__ import annotations
 
 import numpy as np
-from tqdm.auto import tqdm
 
+from raster_edu.core.progress import progress_bar
 from raster_edu.gi.patches import Patches
 from raster_edu.raster.rasterize import visible_surfaces
 from raster_edu.scene.transforms import perspective, view_from_axes
@@ -96,6 +96,8 @@ def form_factors(patches: Patches, resolution: int = 64, progress: bool = True) 
     near, far = view_range(patches)
     dff = delta_form_factors(resolution)
     matrix = np.zeros((len(patches), len(patches)))
-    for i in tqdm(range(len(patches)), desc="hemicubes", unit="patch", disable=not progress, leave=False):
+    for i in progress_bar(
+        range(len(patches)), desc="hemicubes", unit="patch", disable=not progress, leave=False
+    ):
         matrix[i] = hemicube_row(patches, i, resolution, near, far, dff)
     return matrix

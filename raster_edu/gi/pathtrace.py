@@ -36,8 +36,8 @@ Texture maps are looked up at every hit as the Whitted tracer looks them up (the
 from __future__ import annotations
 
 import numpy as np
-from tqdm.auto import tqdm
 
+from raster_edu.core.progress import progress_bar
 from raster_edu.core.scalars import larger, smaller
 from raster_edu.core.workers import helper, kernel, run_chunks
 from raster_edu.raster.rasterize import Fragments
@@ -309,7 +309,7 @@ def path_trace(scene: Scene, progress: bool = True) -> tuple[np.ndarray, np.ndar
     )
     flat = scene.render["shading"] == "flat"  # flat: the face normal; else the interpolated one
     args = (camera, world.kernel_args(), lighting, emitters, textures, k, flat, out, scratch)
-    for row0 in tqdm(
+    for row0 in progress_bar(
         range(0, height, band), desc="path tracing", unit="band", disable=not progress, leave=False
     ):
         run_chunks(path_rows, min(band, height - row0), ROW_CHUNK, row0, *args)

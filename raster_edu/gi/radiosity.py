@@ -29,9 +29,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from tqdm.auto import tqdm
 
 from raster_edu.core.errors import SceneError
+from raster_edu.core.progress import progress_bar
 from raster_edu.core.scalars import larger
 from raster_edu.core.workers import helper
 from raster_edu.gi.emitters import with_emitter_form_factors
@@ -136,7 +136,9 @@ def gauss_seidel(form, patches: Patches, tolerance: float, max_iterations: int, 
     radiance = patches.emission.copy()
     scale = max(float(radiance.max()), 1e-300)
     residuals = []
-    bar = tqdm(total=max_iterations, desc="gauss-seidel", unit="sweep", disable=not progress, leave=False)
+    bar = progress_bar(
+        total=max_iterations, desc="gauss-seidel", unit="sweep", disable=not progress, leave=False
+    )
     for _ in range(max_iterations):
         change = _gauss_seidel_sweep(form, patches.emission, patches.reflectance, radiance)
         residuals.append(residual(form, patches, radiance))
@@ -179,7 +181,9 @@ def progressive(form, patches: Patches, tolerance: float, max_iterations: int, p
     unshot = patches.emission.copy()
     scale = max(float(radiance.max()), 1e-300)
     residuals = []
-    bar = tqdm(total=max_iterations, desc="progressive", unit="n shots", disable=not progress, leave=False)
+    bar = progress_bar(
+        total=max_iterations, desc="progressive", unit="n shots", disable=not progress, leave=False
+    )
     for _ in range(max_iterations):
         steps = shots or len(patches)
         taken = _shoot(form, patches.areas, patches.reflectance, radiance, unshot, steps, tolerance * scale)
