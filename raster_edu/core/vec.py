@@ -22,13 +22,15 @@ def dot(a, b):
 @helper
 def normalize(a):
     """``a / |a|`` as a 3-tuple; the zero vector stays zero (a degenerate input has no direction)."""
-    length = np.sqrt(dot(a, a))
-    if length == 0.0:
+    squared = dot(a, a)
+    if squared == 0.0:
         return (0.0, 0.0, 0.0)
-    # One division and three products: a division takes several times as long as a product,
-    # and a Phong pixel normalises four vectors. (The result can differ from a / |a| in the
-    # last bit.)
-    inverse = 1.0 / length
+    if squared > 1e-300:
+        # 1/|a| as |a| · (1/|a|²): the square root and the division depend only on |a|², so the
+        # processor works on both at once, instead of waiting for the root before it divides.
+        inverse = np.sqrt(squared) * (1.0 / squared)
+    else:  # |a|² near the smallest doubles: 1/|a|² would overflow
+        inverse = 1.0 / np.sqrt(squared)
     return (a[0] * inverse, a[1] * inverse, a[2] * inverse)
 
 

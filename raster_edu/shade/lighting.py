@@ -188,10 +188,12 @@ def light_direction(light, p):
     if light[L_TYPE] == DIRECTIONAL:
         return (-light[L_DIRECTION], -light[L_DIRECTION + 1], -light[L_DIRECTION + 2]), np.inf
     to_light = (light[L_POSITION] - p[0], light[L_POSITION + 1] - p[1], light[L_POSITION + 2] - p[2])
-    distance = np.sqrt(dot(to_light, to_light))
+    squared = dot(to_light, to_light)
+    distance = np.sqrt(squared)
     if distance == 0.0:  # p is on the light: no direction (as normalize answers)
         return (0.0, 0.0, 0.0), distance
-    inverse = 1.0 / distance  # normalize(to_light) without taking the square root again
+    # normalize(to_light) without taking the square root again, and as it divides: 1/d = d/d²
+    inverse = distance * (1.0 / squared) if squared > 1e-300 else 1.0 / distance
     return (to_light[0] * inverse, to_light[1] * inverse, to_light[2] * inverse), distance
 
 
