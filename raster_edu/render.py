@@ -133,12 +133,13 @@ def render(scene, mistakes=(), **overrides) -> Frame:
     scene = apply_overrides(load_scene(scene), overrides)
     budget.check_render(scene)
     if scene.render["method"] != "raster" or scene.render["output"] == "ambient_occlusion":
-        return render_by_rays(scene, mistakes)
+        return render_by_other_methods(scene, mistakes)
     return split_objects(rasterize_and_shade(scene, mistakes), *face_tables(scene))
 
 
-def render_by_rays(scene: Scene, mistakes: frozenset) -> Frame:
-    """The frame of a ray-traced method (``raytrace``, ``pathtrace``), of radiosity, or of the
+def render_by_other_methods(scene: Scene, mistakes: frozenset) -> Frame:
+    """The frame of every method but the rasterizer's local lighting: ray tracing
+    (``raytrace``), the path-traced reference (``pathtrace``), ``radiosity``, and the
     ambient-occlusion view (the same for every method: geometry only)."""
     # Imported on first use: the tracers' modules are a fifth of ``import raster_edu``, which a
     # rasterizer-only session need not pay.

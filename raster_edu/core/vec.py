@@ -19,18 +19,24 @@ def dot(a, b):
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 
 
+@helper(inline=True)
+def inverse_length(squared):
+    """``1 / |a|`` from ``|a|² > 0``, as ``|a| · (1/|a|²)``: the square root and the division
+    depend only on ``|a|²``, so the processor works on both at once instead of waiting for the
+    root before it divides (a Phong pixel normalises four vectors in one chain). Near the
+    smallest doubles, where ``1/|a|²`` would overflow, ``1 / |a|`` itself."""
+    if squared > 1e-300:
+        return np.sqrt(squared) * (1.0 / squared)
+    return 1.0 / np.sqrt(squared)
+
+
 @helper
 def normalize(a):
     """``a / |a|`` as a 3-tuple; the zero vector stays zero (a degenerate input has no direction)."""
     squared = dot(a, a)
     if squared == 0.0:
         return (0.0, 0.0, 0.0)
-    if squared > 1e-300:
-        # 1/|a| as |a| · (1/|a|²): the square root and the division depend only on |a|², so the
-        # processor works on both at once, instead of waiting for the root before it divides.
-        inverse = np.sqrt(squared) * (1.0 / squared)
-    else:  # |a|² near the smallest doubles: 1/|a|² would overflow
-        inverse = 1.0 / np.sqrt(squared)
+    inverse = inverse_length(squared)
     return (a[0] * inverse, a[1] * inverse, a[2] * inverse)
 
 

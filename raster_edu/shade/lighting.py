@@ -31,7 +31,7 @@ from typing import NamedTuple
 import numpy as np
 
 from raster_edu.core.scalars import clamp, larger
-from raster_edu.core.vec import dot, normalize
+from raster_edu.core.vec import dot, inverse_length, normalize
 from raster_edu.core.workers import helper
 from raster_edu.shade.microfacet import metallic_material
 from raster_edu.shade.reflection import MODELS, material_params, reflection_factors
@@ -192,8 +192,7 @@ def light_direction(light, p):
     distance = np.sqrt(squared)
     if distance == 0.0:  # p is on the light: no direction (as normalize answers)
         return (0.0, 0.0, 0.0), distance
-    # normalize(to_light) without taking the square root again, and as it divides: 1/d = d/d²
-    inverse = distance * (1.0 / squared) if squared > 1e-300 else 1.0 / distance
+    inverse = inverse_length(squared)  # normalize(to_light), keeping its length
     return (to_light[0] * inverse, to_light[1] * inverse, to_light[2] * inverse), distance
 
 
